@@ -1,0 +1,3 @@
+//! The `safenav` command-line tool.
+
+fn main() {}
