@@ -8,8 +8,10 @@
 //! `safenav-io`, the command line in `safenav-cli`.
 #![deny(missing_docs)]
 
+mod clearance;
 mod geometry;
 mod grid;
 
+pub use clearance::ClearanceMap;
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
