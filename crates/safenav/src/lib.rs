@@ -6,12 +6,43 @@
 //!
 //! This crate holds the algorithms only: no file I/O, no printing. Formats and pictures live in
 //! `safenav-io`, the command line in `safenav-cli`.
+//!
+//! ```
+//! use safenav::{Cell, CellState, GlobalPlanner, GridPlanner, GridPlannerParams, OccupancyGrid,
+//!     PathMetrics, Point2, Profile};
+//!
+//! // A 20 x 20 map of 0.2 m cells with a wall in the middle.
+//! let mut grid = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+//! for y in 3..17 {
+//!     grid.set(Cell::new(10, y), CellState::Occupied).unwrap();
+//! }
+//! let mut planner =
+//!     GridPlanner::new("improved-astar", &grid, GridPlannerParams::improved(Profile::Safenav))
+//!         .unwrap();
+//! let plan = planner.plan(Cell::new(2, 10), Cell::new(17, 10)).unwrap();
+//! assert!(plan.found());
+//! let metrics = PathMetrics::of_polyline(&plan.waypoints, planner.clearance());
+//! assert!(metrics.dno_m >= 0.2 - 1e-9); // kept at least L away from the wall
+//! ```
 #![deny(missing_docs)]
 
 mod clearance;
 mod geometry;
+mod global;
 mod grid;
+mod metrics;
+mod profile;
 
 pub use clearance::ClearanceMap;
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
+pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
+pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};
+pub use global::line_of_sight::{line_of_sight, supercover};
+pub use global::plan::{GlobalPlanner, Plan, PlanError};
+pub use global::safety::{
+    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
+};
+pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
+pub use metrics::{PathMetrics, path_length_m, turns};
+pub use profile::Profile;

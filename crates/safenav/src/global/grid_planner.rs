@@ -1,0 +1,321 @@
+//! Traditional and improved A* as one configurable grid planner.
+//!
+//! Traditional A* is the kernel alone; improved A* adds the safety distance matrix (eqs 4-7), the
+//! key turning node extraction (section 2.2) and, in the safenav profile, a hard limit that keeps
+//! the robot disc off obstacles. Each part is an option, so the paper's ablation (Fig. 5) is a
+//! matter of switching them.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::clearance::ClearanceMap;
+use crate::global::astar::{
+    Heuristic, PenaltyMode, SearchBudget, SearchGraph, SearchStatus, SearchWorkspace, search,
+};
+use crate::global::plan::{GlobalPlanner, Plan, PlanError};
+use crate::global::safety::{
+    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_map,
+};
+use crate::global::turning::{KeyNodeRule, key_turning_nodes};
+use crate::grid::{Cell, OccupancyGrid};
+use crate::profile::Profile;
+
+/// Everything that configures a grid planner.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GridPlannerParams {
+    /// `H(n)`.
+    pub heuristic: Heuristic,
+    /// Allow a diagonal move past a blocked orthogonal neighbour (touching its corner).
+    pub allow_corner_cutting: bool,
+    /// Expansion / time limits.
+    pub budget: SearchBudget,
+    /// Safety distance `L` (m): the robot radius for a round robot (eqs 6-7, key node rule).
+    pub safety_distance_m: f64,
+    /// Radius of the robot's disc footprint (m).
+    pub robot_radius_m: f64,
+    /// The safety distance matrix, or `None` for none.
+    pub safety_matrix: Option<SafetyMatrixParams>,
+    /// Key turning node extraction, or `None` to return every cell of the grid path.
+    pub key_nodes: Option<KeyNodeRule>,
+    /// Make cells whose clearance is below `robot_radius_m` impassable.
+    pub radius_limit: bool,
+}
+
+impl GridPlannerParams {
+    /// Traditional A*: the kernel alone (Euclidean heuristic in the paper profile, octile in
+    /// safenav's; both optimal), no corner cutting.
+    pub fn traditional(profile: Profile) -> Self {
+        Self {
+            heuristic: match profile {
+                Profile::Paper => Heuristic::Euclidean,
+                Profile::Safenav => Heuristic::Octile,
+            },
+            allow_corner_cutting: false,
+            budget: SearchBudget::default(),
+            safety_distance_m: 0.2,
+            robot_radius_m: 0.05,
+            safety_matrix: None,
+            key_nodes: None,
+            radius_limit: false,
+        }
+    }
+
+    /// Improved A* in `profile`: paper = priority cost, corner check, plain key nodes;
+    /// safenav = accumulated cost, clearance check, clearance-preserving key nodes, radius limit.
+    pub fn improved(profile: Profile) -> Self {
+        let base = Self::traditional(profile);
+        match profile {
+            Profile::Paper => Self {
+                safety_matrix: Some(SafetyMatrixParams {
+                    weight_a: None,
+                    window_d: None,
+                    cost: SafetyCost::Priority,
+                    check: SafetyCheck::Corners,
+                }),
+                key_nodes: Some(KeyNodeRule::Plain),
+                ..base
+            },
+            Profile::Safenav => Self {
+                safety_matrix: Some(SafetyMatrixParams {
+                    weight_a: None,
+                    window_d: None,
+                    cost: SafetyCost::Accumulated,
+                    check: SafetyCheck::Clearance,
+                }),
+                key_nodes: Some(KeyNodeRule::ClearancePreserving),
+                radius_limit: true,
+                ..base
+            },
+        }
+    }
+
+    fn validate(&self) -> Result<(), PlanError> {
+        let bad = |name, reason: String| Err(PlanError::InvalidParameter { name, reason });
+        if !(self.safety_distance_m.is_finite() && self.safety_distance_m > 0.0) {
+            return bad(
+                "safety_distance_m",
+                format!("must be a finite number > 0, got {}", self.safety_distance_m),
+            );
+        }
+        if !(self.robot_radius_m.is_finite() && self.robot_radius_m >= 0.0) {
+            return bad(
+                "robot_radius_m",
+                format!("must be a finite number >= 0, got {}", self.robot_radius_m),
+            );
+        }
+        if self.budget.max_expansions == Some(0) {
+            return bad("max_expansions", "must be at least 1".into());
+        }
+        if let Some(sm) = &self.safety_matrix {
+            if let Some(a) = sm.weight_a
+                && !(a.is_finite() && a >= 0.0)
+            {
+                return bad("weight_a", format!("must be a finite number >= 0, got {a}"));
+            }
+            if let Some(d) = sm.window_d
+                && (d < 3 || d % 2 == 0)
+            {
+                return bad("window_d", format!("must be odd and at least 3, got {d}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The safety term as resolved for one map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ResolvedSafety {
+    /// Weight `a` (cells of cost).
+    pub weight_a: f64,
+    /// Window size `d` (cells).
+    pub window_d: usize,
+}
+
+/// A grid planner bound to one map: traditional or improved A* depending on its parameters.
+///
+/// Construction precomputes, once per map, the clearance, the risk map `S(n)` and the passability
+/// (O(cells)); each query then costs one A* search plus the key node extraction.
+#[derive(Debug, Clone)]
+pub struct GridPlanner {
+    name: String,
+    params: GridPlannerParams,
+    grid: OccupancyGrid,
+    clearance: ClearanceMap,
+    graph: SearchGraph,
+    safety: Option<ResolvedSafety>,
+    workspace: SearchWorkspace,
+}
+
+impl GridPlanner {
+    /// A planner for `grid`. `name` is how reports refer to it.
+    pub fn new(
+        name: impl Into<String>,
+        grid: &OccupancyGrid,
+        params: GridPlannerParams,
+    ) -> Result<Self, PlanError> {
+        let clearance = ClearanceMap::new(grid);
+        Self::with_clearance(name, grid, clearance, params)
+    }
+
+    /// A planner for `grid` reusing an already computed clearance of the same grid.
+    pub fn with_clearance(
+        name: impl Into<String>,
+        grid: &OccupancyGrid,
+        clearance: ClearanceMap,
+        params: GridPlannerParams,
+    ) -> Result<Self, PlanError> {
+        params.validate()?;
+        if clearance.width() != grid.width() || clearance.height() != grid.height() {
+            return Err(PlanError::InvalidParameter {
+                name: "clearance",
+                reason: "computed for a grid of another size".into(),
+            });
+        }
+        let values = clearance.values_m();
+        let blocked = clearance.blocked();
+        let limit = if params.radius_limit {
+            params.robot_radius_m
+        } else {
+            0.0
+        };
+        let mut graph = SearchGraph::new(
+            grid.width(),
+            grid.height(),
+            |i| !blocked[i] && values[i] >= limit,
+            params.allow_corner_cutting,
+            params.heuristic,
+        );
+        let safety = params.safety_matrix.map(|sm| {
+            let resolved = ResolvedSafety {
+                weight_a: sm
+                    .weight_a
+                    .unwrap_or_else(|| derived_weight_a(grid, params.safety_distance_m)),
+                window_d: sm.window_d.unwrap_or_else(|| {
+                    derived_window_d(grid.resolution_m(), params.safety_distance_m)
+                }),
+            };
+            let penalty: Vec<f64> = risk_map(
+                grid,
+                &clearance,
+                sm.check,
+                resolved.window_d,
+                params.safety_distance_m,
+            )
+            .into_iter()
+            .map(|s| s * resolved.weight_a)
+            .collect();
+            let mode = match sm.cost {
+                SafetyCost::Priority => PenaltyMode::Priority,
+                SafetyCost::Accumulated => PenaltyMode::Accumulated,
+            };
+            graph.set_penalty(mode, &penalty);
+            resolved
+        });
+        Ok(Self {
+            name: name.into(),
+            params,
+            grid: grid.clone(),
+            clearance,
+            graph,
+            safety,
+            workspace: SearchWorkspace::new(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &GridPlannerParams {
+        &self.params
+    }
+
+    /// The safety term's `a` and `d` as resolved for this map, if the matrix is on.
+    pub fn safety(&self) -> Option<ResolvedSafety> {
+        self.safety
+    }
+
+    /// The map's clearance.
+    pub fn clearance(&self) -> &ClearanceMap {
+        &self.clearance
+    }
+
+    /// The map.
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    fn check_endpoint(&self, cell: Cell, is_start: bool) -> Result<(), PlanError> {
+        let (w, h) = (self.grid.width(), self.grid.height());
+        if !self.grid.contains(cell) {
+            return Err(if is_start {
+                PlanError::StartOutside { cell, width: w, height: h }
+            } else {
+                PlanError::GoalOutside { cell, width: w, height: h }
+            });
+        }
+        if self.grid.is_blocked(cell) {
+            return Err(if is_start {
+                PlanError::StartBlocked { cell }
+            } else {
+                PlanError::GoalBlocked { cell }
+            });
+        }
+        let clearance_m = self.clearance.at(cell);
+        if self.params.radius_limit && clearance_m < self.params.robot_radius_m {
+            let robot_radius_m = self.params.robot_radius_m;
+            return Err(if is_start {
+                PlanError::StartInCollision { cell, clearance_m, robot_radius_m }
+            } else {
+                PlanError::GoalInCollision { cell, clearance_m, robot_radius_m }
+            });
+        }
+        Ok(())
+    }
+}
+
+impl GlobalPlanner for GridPlanner {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn plan(&mut self, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        self.check_endpoint(start, true)?;
+        self.check_endpoint(goal, false)?;
+        let t0 = Instant::now();
+        let result = search(
+            &self.graph,
+            &mut self.workspace,
+            (start.x, start.y),
+            (goal.x, goal.y),
+            self.params.budget,
+        );
+        let search_time = t0.elapsed();
+        let t1 = Instant::now();
+        let cells: Vec<Cell> = result.path.iter().map(|&(x, y)| Cell::new(x, y)).collect();
+        let keep: Vec<usize> = match (result.status, self.params.key_nodes) {
+            (SearchStatus::Found, Some(rule)) => key_turning_nodes(
+                &cells,
+                &self.grid,
+                &self.clearance,
+                rule,
+                self.params.safety_distance_m,
+            ),
+            _ => (0..cells.len()).collect(),
+        };
+        let waypoint_cells: Vec<Cell> = keep.iter().map(|&i| cells[i]).collect();
+        let waypoints = waypoint_cells
+            .iter()
+            .map(|&c| self.grid.world_from_cell(c))
+            .collect();
+        let simplify_time = t1.elapsed();
+        Ok(Plan {
+            status: result.status,
+            cells,
+            waypoints,
+            waypoint_cells,
+            cost: result.cost,
+            expansions: result.expansions,
+            search_time,
+            simplify_time,
+        })
+    }
+}

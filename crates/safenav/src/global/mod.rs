@@ -1,0 +1,8 @@
+//! Global planning on the occupancy grid.
+
+pub(crate) mod astar;
+pub(crate) mod grid_planner;
+pub(crate) mod line_of_sight;
+pub(crate) mod plan;
+pub(crate) mod safety;
+pub(crate) mod turning;

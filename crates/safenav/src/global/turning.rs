@@ -1,0 +1,114 @@
+//! Key turning node extraction (section 2.2): collinear removal, then line-of-sight pruning.
+
+use serde::{Deserialize, Serialize};
+
+use crate::clearance::ClearanceMap;
+use crate::global::line_of_sight::line_of_sight;
+use crate::grid::{Cell, OccupancyGrid};
+
+/// When a shortcut `P[k-1] -> P[k+1]` may replace the sub-path through `P[k]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KeyNodeRule {
+    /// The paper: the shortcut's segment crosses no obstacle cell (exact supercover).
+    Plain,
+    /// safenav: additionally its exact clearance is at least `min(L, clearance of the sub-path it
+    /// replaces)`, so simplification never makes the path less safe.
+    ClearancePreserving,
+}
+
+/// Step 1-2: drops every node whose triangle with its neighbours has zero area (an exact integer
+/// cross product, eq 3's area test), keeping start and goal. Also drops repeated cells.
+pub fn remove_collinear(path: &[Cell]) -> Vec<usize> {
+    let mut keep: Vec<usize> = Vec::with_capacity(path.len());
+    for (i, &c) in path.iter().enumerate() {
+        if let Some(&last) = keep.last()
+            && path[last] == c
+        {
+            continue;
+        }
+        if keep.len() >= 2 {
+            let a = path[keep[keep.len() - 2]];
+            let b = path[keep[keep.len() - 1]];
+            let cross = (b.x as i64 - a.x as i64) * (c.y as i64 - a.y as i64)
+                - (b.y as i64 - a.y as i64) * (c.x as i64 - a.x as i64);
+            // Same direction (not a reversal) and collinear: the middle node is redundant.
+            let dot = (b.x as i64 - a.x as i64) * (c.x as i64 - b.x as i64)
+                + (b.y as i64 - a.y as i64) * (c.y as i64 - b.y as i64);
+            if cross == 0 && dot > 0 {
+                keep.pop();
+            }
+        }
+        keep.push(i);
+    }
+    keep
+}
+
+/// Key turning nodes of the grid path `path` (start to goal, consecutive cells adjacent):
+/// indices into `path`, always including start and goal.
+///
+/// Step 3: with the last kept node as anchor, a turning node `P[k]` is dropped when the shortcut
+/// from the anchor to `P[k+1]` is allowed by `rule`; otherwise it is a key node and becomes the
+/// anchor. `safety_distance_m` is `L` (used by [`KeyNodeRule::ClearancePreserving`]).
+/// O(path length x shortcut length) cell visits.
+pub fn key_turning_nodes(
+    path: &[Cell],
+    grid: &OccupancyGrid,
+    clearance: &ClearanceMap,
+    rule: KeyNodeRule,
+    safety_distance_m: f64,
+) -> Vec<usize> {
+    let turning = remove_collinear(path);
+    if turning.len() <= 2 {
+        return turning;
+    }
+    let blocked = |x: i64, y: i64| !grid.is_free_signed(x, y);
+    let centre = |i: usize| grid.world_from_cell(path[i]);
+    // Exact clearance of each straight leg between consecutive turning nodes.
+    let leg_clearance: Vec<f64> = match rule {
+        KeyNodeRule::Plain => Vec::new(),
+        KeyNodeRule::ClearancePreserving => turning
+            .windows(2)
+            .map(|w| clearance.segment_clearance_m(centre(w[0]), centre(w[1])))
+            .collect(),
+    };
+
+    let mut keep = vec![turning[0]];
+    let mut anchor = 0usize; // position in `turning`
+    let mut replaced_min = f64::INFINITY; // clearance of the sub-path anchor -> k
+    for k in 1..turning.len() - 1 {
+        let next = turning[k + 1];
+        let from = turning[anchor];
+        let mut allowed = line_of_sight(path[from], path[next], blocked);
+        if allowed && rule == KeyNodeRule::ClearancePreserving {
+            let sub = replaced_min.min(leg_clearance[k - 1]).min(leg_clearance[k]);
+            let needed = safety_distance_m.min(sub);
+            allowed = clearance.segment_clearance_m(centre(from), centre(next)) >= needed - 1e-12;
+        }
+        if allowed {
+            if rule == KeyNodeRule::ClearancePreserving {
+                replaced_min = replaced_min.min(leg_clearance[k - 1]);
+            }
+        } else {
+            keep.push(turning[k]);
+            anchor = k;
+            replaced_min = f64::INFINITY;
+        }
+    }
+    keep.push(turning[turning.len() - 1]);
+    keep
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn collinear_nodes_are_removed() {
+        let p: Vec<Cell> = [(0, 0), (1, 0), (2, 0), (3, 1), (4, 2), (4, 3)]
+            .iter()
+            .map(|&(x, y)| Cell::new(x, y))
+            .collect();
+        assert_eq!(remove_collinear(&p), vec![0, 2, 4, 5]);
+    }
+}
