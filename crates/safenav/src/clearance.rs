@@ -31,10 +31,14 @@ impl ClearanceMap {
     /// The clearance of `grid`, with unknown cells counted as occupied.
     pub fn new(grid: &OccupancyGrid) -> Self {
         let blocked: Vec<bool> = grid.cells().iter().map(|&c| c != CellState::Free).collect();
-        let clearance_m = distance_transform(grid.width(), grid.height(), &blocked)
-            .into_iter()
-            .map(|d2| d2.sqrt() * 0.5 * grid.resolution_m())
-            .collect();
+        let mut clearance_m = vec![0.0; blocked.len()];
+        distance_transform(
+            grid.width(),
+            grid.height(),
+            &blocked,
+            0.5 * grid.resolution_m(),
+            &mut clearance_m,
+        );
         Self {
             width: grid.width(),
             height: grid.height(),
@@ -220,68 +224,73 @@ impl ClearanceMap {
     }
 }
 
-/// Squared clearance of every cell centre in half-cell units (so `sqrt(d2) / 2 * r` metres).
+/// Writes into `out` the clearance of every cell centre: `scale * sqrt(d2)` with `d2` the squared
+/// distance in half-cell units (so `scale = r / 2` gives metres).
 ///
-/// `blocked` is row-major with `width * height` entries.
-pub(crate) fn distance_transform(width: usize, height: usize, blocked: &[bool]) -> Vec<f64> {
+/// `blocked` and `out` are row-major with `width * height` entries.
+pub(crate) fn distance_transform(
+    width: usize,
+    height: usize,
+    blocked: &[bool],
+    scale: f64,
+    out: &mut [f64],
+) {
     debug_assert_eq!(blocked.len(), width * height);
-    // Pass 1: per column, rows to the nearest blocked cell (virtual blocked rows at -1 and H).
-    let mut rows_to_blocked = vec![0u32; width * height];
+    debug_assert_eq!(out.len(), width * height);
+    // Pass 1: per column, the squared vertical half-cell distance from each centre (2y + 1) to
+    // the nearest blocked square, (2k - 1)^2 for k rows away (virtual blocked rows at -1 and H).
+    // Stored in `out`, overwritten row by row in pass 2.
     let mut last = vec![-1i64; width];
     for y in 0..height {
         let row = &blocked[y * width..(y + 1) * width];
-        let out = &mut rows_to_blocked[y * width..(y + 1) * width];
+        let dst = &mut out[y * width..(y + 1) * width];
         for x in 0..width {
             if row[x] {
                 last[x] = y as i64;
             }
-            out[x] = (y as i64 - last[x]) as u32;
+            dst[x] = (y as i64 - last[x]) as f64;
         }
     }
     last.fill(height as i64);
     for y in (0..height).rev() {
         let row = &blocked[y * width..(y + 1) * width];
-        let out = &mut rows_to_blocked[y * width..(y + 1) * width];
+        let dst = &mut out[y * width..(y + 1) * width];
         for x in 0..width {
             if row[x] {
                 last[x] = y as i64;
             }
-            out[x] = out[x].min((last[x] - y as i64) as u32);
+            let k = dst[x].min((last[x] - y as i64) as f64);
+            let d = (2.0 * k - 1.0).max(0.0);
+            dst[x] = d * d;
         }
     }
 
     // Pass 2: per row, lower envelope of parabolas rooted at the W+1 vertical square edges
-    // (half-cell coordinate 2e), each with the vertical part of the nearer adjacent column.
-    let mut result = vec![0.0f64; width * height];
-    let mut vert = vec![0.0f64; width];
+    // (half-cell coordinate u = 2e), each with the vertical part of the nearer adjacent column;
+    // a cell's own column (horizontal distance 0) is the other candidate.
     let mut edge = vec![0.0f64; width + 1];
     let mut env_pos = vec![0usize; width + 1];
     let mut env_from = vec![0.0f64; width + 2];
     for y in 0..height {
-        let k = &rows_to_blocked[y * width..(y + 1) * width];
-        for x in 0..width {
-            // Vertical half-cell distance from the centre (2y+1) to the nearest square edge.
-            let d = if k[x] == 0 { 0.0 } else { (2 * k[x] - 1) as f64 };
-            vert[x] = d * d;
-        }
+        let row = &mut out[y * width..(y + 1) * width];
         // Edges 0 and W border the virtual blocked columns outside the map.
         edge[0] = 0.0;
         edge[width] = 0.0;
         for e in 1..width {
-            edge[e] = vert[e - 1].min(vert[e]);
+            edge[e] = row[e - 1].min(row[e]);
         }
-        // Felzenszwalb-Huttenlocher lower envelope over positions u_e = 2e.
         let mut n = 0usize;
         env_pos[0] = 0;
         env_from[0] = f64::NEG_INFINITY;
         env_from[1] = f64::INFINITY;
         for q in 1..=width {
-            let fq = edge[q] + (2 * q * 2 * q) as f64;
+            let uq = (2 * q) as f64;
+            let fq = edge[q] + uq * uq;
             loop {
-                let v = env_pos[n];
-                let fv = edge[v] + (2 * v * 2 * v) as f64;
-                let s = (fq - fv) / (2.0 * (2 * q - 2 * v) as f64);
-                if s <= env_from[n] && n > 0 {
+                let uv = (2 * env_pos[n]) as f64;
+                let fv = edge[env_pos[n]] + uv * uv;
+                let s = (fq - fv) / (2.0 * (uq - uv));
+                if n > 0 && s <= env_from[n] {
                     n -= 1;
                 } else {
                     n += 1;
@@ -292,19 +301,17 @@ pub(crate) fn distance_transform(width: usize, height: usize, blocked: &[bool]) 
                 }
             }
         }
-        let out = &mut result[y * width..(y + 1) * width];
         let mut j = 0usize;
-        for x in 0..width {
+        for (x, v) in row.iter_mut().enumerate() {
             let p = (2 * x + 1) as f64;
             while env_from[j + 1] < p {
                 j += 1;
             }
-            let u = (2 * env_pos[j]) as f64;
-            let from_edge = (p - u) * (p - u) + edge[env_pos[j]];
-            out[x] = from_edge.min(if k[x] == 0 { 0.0 } else { vert[x] });
+            let du = p - (2 * env_pos[j]) as f64;
+            let d2 = (du * du + edge[env_pos[j]]).min(*v);
+            *v = scale * d2.sqrt();
         }
     }
-    result
 }
 
 #[cfg(test)]

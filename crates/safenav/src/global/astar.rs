@@ -142,10 +142,12 @@ pub(crate) struct SearchResult {
     pub expansions: usize,
 }
 
+/// An open-list entry: 16 bytes. `f` is exact; `g` serves only to break ties (toward larger g),
+/// so single precision there cannot change which paths are optimal.
 #[derive(Debug, Clone, Copy)]
 struct OpenEntry {
     f: f64,
-    g: f64,
+    g_tie: f32,
     index: u32,
 }
 
@@ -166,18 +168,25 @@ impl Ord for OpenEntry {
         other
             .f
             .total_cmp(&self.f)
-            .then_with(|| self.g.total_cmp(&other.g))
+            .then_with(|| self.g_tie.total_cmp(&other.g_tie))
     }
+}
+
+/// Per-cell search state, kept together so a neighbour costs one cache line.
+#[derive(Debug, Clone, Copy)]
+struct NodeState {
+    g: f64,
+    parent: u32,
+    /// `generation` when opened in the current query, `generation + 1` once closed; anything
+    /// else means untouched in this query.
+    stamp: u32,
 }
 
 /// Search buffers reused across queries: no per-query clearing, thanks to a generation stamp.
 #[derive(Debug, Clone, Default)]
 pub struct SearchWorkspace {
     generation: u32,
-    stamp: Vec<u32>,
-    closed: Vec<bool>,
-    g: Vec<f64>,
-    parent: Vec<u32>,
+    nodes: Vec<NodeState>,
     open: BinaryHeap<OpenEntry>,
 }
 
@@ -188,28 +197,22 @@ impl SearchWorkspace {
     }
 
     fn prepare(&mut self, cells: usize) {
-        if self.stamp.len() != cells {
-            self.stamp = vec![0; cells];
-            self.closed = vec![false; cells];
-            self.g = vec![f64::INFINITY; cells];
-            self.parent = vec![u32::MAX; cells];
+        let fresh = NodeState {
+            g: f64::INFINITY,
+            parent: u32::MAX,
+            stamp: 0,
+        };
+        if self.nodes.len() != cells {
+            self.nodes = vec![fresh; cells];
             self.generation = 0;
         }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.stamp.fill(0);
-            self.generation = 1;
+        // Two stamps per query (open, closed); on wrap-around, clear once.
+        self.generation = self.generation.wrapping_add(2);
+        if self.generation < 2 {
+            self.nodes.fill(fresh);
+            self.generation = 2;
         }
         self.open.clear();
-    }
-
-    #[inline]
-    fn touch(&mut self, i: usize) {
-        if self.stamp[i] != self.generation {
-            self.stamp[i] = self.generation;
-            self.closed[i] = false;
-            self.g[i] = f64::INFINITY;
-        }
     }
 }
 
@@ -252,35 +255,43 @@ fn search_mode<const MODE: u8>(
     let passable = &graph.passable[..];
     let penalty = &graph.penalty[..];
     ws.prepare(passable.len());
+    let open_stamp = ws.generation;
+    let closed_stamp = open_stamp + 1;
+    let nodes = &mut ws.nodes[..];
+    let open = &mut ws.open;
     let started = Instant::now();
     let max_expansions = budget.max_expansions.unwrap_or(usize::MAX);
 
     let s = graph.padded_index(start.0, start.1);
     let t = graph.padded_index(goal.0, goal.1);
     let (gx, gy) = ((goal.0 + 1) as f64, (goal.1 + 1) as f64);
-    let h = |x: usize, y: usize| heuristic(graph.heuristic, x as f64 - gx, y as f64 - gy);
-    let pen = |i: usize| if MODE == 0 { 0.0 } else { penalty[i] };
+    let kind = graph.heuristic;
+    let h = |x: usize, y: usize| heuristic(kind, x as f64 - gx, y as f64 - gy);
 
-    ws.touch(s);
-    ws.g[s] = 0.0;
-    ws.parent[s] = u32::MAX;
-    let (sx, sy) = (start.0 + 1, start.1 + 1);
-    ws.open.push(OpenEntry {
-        f: h(sx, sy) + if MODE == 1 { pen(s) } else { 0.0 },
+    nodes[s] = NodeState {
         g: 0.0,
+        parent: u32::MAX,
+        stamp: open_stamp,
+    };
+    let (sx, sy) = (start.0 + 1, start.1 + 1);
+    open.push(OpenEntry {
+        f: h(sx, sy) + if MODE == 1 { penalty[s] } else { 0.0 },
+        g_tie: 0.0,
         index: s as u32,
     });
 
-    // Neighbour offsets: 4 straight, then 4 diagonal (dx, dy).
+    // Neighbours: 4 straight, then 4 diagonal, as (dx, dy).
     const STRAIGHT: [(isize, isize); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
     const DIAGONAL: [(isize, isize); 4] = [(1, 1), (-1, 1), (1, -1), (-1, -1)];
+    let pwi = pw as isize;
 
     let mut expansions = 0usize;
     let mut status = SearchStatus::NoPath;
-    while let Some(OpenEntry { g, index, .. }) = ws.open.pop() {
+    while let Some(OpenEntry { index, .. }) = open.pop() {
         let i = index as usize;
-        if ws.closed[i] || g > ws.g[i] {
-            continue;
+        let node = nodes[i];
+        if node.stamp == closed_stamp {
+            continue; // a stale duplicate
         }
         if i == t {
             status = SearchStatus::Found;
@@ -297,30 +308,52 @@ fn search_mode<const MODE: u8>(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        ws.closed[i] = true;
+        nodes[i].stamp = closed_stamp;
         expansions += 1;
+        let g = node.g;
         let (x, y) = (i % pw, i / pw);
+
+        let mut relax = |j: usize, step: f64, dx: isize, dy: isize| {
+            let n = nodes[j];
+            if n.stamp == closed_stamp {
+                return;
+            }
+            let ng = g + step + if MODE == 2 { penalty[j] } else { 0.0 };
+            if n.stamp != open_stamp || ng < n.g {
+                nodes[j] = NodeState {
+                    g: ng,
+                    parent: i as u32,
+                    stamp: open_stamp,
+                };
+                let hj = h(x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
+                open.push(OpenEntry {
+                    f: ng + hj + if MODE == 1 { penalty[j] } else { 0.0 },
+                    g_tie: ng as f32,
+                    index: j as u32,
+                });
+            }
+        };
 
         let mut open_side = [false; 4];
         for (k, &(dx, dy)) in STRAIGHT.iter().enumerate() {
-            let j = (i as isize + dx + dy * pw as isize) as usize;
+            let j = (i as isize + dx + dy * pwi) as usize;
             open_side[k] = passable[j];
             if passable[j] {
-                relax::<MODE>(ws, i, j, g + 1.0, x.wrapping_add_signed(dx), y.wrapping_add_signed(dy), &h, &pen);
+                relax(j, 1.0, dx, dy);
             }
         }
         for &(dx, dy) in DIAGONAL.iter() {
-            let j = (i as isize + dx + dy * pw as isize) as usize;
+            let j = (i as isize + dx + dy * pwi) as usize;
             if !passable[j] {
                 continue;
             }
             // open_side: [+x, -x, +y, -y]
             let side_x = if dx > 0 { open_side[0] } else { open_side[1] };
             let side_y = if dy > 0 { open_side[2] } else { open_side[3] };
-            if !graph.corner_cutting && !(side_x && side_y) {
+            if !(graph.corner_cutting || (side_x && side_y)) {
                 continue;
             }
-            relax::<MODE>(ws, i, j, g + SQRT_2, x.wrapping_add_signed(dx), y.wrapping_add_signed(dy), &h, &pen);
+            relax(j, SQRT_2, dx, dy);
         }
     }
 
@@ -336,7 +369,7 @@ fn search_mode<const MODE: u8>(
     let mut i = t;
     loop {
         path.push((i % pw - 1, i / pw - 1));
-        let p = ws.parent[i];
+        let p = nodes[i].parent;
         if p == u32::MAX {
             break;
         }
@@ -346,36 +379,7 @@ fn search_mode<const MODE: u8>(
     SearchResult {
         status,
         path,
-        cost: ws.g[t],
+        cost: nodes[t].g,
         expansions,
-    }
-}
-
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn relax<const MODE: u8>(
-    ws: &mut SearchWorkspace,
-    from: usize,
-    to: usize,
-    step_g: f64,
-    x: usize,
-    y: usize,
-    h: &impl Fn(usize, usize) -> f64,
-    pen: &impl Fn(usize) -> f64,
-) {
-    ws.touch(to);
-    if ws.closed[to] {
-        return;
-    }
-    let g = if MODE == 2 { step_g + pen(to) } else { step_g };
-    if g < ws.g[to] {
-        ws.g[to] = g;
-        ws.parent[to] = from as u32;
-        let f = g + h(x, y) + if MODE == 1 { pen(to) } else { 0.0 };
-        ws.open.push(OpenEntry {
-            f,
-            g,
-            index: to as u32,
-        });
     }
 }

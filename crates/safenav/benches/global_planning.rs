@@ -1,0 +1,239 @@
+//! Speed of the global planning core, each measured beside a peer in the same run:
+//! - traditional A* vs the `pathfinding` crate's `astar` (same grid, moves, costs, heuristic and
+//!   path cost) on the 512 x 512 Moving AI maps and on 1024 x 1024 random grids;
+//! - improved A* vs traditional A* per expansion (throughput = expansions);
+//! - the exact distance transform of a 1024 x 1024 grid (throughput = cells).
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use ordered_float::OrderedFloat;
+use safenav::{
+    Cell, CellState, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, Heuristic,
+    OccupancyGrid, Point2, Profile,
+};
+
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/movingai");
+
+/// Minimal Moving AI reader for the benchmark only (the real loader lives in safenav-io, which
+/// this crate cannot depend on). Returns the grid (row 0 at the bottom) and scen problems as
+/// (start, goal, optimal length) cells.
+fn load_movingai(rel: &str, problems: usize) -> (OccupancyGrid, Vec<(Cell, Cell, f64)>) {
+    let text = std::fs::read_to_string(Path::new(DATA).join(rel)).expect("benchmark map");
+    let mut lines = text.lines().map(|l| l.trim_end_matches('\r'));
+    let mut height = 0;
+    let mut width = 0;
+    for line in lines.by_ref() {
+        let mut it = line.split_whitespace();
+        match (it.next(), it.next()) {
+            (Some("height"), Some(v)) => height = v.parse().unwrap(),
+            (Some("width"), Some(v)) => width = v.parse().unwrap(),
+            (Some("map"), None) => break,
+            _ => {}
+        }
+    }
+    let mut cells = vec![CellState::Free; width * height];
+    for (row, line) in lines.take(height).enumerate() {
+        for (x, ch) in line.chars().enumerate() {
+            if !matches!(ch, '.' | 'G' | 'S') {
+                cells[(height - 1 - row) * width + x] = CellState::Occupied;
+            }
+        }
+    }
+    let grid = OccupancyGrid::from_cells(width, height, 1.0, Point2::default(), cells).unwrap();
+    let scen = std::fs::read_to_string(Path::new(DATA).join(format!("{rel}.scen"))).unwrap();
+    let mut all: Vec<(Cell, Cell, f64)> = scen
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            if f.len() < 9 {
+                return None;
+            }
+            let p = |i: usize| f[i].parse::<usize>().unwrap();
+            let len: f64 = f[8].parse().unwrap();
+            Some((
+                Cell::new(p(4), height - 1 - p(5)),
+                Cell::new(p(6), height - 1 - p(7)),
+                len,
+            ))
+        })
+        .filter(|p| p.2 > 0.0)
+        .collect();
+    // The longest problems (last buckets), where search speed matters.
+    all.sort_by(|a, b| b.2.total_cmp(&a.2));
+    all.truncate(problems);
+    (grid, all)
+}
+
+/// A random grid with `density` percent occupied cells (xorshift, fixed seed), plus problems
+/// between random free cells far apart.
+fn random_grid(size: usize, density: u64, problems: usize) -> (OccupancyGrid, Vec<(Cell, Cell)>) {
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let cells = (0..size * size)
+        .map(|_| {
+            if next() % 100 < density {
+                CellState::Occupied
+            } else {
+                CellState::Free
+            }
+        })
+        .collect();
+    let grid = OccupancyGrid::from_cells(size, size, 1.0, Point2::default(), cells).unwrap();
+    let mut out = Vec::new();
+    while out.len() < problems {
+        let s = Cell::new((next() % 64) as usize, (next() as usize) % size);
+        let t = Cell::new(size - 1 - (next() % 64) as usize, (next() as usize) % size);
+        if !grid.is_blocked(s) && !grid.is_blocked(t) {
+            out.push((s, t));
+        }
+    }
+    (grid, out)
+}
+
+/// The peer: `pathfinding::directed::astar::astar` with the same 8-connected moves, no corner
+/// cutting, costs 1 / sqrt 2 and the octile heuristic.
+fn peer_astar(grid: &OccupancyGrid, s: Cell, t: Cell) -> Option<f64> {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let free = |x: i64, y: i64| x >= 0 && y >= 0 && x < w && y < h && grid.is_free_signed(x, y);
+    let octile = |x: i64, y: i64| {
+        let (a, b) = ((x - t.x as i64).abs() as f64, (y - t.y as i64).abs() as f64);
+        OrderedFloat(a.max(b) + (2f64.sqrt() - 1.0) * a.min(b))
+    };
+    pathfinding::directed::astar::astar(
+        &(s.x as i64, s.y as i64),
+        |&(x, y)| {
+            let mut v = Vec::with_capacity(8);
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, 1), (1, -1), (-1, -1)]
+            {
+                if !free(x + dx, y + dy) {
+                    continue;
+                }
+                if dx != 0 && dy != 0 {
+                    if !(free(x + dx, y) && free(x, y + dy)) {
+                        continue;
+                    }
+                    v.push(((x + dx, y + dy), OrderedFloat(2f64.sqrt())));
+                } else {
+                    v.push(((x + dx, y + dy), OrderedFloat(1.0)));
+                }
+            }
+            v
+        },
+        |&(x, y)| octile(x, y),
+        |&(x, y)| (x, y) == (t.x as i64, t.y as i64),
+    )
+    .map(|(_, c)| c.0)
+}
+
+fn octile_params() -> GridPlannerParams {
+    let mut p = GridPlannerParams::traditional(Profile::Safenav);
+    p.heuristic = Heuristic::Octile;
+    p
+}
+
+fn bench_vs_peer(c: &mut Criterion) {
+    let mut group = c.benchmark_group("astar_vs_pathfinding");
+    group.sample_size(10);
+    let mut cases: Vec<(String, OccupancyGrid, Vec<(Cell, Cell)>)> = Vec::new();
+    for rel in [
+        "maze/maze512-1-0.map",
+        "maze/maze512-32-9.map",
+        "random/random512-10-0.map",
+        "room/8room_000.map",
+        "street/Berlin_0_512.map",
+    ] {
+        let (grid, problems) = load_movingai(rel, 10);
+        let name = rel.rsplit('/').next().unwrap().trim_end_matches(".map").to_string();
+        cases.push((name, grid, problems.into_iter().map(|p| (p.0, p.1)).collect()));
+    }
+    let (grid, problems) = random_grid(1024, 20, 10);
+    cases.push(("random1024-20".into(), grid, problems));
+
+    for (name, grid, problems) in &cases {
+        let mut ours = GridPlanner::new("astar", grid, octile_params()).unwrap();
+        // Same path cost, checked before timing anything.
+        for &(s, t) in problems {
+            let a = ours.plan(s, t).unwrap();
+            let b = peer_astar(grid, s, t);
+            match b {
+                Some(b) => assert!((a.cost - b).abs() < 1e-6, "{name}: {} vs {b}", a.cost),
+                None => assert!(!a.found()),
+            }
+        }
+        group.throughput(Throughput::Elements(problems.len() as u64));
+        group.bench_function(BenchmarkId::new("safenav", name), |bench| {
+            bench.iter(|| {
+                for &(s, t) in problems {
+                    black_box(ours.plan(s, t).unwrap().cost);
+                }
+            })
+        });
+        group.bench_function(BenchmarkId::new("pathfinding", name), |bench| {
+            bench.iter(|| {
+                for &(s, t) in problems {
+                    black_box(peer_astar(grid, s, t));
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+fn bench_improved_per_expansion(c: &mut Criterion) {
+    let mut group = c.benchmark_group("improved_vs_traditional_per_expansion");
+    group.sample_size(10);
+    let (grid, problems) = load_movingai("room/8room_000.map", 10);
+    let problems: Vec<(Cell, Cell)> = problems.into_iter().map(|p| (p.0, p.1)).collect();
+    let mut variants = vec![("traditional".to_string(), GridPlannerParams::traditional(Profile::Paper))];
+    for profile in Profile::ALL {
+        let mut p = GridPlannerParams::improved(profile);
+        // 1 m cells: L = 1 cell, the robot a point, so the same cells are passable.
+        p.safety_distance_m = 1.0;
+        p.robot_radius_m = 0.0;
+        variants.push((format!("improved-{profile}"), p));
+    }
+    for (name, params) in variants {
+        let mut planner = GridPlanner::new(&name, &grid, params).unwrap();
+        let expansions: usize = problems
+            .iter()
+            .map(|&(s, t)| planner.plan(s, t).unwrap().expansions)
+            .sum();
+        group.throughput(Throughput::Elements(expansions as u64));
+        group.bench_function(BenchmarkId::new("8room_000", &name), |bench| {
+            bench.iter(|| {
+                for &(s, t) in &problems {
+                    black_box(planner.plan(s, t).unwrap().expansions);
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+fn bench_distance_transform(c: &mut Criterion) {
+    let mut group = c.benchmark_group("distance_transform");
+    for density in [5u64, 30] {
+        let (grid, _) = random_grid(1024, density, 0);
+        group.throughput(Throughput::Elements(grid.len() as u64));
+        group.bench_function(BenchmarkId::new("1024x1024", format!("{density}pct")), |bench| {
+            bench.iter(|| black_box(ClearanceMap::new(&grid)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_vs_peer,
+    bench_improved_per_expansion,
+    bench_distance_transform
+);
+criterion_main!(benches);
