@@ -10,10 +10,11 @@
 //! Time O(E log E) with E the number of pushes (at most 8 per expansion); memory O(cells), reused
 //! across queries without clearing.
 
-use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
+
+use crate::global::open_list::{OpenEntry, OpenList};
 
 /// The heuristic `H(n)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -142,36 +143,6 @@ pub(crate) struct SearchResult {
     pub expansions: usize,
 }
 
-/// An open-list entry: 16 bytes. `f` is exact; `g` serves only to break ties (toward larger g),
-/// so single precision there cannot change which paths are optimal.
-#[derive(Debug, Clone, Copy)]
-struct OpenEntry {
-    f: f64,
-    g_tie: f32,
-    index: u32,
-}
-
-impl PartialEq for OpenEntry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == std::cmp::Ordering::Equal
-    }
-}
-impl Eq for OpenEntry {}
-impl PartialOrd for OpenEntry {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for OpenEntry {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // BinaryHeap is a max-heap: smallest f first, then largest g.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then_with(|| self.g_tie.total_cmp(&other.g_tie))
-    }
-}
-
 /// Per-cell search state, kept together so a neighbour costs one cache line.
 #[derive(Debug, Clone, Copy)]
 struct NodeState {
@@ -187,7 +158,7 @@ struct NodeState {
 pub struct SearchWorkspace {
     generation: u32,
     nodes: Vec<NodeState>,
-    open: BinaryHeap<OpenEntry>,
+    open: OpenList,
 }
 
 impl SearchWorkspace {
@@ -274,11 +245,11 @@ fn search_mode<const MODE: u8>(
         stamp: open_stamp,
     };
     let (sx, sy) = (start.0 + 1, start.1 + 1);
-    open.push(OpenEntry {
-        f: h(sx, sy) + if MODE == 1 { penalty[s] } else { 0.0 },
-        g_tie: 0.0,
-        index: s as u32,
-    });
+    open.push(OpenEntry::new(
+        h(sx, sy) + if MODE == 1 { penalty[s] } else { 0.0 },
+        0.0,
+        s as u32,
+    ));
 
     // Neighbours: 4 straight, then 4 diagonal, as (dx, dy).
     const STRAIGHT: [(isize, isize); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
@@ -287,8 +258,8 @@ fn search_mode<const MODE: u8>(
 
     let mut expansions = 0usize;
     let mut status = SearchStatus::NoPath;
-    while let Some(OpenEntry { index, .. }) = open.pop() {
-        let i = index as usize;
+    while let Some(entry) = open.pop() {
+        let i = entry.index as usize;
         let node = nodes[i];
         if node.stamp == closed_stamp {
             continue; // a stale duplicate
@@ -326,11 +297,11 @@ fn search_mode<const MODE: u8>(
                     stamp: open_stamp,
                 };
                 let hj = h(x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
-                open.push(OpenEntry {
-                    f: ng + hj + if MODE == 1 { penalty[j] } else { 0.0 },
-                    g_tie: ng as f32,
-                    index: j as u32,
-                });
+                open.push(OpenEntry::new(
+                    ng + hj + if MODE == 1 { penalty[j] } else { 0.0 },
+                    ng,
+                    j as u32,
+                ));
             }
         };
 

@@ -3,6 +3,7 @@
 pub(crate) mod astar;
 pub(crate) mod grid_planner;
 pub(crate) mod line_of_sight;
+pub(crate) mod open_list;
 pub(crate) mod plan;
 pub(crate) mod safety;
 pub(crate) mod turning;
