@@ -111,8 +111,16 @@ fn peer_astar(grid: &OccupancyGrid, s: Cell, t: Cell) -> Option<f64> {
         &(s.x as i64, s.y as i64),
         |&(x, y)| {
             let mut v = Vec::with_capacity(8);
-            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, 1), (1, -1), (-1, -1)]
-            {
+            for (dx, dy) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (-1, 1),
+                (1, -1),
+                (-1, -1),
+            ] {
                 if !free(x + dx, y + dy) {
                     continue;
                 }
@@ -151,8 +159,17 @@ fn bench_vs_peer(c: &mut Criterion) {
         "street/Berlin_0_512.map",
     ] {
         let (grid, problems) = load_movingai(rel, 10);
-        let name = rel.rsplit('/').next().unwrap().trim_end_matches(".map").to_string();
-        cases.push((name, grid, problems.into_iter().map(|p| (p.0, p.1)).collect()));
+        let name = rel
+            .rsplit('/')
+            .next()
+            .unwrap()
+            .trim_end_matches(".map")
+            .to_string();
+        cases.push((
+            name,
+            grid,
+            problems.into_iter().map(|p| (p.0, p.1)).collect(),
+        ));
     }
     let (grid, problems) = random_grid(1024, 20, 10);
     cases.push(("random1024-20".into(), grid, problems));
@@ -192,7 +209,10 @@ fn bench_improved_per_expansion(c: &mut Criterion) {
     group.sample_size(10);
     let (grid, problems) = load_movingai("room/8room_000.map", 10);
     let problems: Vec<(Cell, Cell)> = problems.into_iter().map(|p| (p.0, p.1)).collect();
-    let mut variants = vec![("traditional".to_string(), GridPlannerParams::traditional(Profile::Paper))];
+    let mut variants = vec![(
+        "traditional".to_string(),
+        GridPlannerParams::traditional(Profile::Paper),
+    )];
     for profile in Profile::ALL {
         let mut p = GridPlannerParams::improved(profile);
         // 1 m cells: L = 1 cell, the robot a point, so the same cells are passable.
@@ -223,9 +243,10 @@ fn bench_distance_transform(c: &mut Criterion) {
     for density in [5u64, 30] {
         let (grid, _) = random_grid(1024, density, 0);
         group.throughput(Throughput::Elements(grid.len() as u64));
-        group.bench_function(BenchmarkId::new("1024x1024", format!("{density}pct")), |bench| {
-            bench.iter(|| black_box(ClearanceMap::new(&grid)))
-        });
+        group.bench_function(
+            BenchmarkId::new("1024x1024", format!("{density}pct")),
+            |bench| bench.iter(|| black_box(ClearanceMap::new(&grid))),
+        );
     }
     group.finish();
 }

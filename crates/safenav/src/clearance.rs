@@ -137,7 +137,13 @@ impl ClearanceMap {
         let y1 = (to_row(hi.y).min(self.height as f64 - 1.0)).max(0.0) as usize;
         for y in y0..=y1 {
             let row = &self.blocked[y * self.width..(y + 1) * self.width];
-            for (x, _) in row.iter().enumerate().take(x1 + 1).skip(x0).filter(|(_, b)| **b) {
+            for (x, _) in row
+                .iter()
+                .enumerate()
+                .take(x1 + 1)
+                .skip(x0)
+                .filter(|(_, b)| **b)
+            {
                 let min = Point2::new(self.origin.x + x as f64 * r, self.origin.y + y as f64 * r);
                 let sq = Rect {
                     min,
@@ -185,7 +191,10 @@ impl ClearanceMap {
         // lower bound (Lipschitz) can still beat it.
         let mut lower = Vec::with_capacity(pieces);
         for i in 0..pieces {
-            let (p0, p1) = (at(i as f64 / pieces as f64), at((i + 1) as f64 / pieces as f64));
+            let (p0, p1) = (
+                at(i as f64 / pieces as f64),
+                at((i + 1) as f64 / pieces as f64),
+            );
             let mid = at((i as f64 + 0.5) / pieces as f64);
             let Some((x, y)) = self.cell_of(mid) else {
                 return 0.0;
@@ -346,7 +355,9 @@ mod tests {
 
     #[test]
     fn diagonal_distance_is_to_the_corner() {
-        let g = grid(&[".......", ".......", ".......", "...#...", ".......", ".......", "......."]);
+        let g = grid(&[
+            ".......", ".......", ".......", "...#...", ".......", ".......", ".......",
+        ]);
         let c = ClearanceMap::new(&g);
         // (5, 5) centre (5.5, 5.5); square (3, 3) spans [3, 4]^2: corner (4, 4) at 1.5 * sqrt 2,
         // but the map border is only 1.5 away.
@@ -366,7 +377,10 @@ mod tests {
         let d = c.segment_clearance_m(Point2::new(1.5, 1.5), Point2::new(6.5, 1.5));
         assert!((d - 0.5).abs() < 1e-12, "{d}");
         // A segment through the block has zero clearance.
-        assert_eq!(c.segment_clearance_m(Point2::new(1.5, 2.5), Point2::new(6.5, 2.5)), 0.0);
+        assert_eq!(
+            c.segment_clearance_m(Point2::new(1.5, 2.5), Point2::new(6.5, 2.5)),
+            0.0
+        );
         // Outside the map.
         assert_eq!(c.point_clearance_m(Point2::new(-1.0, 1.0)), 0.0);
     }

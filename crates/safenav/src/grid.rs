@@ -384,6 +384,9 @@ mod tests {
         assert!(!g.is_blocked(Cell::new(0, 0)));
         assert!(g.is_blocked(Cell::new(1, 1)));
         assert!(g.is_blocked(Cell::new(2, 0)));
-        assert!(!g.with_unknown_as(CellState::Free).is_blocked(Cell::new(1, 1)));
+        assert!(
+            !g.with_unknown_as(CellState::Free)
+                .is_blocked(Cell::new(1, 1))
+        );
     }
 }

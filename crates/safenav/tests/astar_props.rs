@@ -14,7 +14,13 @@ fn random_grid() -> impl Strategy<Value = OccupancyGrid> {
         proptest::collection::vec(0u32..100, w * h).prop_map(move |v| {
             let cells = v
                 .into_iter()
-                .map(|x| if x < density { CellState::Occupied } else { CellState::Free })
+                .map(|x| {
+                    if x < density {
+                        CellState::Occupied
+                    } else {
+                        CellState::Free
+                    }
+                })
                 .collect();
             OccupancyGrid::from_cells(w, h, 0.2, Point2::default(), cells).unwrap()
         })

@@ -59,12 +59,13 @@ pub(crate) struct SearchGraph {
     pub padded_width: usize,
     /// Padded row-major passability, false on the ring.
     pub passable: Vec<bool>,
+    /// Padded row-major bit mask of the legal moves out of each cell (bit k = `MOVES[k]`), with
+    /// the corner rule already applied, so an expansion visits only legal neighbours.
+    pub moves: Vec<u8>,
     /// Padded row-major penalty (cells of cost), or empty for none.
     pub penalty: Vec<f64>,
     /// How the penalty enters the search.
     pub mode: PenaltyMode,
-    /// Allow diagonal moves past a blocked orthogonal neighbour.
-    pub corner_cutting: bool,
     /// The heuristic.
     pub heuristic: Heuristic,
 }
@@ -85,14 +86,34 @@ impl SearchGraph {
                 padded[(y + 1) * pw + x + 1] = passable(y * width + x);
             }
         }
+        let mut moves = vec![0u8; padded.len()];
+        for y in 1..=height {
+            for x in 1..=width {
+                let i = y * pw + x;
+                if !padded[i] {
+                    continue;
+                }
+                let free =
+                    |dx: isize, dy: isize| padded[(i as isize + dx + dy * pw as isize) as usize];
+                let mut m = 0u8;
+                for (k, &(dx, dy)) in MOVES.iter().enumerate() {
+                    let legal = free(dx, dy)
+                        && (dx == 0 || dy == 0 || corner_cutting || (free(dx, 0) && free(0, dy)));
+                    if legal {
+                        m |= 1 << k;
+                    }
+                }
+                moves[i] = m;
+            }
+        }
         Self {
             width,
             height,
             padded_width: pw,
             passable: padded,
+            moves,
             penalty: Vec::new(),
             mode: PenaltyMode::None,
-            corner_cutting,
             heuristic,
         }
     }
@@ -159,6 +180,7 @@ pub struct SearchWorkspace {
     generation: u32,
     nodes: Vec<NodeState>,
     open: OpenList,
+    ties: Vec<u32>,
 }
 
 impl SearchWorkspace {
@@ -188,6 +210,21 @@ impl SearchWorkspace {
 }
 
 const SQRT_2: f64 = std::f64::consts::SQRT_2;
+
+/// The 8 moves as (dx, dy): straight first, then diagonal.
+const MOVES: [(isize, isize); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (-1, 1),
+    (1, -1),
+    (-1, -1),
+];
+
+/// Step cost of each move (cells).
+const MOVE_COST: [f64; 8] = [1.0, 1.0, 1.0, 1.0, SQRT_2, SQRT_2, SQRT_2, SQRT_2];
 
 #[inline]
 fn heuristic(h: Heuristic, dx: f64, dy: f64) -> f64 {
@@ -223,9 +260,8 @@ fn search_mode<const MODE: u8>(
     budget: SearchBudget,
 ) -> SearchResult {
     let pw = graph.padded_width;
-    let passable = &graph.passable[..];
     let penalty = &graph.penalty[..];
-    ws.prepare(passable.len());
+    ws.prepare(graph.passable.len());
     let open_stamp = ws.generation;
     let closed_stamp = open_stamp + 1;
     let nodes = &mut ws.nodes[..];
@@ -251,15 +287,26 @@ fn search_mode<const MODE: u8>(
         s as u32,
     ));
 
-    // Neighbours: 4 straight, then 4 diagonal, as (dx, dy).
-    const STRAIGHT: [(isize, isize); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
-    const DIAGONAL: [(isize, isize); 4] = [(1, 1), (-1, 1), (1, -1), (-1, -1)];
     let pwi = pw as isize;
+    let inv_pw = 1.0 / pw as f64;
+    let offsets: [isize; 8] = MOVES.map(|(dx, dy)| dx + dy * pwi);
+    let moves = &graph.moves[..];
 
     let mut expansions = 0usize;
     let mut status = SearchStatus::NoPath;
-    while let Some(entry) = open.pop() {
-        let i = entry.index as usize;
+    // Successors that tie with the current minimum f wait here instead of in the heap.
+    let ties = &mut ws.ties;
+    ties.clear();
+    let mut f_current = 0.0f64;
+    loop {
+        let i = if let Some(j) = ties.pop() {
+            j as usize
+        } else if let Some(entry) = open.pop() {
+            f_current = entry.f();
+            entry.index() as usize
+        } else {
+            break;
+        };
         let node = nodes[i];
         if node.stamp == closed_stamp {
             continue; // a stale duplicate
@@ -282,49 +329,43 @@ fn search_mode<const MODE: u8>(
         nodes[i].stamp = closed_stamp;
         expansions += 1;
         let g = node.g;
-        let (x, y) = (i % pw, i / pw);
+        // Row by a float reciprocal and one correction step: cheaper than an integer division.
+        let mut y = (i as f64 * inv_pw) as usize;
+        if y * pw > i {
+            y -= 1;
+        } else if (y + 1) * pw <= i {
+            y += 1;
+        }
+        let x = i - y * pw;
 
-        let mut relax = |j: usize, step: f64, dx: isize, dy: isize| {
+        let mut m = moves[i];
+        while m != 0 {
+            let k = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let j = (i as isize + offsets[k]) as usize;
             let n = nodes[j];
             if n.stamp == closed_stamp {
-                return;
+                continue;
             }
-            let ng = g + step + if MODE == 2 { penalty[j] } else { 0.0 };
+            let ng = g + MOVE_COST[k] + if MODE == 2 { penalty[j] } else { 0.0 };
             if n.stamp != open_stamp || ng < n.g {
                 nodes[j] = NodeState {
                     g: ng,
                     parent: i as u32,
                     stamp: open_stamp,
                 };
+                let (dx, dy) = MOVES[k];
                 let hj = h(x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
-                open.push(OpenEntry::new(
-                    ng + hj + if MODE == 1 { penalty[j] } else { 0.0 },
-                    ng,
-                    j as u32,
-                ));
+                let fj = ng + hj + if MODE == 1 { penalty[j] } else { 0.0 };
+                if MODE != 1 && fj <= f_current {
+                    // A tie with the minimum (with a consistent heuristic f never decreases along
+                    // an edge, up to rounding): it would be popped next anyway, so skip the heap.
+                    // Not in priority mode, whose per-node term makes f non-monotone.
+                    ties.push(j as u32);
+                } else {
+                    open.push(OpenEntry::new(fj, ng, j as u32));
+                }
             }
-        };
-
-        let mut open_side = [false; 4];
-        for (k, &(dx, dy)) in STRAIGHT.iter().enumerate() {
-            let j = (i as isize + dx + dy * pwi) as usize;
-            open_side[k] = passable[j];
-            if passable[j] {
-                relax(j, 1.0, dx, dy);
-            }
-        }
-        for &(dx, dy) in DIAGONAL.iter() {
-            let j = (i as isize + dx + dy * pwi) as usize;
-            if !passable[j] {
-                continue;
-            }
-            // open_side: [+x, -x, +y, -y]
-            let side_x = if dx > 0 { open_side[0] } else { open_side[1] };
-            let side_y = if dy > 0 { open_side[2] } else { open_side[3] };
-            if !(graph.corner_cutting || (side_x && side_y)) {
-                continue;
-            }
-            relax(j, SQRT_2, dx, dy);
         }
     }
 

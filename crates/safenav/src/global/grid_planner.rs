@@ -95,7 +95,10 @@ impl GridPlannerParams {
         if !(self.safety_distance_m.is_finite() && self.safety_distance_m > 0.0) {
             return bad(
                 "safety_distance_m",
-                format!("must be a finite number > 0, got {}", self.safety_distance_m),
+                format!(
+                    "must be a finite number > 0, got {}",
+                    self.safety_distance_m
+                ),
             );
         }
         if !(self.robot_radius_m.is_finite() && self.robot_radius_m >= 0.0) {
@@ -247,9 +250,17 @@ impl GridPlanner {
         let (w, h) = (self.grid.width(), self.grid.height());
         if !self.grid.contains(cell) {
             return Err(if is_start {
-                PlanError::StartOutside { cell, width: w, height: h }
+                PlanError::StartOutside {
+                    cell,
+                    width: w,
+                    height: h,
+                }
             } else {
-                PlanError::GoalOutside { cell, width: w, height: h }
+                PlanError::GoalOutside {
+                    cell,
+                    width: w,
+                    height: h,
+                }
             });
         }
         if self.grid.is_blocked(cell) {
@@ -263,9 +274,17 @@ impl GridPlanner {
         if self.params.radius_limit && clearance_m < self.params.robot_radius_m {
             let robot_radius_m = self.params.robot_radius_m;
             return Err(if is_start {
-                PlanError::StartInCollision { cell, clearance_m, robot_radius_m }
+                PlanError::StartInCollision {
+                    cell,
+                    clearance_m,
+                    robot_radius_m,
+                }
             } else {
-                PlanError::GoalInCollision { cell, clearance_m, robot_radius_m }
+                PlanError::GoalInCollision {
+                    cell,
+                    clearance_m,
+                    robot_radius_m,
+                }
             });
         }
         Ok(())

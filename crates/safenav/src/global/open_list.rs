@@ -4,30 +4,35 @@
 //! uses, so comparisons are plain integer compares; ties break toward larger `g` (kept in single
 //! precision, which only affects the order among equal `f`, never which paths are optimal).
 
-/// One open-list entry.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct OpenEntry {
-    f_bits: u64,
-    /// Bitwise NOT of the f32 bits of `g`: smaller means larger `g`.
-    tie: u32,
-    /// Padded cell index.
-    pub index: u32,
-}
+/// One open-list entry, packed into one 128-bit key so that comparisons are single branch-free
+/// integer compares: `[f bits: 64][!(g as f32) bits: 32][index: 32]`. The index makes the order
+/// total (and deterministic).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct OpenEntry(u128);
 
 impl OpenEntry {
     /// An entry for `index` with priority `f` (>= 0) and path cost `g` (>= 0).
     #[inline]
     pub fn new(f: f64, g: f64, index: u32) -> Self {
-        Self {
-            f_bits: f.to_bits(),
-            tie: !(g as f32).to_bits(),
-            index,
-        }
+        let tie = !(g as f32).to_bits();
+        Self(((f.to_bits() as u128) << 64) | ((tie as u128) << 32) | index as u128)
+    }
+
+    /// The padded cell index.
+    #[inline]
+    pub fn index(self) -> u32 {
+        self.0 as u32
+    }
+
+    /// The priority `f`.
+    #[inline]
+    pub fn f(self) -> f64 {
+        f64::from_bits((self.0 >> 64) as u64)
     }
 
     #[inline]
-    fn key(&self) -> (u64, u32) {
-        (self.f_bits, self.tie)
+    fn key(&self) -> u128 {
+        self.0
     }
 }
 
@@ -101,14 +106,20 @@ mod tests {
     #[test]
     fn pops_in_order_with_ties_to_larger_g() {
         let mut o = OpenList::default();
-        let items = [(5.0, 1.0, 0), (3.0, 2.0, 1), (3.0, 2.5, 2), (7.0, 0.0, 3), (0.5, 0.0, 4)];
+        let items = [
+            (5.0, 1.0, 0),
+            (3.0, 2.0, 1),
+            (3.0, 2.5, 2),
+            (7.0, 0.0, 3),
+            (0.5, 0.0, 4),
+        ];
         for (f, g, i) in items {
             o.push(OpenEntry::new(f, g, i));
         }
         for k in 0..50u32 {
             o.push(OpenEntry::new(10.0 + (k * 7 % 13) as f64, 0.0, 100 + k));
         }
-        let order: Vec<u32> = std::iter::from_fn(|| o.pop()).map(|e| e.index).collect();
+        let order: Vec<u32> = std::iter::from_fn(|| o.pop()).map(|e| e.index()).collect();
         assert_eq!(&order[..5], &[4, 2, 1, 0, 3]);
         assert_eq!(order.len(), 55);
     }

@@ -69,9 +69,11 @@ pub(crate) fn risk_map(
     for y in 0..h {
         for x in 0..w {
             let risky = match check {
-                SafetyCheck::Corners => [(-half, -half), (half, -half), (-half, half), (half, half)]
-                    .iter()
-                    .any(|&(dx, dy)| !grid.is_free_signed(x + dx, y + dy)),
+                SafetyCheck::Corners => {
+                    [(-half, -half), (half, -half), (-half, half), (half, half)]
+                        .iter()
+                        .any(|&(dx, dy)| !grid.is_free_signed(x + dx, y + dy))
+                }
                 SafetyCheck::Clearance => {
                     clearance.values_m()[(y * w + x) as usize] < safety_distance_m
                 }
