@@ -2,4 +2,57 @@
 //!
 //! File formats and pictures for safenav: map loaders with typed errors that name the file and the
 //! problem, scenario files, and SVG / PNG rendering.
+//!
+//! ## Map loaders
+//!
+//! | format | file | loader | in memory |
+//! |---|---|---|---|
+//! | ROS map_server | `.yaml` + `.pgm` / `.png` | [`load_ros_map`] | [`parse_ros_map_bytes`] |
+//! | bare PGM (P5 8/16-bit, P2) | `.pgm` | [`load_pgm_map`] | [`parse_pgm_bytes`] |
+//! | Moving AI benchmark | `.map`, `.scen` | [`load_movingai_map`], [`load_movingai_scen`] | [`parse_movingai_str`], [`parse_movingai_scen_str`] |
+//! | ASCII grid | `.txt`, `.grid`, `.ascii` | [`load_ascii_map`] | [`parse_ascii_str`] |
+//! | PNG picture | `.png` | [`load_png_map`] | [`parse_png_bytes`] |
+//!
+//! [`load_map`] picks the loader from the file extension. Every loader returns an
+//! [`OccupancyGrid`](safenav::OccupancyGrid) with row 0 at the BOTTOM (y up): all these file
+//! formats store the top row first, so the loaders flip rows. Every error is a [`MapError`] whose
+//! message starts with the file's path and says what is wrong; no loader panics on any input.
+//!
+//! ```
+//! use safenav::{Cell, CellState};
+//! use safenav_io::{GridFrame, parse_ascii_str};
+//!
+//! let map = parse_ascii_str("#..G\nS.?#\n", "inline.txt", &GridFrame::default()).unwrap();
+//! // The top line of the text is the top row of the grid (row 1 here).
+//! assert_eq!(map.grid.state(Cell::new(0, 1)), Some(CellState::Occupied));
+//! assert_eq!(map.grid.state(Cell::new(2, 0)), Some(CellState::Unknown));
+//! assert_eq!(map.start, Some(Cell::new(0, 0)));
+//! assert_eq!(map.goal, Some(Cell::new(3, 1)));
+//! ```
 #![deny(missing_docs)]
+
+mod ascii;
+mod error;
+mod frame;
+mod image_decode;
+mod load;
+mod movingai;
+mod pgm;
+mod png;
+mod ros;
+mod text;
+
+pub use ascii::{AsciiMap, load_ascii_map, parse_ascii_str, to_ascii};
+pub use error::MapError;
+pub use frame::GridFrame;
+pub use load::{LoadedMap, MapFormat, MapLoadOptions, load_map};
+pub use movingai::{
+    ScenProblem, load_movingai_map, load_movingai_scen, movingai_cell, parse_movingai_scen_str,
+    parse_movingai_str,
+};
+pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
+pub use png::{PngOptions, load_png_map, parse_png_bytes};
+pub use ros::{
+    RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,
+    parse_ros_yaml,
+};
