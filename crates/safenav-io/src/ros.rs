@@ -91,8 +91,9 @@ impl RosThresholds {
     ///
     /// With `occ = 1 - shade` (or `shade` when `negate`), as nav2 does:
     /// - `trinary`: `occ > occupied_thresh` is occupied, `occ < free_thresh` free, anything else
-    ///   unknown. An alpha channel is averaged into the shade like a fourth colour channel (nav2's
-    ///   behaviour).
+    ///   unknown. An alpha channel is averaged into the shade like a fourth colour channel, as
+    ///   nav2 does: an opaque grey 205 (ROS "unknown") then reads as free, and with `negate` an
+    ///   opaque black pixel as unknown. Save trinary maps without alpha (map_saver does).
     /// - `scale`: a pixel that is not fully opaque is unknown; otherwise as trinary. ROS maps the
     ///   in-between range to a graded cost 1..99; our three-state grid cannot hold it, so it is
     ///   unknown (the graded cost is lost).
