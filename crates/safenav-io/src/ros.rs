@@ -249,10 +249,14 @@ pub fn parse_ros_yaml(text: &str, yaml_path: impl AsRef<Path>) -> Result<RosMapM
             .and_then(|l| usize::try_from(l).ok())
             .filter(|&l| l > 0)
             .unwrap_or(1);
+        // The library's advice to programmers is no help to the user who wrote the file.
+        let message = e
+            .to_string()
+            .replace(", set DuplicateKeyPolicy in Options if acceptable", "");
         MapError::Parse {
             path: path.to_path_buf(),
             line,
-            reason: format!("invalid YAML: {e}"),
+            reason: format!("invalid YAML: {message}"),
         }
     })?;
     let f = FieldCheck { path };
