@@ -58,37 +58,36 @@ pub fn parse_movingai_str(
             map_line = Some(n);
             break;
         }
+        if !matches!(key, "type" | "height" | "width") {
+            return Err(perr(
+                n,
+                format!(
+                    "unknown header key {} (expected type, height, width, then map)",
+                    quote(key)
+                ),
+            ));
+        }
         let (Some(value), None) = (words.next(), words.next()) else {
             return Err(perr(
                 n,
                 format!("header line must be `{key} <value>`, got {}", quote(line)),
             ));
         };
-        let slot_taken = match key {
-            "type" => kind.replace((n, value)).is_some(),
-            "height" | "width" => {
-                let v = positive_usize(value).ok_or_else(|| {
-                    perr(
-                        n,
-                        format!("{key} must be a positive integer, got {}", quote(value)),
-                    )
-                })?;
-                let slot = if key == "height" {
-                    &mut height
-                } else {
-                    &mut width
-                };
-                slot.replace((n, v)).is_some()
-            }
-            _ => {
-                return Err(perr(
+        let slot_taken = if key == "type" {
+            kind.replace((n, value)).is_some()
+        } else {
+            let v = positive_usize(value).ok_or_else(|| {
+                perr(
                     n,
-                    format!(
-                        "unknown header key {} (expected type, height, width, then map)",
-                        quote(key)
-                    ),
-                ));
-            }
+                    format!("{key} must be a positive integer, got {}", quote(value)),
+                )
+            })?;
+            let slot = if key == "height" {
+                &mut height
+            } else {
+                &mut width
+            };
+            slot.replace((n, v)).is_some()
         };
         if slot_taken {
             return Err(perr(n, format!("header key `{key}` given twice")));

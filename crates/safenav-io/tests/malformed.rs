@@ -618,9 +618,19 @@ fn movingai_bad_header_numbers() {
         "huge.map",
         ["huge.map", "100000 x 100000", "exceeds the limit"]
     );
+    assert_err!(
+        mai("width 2\r\nmapx\r\n", "crlf.map"),
+        MapError::Parse { line: 2, .. },
+        "crlf.map",
+        ["crlf.map:2:", "unknown header key \"mapx\""]
+    );
+    assert_err!(
+        mai("type octile\nheight\n", "noval.map"),
+        MapError::Parse { line: 2, .. },
+        "noval.map",
+        ["header line must be `height <value>`"]
+    );
     // Header keys in any order, CRLF, no final newline.
-    let g = mai("width 2\r\nmap_ignored_key_absent_here\r\n", "x.map");
-    assert!(g.is_err());
     let g = mai("height 1\r\nwidth 2\r\ntype octile\r\nmap\r\n.@", "ok.map").unwrap();
     assert_eq!(g.width(), 2);
 }
