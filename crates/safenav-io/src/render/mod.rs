@@ -1,0 +1,44 @@
+//! Pictures of plans: a [`PlanFigure`] (a grid with paths, start, goal and markers) rendered as
+//! SVG ([`render_svg`]) or PNG ([`render_png`]), alone or as side-by-side panels
+//! ([`render_panels_svg`], [`render_panels_png`]).
+//!
+//! Free cells are white, occupied near-black, unknown mid grey. Each path is a 2 px polyline in
+//! its own colour with its key nodes as hollow circles; the start is a green disc, the goal a red
+//! star; a legend lists the paths and a scale bar shows a round length in metres. World y up
+//! becomes image y down: the world point (x, y) is drawn at
+//! `(map_left + (x - origin.x) * ppm, map_top + (height_m - (y - origin.y)) * ppm)` with
+//! `ppm = pixels_per_cell / resolution_m` ([`pixel_from_world`]).
+//!
+//! ```
+//! use safenav::{Cell, CellState, OccupancyGrid, Point2};
+//! use safenav_io::{FigurePath, PlanFigure, RenderOptions, render_svg};
+//!
+//! let mut grid = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+//! grid.set(Cell::new(10, 10), CellState::Occupied).unwrap();
+//! let mut figure = PlanFigure::new(&grid);
+//! figure.title = Some("improved A*".into());
+//! figure.start = Some(Point2::new(0.5, 0.5));
+//! figure.goal = Some(Point2::new(3.5, 3.5));
+//! figure.paths.push(FigurePath::new("A*", vec![Point2::new(0.5, 0.5), Point2::new(3.5, 3.5)]));
+//! let svg = render_svg(&figure, &RenderOptions::default());
+//! assert!(svg.contains("<polyline"));
+//! ```
+
+mod error;
+mod figure;
+mod font;
+mod layout;
+mod raster;
+mod style;
+mod svg;
+
+pub use error::{MAX_IMAGE_PIXELS, RenderError};
+pub use figure::{FigureMarker, FigurePath, PlanFigure, Rgb};
+pub use layout::pixel_from_world;
+pub use raster::{render_panels_png, render_png};
+pub use style::{
+    AUTO_GRID_LINES_MIN_PX, AUTO_MAX_PIXELS_PER_CELL, AUTO_MIN_PIXELS_PER_CELL,
+    AUTO_TARGET_WIDTH_PX, MARKER_COLOUR, PALETTE, PIXELS_PER_CELL_RANGE, RenderOptions,
+    auto_pixels_per_cell,
+};
+pub use svg::{SVG_MAX_CELL_RECTS, render_panels_svg, render_svg};

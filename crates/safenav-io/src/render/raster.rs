@@ -1,0 +1,396 @@
+//! PNG output: the grid rasterised cell by cell (nearest neighbour), then paths and symbols drawn
+//! with tiny-skia's anti-aliased strokes, and text in the built-in 5 x 7 bitmap font.
+
+use safenav::{CellState, OccupancyGrid};
+use tiny_skia::{
+    FillRule, LineCap, LineJoin, Mask, Paint, Path, PathBuilder, Pixmap, Rect, Stroke, StrokeDash,
+    Transform,
+};
+
+use super::error::{MAX_IMAGE_PIXELS, RenderError};
+use super::figure::{PlanFigure, Rgb};
+use super::font;
+use super::layout::{self, Layout, Shape, Text, panel_offsets};
+use super::style::{
+    self, FREE, GRID_LINE, INK, KEY_NODE_RADIUS, KEY_NODE_WIDTH, OCCUPIED, OUTLINE_WIDTH,
+    PATH_WIDTH, RenderOptions, START_RADIUS, UNKNOWN,
+};
+
+/// Colour of the frame of the legend box.
+const LEGEND_FRAME: Rgb = Rgb(0x99, 0x99, 0x99);
+
+/// Renders `figure` as PNG bytes (8-bit RGBA).
+///
+/// The image has the same layout as [`render_svg`](crate::render_svg)'s output. Fails only when
+/// the image would exceed [`MAX_IMAGE_PIXELS`] or the encoder fails.
+pub fn render_png(
+    figure: &PlanFigure<'_>,
+    options: &RenderOptions,
+) -> Result<Vec<u8>, RenderError> {
+    let layout = Layout::new(figure, options);
+    let pixmap = draw(figure, &layout)?;
+    encode(&pixmap)
+}
+
+/// Renders several figures side by side as one PNG, `columns` panels per row (0 counts as 1),
+/// in the order given; every panel cell is as large as the largest panel.
+pub fn render_panels_png(
+    figures: &[PlanFigure<'_>],
+    columns: usize,
+    options: &RenderOptions,
+) -> Result<Vec<u8>, RenderError> {
+    if figures.is_empty() {
+        return Err(RenderError::NoFigures);
+    }
+    let layouts: Vec<Layout> = figures.iter().map(|f| Layout::new(f, options)).collect();
+    let (offsets, width, height) = panel_offsets(&layouts, columns);
+    let mut canvas = new_pixmap(width, height)?;
+    for ((figure, layout), (dx, dy)) in figures.iter().zip(&layouts).zip(offsets) {
+        let panel = draw(figure, layout)?;
+        blit(&mut canvas, &panel, dx as usize, dy as usize);
+    }
+    encode(&canvas)
+}
+
+/// The grid alone at one pixel per cell (row 0 at the bottom of the image), as PNG bytes; the SVG
+/// writer embeds it for maps too detailed for vector cells.
+pub(crate) fn grid_png(grid: &OccupancyGrid) -> Result<Vec<u8>, RenderError> {
+    let (w, h) = (grid.width(), grid.height());
+    if w == 0 || h == 0 {
+        return encode(&new_pixmap(1.0, 1.0)?);
+    }
+    let mut pixmap = new_pixmap(w as f64, h as f64)?;
+    let data = pixmap.data_mut();
+    for (row_from_top, out) in data.chunks_exact_mut(w * 4).enumerate() {
+        let y = h - 1 - row_from_top;
+        let cells = grid.cells().get(y * w..(y + 1) * w).unwrap_or(&[]);
+        for (x, px) in out.chunks_exact_mut(4).enumerate() {
+            let Rgb(r, g, b) = cell_colour(cells.get(x).copied());
+            px.copy_from_slice(&[r, g, b, 255]);
+        }
+    }
+    encode(&pixmap)
+}
+
+fn encode(pixmap: &Pixmap) -> Result<Vec<u8>, RenderError> {
+    pixmap
+        .encode_png()
+        .map_err(|e| RenderError::Encode(e.to_string()))
+}
+
+fn cell_colour(state: Option<CellState>) -> Rgb {
+    match state {
+        Some(CellState::Free) => FREE,
+        Some(CellState::Occupied) => OCCUPIED,
+        Some(CellState::Unknown) | None => UNKNOWN,
+    }
+}
+
+/// A white pixmap of `width` x `height` px, refusing sizes over [`MAX_IMAGE_PIXELS`].
+fn new_pixmap(width: f64, height: f64) -> Result<Pixmap, RenderError> {
+    let (w, h) = (width.max(1.0) as u64, height.max(1.0) as u64);
+    let too_large = RenderError::ImageTooLarge {
+        width: w,
+        height: h,
+    };
+    if w.saturating_mul(h) > MAX_IMAGE_PIXELS {
+        return Err(too_large);
+    }
+    let mut pixmap = Pixmap::new(w as u32, h as u32).ok_or(too_large)?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    Ok(pixmap)
+}
+
+/// Copies `src` into `dst` with its top-left corner at (`x`, `y`), clipped to `dst`.
+fn blit(dst: &mut Pixmap, src: &Pixmap, x: usize, y: usize) {
+    let (dw, sw) = (dst.width() as usize, src.width() as usize);
+    if x >= dw {
+        return;
+    }
+    let n = sw.min(dw - x) * 4;
+    let dst_data = dst.data_mut();
+    for (row, src_row) in src.data().chunks_exact(sw * 4).enumerate() {
+        let start = ((y + row) * dw + x) * 4;
+        if let (Some(d), Some(s)) = (dst_data.get_mut(start..start + n), src_row.get(..n)) {
+            d.copy_from_slice(s);
+        }
+    }
+}
+
+/// Fills the whole-pixel rectangle (`x`, `y`, `w`, `h`) with an opaque colour, clipped.
+fn fill_px(pixmap: &mut Pixmap, x: f64, y: f64, w: f64, h: f64, c: Rgb) {
+    let (pw, ph) = (f64::from(pixmap.width()), f64::from(pixmap.height()));
+    let (x0, y0) = (x.floor().clamp(0.0, pw), y.floor().clamp(0.0, ph));
+    let (x1, y1) = (
+        (x + w).floor().clamp(0.0, pw),
+        (y + h).floor().clamp(0.0, ph),
+    );
+    if x1 <= x0 || y1 <= y0 {
+        return;
+    }
+    let stride = pixmap.width() as usize * 4;
+    let (x0, x1) = (x0 as usize * 4, x1 as usize * 4);
+    let data = pixmap.data_mut();
+    for row in y0 as usize..y1 as usize {
+        if let Some(span) = data.get_mut(row * stride + x0..row * stride + x1) {
+            for px in span.chunks_exact_mut(4) {
+                px.copy_from_slice(&[c.0, c.1, c.2, 255]);
+            }
+        }
+    }
+}
+
+/// Draws the whole figure into a new pixmap.
+fn draw(figure: &PlanFigure<'_>, layout: &Layout) -> Result<Pixmap, RenderError> {
+    let mut pixmap = new_pixmap(layout.width, layout.height)?;
+    rasterise_grid(&mut pixmap, layout, figure.grid);
+    if layout.grid_lines {
+        draw_grid_lines(&mut pixmap, layout, figure.grid);
+    }
+    let m = layout.map;
+    // Map frame, just outside the map.
+    fill_px(&mut pixmap, m.x - 1.0, m.y - 1.0, m.w + 2.0, 1.0, INK);
+    fill_px(&mut pixmap, m.x - 1.0, m.y + m.h, m.w + 2.0, 1.0, INK);
+    fill_px(&mut pixmap, m.x - 1.0, m.y, 1.0, m.h, INK);
+    fill_px(&mut pixmap, m.x + m.w, m.y, 1.0, m.h, INK);
+
+    let clip = map_clip(&pixmap, layout);
+    let clip = clip.as_ref();
+    for (path, &colour) in figure.paths.iter().zip(&layout.path_colours) {
+        let points = layout.polyline(&path.points);
+        match points.as_slice() {
+            [] => {}
+            [(x, y)] => fill_shape(&mut pixmap, circle(*x, *y, PATH_WIDTH), colour, clip),
+            _ => {
+                let stroke = line_stroke(PATH_WIDTH, path.dashed);
+                stroke_shape(&mut pixmap, polyline(&points, false), colour, &stroke, clip);
+            }
+        }
+        let ring = line_stroke(KEY_NODE_WIDTH, false);
+        for (x, y) in layout.polyline(&path.key_nodes) {
+            stroke_shape(
+                &mut pixmap,
+                circle(x, y, KEY_NODE_RADIUS),
+                colour,
+                &ring,
+                clip,
+            );
+        }
+    }
+    let outline = line_stroke(OUTLINE_WIDTH, false);
+    for mark in &layout.marks {
+        let shape = match mark.shape {
+            Shape::Disc => circle(mark.x, mark.y, START_RADIUS),
+            Shape::Star => polyline(&layout::star(mark.x, mark.y), true),
+            Shape::Diamond => polyline(&layout::diamond(mark.x, mark.y), true),
+        };
+        if let Some(shape) = shape {
+            fill_shape(&mut pixmap, Some(shape.clone()), mark.colour, clip);
+            stroke_shape(&mut pixmap, Some(shape), INK, &outline, clip);
+        }
+    }
+    let s = layout.text_scale;
+    for label in layout.marks.iter().filter_map(|m| m.label.as_ref()) {
+        draw_text(&mut pixmap, label, s, true);
+    }
+
+    if let Some(title) = &layout.title {
+        draw_text(&mut pixmap, title, s, false);
+    }
+    if let Some(bar) = &layout.scale_bar {
+        let (x, y, len) = (bar.x, bar.y.floor(), bar.length_px.round());
+        fill_px(&mut pixmap, x, y - 1.0, len, 2.0, INK);
+        fill_px(&mut pixmap, x, y - 4.0, 2.0, 8.0, INK);
+        fill_px(&mut pixmap, x + len - 2.0, y - 4.0, 2.0, 8.0, INK);
+        draw_text(&mut pixmap, &bar.label, s, false);
+    }
+    if let Some(legend) = &layout.legend {
+        let f = legend.frame;
+        fill_px(&mut pixmap, f.x, f.y, f.w, f.h, FREE);
+        fill_px(&mut pixmap, f.x, f.y, f.w, 1.0, LEGEND_FRAME);
+        fill_px(&mut pixmap, f.x, f.y + f.h - 1.0, f.w, 1.0, LEGEND_FRAME);
+        fill_px(&mut pixmap, f.x, f.y, 1.0, f.h, LEGEND_FRAME);
+        fill_px(&mut pixmap, f.x + f.w - 1.0, f.y, 1.0, f.h, LEGEND_FRAME);
+        for e in &legend.entries {
+            let stroke = line_stroke(PATH_WIDTH, e.dashed);
+            let swatch = polyline(&[(e.x0, e.y), (e.x1, e.y)], false);
+            stroke_shape(&mut pixmap, swatch, e.colour, &stroke, None);
+            if e.key_nodes {
+                let ring = line_stroke(KEY_NODE_WIDTH, false);
+                let c = circle((e.x0 + e.x1) / 2.0, e.y, KEY_NODE_RADIUS);
+                stroke_shape(&mut pixmap, c, e.colour, &ring, None);
+            }
+            draw_text(&mut pixmap, &e.label, s, false);
+        }
+    }
+    Ok(pixmap)
+}
+
+/// Fills the map rectangle with the cells' colours, each pixel taking the cell under its centre.
+fn rasterise_grid(pixmap: &mut Pixmap, layout: &Layout, grid: &OccupancyGrid) {
+    let (w, h) = (grid.width(), grid.height());
+    if w == 0 || h == 0 {
+        return;
+    }
+    let m = layout.map;
+    let (pw, ph) = (pixmap.width() as usize, pixmap.height() as usize);
+    let px0 = (m.x.max(0.0) as usize).min(pw);
+    let px1 = ((m.x + m.w).ceil().max(0.0) as usize).min(pw);
+    let py0 = (m.y.max(0.0) as usize).min(ph);
+    let py1 = ((m.y + m.h).ceil().max(0.0) as usize).min(ph);
+    // Cell column under each pixel column.
+    let columns: Vec<usize> = (px0..px1)
+        .map(|px| (((px as f64 + 0.5 - m.x) / layout.ppc).floor().max(0.0) as usize).min(w - 1))
+        .collect();
+    let stride = pw * 4;
+    let data = pixmap.data_mut();
+    let mut row_colours = vec![[0u8; 4]; w];
+    let mut cached_row = usize::MAX;
+    for py in py0..py1 {
+        let from_top =
+            (((py as f64 + 0.5 - m.y) / layout.ppc).floor().max(0.0) as usize).min(h - 1);
+        let y = h - 1 - from_top;
+        if y != cached_row {
+            let cells = grid.cells().get(y * w..(y + 1) * w).unwrap_or(&[]);
+            for (x, c) in row_colours.iter_mut().enumerate() {
+                let Rgb(r, g, b) = cell_colour(cells.get(x).copied());
+                *c = [r, g, b, 255];
+            }
+            cached_row = y;
+        }
+        let Some(out) = data.get_mut(py * stride + px0 * 4..py * stride + px1 * 4) else {
+            continue;
+        };
+        for (px, &cx) in out.chunks_exact_mut(4).zip(&columns) {
+            if let Some(c) = row_colours.get(cx) {
+                px.copy_from_slice(c);
+            }
+        }
+    }
+}
+
+/// One-pixel lines between cells.
+fn draw_grid_lines(pixmap: &mut Pixmap, layout: &Layout, grid: &OccupancyGrid) {
+    let m = layout.map;
+    for i in 1..grid.width() {
+        let x = (m.x + i as f64 * layout.ppc).floor();
+        fill_px(pixmap, x, m.y, 1.0, m.h, GRID_LINE);
+    }
+    for j in 1..grid.height() {
+        let y = (m.y + j as f64 * layout.ppc).floor();
+        fill_px(pixmap, m.x, y, m.w, 1.0, GRID_LINE);
+    }
+}
+
+/// A mask that keeps drawing inside the map.
+fn map_clip(pixmap: &Pixmap, layout: &Layout) -> Option<Mask> {
+    let m = layout.map;
+    let rect = Rect::from_xywh(m.x as f32, m.y as f32, m.w as f32, m.h as f32)?;
+    let mut mask = Mask::new(pixmap.width(), pixmap.height())?;
+    mask.fill_path(
+        &PathBuilder::from_rect(rect),
+        FillRule::Winding,
+        false,
+        Transform::identity(),
+    );
+    Some(mask)
+}
+
+fn line_stroke(width: f64, dashed: bool) -> Stroke {
+    Stroke {
+        width: width as f32,
+        line_cap: if dashed {
+            LineCap::Butt
+        } else {
+            LineCap::Round
+        },
+        line_join: LineJoin::Round,
+        dash: if dashed {
+            StrokeDash::new(style::DASH.iter().map(|&d| d as f32).collect(), 0.0)
+        } else {
+            None
+        },
+        ..Stroke::default()
+    }
+}
+
+fn circle(x: f64, y: f64, r: f64) -> Option<Path> {
+    PathBuilder::from_circle(x as f32, y as f32, r as f32)
+}
+
+fn polyline(points: &[(f64, f64)], closed: bool) -> Option<Path> {
+    let mut pb = PathBuilder::new();
+    let (first, rest) = points.split_first()?;
+    pb.move_to(first.0 as f32, first.1 as f32);
+    for p in rest {
+        pb.line_to(p.0 as f32, p.1 as f32);
+    }
+    if closed {
+        pb.close();
+    }
+    pb.finish()
+}
+
+fn paint(c: Rgb) -> Paint<'static> {
+    let mut paint = Paint::default();
+    paint.set_color_rgba8(c.0, c.1, c.2, 255);
+    paint.anti_alias = true;
+    paint
+}
+
+fn fill_shape(pixmap: &mut Pixmap, shape: Option<Path>, c: Rgb, clip: Option<&Mask>) {
+    if let Some(shape) = shape {
+        let t = Transform::identity();
+        pixmap.fill_path(&shape, &paint(c), FillRule::Winding, t, clip);
+    }
+}
+
+fn stroke_shape(
+    pixmap: &mut Pixmap,
+    shape: Option<Path>,
+    c: Rgb,
+    stroke: &Stroke,
+    clip: Option<&Mask>,
+) {
+    if let Some(shape) = shape {
+        pixmap.stroke_path(&shape, &paint(c), stroke, Transform::identity(), clip);
+    }
+}
+
+/// Draws `text` in the bitmap font, in ink; with `halo`, on a one-pixel white outline so it reads
+/// over obstacles.
+fn draw_text(pixmap: &mut Pixmap, text: &Text, scale: u32, halo: bool) {
+    let s = f64::from(scale);
+    if halo {
+        font::for_each_pixel(&text.text, text.x, text.y, scale, |x, y| {
+            fill_px(pixmap, x - 1.0, y - 1.0, s + 2.0, s + 2.0, FREE);
+        });
+    }
+    font::for_each_pixel(&text.text, text.x, text.y, scale, |x, y| {
+        fill_px(pixmap, x, y, s, s, INK);
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn oversized_images_are_refused() {
+        assert!(matches!(
+            new_pixmap(1e6, 1e6),
+            Err(RenderError::ImageTooLarge { .. })
+        ));
+        assert!(new_pixmap(0.0, f64::NAN).is_ok());
+    }
+
+    #[test]
+    fn fill_px_clips() {
+        let mut p = new_pixmap(4.0, 4.0).unwrap();
+        fill_px(&mut p, -10.0, -10.0, 12.0, 12.0, INK);
+        fill_px(&mut p, 3.0, 3.0, 100.0, 100.0, INK);
+        fill_px(&mut p, f64::NAN, 0.0, 1.0, 1.0, INK);
+        let dark = p.pixels().iter().filter(|c| c.red() == INK.0).count();
+        assert_eq!(dark, 5);
+    }
+}

@@ -1,0 +1,545 @@
+//! SVG output, written by hand: deterministic (fixed decimals, fixed element order), one
+//! `<polyline>` per path, real `<text>` laid out with the bitmap font's metrics.
+//!
+//! The grid is drawn as vector rectangles: each row's runs of equal non-free cells, merged with
+//! identical runs of the rows below into one rectangle, as one `<path>` per cell state in cell
+//! units. A map so detailed that this would need more than [`SVG_MAX_CELL_RECTS`] rectangles is
+//! embedded instead as a base64 PNG `<image>` at one pixel per cell (drawn pixelated), so the file
+//! stays small (a large warehouse map is a few hundred kB either way).
+
+use std::fmt::Write as _;
+
+use safenav::{CellState, OccupancyGrid};
+
+use super::figure::PlanFigure;
+use super::font;
+use super::layout::{self, Layout, Shape, Text, panel_offsets};
+use super::raster::grid_png;
+use super::style::{
+    self, FREE, GRID_LINE, INK, KEY_NODE_RADIUS, KEY_NODE_WIDTH, OCCUPIED, OUTLINE_WIDTH,
+    PATH_WIDTH, RenderOptions, START_RADIUS, UNKNOWN,
+};
+
+/// Above this many merged cell rectangles the SVG embeds the grid as a PNG image.
+pub const SVG_MAX_CELL_RECTS: usize = 40_000;
+
+/// Font stack of SVG text (monospace, matching the bitmap font's fixed advance).
+const FONT_FAMILY: &str = "DejaVu Sans Mono, Menlo, Consolas, monospace";
+
+/// Renders `figure` as a standalone SVG document.
+///
+/// Deterministic: the same figure and options give byte-identical output. Never fails: points
+/// that are not finite are skipped, drawing is clipped to the map.
+pub fn render_svg(figure: &PlanFigure<'_>, options: &RenderOptions) -> String {
+    let layout = Layout::new(figure, options);
+    let mut out = String::new();
+    header(&mut out, layout.width, layout.height);
+    write_figure(&mut out, figure, &layout, "p0-");
+    out.push_str("</svg>\n");
+    out
+}
+
+/// Renders several figures side by side as one SVG document, `columns` panels per row (0 counts
+/// as 1), in the order given; every panel cell is as large as the largest panel. No figures give
+/// an empty 1 x 1 document.
+pub fn render_panels_svg(
+    figures: &[PlanFigure<'_>],
+    columns: usize,
+    options: &RenderOptions,
+) -> String {
+    let layouts: Vec<Layout> = figures.iter().map(|f| Layout::new(f, options)).collect();
+    let (offsets, width, height) = panel_offsets(&layouts, columns);
+    let mut out = String::new();
+    header(&mut out, width.max(1.0), height.max(1.0));
+    for (i, ((figure, layout), (dx, dy))) in figures.iter().zip(&layouts).zip(offsets).enumerate() {
+        let _ = writeln!(out, r#"<g transform="translate({} {})">"#, num(dx), num(dy));
+        write_figure(&mut out, figure, layout, &format!("p{i}-"));
+        out.push_str("</g>\n");
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+fn header(out: &mut String, width: f64, height: f64) {
+    let (w, h) = (num(width), num(height));
+    out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" version="1.1" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="{FONT_FAMILY}">"#
+    );
+    let _ = writeln!(
+        out,
+        r#"<rect width="{w}" height="{h}" fill="{}"/>"#,
+        FREE.hex()
+    );
+}
+
+/// Writes one figure's elements (all ids prefixed with `id`).
+fn write_figure(out: &mut String, figure: &PlanFigure<'_>, layout: &Layout, id: &str) {
+    let m = layout.map;
+    let s = layout.text_scale;
+    out.push_str("<g class=\"figure\">\n");
+    if let Some(title) = &layout.title {
+        let _ = writeln!(out, "<title>{}</title>", escape(&title.text));
+    }
+    let _ = writeln!(
+        out,
+        r#"<defs><clipPath id="{id}map"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath></defs>"#,
+        num(m.x),
+        num(m.y),
+        num(m.w),
+        num(m.h)
+    );
+
+    // The map: free background, then the other cells.
+    let _ = writeln!(
+        out,
+        r#"<rect class="free" x="{}" y="{}" width="{}" height="{}" fill="{}"/>"#,
+        num(m.x),
+        num(m.y),
+        num(m.w),
+        num(m.h),
+        FREE.hex()
+    );
+    write_grid(out, figure.grid, layout);
+    if layout.grid_lines {
+        let mut d = String::new();
+        for i in 1..figure.grid.width() {
+            let x = (m.x + i as f64 * layout.ppc).floor() + 0.5;
+            let _ = write!(d, "M{} {}V{}", num(x), num(m.y), num(m.y + m.h));
+        }
+        for j in 1..figure.grid.height() {
+            let y = (m.y + j as f64 * layout.ppc).floor() + 0.5;
+            let _ = write!(d, "M{} {}H{}", num(m.x), num(y), num(m.x + m.w));
+        }
+        if !d.is_empty() {
+            let _ = writeln!(
+                out,
+                r#"<path class="grid-lines" d="{d}" fill="none" stroke="{}" stroke-width="1" shape-rendering="crispEdges"/>"#,
+                GRID_LINE.hex()
+            );
+        }
+    }
+    let _ = writeln!(
+        out,
+        r#"<rect class="frame" x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}" stroke-width="1"/>"#,
+        num(m.x - 0.5),
+        num(m.y - 0.5),
+        num(m.w + 1.0),
+        num(m.h + 1.0),
+        INK.hex()
+    );
+
+    // Paths and marks, clipped to the map.
+    let _ = writeln!(out, r#"<g clip-path="url(#{id}map)">"#);
+    for (path, &colour) in figure.paths.iter().zip(&layout.path_colours) {
+        let mut points = layout.polyline(&path.points);
+        if points.len() == 1 {
+            // A zero-length segment: round caps draw it as a dot.
+            points.push(points[0]);
+        }
+        let pts: Vec<String> = points
+            .iter()
+            .map(|&(x, y)| format!("{},{}", num(x), num(y)))
+            .collect();
+        let _ = writeln!(
+            out,
+            r#"<polyline class="path" points="{}" fill="none" stroke="{}" stroke-width="{}" stroke-linecap="round" stroke-linejoin="round"{}><title>{}</title></polyline>"#,
+            pts.join(" "),
+            colour.hex(),
+            num(PATH_WIDTH),
+            dash_attr(path.dashed),
+            escape(&layout::clean_text(&path.label))
+        );
+        for (x, y) in layout.polyline(&path.key_nodes) {
+            let _ = writeln!(
+                out,
+                r#"<circle class="key-node" cx="{}" cy="{}" r="{}" fill="none" stroke="{}" stroke-width="{}"/>"#,
+                num(x),
+                num(y),
+                num(KEY_NODE_RADIUS),
+                colour.hex(),
+                num(KEY_NODE_WIDTH)
+            );
+        }
+    }
+    for mark in &layout.marks {
+        let style = format!(
+            r#"fill="{}" stroke="{}" stroke-width="{}""#,
+            mark.colour.hex(),
+            INK.hex(),
+            num(OUTLINE_WIDTH)
+        );
+        match mark.shape {
+            Shape::Disc => {
+                let _ = writeln!(
+                    out,
+                    r#"<circle class="start" cx="{}" cy="{}" r="{}" {style}/>"#,
+                    num(mark.x),
+                    num(mark.y),
+                    num(START_RADIUS)
+                );
+            }
+            Shape::Star => {
+                let pts = points_attr(&layout::star(mark.x, mark.y));
+                let _ = writeln!(out, r#"<polygon class="goal" points="{pts}" {style}/>"#);
+            }
+            Shape::Diamond => {
+                let pts = points_attr(&layout::diamond(mark.x, mark.y));
+                let _ = writeln!(out, r#"<polygon class="marker" points="{pts}" {style}/>"#);
+            }
+        }
+    }
+    out.push_str("</g>\n");
+    for label in layout.marks.iter().filter_map(|m| m.label.as_ref()) {
+        write_text(out, label, s, "label", true);
+    }
+
+    if let Some(title) = &layout.title {
+        write_text(out, title, s, "title", false);
+    }
+    if let Some(bar) = &layout.scale_bar {
+        let (x0, x1, y) = (bar.x, bar.x + bar.length_px.round(), bar.y.floor());
+        let _ = writeln!(
+            out,
+            r#"<path class="scale-bar" d="M{} {}V{}M{} {}H{}M{} {}V{}" fill="none" stroke="{}" stroke-width="2"/>"#,
+            num(x0 + 1.0),
+            num(y - 4.0),
+            num(y + 4.0),
+            num(x0),
+            num(y),
+            num(x1),
+            num(x1 - 1.0),
+            num(y - 4.0),
+            num(y + 4.0),
+            INK.hex()
+        );
+        write_text(out, &bar.label, s, "scale-label", false);
+    }
+    if let Some(legend) = &layout.legend {
+        let f = legend.frame;
+        let _ = writeln!(
+            out,
+            r##"<g class="legend"><rect x="{}" y="{}" width="{}" height="{}" fill="{}" stroke="#999999" stroke-width="1"/>"##,
+            num(f.x + 0.5),
+            num(f.y + 0.5),
+            num(f.w - 1.0),
+            num(f.h - 1.0),
+            FREE.hex()
+        );
+        for e in &legend.entries {
+            let _ = writeln!(
+                out,
+                r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{}" stroke-linecap="{}"{}/>"#,
+                num(e.x0),
+                num(e.y),
+                num(e.x1),
+                num(e.y),
+                e.colour.hex(),
+                num(PATH_WIDTH),
+                if e.dashed { "butt" } else { "round" },
+                dash_attr(e.dashed)
+            );
+            if e.key_nodes {
+                let _ = writeln!(
+                    out,
+                    r#"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="{}" stroke-width="{}"/>"#,
+                    num((e.x0 + e.x1) / 2.0),
+                    num(e.y),
+                    num(KEY_NODE_RADIUS),
+                    e.colour.hex(),
+                    num(KEY_NODE_WIDTH)
+                );
+            }
+            write_text(out, &e.label, s, "legend-label", false);
+        }
+        out.push_str("</g>\n");
+    }
+    out.push_str("</g>\n");
+}
+
+/// One rectangle of equal cells: columns `x..x + w`, image rows `top..top + h` (row 0 at the top).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct CellRect {
+    x: usize,
+    top: usize,
+    w: usize,
+    h: usize,
+    state: CellState,
+}
+
+/// The non-free cells as rectangles: runs of equal cells in each row, merged downwards with
+/// identical runs (same columns and state) of the next rows. Deterministic order.
+fn cell_rects(grid: &OccupancyGrid) -> Vec<CellRect> {
+    let (w, h) = (grid.width(), grid.height());
+    let mut done = Vec::new();
+    let mut open: Vec<CellRect> = Vec::new();
+    for top in 0..h {
+        let y = h - 1 - top;
+        let cells = grid.cells().get(y * w..(y + 1) * w).unwrap_or(&[]);
+        let mut next_open = Vec::with_capacity(open.len());
+        let mut j = 0;
+        let mut x = 0;
+        while x < w {
+            let state = cells.get(x).copied().unwrap_or(CellState::Unknown);
+            let start = x;
+            while x < w && cells.get(x).copied().unwrap_or(CellState::Unknown) == state {
+                x += 1;
+            }
+            if state == CellState::Free {
+                continue;
+            }
+            let run_w = x - start;
+            while let Some(r) = open.get(j).filter(|r| r.x < start) {
+                done.push(*r);
+                j += 1;
+            }
+            match open.get(j) {
+                Some(r) if r.x == start && r.w == run_w && r.state == state => {
+                    next_open.push(CellRect { h: r.h + 1, ..*r });
+                    j += 1;
+                }
+                _ => next_open.push(CellRect {
+                    x: start,
+                    top,
+                    w: run_w,
+                    h: 1,
+                    state,
+                }),
+            }
+        }
+        done.extend(open.get(j..).unwrap_or(&[]));
+        open = next_open;
+    }
+    done.extend(open);
+    done
+}
+
+/// Writes the grid's occupied and unknown cells (free cells are the background).
+fn write_grid(out: &mut String, grid: &OccupancyGrid, layout: &Layout) {
+    let m = layout.map;
+    let rects = cell_rects(grid);
+    if rects.len() > SVG_MAX_CELL_RECTS {
+        if let Ok(png) = grid_png(grid) {
+            let _ = writeln!(
+                out,
+                r#"<image class="grid" x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
+                num(m.x),
+                num(m.y),
+                num(m.w),
+                num(m.h),
+                base64(&png)
+            );
+            return;
+        }
+    }
+    if rects.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        r#"<g class="grid" transform="translate({} {}) scale({})" shape-rendering="crispEdges">"#,
+        num(m.x),
+        num(m.y),
+        num_precise(layout.ppc)
+    );
+    for (state, colour) in [
+        (CellState::Occupied, OCCUPIED),
+        (CellState::Unknown, UNKNOWN),
+    ] {
+        let mut d = String::new();
+        for r in rects.iter().filter(|r| r.state == state) {
+            let _ = write!(d, "M{} {}h{}v{}h-{}z", r.x, r.top, r.w, r.h, r.w);
+        }
+        if !d.is_empty() {
+            let class = if state == CellState::Occupied {
+                "occupied"
+            } else {
+                "unknown"
+            };
+            let _ = writeln!(
+                out,
+                r#"<path class="{class}" fill="{}" d="{d}"/>"#,
+                colour.hex()
+            );
+        }
+    }
+    out.push_str("</g>\n");
+}
+
+fn write_text(out: &mut String, text: &Text, scale: u32, class: &str, halo: bool) {
+    // The font's 5 x 7 cell at `scale` matches a monospace font of 10 * scale px (0.6 em advance).
+    let size = 10 * scale;
+    let baseline = text.y + f64::from(font::HEIGHT * scale);
+    let halo = if halo {
+        r##" stroke="#ffffff" stroke-width="3" stroke-linejoin="round" paint-order="stroke""##
+    } else {
+        ""
+    };
+    let weight = if class == "title" {
+        r#" font-weight="bold""#
+    } else {
+        ""
+    };
+    let _ = writeln!(
+        out,
+        r#"<text class="{class}" x="{}" y="{}" font-size="{size}" fill="{}"{weight}{halo} xml:space="preserve">{}</text>"#,
+        num(text.x),
+        num(baseline),
+        INK.hex(),
+        escape(&text.text)
+    );
+}
+
+fn dash_attr(dashed: bool) -> String {
+    if dashed {
+        format!(
+            r#" stroke-dasharray="{} {}""#,
+            num(style::DASH[0]),
+            num(style::DASH[1])
+        )
+    } else {
+        String::new()
+    }
+}
+
+fn points_attr(points: &[(f64, f64)]) -> String {
+    let v: Vec<String> = points
+        .iter()
+        .map(|&(x, y)| format!("{},{}", num(x), num(y)))
+        .collect();
+    v.join(" ")
+}
+
+/// A coordinate with at most two decimals, trailing zeros dropped ("12", "12.5", "-0.25").
+pub(crate) fn num(v: f64) -> String {
+    fixed(v, 2)
+}
+
+/// A scale factor with at most six decimals.
+fn num_precise(v: f64) -> String {
+    fixed(v, 6)
+}
+
+fn fixed(v: f64, decimals: usize) -> String {
+    if !v.is_finite() {
+        return "0".to_owned();
+    }
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
+/// Escapes text for XML content and attribute values.
+fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Standard base64 with padding.
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk.first().copied().unwrap_or(0),
+            chunk.get(1).copied().unwrap_or(0),
+            chunk.get(2).copied().unwrap_or(0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for (i, shift) in [18, 12, 6, 0].into_iter().enumerate() {
+            if i <= chunk.len() {
+                out.push(char::from(ALPHABET[(n >> shift) as usize & 63]));
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use safenav::{Cell, Point2};
+
+    #[test]
+    fn numbers_are_short_and_stable() {
+        assert_eq!(num(12.0), "12");
+        assert_eq!(num(12.5), "12.5");
+        assert_eq!(num(0.125), "0.13");
+        assert_eq!(num(-0.001), "0");
+        assert_eq!(num(f64::NAN), "0");
+        assert_eq!(num_precise(2.0833333333), "2.083333");
+    }
+
+    #[test]
+    fn base64_matches_rfc_4648_vectors() {
+        for (input, expected) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(input.as_bytes()), expected);
+        }
+    }
+
+    #[test]
+    fn escape_covers_markup() {
+        assert_eq!(
+            escape(r#"<a & "b">'"#),
+            "&lt;a &amp; &quot;b&quot;&gt;&apos;"
+        );
+    }
+
+    #[test]
+    fn cell_rects_merge_runs_and_rows() {
+        // A 2 x 2 block and a single unknown cell on a 5 x 4 grid.
+        let mut g = OccupancyGrid::new(5, 4, 1.0, Point2::default()).unwrap();
+        for (x, y) in [(1, 1), (2, 1), (1, 2), (2, 2)] {
+            g.set(Cell::new(x, y), CellState::Occupied).unwrap();
+        }
+        g.set(Cell::new(4, 0), CellState::Unknown).unwrap();
+        let rects = cell_rects(&g);
+        assert_eq!(rects.len(), 2);
+        assert!(rects.contains(&CellRect {
+            x: 1,
+            top: 1,
+            w: 2,
+            h: 2,
+            state: CellState::Occupied
+        }));
+        assert!(rects.contains(&CellRect {
+            x: 4,
+            top: 3,
+            w: 1,
+            h: 1,
+            state: CellState::Unknown
+        }));
+        // Every non-free cell is covered exactly once.
+        let covered: usize = rects.iter().map(|r| r.w * r.h).sum();
+        assert_eq!(covered, 5);
+    }
+}
