@@ -5,7 +5,11 @@
 //!   overlaid paths;
 //! - `safenav-render-turtlebot3.{png,svg}`: the ROS turtlebot3 world map, if
 //!   `../shared/data/ros/turtlebot3_world.pgm` is found (decoded here ad hoc, not by a loader);
-//! - `safenav-render-panels.png`: both side by side.
+//! - `safenav-render-{warehouse,willow-full}.{png,svg}`: two large maps, with timings;
+//! - `safenav-render-panels.png`: the first two side by side.
+//!
+//! The PGM maps are thresholded ad hoc (< 100 occupied, 205 unknown, else free) with their YAML's
+//! resolution and origin typed in: this is a look test, not a map loader.
 
 use std::path::{Path, PathBuf};
 
@@ -63,7 +67,7 @@ fn small_figure(grid: &OccupancyGrid) -> PlanFigure<'_> {
     f
 }
 
-fn turtlebot_grid(path: &Path) -> Option<OccupancyGrid> {
+fn pgm_grid(path: &Path, resolution_m: f64, origin: Point2) -> Option<OccupancyGrid> {
     let img = image::open(path).ok()?.to_luma8();
     let (w, h) = (img.width() as usize, img.height() as usize);
     let mut cells = Vec::with_capacity(w * h);
@@ -78,7 +82,7 @@ fn turtlebot_grid(path: &Path) -> Option<OccupancyGrid> {
             });
         }
     }
-    OccupancyGrid::from_cells(w, h, 0.05, p(-10.0, -10.0), cells).ok()
+    OccupancyGrid::from_cells(w, h, resolution_m, origin, cells).ok()
 }
 
 fn main() {
@@ -100,9 +104,9 @@ fn main() {
         render_svg(&fig, &opts).as_bytes(),
     );
 
-    let pgm =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/ros/turtlebot3_world.pgm");
-    let Some(tb) = turtlebot_grid(&pgm) else {
+    let ros = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/ros");
+    let pgm = ros.join("turtlebot3_world.pgm");
+    let Some(tb) = pgm_grid(&pgm, 0.05, p(-10.0, -10.0)) else {
         println!("{} not found: skipped the real map", pgm.display());
         return;
     };
@@ -128,6 +132,28 @@ fn main() {
         "safenav-render-turtlebot3.svg",
         render_svg(&f, &opts).as_bytes(),
     );
+    for (name, resolution_m, origin) in [
+        ("warehouse", 0.03, p(-15.1, -25.0)),
+        ("willow-full", 0.1, p(0.0, 0.0)),
+    ] {
+        if let Some(g) = pgm_grid(&ros.join(format!("{name}.pgm")), resolution_m, origin) {
+            let mut f = PlanFigure::new(&g);
+            f.title = Some(name.into());
+            let t = std::time::Instant::now();
+            let svg = render_svg(&f, &opts);
+            let t_svg = t.elapsed();
+            let t = std::time::Instant::now();
+            let png = render_png(&f, &opts).expect("png");
+            println!(
+                "{name}: {} x {} cells, svg {t_svg:?} png {:?}",
+                g.width(),
+                g.height(),
+                t.elapsed()
+            );
+            write(&format!("safenav-render-{name}.svg"), svg.as_bytes());
+            write(&format!("safenav-render-{name}.png"), &png);
+        }
+    }
     write(
         "safenav-render-panels.png",
         &render_panels_png(&[fig, f], 2, &opts).expect("png"),

@@ -179,7 +179,9 @@ impl Layout {
         let map_h = grid.height() as f64 * ppc;
         let s = options
             .text_scale
-            .map_or(if map_w >= 400.0 { 2 } else { 1 }, |t| t.clamp(1, 8));
+            .map_or((map_w / 400.0).round().clamp(1.0, 4.0) as u32, |t| {
+                t.clamp(1, 8)
+            });
         // Text blocks take the cap height plus the descenders.
         let cap_h = f64::from(font::HEIGHT * s);
         let line_h = f64::from((font::HEIGHT + font::DESCENT) * s);

@@ -74,7 +74,8 @@ pub struct RenderOptions {
     /// [`AUTO_GRID_LINES_MIN_PX`] pixels wide.
     pub grid_lines: Option<bool>,
     /// Size of text as a multiple of the 5 x 7 pixel font (1, 2, ...; clamped to 1..=8).
-    /// `None` (default): 2 when the map is at least 400 px wide, else 1.
+    /// `None` (default): one step per 400 px of map width, rounded, from 1 to 4 (2 for an
+    /// 800 px map).
     pub text_scale: Option<u32>,
     /// Leave out the legend box.
     pub hide_legend: bool,

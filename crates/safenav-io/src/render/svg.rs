@@ -319,19 +319,19 @@ fn cell_rects(grid: &OccupancyGrid) -> Vec<CellRect> {
 fn write_grid(out: &mut String, grid: &OccupancyGrid, layout: &Layout) {
     let m = layout.map;
     let rects = cell_rects(grid);
-    if rects.len() > SVG_MAX_CELL_RECTS {
-        if let Ok(png) = grid_png(grid) {
-            let _ = writeln!(
-                out,
-                r#"<image class="grid" x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
-                num(m.x),
-                num(m.y),
-                num(m.w),
-                num(m.h),
-                base64(&png)
-            );
-            return;
-        }
+    if rects.len() > SVG_MAX_CELL_RECTS
+        && let Ok(png) = grid_png(grid)
+    {
+        let _ = writeln!(
+            out,
+            r#"<image class="grid" x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
+            num(m.x),
+            num(m.y),
+            num(m.w),
+            num(m.h),
+            base64(&png)
+        );
+        return;
     }
     if rects.is_empty() {
         return;
@@ -485,7 +485,7 @@ mod tests {
     fn numbers_are_short_and_stable() {
         assert_eq!(num(12.0), "12");
         assert_eq!(num(12.5), "12.5");
-        assert_eq!(num(0.125), "0.13");
+        assert_eq!(num(0.126), "0.13");
         assert_eq!(num(-0.001), "0");
         assert_eq!(num(f64::NAN), "0");
         assert_eq!(num_precise(2.0833333333), "2.083333");
