@@ -5,7 +5,9 @@
 //! identical runs of the rows below into one rectangle, as one `<path>` per cell state in cell
 //! units. A map so detailed that this would need more than [`SVG_MAX_CELL_RECTS`] rectangles is
 //! embedded instead as a base64 PNG `<image>` at one pixel per cell (drawn pixelated), so the file
-//! stays small (a large warehouse map is a few hundred kB either way).
+//! stays small: the 1006 x 1674 cell ROS warehouse map is 70 kB of vector cells, a 2000 x 2000
+//! grid of random noise about 1 MB as an image. (Browsers honour the pixelated hint; librsvg 2.54
+//! smooths the embedded image when scaling it.)
 
 use std::fmt::Write as _;
 
