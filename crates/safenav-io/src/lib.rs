@@ -38,7 +38,8 @@ mod image_decode;
 mod load;
 mod movingai;
 mod pgm;
-mod png;
+mod png_map;
+mod render;
 mod ros;
 mod text;
 
@@ -51,7 +52,14 @@ pub use movingai::{
     parse_movingai_str,
 };
 pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
-pub use png::{PngOptions, load_png_map, parse_png_bytes};
+pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
+pub use render::{
+    AUTO_GRID_LINES_MIN_PX, AUTO_MAX_PIXELS_PER_CELL, AUTO_MIN_PIXELS_PER_CELL,
+    AUTO_TARGET_WIDTH_PX, FigureMarker, FigurePath, MARKER_COLOUR, MAX_IMAGE_PIXELS, PALETTE,
+    PIXELS_PER_CELL_RANGE, PlanFigure, RenderError, RenderOptions, Rgb, SVG_MAX_CELL_RECTS,
+    auto_pixels_per_cell, pixel_from_world, render_panels_png, render_panels_svg, render_png,
+    render_svg,
+};
 pub use ros::{
     RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,
     parse_ros_yaml,
