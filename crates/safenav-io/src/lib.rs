@@ -32,6 +32,7 @@
 #![deny(missing_docs)]
 
 mod ascii;
+mod builtin;
 mod error;
 mod frame;
 mod image_decode;
@@ -41,9 +42,11 @@ mod pgm;
 mod png_map;
 mod render;
 mod ros;
+mod scenario;
 mod text;
 
 pub use ascii::{AsciiMap, load_ascii_map, parse_ascii_str, to_ascii};
+pub use builtin::{builtin_scenario_names, builtin_scenarios, load_builtin_scenario};
 pub use error::MapError;
 pub use frame::GridFrame;
 pub use load::{LoadedMap, MapFormat, MapLoadOptions, load_map};
@@ -64,3 +67,4 @@ pub use ros::{
     RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,
     parse_ros_yaml,
 };
+pub use scenario::{Scenario, ScenarioError, load_scenario, parse_scenario_str};

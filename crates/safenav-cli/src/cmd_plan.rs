@@ -1,0 +1,120 @@
+//! `safenav plan`: one global plan on a map or scenario.
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use clap::Args;
+use safenav::{GlobalPlanner, GridPlanner};
+
+use crate::figures::{DrawnPath, write_plan_figure};
+use crate::map_arg::{load_map_input, resolve_endpoint};
+use crate::planner_args::{PlannerArgs, PlannerKind};
+use crate::report::{PlanReport, table};
+
+#[derive(Debug, Args)]
+#[command(after_help = "Examples:\n  \
+    safenav plan --map builtin:paper-20 --planner improved-astar\n  \
+    safenav plan --map ../shared/data/ros/turtlebot3_world.yaml --start -1.5,-0.5 --goal 1.8,0.5 --json\n  \
+    safenav plan --map arena.map --resolution 1 --start-cell 3,4 --goal-cell 40,40 --planner astar")]
+pub struct PlanArgs {
+    /// The map: a map file (.yaml ROS, .map Moving AI, .png, .pgm, .txt ASCII), a scenario
+    /// .toml, or builtin:NAME (see `safenav scenarios`).
+    #[arg(long)]
+    pub map: String,
+    /// Start in world metres, X,Y.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// Goal in world metres, X,Y.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub goal: Option<String>,
+    /// Start cell C,R in the map file's own convention (row 0 = top line / top pixel row).
+    #[arg(long, value_name = "C,R")]
+    pub start_cell: Option<String>,
+    /// Goal cell C,R in the map file's own convention.
+    #[arg(long, value_name = "C,R")]
+    pub goal_cell: Option<String>,
+    /// Cell size in metres for formats without their own (ASCII, Moving AI, PNG, PGM) [default: 1].
+    #[arg(long, value_name = "M")]
+    pub resolution: Option<f64>,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+    /// Write plan.svg and plan.png into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &PlanArgs) -> Result<()> {
+    if let Some(r) = args.resolution
+        && !(r.is_finite() && r > 0.0)
+    {
+        bail!("--resolution must be a finite number > 0, got {r}");
+    }
+    let input = load_map_input(&args.map, args.resolution)?;
+    let map = &input.map;
+    let scenario = input.scenario.as_ref();
+    let start = resolve_endpoint(
+        "start",
+        map,
+        args.start.as_deref(),
+        args.start_cell.as_deref(),
+        scenario.map(|s| s.start_cell).or(map.start),
+    )?;
+    let goal = resolve_endpoint(
+        "goal",
+        map,
+        args.goal.as_deref(),
+        args.goal_cell.as_deref(),
+        scenario.map(|s| s.goal_cell).or(map.goal),
+    )?;
+    let kind = args.planner.kind(PlannerKind::ImprovedAstar);
+    let params = args.planner.params(
+        kind,
+        scenario.map_or(0.2, |s| s.safety_distance_m),
+        scenario.map_or(0.05, |s| s.robot_radius_m),
+    )?;
+    let name = kind.name();
+    let mut planner = GridPlanner::new(name, &map.grid, params)?;
+    let plan = planner.plan(start, goal)?;
+    let report = PlanReport::new(
+        &planner,
+        name,
+        args.planner.profile(),
+        map,
+        &input.label,
+        start,
+        goal,
+        &plan,
+    );
+    if let Some(dir) = &args.out {
+        let key_nodes = if kind == PlannerKind::ImprovedAstar {
+            plan.waypoints.clone()
+        } else {
+            Vec::new()
+        };
+        let files = write_plan_figure(
+            dir,
+            "plan",
+            &map.grid,
+            &format!("{name} ({}) on {}", args.planner.profile(), input.label),
+            map.grid.world_from_cell(start),
+            map.grid.world_from_cell(goal),
+            &[DrawnPath {
+                label: format!("{name} ({})", args.planner.profile()),
+                points: plan.waypoints.clone(),
+                key_nodes,
+            }],
+        )?;
+        if !args.json {
+            println!("wrote {} and {}", files[0].display(), files[1].display());
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        print!("{}", table(std::slice::from_ref(&report)));
+    }
+    Ok(())
+}
