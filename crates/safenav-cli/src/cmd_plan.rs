@@ -12,10 +12,13 @@ use crate::planner_args::{PlannerArgs, PlannerKind};
 use crate::report::{PlanReport, table};
 
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  \
+#[command(
+    allow_negative_numbers = true,
+    after_help = "Examples:\n  \
     safenav plan --map builtin:paper-20 --planner improved-astar\n  \
     safenav plan --map ../shared/data/ros/turtlebot3_world.yaml --start -1.5,-0.5 --goal 1.8,0.5 --json\n  \
-    safenav plan --map arena.map --resolution 1 --start-cell 3,4 --goal-cell 40,40 --planner astar")]
+    safenav plan --map arena.map --resolution 1 --start-cell 3,4 --goal-cell 40,40 --planner astar"
+)]
 pub struct PlanArgs {
     /// The map: a map file (.yaml ROS, .map Moving AI, .png, .pgm, .txt ASCII), a scenario
     /// .toml, or builtin:NAME (see `safenav scenarios`).

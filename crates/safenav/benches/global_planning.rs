@@ -147,10 +147,13 @@ fn octile_params() -> GridPlannerParams {
     p
 }
 
+/// A named grid with its start/goal problems.
+type Case = (String, OccupancyGrid, Vec<(Cell, Cell)>);
+
 fn bench_vs_peer(c: &mut Criterion) {
     let mut group = c.benchmark_group("astar_vs_pathfinding");
     group.sample_size(10);
-    let mut cases: Vec<(String, OccupancyGrid, Vec<(Cell, Cell)>)> = Vec::new();
+    let mut cases: Vec<Case> = Vec::new();
     for rel in [
         "maze/maze512-1-0.map",
         "maze/maze512-32-9.map",

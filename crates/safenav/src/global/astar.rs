@@ -297,12 +297,12 @@ fn search_mode<const MODE: u8>(
     // Successors that tie with the current minimum f wait here instead of in the heap.
     let ties = &mut ws.ties;
     ties.clear();
-    let mut f_current = 0.0f64;
+    let mut tie_limit = 0.0f64;
     loop {
         let i = if let Some(j) = ties.pop() {
             j as usize
         } else if let Some(entry) = open.pop() {
-            f_current = entry.f();
+            tie_limit = entry.f() * (1.0 + 1e-12);
             entry.index() as usize
         } else {
             break;
@@ -357,9 +357,11 @@ fn search_mode<const MODE: u8>(
                 let (dx, dy) = MOVES[k];
                 let hj = h(x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
                 let fj = ng + hj + if MODE == 1 { penalty[j] } else { 0.0 };
-                if MODE != 1 && fj <= f_current {
+                if MODE != 1 && fj <= tie_limit {
                     // A tie with the minimum (with a consistent heuristic f never decreases along
-                    // an edge, up to rounding): it would be popped next anyway, so skip the heap.
+                    // an edge): it would be popped next anyway, so skip the heap. `tie_limit`
+                    // allows 1e-12 relative rounding noise in g + h, which bounds the returned
+                    // cost by optimal * (1 + 1e-12); distinct grid path costs differ by far more.
                     // Not in priority mode, whose per-node term makes f non-monotone.
                     ties.push(j as u32);
                 } else {
