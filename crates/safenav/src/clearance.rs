@@ -246,78 +246,90 @@ pub(crate) fn distance_transform(
 ) {
     debug_assert_eq!(blocked.len(), width * height);
     debug_assert_eq!(out.len(), width * height);
-    // Pass 1: per column, the squared vertical half-cell distance from each centre (2y + 1) to
-    // the nearest blocked square, (2k - 1)^2 for k rows away (virtual blocked rows at -1 and H).
-    // Stored in `out`, overwritten row by row in pass 2.
+    // Pass 1 (rows bottom-up): per column, rows down to the nearest blocked cell, counting the
+    // virtual blocked row -1 below the map. Kept as u32 to halve the memory traffic.
+    let mut below = vec![0u32; width * height];
     let mut last = vec![-1i64; width];
     for y in 0..height {
         let row = &blocked[y * width..(y + 1) * width];
-        let dst = &mut out[y * width..(y + 1) * width];
+        let dst = &mut below[y * width..(y + 1) * width];
         for x in 0..width {
             if row[x] {
                 last[x] = y as i64;
             }
-            dst[x] = (y as i64 - last[x]) as f64;
+            dst[x] = (y as i64 - last[x]) as u32;
         }
     }
+    // Pass 2 (rows top-down): rows up to the nearest blocked cell (virtual row H above), then per
+    // row the squared vertical half-cell distance (2k - 1)^2 from the centre (2y + 1) to the
+    // nearest blocked square in each column, and the lower envelope along the row.
     last.fill(height as i64);
-    for y in (0..height).rev() {
-        let row = &blocked[y * width..(y + 1) * width];
-        let dst = &mut out[y * width..(y + 1) * width];
-        for x in 0..width {
-            if row[x] {
-                last[x] = y as i64;
-            }
-            let k = dst[x].min((last[x] - y as i64) as f64);
-            let d = (2.0 * k - 1.0).max(0.0);
-            dst[x] = d * d;
-        }
-    }
-
-    // Pass 2: per row, lower envelope of parabolas rooted at the W+1 vertical square edges
-    // (half-cell coordinate u = 2e), each with the vertical part of the nearer adjacent column;
-    // a cell's own column (horizontal distance 0) is the other candidate.
+    let mut vertical = vec![0.0f64; width];
     let mut edge = vec![0.0f64; width + 1];
-    let mut env_pos = vec![0usize; width + 1];
+    // The envelope, as parallel arrays: root position u (half cells), offset g = edge + u^2, the
+    // edge value, and where each parabola starts to be the lowest.
+    let mut env_u = vec![0.0f64; width + 1];
+    let mut env_g = vec![0.0f64; width + 1];
+    let mut env_edge = vec![0.0f64; width + 1];
     let mut env_from = vec![0.0f64; width + 2];
-    for y in 0..height {
-        let row = &mut out[y * width..(y + 1) * width];
+    for y in (0..height).rev() {
+        let mask = &blocked[y * width..(y + 1) * width];
+        let down = &below[y * width..(y + 1) * width];
+        for ((v, (&m, &d)), l) in vertical
+            .iter_mut()
+            .zip(mask.iter().zip(down))
+            .zip(last.iter_mut())
+        {
+            if m {
+                *l = y as i64;
+            }
+            let k = (d as i64).min(*l - y as i64) as f64;
+            let dv = (2.0 * k - 1.0).max(0.0);
+            *v = dv * dv;
+        }
         // Edges 0 and W border the virtual blocked columns outside the map.
         edge[0] = 0.0;
         edge[width] = 0.0;
-        for e in 1..width {
-            edge[e] = row[e - 1].min(row[e]);
+        for (e, w) in edge[1..width].iter_mut().zip(vertical.windows(2)) {
+            *e = w[0].min(w[1]);
         }
         let mut n = 0usize;
-        env_pos[0] = 0;
+        env_u[0] = 0.0;
+        env_g[0] = edge[0];
+        env_edge[0] = edge[0];
         env_from[0] = f64::NEG_INFINITY;
         env_from[1] = f64::INFINITY;
-        for q in 1..=width {
-            let uq = (2 * q) as f64;
-            let fq = edge[q] + uq * uq;
+        let mut uq = 0.0f64;
+        for &eq in &edge[1..] {
+            uq += 2.0;
+            let gq = eq + uq * uq;
             loop {
-                let uv = (2 * env_pos[n]) as f64;
-                let fv = edge[env_pos[n]] + uv * uv;
-                let s = (fq - fv) / (2.0 * (uq - uv));
-                if n > 0 && s <= env_from[n] {
+                // Intersection s = (g_q - g_n) / (2 (u_q - u_n)); compared without dividing.
+                let num = gq - env_g[n];
+                let den = 2.0 * (uq - env_u[n]);
+                if n > 0 && num <= env_from[n] * den {
                     n -= 1;
                 } else {
                     n += 1;
-                    env_pos[n] = q;
-                    env_from[n] = s;
+                    env_u[n] = uq;
+                    env_g[n] = gq;
+                    env_edge[n] = eq;
+                    env_from[n] = num / den;
                     env_from[n + 1] = f64::INFINITY;
                     break;
                 }
             }
         }
+        let dst = &mut out[y * width..(y + 1) * width];
         let mut j = 0usize;
-        for (x, v) in row.iter_mut().enumerate() {
-            let p = (2 * x + 1) as f64;
+        let mut p = -1.0f64;
+        for (v, &own) in dst.iter_mut().zip(vertical.iter()) {
+            p += 2.0;
             while env_from[j + 1] < p {
                 j += 1;
             }
-            let du = p - (2 * env_pos[j]) as f64;
-            let d2 = (du * du + edge[env_pos[j]]).min(*v);
+            let du = p - env_u[j];
+            let d2 = (du * du + env_edge[j]).min(own);
             *v = scale * d2.sqrt();
         }
     }
