@@ -212,11 +212,12 @@ fn bench_improved_per_expansion(c: &mut Criterion) {
     group.sample_size(10);
     let (grid, problems) = load_movingai("room/8room_000.map", 10);
     let problems: Vec<(Cell, Cell)> = problems.into_iter().map(|p| (p.0, p.1)).collect();
-    let mut variants = vec![(
-        "traditional".to_string(),
-        GridPlannerParams::traditional(Profile::Paper),
-    )];
+    let mut variants = Vec::new();
     for profile in Profile::ALL {
+        variants.push((
+            format!("traditional-{profile}"),
+            GridPlannerParams::traditional(profile),
+        ));
         let mut p = GridPlannerParams::improved(profile);
         // 1 m cells: L = 1 cell, the robot a point, so the same cells are passable.
         p.safety_distance_m = 1.0;
