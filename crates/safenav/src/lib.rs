@@ -32,6 +32,7 @@ mod global;
 mod grid;
 mod metrics;
 mod profile;
+mod sim;
 
 pub use clearance::ClearanceMap;
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
@@ -46,3 +47,10 @@ pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use metrics::{PathMetrics, path_length_m, turns};
 pub use profile::Profile;
+pub use sim::{
+    CollisionWith, ComputeStats, ControlCommand, ControlNote, Controller, MAX_NOTES, MAX_SIM_STEPS,
+    MAX_VIOLATIONS, MovingObstacle, ObstacleShape, PredictedTrajectory, RandomObstacleParams,
+    RobotState, Sensed, SensedObstacle, Sensor, SimConfig, SimError, SimOutcome, SimResult,
+    StepInfo, TraceRow, World, random_moving_obstacles, simulate, sweep_is_free,
+    with_unmapped_obstacles,
+};

@@ -1,0 +1,28 @@
+//! Simulation: the true world (grid + moving obstacles), the robot's sensor, the controller seam,
+//! the simulation loop with swept collision checks, outcomes and recorded results, and random
+//! moving obstacles placed across the global path (DESIGN.md, "Simulation").
+
+pub(crate) mod collision;
+pub(crate) mod config;
+pub(crate) mod controller;
+pub(crate) mod error;
+pub(crate) mod outcome;
+pub(crate) mod random_obstacles;
+pub(crate) mod result;
+pub(crate) mod run;
+pub(crate) mod sensing;
+pub(crate) mod shape;
+pub(crate) mod world;
+
+pub use config::{MAX_SIM_STEPS, SimConfig};
+pub use controller::{ControlCommand, Controller, RobotState, Sensed, StepInfo};
+pub use error::SimError;
+pub use outcome::{CollisionWith, SimOutcome};
+pub use random_obstacles::{RandomObstacleParams, random_moving_obstacles, sweep_is_free};
+pub use result::{
+    ComputeStats, ControlNote, MAX_NOTES, MAX_VIOLATIONS, PredictedTrajectory, SimResult, TraceRow,
+};
+pub use run::simulate;
+pub use sensing::{SensedObstacle, Sensor};
+pub use shape::ObstacleShape;
+pub use world::{MovingObstacle, World, with_unmapped_obstacles};
