@@ -964,3 +964,77 @@ fn bad_inputs_are_typed_errors_naming_the_field() {
     let err = simulate(&world, &other_map, start, goal, &d, &mut c).unwrap_err();
     assert!(matches!(err, SimError::MapMismatch { field: "width", .. }));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+
+    /// The swept static check on random cluttered grids and big steps agrees with fine
+    /// brute-force sampling of the exact point clearance, and names an obstacle in contact.
+    #[test]
+    fn swept_static_check_agrees_with_brute_force(
+        blocked in proptest::collection::vec(proptest::bool::weighted(0.08), 30 * 30),
+        sx in 1.0f64..5.0, sy in 1.0f64..5.0,
+        heading in -3.14f64..3.14,
+        v in 0.2f64..1.0,
+        dt_index in 0usize..4,
+    ) {
+        let mut grid = open_map(30, 30);
+        for (i, &b) in blocked.iter().enumerate() {
+            if b {
+                grid.set(grid.cell_at(i), CellState::Occupied).unwrap();
+            }
+        }
+        let world = World::new(grid, vec![]).unwrap();
+        let cl = world.truth_clearance();
+        let start = Point2::new(sx, sy);
+        prop_assume!(cl.point_clearance_m(start) > 0.11);
+        let robot = |t: f64| Point2::new(sx + v * t * heading.cos(), sy + v * t * heading.sin());
+        let dt = [0.1, 0.5, 1.0, 2.0][dt_index];
+        let t_max = 6.0;
+        let cfg = SimConfig {
+            dt_s: dt,
+            control_period_s: dt,
+            max_time_s: t_max,
+            goal_tolerance_m: 1e-3,
+            ..config()
+        };
+        let r = run(
+            &world,
+            Pose2::new(sx, sy, heading),
+            Point2::new(-5.0, -5.0),
+            &cfg,
+            &mut Constant { v, w: 0.0 },
+        );
+        let h = 1e-4;
+        let first = |t_end: f64| {
+            let n = (t_end / h).ceil() as usize;
+            (0..=n).map(|i| i as f64 * h).find(|&t| cl.point_clearance_m(robot(t)) < 0.1 - 1e-6)
+        };
+        let strict = first(t_max);
+        match r.outcome {
+            SimOutcome::Collision { t_s, with } => {
+                let p = robot(t_s);
+                prop_assert!(cl.point_clearance_m(p) <= 0.1 + 1e-6);
+                if let Some(f) = strict {
+                    prop_assert!(t_s <= f + 1e-9, "sim {} later than brute force {}", t_s, f);
+                }
+                prop_assert!(first(t_s).is_none_or(|f| f >= t_s - h));
+                match with {
+                    CollisionWith::Static { cell } => {
+                        prop_assert!(world.truth().is_blocked(cell));
+                        prop_assert!(world.truth().cell_rect(cell).distance_to_point(p) <= 0.1 + 1e-6);
+                    }
+                    CollisionWith::OutsideMap => {
+                        let b = world.truth().bounds();
+                        let edge = (p.x - b.min.x).min(b.max.x - p.x).min(p.y - b.min.y).min(b.max.y - p.y);
+                        prop_assert!(edge <= 0.1 + 1e-6);
+                    }
+                    CollisionWith::Moving { .. } => prop_assert!(false, "no moving obstacles"),
+                }
+            }
+            SimOutcome::Timeout { .. } => prop_assert!(strict.is_none(), "missed a contact at {:?}", strict),
+            other => prop_assert!(false, "unexpected outcome {:?}", other),
+        }
+        prop_assert!(r.invariant_violations.is_empty(), "{:?}", r.invariant_violations);
+    }
+}

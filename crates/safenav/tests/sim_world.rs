@@ -98,7 +98,10 @@ fn never_leaves_its_segment_and_is_continuous() {
             t += h;
             let p = o.position_at(t);
             assert!(p.is_finite());
-            assert!(point_segment_distance(p, from, to) < 1e-12, "off at t = {t}");
+            assert!(
+                point_segment_distance(p, from, to) < 1e-12,
+                "off at t = {t}"
+            );
             assert!(p.x >= to.x - 1e-12 && p.x <= from.x + 1e-12);
             assert!(p.y >= from.y - 1e-12 && p.y <= to.y + 1e-12);
             // Lipschitz with the speed: continuous, and never faster than it.
@@ -196,7 +199,10 @@ fn bad_obstacles_are_refused_with_the_field_named() {
     }
     let world = World::new(grid, vec![good]).unwrap();
     assert_eq!(world.moving().len(), 1);
-    assert_eq!(world.obstacle_positions_at(2.0), vec![Point2::new(0.2, 0.0)]);
+    assert_eq!(
+        world.obstacle_positions_at(2.0),
+        vec![Point2::new(0.2, 0.0)]
+    );
 }
 
 #[test]
@@ -207,7 +213,9 @@ fn unmapped_obstacles_only_in_the_truth() {
     assert_eq!(map.count(CellState::Occupied), 0);
     let world = World::new(truth, vec![]).unwrap();
     // Cell (2, 1) spans x [0, 0.5], y [-0.5, 0]: its clearance is in the world's clearance map.
-    let c = world.truth_clearance().point_clearance_m(Point2::new(0.25, 0.5));
+    let c = world
+        .truth_clearance()
+        .point_clearance_m(Point2::new(0.25, 0.5));
     assert!((c - 0.5).abs() < 1e-12, "{c}");
     match with_unmapped_obstacles(&map, &[Cell::new(0, 4)]) {
         Err(SimError::CellOutOfBounds { cell, .. }) => assert_eq!(cell, Cell::new(0, 4)),

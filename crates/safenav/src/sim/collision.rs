@@ -109,7 +109,8 @@ pub(crate) fn nearest_static(
 }
 
 /// Calls `visit` for every blocked cell of `truth` whose square meets the bounding box of the
-/// segment `a`-`b` grown by `margin_m`, in row-major order.
+/// segment `a`-`b` grown by `margin_m`, in row-major order (and those one cell further: a square
+/// exactly on the box's edge must not be lost to rounding in the cell index).
 pub(crate) fn for_blocked_cells_near(
     truth: &OccupancyGrid,
     a: Point2,
@@ -120,10 +121,10 @@ pub(crate) fn for_blocked_cells_near(
     let r = truth.resolution_m();
     let o = truth.origin();
     let (w, h) = (truth.width(), truth.height());
-    let lo_x = ((a.x.min(b.x) - margin_m - o.x) / r).floor();
-    let hi_x = ((a.x.max(b.x) + margin_m - o.x) / r).floor();
-    let lo_y = ((a.y.min(b.y) - margin_m - o.y) / r).floor();
-    let hi_y = ((a.y.max(b.y) + margin_m - o.y) / r).floor();
+    let lo_x = ((a.x.min(b.x) - margin_m - o.x) / r).floor() - 1.0;
+    let hi_x = ((a.x.max(b.x) + margin_m - o.x) / r).floor() + 1.0;
+    let lo_y = ((a.y.min(b.y) - margin_m - o.y) / r).floor() - 1.0;
+    let hi_y = ((a.y.max(b.y) + margin_m - o.y) / r).floor() + 1.0;
     if !(lo_x.is_finite() && hi_x.is_finite() && lo_y.is_finite() && hi_y.is_finite()) {
         return;
     }

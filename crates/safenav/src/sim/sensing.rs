@@ -114,8 +114,15 @@ impl Sensor {
         let col = |x: f64| ((x - o.x) / r).floor();
         let row = |y: f64| ((y - o.y) / r).floor();
         let clamp = |v: f64, n: usize| v.clamp(0.0, n as f64 - 1.0) as usize;
-        let (x0, x1) = (col(robot.x - self.range_m), col(robot.x + self.range_m));
-        let (y0, y1) = (row(robot.y - self.range_m), row(robot.y + self.range_m));
+        // One cell of slack: a square exactly at the range must not be lost to rounding.
+        let (x0, x1) = (
+            col(robot.x - self.range_m) - 1.0,
+            col(robot.x + self.range_m) + 1.0,
+        );
+        let (y0, y1) = (
+            row(robot.y - self.range_m) - 1.0,
+            row(robot.y + self.range_m) + 1.0,
+        );
         if x1 < 0.0 || y1 < 0.0 || x0 >= w as f64 || y0 >= h as f64 {
             return 0;
         }
