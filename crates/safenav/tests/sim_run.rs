@@ -96,7 +96,10 @@ impl Controller for GoToGoal {
                 ),
                 compute_time: started.elapsed(),
                 predicted,
-                note: (self.calls % 5 == 0).then(|| format!("call {}", self.calls)),
+                note: self
+                    .calls
+                    .is_multiple_of(5)
+                    .then(|| format!("call {}", self.calls)),
             },
         }
     }
@@ -974,7 +977,7 @@ proptest! {
     fn swept_static_check_agrees_with_brute_force(
         blocked in proptest::collection::vec(proptest::bool::weighted(0.08), 30 * 30),
         sx in 1.0f64..5.0, sy in 1.0f64..5.0,
-        heading in -3.14f64..3.14,
+        heading in -std::f64::consts::PI..std::f64::consts::PI,
         v in 0.2f64..1.0,
         dt_index in 0usize..4,
     ) {

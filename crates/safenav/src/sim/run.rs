@@ -47,6 +47,41 @@ use crate::sim::world::World;
 ///
 /// Errors: an invalid `config`, a non-finite `start` or `goal`, a `map` that does not match the
 /// true grid. Cost per step: O(obstacles + cells near the step), plus the controller.
+///
+/// ```
+/// use safenav::{
+///     Cell, CollisionWith, ControlCommand, Controller, OccupancyGrid, Point2, Pose2, RobotState,
+///     Sensed, SimConfig, SimOutcome, World, simulate, with_unmapped_obstacles,
+/// };
+///
+/// /// Drives straight ahead at 0.5 m/s.
+/// struct Straight;
+/// impl Controller for Straight {
+///     fn control(&mut self, _t_s: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
+///         ControlCommand::new(0.5, 0.0)
+///     }
+/// }
+///
+/// // A 4 m x 4 m map; the truth has a wall the map does not show, at x in [3.0, 3.2].
+/// let map = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+/// let wall: Vec<Cell> = (0..20).map(|y| Cell::new(15, y)).collect();
+/// let world = World::new(with_unmapped_obstacles(&map, &wall).unwrap(), vec![]).unwrap();
+/// let config = SimConfig { robot_radius_m: 0.1, ..SimConfig::default() };
+/// let result = simulate(
+///     &world, &map, Pose2::new(1.0, 2.1, 0.0), Point2::new(3.6, 2.1), &config, &mut Straight,
+/// )
+/// .unwrap();
+/// // The disc touches the wall when its centre reaches x = 2.9: after 1.9 m, at t = 3.8 s.
+/// match result.outcome {
+///     SimOutcome::Collision { t_s, with } => {
+///         assert!((t_s - 3.8).abs() < 1e-6);
+///         assert_eq!(with, CollisionWith::Static { cell: Cell::new(15, 10) });
+///     }
+///     other => panic!("{other:?}"),
+/// }
+/// // On the way, the whole hidden wall came within the 2 m sensor range.
+/// assert_eq!(result.discovered_cells.len(), 20);
+/// ```
 pub fn simulate<C: Controller + ?Sized>(
     world: &World,
     map: &OccupancyGrid,
