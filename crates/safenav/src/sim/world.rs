@@ -175,7 +175,9 @@ impl MovingObstacle {
 /// The true grid may contain static obstacles that the planner's map lacks (see
 /// [`with_unmapped_obstacles`]); the robot learns them only by sensing. Collisions are judged
 /// against the true grid (occupied and unknown cells, and the map's outside) and the moving
-/// obstacles.
+/// obstacles. Moving obstacles are not checked against the grid here (they may pass through
+/// walls or leave the map); [`random_moving_obstacles`](crate::random_moving_obstacles) keeps
+/// its obstacles in free space, and [`sweep_is_free`](crate::sweep_is_free) checks any other.
 #[derive(Debug, Clone)]
 pub struct World {
     truth: OccupancyGrid,
