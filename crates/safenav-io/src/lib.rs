@@ -67,4 +67,7 @@ pub use ros::{
     RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,
     parse_ros_yaml,
 };
-pub use scenario::{Scenario, ScenarioError, load_scenario, parse_scenario_str};
+pub use scenario::{
+    DwaOverrides, RobotPreset, RobotSpec, Scenario, ScenarioError, SimulationSpec, load_scenario,
+    parse_scenario_str,
+};

@@ -18,14 +18,35 @@
 //! cell = [17, 1]
 //!
 //! [robot]
+//! preset = "paper-simulation" # or "paper-ros-experiment" (limits and DWA sampling, section 5)
 //! radius_m = 0.05           # disc footprint (default 0.05)
 //! safety_distance_m = 0.2   # L of the safety distance matrix (default 0.2)
+//! # max_speed_m_s, max_omega_deg_s, accel_m_s2, omega_accel_deg_s2: override the preset
+//!
+//! [dwa]                     # optional overrides of the preset's DWA parameters
+//! # v_resolution_m_s, omega_resolution_deg_s, dt_s, predict_s, alpha, beta, gamma, eta, d_max_m
+//!
+//! [simulation]              # optional
+//! # dt_s, max_time_s, sensor_range_m, goal_tolerance_m, waypoint_radius_m, stuck_after_s
+//!
+//! random_moving_obstacles = 1   # placed from the seed so that they cross the global path
+//!
+//! [[moving_obstacles]]      # each: constant speed along a segment, bouncing at its ends
+//! shape = "square"          # a cell-sized square like the paper's red squares, or "disc"
+//! size_m = 0.2              # square side or disc diameter (default: one cell)
+//! from_m = [1.0, 2.0]
+//! to_m = [3.0, 2.0]
+//! speed_m_s = 0.2
+//! phase_m = 0.0             # start offset along the segment
+//!
+//! [[unmapped_obstacles]]    # static obstacles in the world that the map does not show
+//! cells = [[5, 6], [5, 7]]  # file convention, like start.cell
 //! ```
 //! Unknown keys are errors that name the key.
 
 use std::path::{Path, PathBuf};
 
-use safenav::{Cell, Point2, Pose2};
+use safenav::{Cell, MovingObstacle, ObstacleShape, Point2, Pose2};
 use serde::Deserialize;
 
 use crate::error::MapError;
@@ -52,8 +73,88 @@ pub struct Scenario {
     pub robot_radius_m: f64,
     /// Safety distance `L` (m).
     pub safety_distance_m: f64,
+    /// Robot preset and overrides.
+    pub robot: RobotSpec,
+    /// DWA parameter overrides.
+    pub dwa: DwaOverrides,
+    /// Simulation settings.
+    pub simulation: SimulationSpec,
+    /// Moving obstacles given explicitly.
+    pub moving_obstacles: Vec<MovingObstacle>,
+    /// How many extra moving obstacles to place from the seed across the global path.
+    pub random_moving_obstacles: usize,
+    /// Static obstacles of the world that the map lacks.
+    pub unmapped_cells: Vec<Cell>,
     /// Where the scenario came from (a path, or `builtin:NAME`).
     pub source: PathBuf,
+}
+
+/// The robot's named preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RobotPreset {
+    /// Section 5.1: v_max 1 m/s, ω_max 20°/s, a_v 0.2 m/s², a_ω 50°/s², 0.01 m/s and 1°/s samples.
+    #[default]
+    PaperSimulation,
+    /// Section 5.2: v_max 0.6 m/s, ω_max 0.3 rad/s, 10 x 20 samples, period 0.2 s.
+    PaperRosExperiment,
+}
+
+/// `[robot]`: a preset and optional overrides of its limits.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RobotSpec {
+    /// The preset.
+    pub preset: RobotPreset,
+    /// Maximum linear speed (m/s).
+    pub max_speed_m_s: Option<f64>,
+    /// Maximum angular speed (deg/s).
+    pub max_omega_deg_s: Option<f64>,
+    /// Linear acceleration (m/s²).
+    pub accel_m_s2: Option<f64>,
+    /// Angular acceleration (deg/s²).
+    pub omega_accel_deg_s2: Option<f64>,
+}
+
+/// `[dwa]`: optional overrides of the DWA parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DwaOverrides {
+    /// Linear velocity sample resolution (m/s).
+    pub v_resolution_m_s: Option<f64>,
+    /// Angular velocity sample resolution (deg/s).
+    pub omega_resolution_deg_s: Option<f64>,
+    /// Prediction step (s).
+    pub dt_s: Option<f64>,
+    /// Prediction horizon (s).
+    pub predict_s: Option<f64>,
+    /// Heading weight α.
+    pub alpha: Option<f64>,
+    /// Velocity weight β.
+    pub beta: Option<f64>,
+    /// Obstacle weight γ.
+    pub gamma: Option<f64>,
+    /// Global path weight η.
+    pub eta: Option<f64>,
+    /// Obstacle score cap (m).
+    pub d_max_m: Option<f64>,
+}
+
+/// `[simulation]`: optional simulation settings (the simulator's defaults otherwise).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulation step (s).
+    pub dt_s: Option<f64>,
+    /// Give up after this much simulated time (s).
+    pub max_time_s: Option<f64>,
+    /// Sensor range (m).
+    pub sensor_range_m: Option<f64>,
+    /// The run succeeds within this distance of the goal (m).
+    pub goal_tolerance_m: Option<f64>,
+    /// A local goal is passed within this distance (m).
+    pub waypoint_radius_m: Option<f64>,
+    /// No progress for this long means stuck (s).
+    pub stuck_after_s: Option<f64>,
 }
 
 /// Why a scenario could not be loaded.
@@ -102,6 +203,41 @@ struct ScenarioFile {
     goal: Option<PlaceSection>,
     #[serde(default)]
     robot: RobotSection,
+    #[serde(default)]
+    dwa: DwaOverrides,
+    #[serde(default)]
+    simulation: SimulationSpec,
+    #[serde(default)]
+    random_moving_obstacles: usize,
+    #[serde(default)]
+    moving_obstacles: Vec<MovingSection>,
+    #[serde(default)]
+    unmapped_obstacles: Vec<UnmappedSection>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "lowercase")]
+enum ShapeName {
+    Square,
+    Disc,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MovingSection {
+    shape: ShapeName,
+    size_m: Option<f64>,
+    from_m: [f64; 2],
+    to_m: [f64; 2],
+    speed_m_s: f64,
+    #[serde(default)]
+    phase_m: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UnmappedSection {
+    cells: Vec<[i64; 2]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -123,19 +259,62 @@ struct PlaceSection {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RobotSection {
+    #[serde(default)]
+    preset: RobotPreset,
     #[serde(default = "default_radius")]
     radius_m: f64,
     #[serde(default = "default_safety_distance")]
     safety_distance_m: f64,
+    max_speed_m_s: Option<f64>,
+    max_omega_deg_s: Option<f64>,
+    accel_m_s2: Option<f64>,
+    omega_accel_deg_s2: Option<f64>,
 }
 
 impl Default for RobotSection {
     fn default() -> Self {
         Self {
+            preset: RobotPreset::default(),
             radius_m: default_radius(),
             safety_distance_m: default_safety_distance(),
+            max_speed_m_s: None,
+            max_omega_deg_s: None,
+            accel_m_s2: None,
+            omega_accel_deg_s2: None,
         }
     }
+}
+
+/// Checks that every `Some` value is finite and > 0, naming the field.
+fn check_positive(path: &Path, fields: &[(&str, Option<f64>)]) -> Result<(), ScenarioError> {
+    for (name, v) in fields {
+        if let Some(v) = v
+            && !(v.is_finite() && *v > 0.0)
+        {
+            return Err(ScenarioError::Field {
+                path: path.to_path_buf(),
+                field: (*name).to_string(),
+                reason: format!("must be a finite number > 0, got {v}"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that every `Some` value is finite and >= 0, naming the field.
+fn check_non_negative(path: &Path, fields: &[(&str, Option<f64>)]) -> Result<(), ScenarioError> {
+    for (name, v) in fields {
+        if let Some(v) = v
+            && !(v.is_finite() && *v >= 0.0)
+        {
+            return Err(ScenarioError::Field {
+                path: path.to_path_buf(),
+                field: (*name).to_string(),
+                reason: format!("must be a finite number >= 0, got {v}"),
+            });
+        }
+    }
+    Ok(())
 }
 
 fn default_radius() -> f64 {
@@ -289,7 +468,113 @@ pub fn parse_scenario_str(
     };
     let (start_cell, start_p, start_yaw) = place("start", &file.start, map.start)?;
     let (goal_cell, goal, _) = place("goal", &file.goal, map.goal)?;
+
+    check_positive(
+        path,
+        &[
+            ("robot.max_speed_m_s", robot.max_speed_m_s),
+            ("robot.max_omega_deg_s", robot.max_omega_deg_s),
+            ("robot.accel_m_s2", robot.accel_m_s2),
+            ("robot.omega_accel_deg_s2", robot.omega_accel_deg_s2),
+            ("dwa.v_resolution_m_s", file.dwa.v_resolution_m_s),
+            (
+                "dwa.omega_resolution_deg_s",
+                file.dwa.omega_resolution_deg_s,
+            ),
+            ("dwa.dt_s", file.dwa.dt_s),
+            ("dwa.predict_s", file.dwa.predict_s),
+            ("dwa.d_max_m", file.dwa.d_max_m),
+            ("simulation.dt_s", file.simulation.dt_s),
+            ("simulation.max_time_s", file.simulation.max_time_s),
+            ("simulation.sensor_range_m", file.simulation.sensor_range_m),
+            (
+                "simulation.goal_tolerance_m",
+                file.simulation.goal_tolerance_m,
+            ),
+            (
+                "simulation.waypoint_radius_m",
+                file.simulation.waypoint_radius_m,
+            ),
+            ("simulation.stuck_after_s", file.simulation.stuck_after_s),
+        ],
+    )?;
+    check_non_negative(
+        path,
+        &[
+            ("dwa.alpha", file.dwa.alpha),
+            ("dwa.beta", file.dwa.beta),
+            ("dwa.gamma", file.dwa.gamma),
+            ("dwa.eta", file.dwa.eta),
+        ],
+    )?;
+    if file.random_moving_obstacles > 100 {
+        return Err(field(
+            "random_moving_obstacles",
+            format!("at most 100, got {}", file.random_moving_obstacles),
+        ));
+    }
+    let r = map.grid.resolution_m();
+    let mut moving_obstacles = Vec::with_capacity(file.moving_obstacles.len());
+    for (i, m) in file.moving_obstacles.iter().enumerate() {
+        let key = |k: &str| format!("moving_obstacles[{i}].{k}");
+        let size = m.size_m.unwrap_or(r);
+        if !(size.is_finite() && size > 0.0) {
+            return Err(field(
+                &key("size_m"),
+                format!("must be a finite number > 0, got {size}"),
+            ));
+        }
+        let shape = match m.shape {
+            ShapeName::Square => ObstacleShape::Square {
+                half_side_m: size / 2.0,
+            },
+            ShapeName::Disc => ObstacleShape::Disc {
+                radius_m: size / 2.0,
+            },
+        };
+        let p = |[x, y]: [f64; 2]| Point2::new(x, y);
+        let o = MovingObstacle::new(shape, p(m.from_m), p(m.to_m), m.speed_m_s, m.phase_m)
+            .map_err(|e| field(&key("*"), e.to_string()))?;
+        moving_obstacles.push(o);
+    }
+    let mut unmapped_cells = Vec::new();
+    for (i, u) in file.unmapped_obstacles.iter().enumerate() {
+        for &[c, row] in &u.cells {
+            let cell = (c >= 0 && row >= 0)
+                .then(|| map.cell_from_file_coords(c as usize, row as usize))
+                .flatten()
+                .ok_or_else(|| {
+                    field(
+                        &format!("unmapped_obstacles[{i}].cells"),
+                        format!(
+                            "[{c}, {row}] is outside the {} x {} map",
+                            map.grid.width(),
+                            map.grid.height()
+                        ),
+                    )
+                })?;
+            if cell == start_cell || cell == goal_cell {
+                return Err(field(
+                    &format!("unmapped_obstacles[{i}].cells"),
+                    format!("[{c}, {row}] is the start or the goal"),
+                ));
+            }
+            unmapped_cells.push(cell);
+        }
+    }
     Ok(Scenario {
+        robot: RobotSpec {
+            preset: robot.preset,
+            max_speed_m_s: robot.max_speed_m_s,
+            max_omega_deg_s: robot.max_omega_deg_s,
+            accel_m_s2: robot.accel_m_s2,
+            omega_accel_deg_s2: robot.omega_accel_deg_s2,
+        },
+        dwa: file.dwa,
+        simulation: file.simulation,
+        moving_obstacles,
+        random_moving_obstacles: file.random_moving_obstacles,
+        unmapped_cells,
         name: file.name,
         description: file.description,
         start: Pose2::new(start_p.x, start_p.y, start_yaw),

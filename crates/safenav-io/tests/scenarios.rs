@@ -77,6 +77,47 @@ fn scenario_file_errors_name_the_key() {
         ),
         ("[map]\nfile = \"m.txt\"\n", "name"),
         ("name = 3\n[map]\nfile = \"m.txt\"\n", "name"),
+        (
+            concat!(
+                "name = \"t\"\n[map]\nfile = \"m.txt\"\n[[moving_obstacles]]\nshape = \"square\"\n",
+                "from_m = [0.0, 0.0]\nto_m = [1.0, 0.0]\nspeed_m_s = -1.0\n"
+            ),
+            "moving_obstacles[0]",
+        ),
+        (
+            concat!(
+                "name = \"t\"\n[map]\nfile = \"m.txt\"\n[[moving_obstacles]]\nshape = \"hexagon\"\n",
+                "from_m = [0.0, 0.0]\nto_m = [1.0, 0.0]\nspeed_m_s = 1.0\n"
+            ),
+            "hexagon",
+        ),
+        (
+            concat!(
+                "name = \"t\"\n[map]\nfile = \"m.txt\"\n[[moving_obstacles]]\nshape = \"disc\"\n",
+                "from_m = [0.0, 0.0]\nto_m = [1.0, 0.0]\nspeed_m_s = 1.0\nspeeed = 2\n"
+            ),
+            "speeed",
+        ),
+        (
+            "name = \"t\"\n[map]\nfile = \"m.txt\"\n[[unmapped_obstacles]]\ncells = [[9, 9]]\n",
+            "unmapped_obstacles[0].cells",
+        ),
+        (
+            "name = \"t\"\n[map]\nfile = \"m.txt\"\n[dwa]\nalpha = -0.5\n",
+            "dwa.alpha",
+        ),
+        (
+            "name = \"t\"\n[map]\nfile = \"m.txt\"\n[simulation]\nsensor_range_m = 0.0\n",
+            "simulation.sensor_range_m",
+        ),
+        (
+            "name = \"t\"\n[map]\nfile = \"m.txt\"\n[robot]\npreset = \"turbo\"\n",
+            "turbo",
+        ),
+        (
+            "name = \"t\"\n[map]\nfile = \"m.txt\"\n[robot]\nmax_speed_m_s = inf\n",
+            "robot.max_speed_m_s",
+        ),
     ];
     for (i, (text, needle)) in cases.iter().enumerate() {
         let p = write(dir.path(), &format!("bad{i}.toml"), text);
@@ -93,4 +134,30 @@ fn scenario_file_errors_name_the_key() {
     }
     let e = load_scenario(dir.path().join("nope.toml")).unwrap_err();
     assert!(matches!(e, ScenarioError::Io { .. }), "{e}");
+}
+
+#[test]
+fn scenario_dynamics_parse() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "m.txt", "S...\n.##.\n...G\n");
+    let text = concat!(
+        "name = \"t\"\nrandom_moving_obstacles = 2\n[map]\nfile = \"m.txt\"\nresolution_m = 0.5\n",
+        "[robot]\npreset = \"paper-ros-experiment\"\nmax_speed_m_s = 0.5\n",
+        "[dwa]\nalpha = 0.5\n[simulation]\nsensor_range_m = 1.5\n",
+        "[[moving_obstacles]]\nshape = \"disc\"\nsize_m = 0.3\nfrom_m = [0.25, 0.75]\nto_m = [1.75, 0.75]\nspeed_m_s = 0.2\n",
+        "[[unmapped_obstacles]]\ncells = [[3, 1]]\n",
+    );
+    let s = load_scenario(write(dir.path(), "dyn.toml", text)).unwrap();
+    assert_eq!(s.random_moving_obstacles, 2);
+    assert_eq!(s.robot.preset, safenav_io::RobotPreset::PaperRosExperiment);
+    assert_eq!(s.robot.max_speed_m_s, Some(0.5));
+    assert_eq!(s.dwa.alpha, Some(0.5));
+    assert_eq!(s.simulation.sensor_range_m, Some(1.5));
+    assert_eq!(s.moving_obstacles.len(), 1);
+    assert_eq!(
+        s.moving_obstacles[0].shape,
+        safenav::ObstacleShape::Disc { radius_m: 0.15 }
+    );
+    // File row 1 of a 3-row map is grid row 1.
+    assert_eq!(s.unmapped_cells, vec![safenav::Cell::new(3, 1)]);
 }
