@@ -30,6 +30,7 @@ mod clearance;
 mod geometry;
 mod global;
 mod grid;
+mod local;
 mod metrics;
 mod profile;
 
@@ -44,5 +45,14 @@ pub use global::safety::{
 };
 pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
+pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
+pub use local::dwa::{
+    Admissibility, Dwa, DwaDecision, DwaOutcome, DwaParams, MAX_SAMPLES, MAX_STEPS,
+    SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights, normalise_method_i,
+    normalise_method_ii,
+};
+pub use local::obstacles::{DynamicObstacle, ObstacleShape, ObstacleView};
+pub use local::robot::{RobotLimits, RobotState, VelocityWindow, step};
+pub use local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
 pub use metrics::{PathMetrics, path_length_m, turns};
 pub use profile::Profile;

@@ -1,0 +1,1102 @@
+//! The Dynamic Window Approach (eqs 8-16), with the fusion's global path term (eq 21), read as
+//! DESIGN.md fixes it.
+//!
+//! One cycle ([`Dwa::command`]):
+//! 1. **Window.** `V_m ∩ V_d` (eqs 9-10, [`RobotLimits::reachable_window`]) over one control
+//!    period; with the stop-at-goal switch and a final goal distance `g`, also `|v| <=
+//!    sqrt(2 v̇_b g)` (when that leaves nothing, the window's speed nearest to it: hardest braking).
+//! 2. **Samples.** [`Sampling::Resolution`]: on each axis, the window's two edges plus the lattice
+//!    `current + k · res` strictly inside the window (so the current velocity and its neighbours
+//!    at the resolution are always sampled; lattice points within `res · 1e-6` of an edge are
+//!    merged into it). [`Sampling::Counts`]: `n` evenly spaced values from edge to edge (both
+//!    included; `n = 1` samples the current velocity clamped into the window). Samples are the
+//!    product `v × ω`, each axis ascending.
+//! 3. **Prediction.** Constant `(v, ω)` for `steps = ceil(horizon / dt)` steps of eq 8
+//!    ([`crate::step`]): a polyline of `steps + 1` poses starting at the current pose.
+//! 4. **Admissibility** (eqs 11-12), on the continuous polyline, robot = disc of `radius_m`,
+//!    contact = clearance of the centre path `< radius_m` (static squares, the map's outside, and
+//!    dynamic obstacles, moving with the robot along each step when predicted):
+//!    - [`Admissibility::Literal`] (paper): the disc never touches an obstacle AND eq 11 holds
+//!      with `d` = the trajectory's clearance from the robot's surface (`clearance - radius`):
+//!      `|v| <= sqrt(2 d v̇_b)` and `|ω| <= sqrt(2 d ω̇_b)`. Together: the centre path keeps
+//!      clearance `>= radius + max(v²/2v̇_b, ω²/2ω̇_b)`.
+//!    - [`Admissibility::BrakingArc`] (safenav, Fox-Burgard-Thrun): `d` = arc length driven
+//!      before the first contact (to the start of the first step that touches; infinite without
+//!      contact); admissible iff `|v| <= sqrt(2 d v̇_b)` and `|ω| <= sqrt(2 d ω̇_b)`. A trajectory
+//!      that touches late stays admissible but scores `D = 0`.
+//! 5. **Scores** over the admissible set (eqs 13-16, 21), each normalised across the set:
+//!    heading `H = π - |wrap(φ - θ_end)|` (φ the bearing from the end position to the local
+//!    goal; `H = π` when the end is on the goal), method I; velocity `S = |v|`, method I;
+//!    obstacle `D` = the smallest clearance from the robot's surface at the predicted positions
+//!    (eq 16: "the predicted position of the robot"), clamped to `[0, D_max]`, and 0 for a
+//!    trajectory with a contact, method I; global `G' = F(p_end)` from the caller (smaller is
+//!    better), method II. Method I is `x / Σx`, method II `1 - x / Σx`; a term whose Σ is 0
+//!    contributes 0 to every sample. The command maximises `αH + βS + γD (+ ηG')`; ties go to
+//!    the smaller `|ω|`, then the larger `v`, then the larger `ω`.
+//! 6. **No admissible sample:** `v` = the window's speed nearest to 0 (0 when the window allows
+//!    it) and `ω` = the window's edge toward the local goal (the window's `ω` nearest to 0 when
+//!    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`].
+//!
+//! **Accuracy.** Every decision above is exact in real arithmetic: clearances are first bounded
+//! from below in O(1) (`clearance(cell) - |p - centre|`, valid because clearance is 1-Lipschitz)
+//! and computed exactly (a column profile of the reachable window, O(columns within the cap))
+//! wherever the bound cannot decide a contact, eq 11 or the minimum of `D`; a step's segment is
+//! searched exactly only when its end values leave the decision open. So an admissibility
+//! decision is never optimistic, and `D` is exact.
+//!
+//! **Cost.** O(samples × steps) bound evaluations plus the exact refinements; the per-cycle
+//! index is O(cells of the reachable window). After the first cycle on a map, a cycle allocates
+//! nothing: sample, trajectory and index buffers are reused, and the chosen trajectory is
+//! returned as a slice of the planner's own buffer.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{Point2, Pose2, wrap_angle};
+use crate::local::obstacles::{DynamicObstacle, ObstacleView, StaticIndex, StaticQuery};
+use crate::local::robot::{RobotLimits, RobotState, VelocityWindow, non_negative, positive};
+use crate::local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
+use crate::profile::Profile;
+
+/// The most velocity samples one cycle may evaluate.
+pub const MAX_SAMPLES: usize = 100_000;
+/// The most prediction steps a horizon may need.
+pub const MAX_STEPS: usize = 10_000;
+
+/// How the velocity window is sampled (see the module docs for the exact lattice).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Sampling {
+    /// Fixed resolutions (section 5.1: 0.01 m/s and 1°/s).
+    Resolution {
+        /// Linear velocity step (m/s, > 0).
+        v_res_m_s: f64,
+        /// Angular velocity step (rad/s, > 0).
+        omega_res_rad_s: f64,
+    },
+    /// Fixed counts per axis, edges included (section 5.2: 10 and 20).
+    Counts {
+        /// Linear velocity samples (>= 1).
+        v_samples: usize,
+        /// Angular velocity samples (>= 1).
+        omega_samples: usize,
+    },
+}
+
+/// How eq 11's braking constraint is read (DESIGN.md, "DWA").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Admissibility {
+    /// Paper: no contact along the whole trajectory, and eq 11 with `d` = the trajectory's
+    /// clearance from the robot's surface.
+    Literal,
+    /// safenav: eq 11 with `d` = arc length before the first contact (Fox, Burgard & Thrun 1997).
+    BrakingArc,
+}
+
+/// Evaluation weights (eqs 13 and 21).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Weights {
+    /// α, heading term H (paper: 0.3).
+    pub heading: f64,
+    /// β, velocity term S (paper: 0.1).
+    pub velocity: f64,
+    /// γ, obstacle term D (paper: 0.4).
+    pub obstacle: f64,
+    /// η, global path term G' (paper: 0.2); used only when a global cost is given.
+    pub global: f64,
+}
+
+impl Weights {
+    /// Section 5.1's initial weights: α 0.3, β 0.1, γ 0.4, η 0.2.
+    pub fn paper() -> Self {
+        Self {
+            heading: 0.3,
+            velocity: 0.1,
+            obstacle: 0.4,
+            global: 0.2,
+        }
+    }
+
+    /// Checks that every weight is finite and >= 0, naming the first bad one.
+    pub fn validate(&self) -> Result<(), LocalError> {
+        non_negative("weights.heading", self.heading)?;
+        non_negative("weights.velocity", self.velocity)?;
+        non_negative("weights.obstacle", self.obstacle)?;
+        non_negative("weights.global", self.global)
+    }
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// DWA parameters. Profile-dependent switches: `admissibility`, `predict_dynamic_obstacles`,
+/// `stop_at_goal` ([`DwaParams::with_profile`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DwaParams {
+    /// Velocity sampling.
+    pub sampling: Sampling,
+    /// Prediction time step `Δt` of eq 8 (s, > 0). Paper: 0.1.
+    pub dt_s: f64,
+    /// Prediction horizon (s, > 0), rounded up to whole steps. Paper: 3.0.
+    pub horizon_s: f64,
+    /// Control period (s, > 0): the time over which the dynamic window (eq 10) is reachable.
+    /// Paper simulation: 0.1 (= dt, the simulation step); ROS experiment: 0.2.
+    pub control_period_s: f64,
+    /// Weights used when a call does not pass its own.
+    pub weights: Weights,
+    /// `D_max` (m, > 0): the obstacle term saturates at this clearance. Default 1.0.
+    pub obstacle_cap_m: f64,
+    /// Eq 11's reading. Paper: [`Admissibility::Literal`]; safenav: [`Admissibility::BrakingArc`].
+    pub admissibility: Admissibility,
+    /// Move dynamic obstacles along their velocity while checking and scoring trajectories
+    /// (safenav); otherwise they stay where they are now (paper).
+    pub predict_dynamic_obstacles: bool,
+    /// Cap `|v| <= sqrt(2 v̇_b g)` when the caller passes the final goal distance `g`, so the robot
+    /// can stop on the goal (safenav); ignored otherwise (paper).
+    pub stop_at_goal: bool,
+}
+
+impl DwaParams {
+    /// Section 5.1: resolutions 0.01 m/s and 1°/s, dt 0.1 s, horizon 3 s, control period 0.1 s,
+    /// weights α 0.3 β 0.1 γ 0.4 η 0.2, `D_max` 1.0 m; switches of the default profile
+    /// (safenav; use [`DwaParams::with_profile`] for the paper's).
+    pub fn paper_simulation() -> Self {
+        Self {
+            sampling: Sampling::Resolution {
+                v_res_m_s: 0.01,
+                omega_res_rad_s: 1f64.to_radians(),
+            },
+            dt_s: 0.1,
+            horizon_s: 3.0,
+            control_period_s: 0.1,
+            weights: Weights::paper(),
+            obstacle_cap_m: 1.0,
+            admissibility: Admissibility::BrakingArc,
+            predict_dynamic_obstacles: true,
+            stop_at_goal: true,
+        }
+        .with_profile(Profile::default())
+    }
+
+    /// Section 5.2: 10 linear and 20 angular samples, control period 0.2 s. The paper gives no
+    /// prediction step or horizon for it: we keep section 5.1's dt 0.1 s and 3 s. Weights and
+    /// `D_max` as [`DwaParams::paper_simulation`]; switches of the default profile.
+    pub fn paper_ros_experiment() -> Self {
+        Self {
+            sampling: Sampling::Counts {
+                v_samples: 10,
+                omega_samples: 20,
+            },
+            control_period_s: 0.2,
+            ..Self::paper_simulation()
+        }
+    }
+
+    /// These parameters with every profile-dependent switch set for `profile`.
+    pub fn with_profile(mut self, profile: Profile) -> Self {
+        let safenav = profile == Profile::Safenav;
+        self.admissibility = if safenav {
+            Admissibility::BrakingArc
+        } else {
+            Admissibility::Literal
+        };
+        self.predict_dynamic_obstacles = safenav;
+        self.stop_at_goal = safenav;
+        self
+    }
+
+    /// Prediction steps: `ceil(horizon / dt)` (a relative 1e-9 of slack absorbs rounding).
+    pub fn steps(&self) -> usize {
+        let n = (self.horizon_s / self.dt_s * (1.0 - 1e-9)).ceil();
+        if n.is_finite() && n >= 1.0 {
+            n.min(usize::MAX as f64) as usize
+        } else {
+            1
+        }
+    }
+
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), LocalError> {
+        match self.sampling {
+            Sampling::Resolution {
+                v_res_m_s,
+                omega_res_rad_s,
+            } => {
+                positive("sampling.v_res_m_s", v_res_m_s)?;
+                positive("sampling.omega_res_rad_s", omega_res_rad_s)?;
+            }
+            Sampling::Counts {
+                v_samples,
+                omega_samples,
+            } => {
+                for (name, n) in [
+                    ("sampling.v_samples", v_samples),
+                    ("sampling.omega_samples", omega_samples),
+                ] {
+                    if n == 0 {
+                        return Err(LocalError::InvalidParameter {
+                            name,
+                            value: 0.0,
+                            reason: "must be >= 1",
+                        });
+                    }
+                }
+            }
+        }
+        positive("dt_s", self.dt_s)?;
+        positive("horizon_s", self.horizon_s)?;
+        positive("control_period_s", self.control_period_s)?;
+        positive("obstacle_cap_m", self.obstacle_cap_m)?;
+        self.weights.validate()?;
+        let steps = self.steps();
+        if steps > MAX_STEPS {
+            return Err(LocalError::TooManySteps {
+                steps,
+                max: MAX_STEPS,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for DwaParams {
+    fn default() -> Self {
+        Self::paper_simulation()
+    }
+}
+
+/// Normalisation method I (section 3.1, for "larger is better" terms): `x / Σx`, or 0 when
+/// `Σx = 0`.
+pub fn normalise_method_i(value: f64, sum: f64) -> f64 {
+    if sum > 0.0 { value / sum } else { 0.0 }
+}
+
+/// Normalisation method II (section 3.1, for "smaller is better" terms): `1 - x / Σx`, or 0 when
+/// `Σx = 0`.
+pub fn normalise_method_ii(value: f64, sum: f64) -> f64 {
+    if sum > 0.0 { 1.0 - value / sum } else { 0.0 }
+}
+
+/// The four evaluation terms of one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ScoreTerms {
+    /// Heading H (raw: rad in `[0, π]`).
+    pub heading: f64,
+    /// Velocity S (raw: `|v|`, m/s).
+    pub velocity: f64,
+    /// Obstacle D (raw: m in `[0, D_max]`).
+    pub obstacle: f64,
+    /// Global path G' (raw: the caller's `F(p_end)`; 0 without a global cost).
+    pub global: f64,
+}
+
+/// A sample's raw and normalised terms and its evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SampleScores {
+    /// The terms before normalisation.
+    pub raw: ScoreTerms,
+    /// The terms after normalisation across the admissible set (H, S, D method I, G' method II;
+    /// 0 for a term whose sum is 0, and for G' without a global cost).
+    pub normalised: ScoreTerms,
+    /// `α H + β S + γ D (+ η G')` of the normalised terms.
+    pub total: f64,
+}
+
+/// One evaluated velocity sample of the last cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SampleEvaluation {
+    /// Linear velocity (m/s).
+    pub v_m_s: f64,
+    /// Angular velocity (rad/s).
+    pub omega_rad_s: f64,
+    /// In `V_b` (eq 11-12, as the admissibility switch reads it).
+    pub admissible: bool,
+    /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
+    /// robot's disc touches an obstacle; with [`Admissibility::Literal`], on which the clearance
+    /// falls below `radius + eq 11's margin`. `None` when none does.
+    pub first_contact_step: Option<usize>,
+    /// Scores (raw terms for every sample; normalised terms and total for admissible ones, else
+    /// 0).
+    pub scores: SampleScores,
+}
+
+/// How a cycle ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum DwaOutcome {
+    /// The best admissible sample was chosen.
+    Selected,
+    /// No sample was admissible: stop (as far as the window allows) and turn toward the goal.
+    NoAdmissible,
+}
+
+/// The result of one DWA cycle. Borrows the planner's trajectory buffer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DwaDecision<'a> {
+    /// Commanded linear velocity (m/s), inside `V_m ∩ V_d`.
+    pub v_m_s: f64,
+    /// Commanded angular velocity (rad/s), inside `V_m ∩ V_d`.
+    pub omega_rad_s: f64,
+    /// Selected or fallback.
+    pub outcome: DwaOutcome,
+    /// Admissible samples.
+    pub admissible_count: usize,
+    /// Samples evaluated.
+    pub sample_count: usize,
+    /// The window that was sampled (`V_m ∩ V_d`, with the stop-at-goal cap when it applied).
+    pub window: VelocityWindow,
+    /// The predicted trajectory of the command: `steps + 1` poses from the current one.
+    pub trajectory: &'a [Pose2],
+    /// Scores of the chosen sample (`None` for [`DwaOutcome::NoAdmissible`]).
+    pub scores: Option<SampleScores>,
+}
+
+impl DwaDecision<'_> {
+    /// The command alone.
+    pub fn command(&self) -> LocalCommand {
+        LocalCommand {
+            v_m_s: self.v_m_s,
+            omega_rad_s: self.omega_rad_s,
+            fallback: self.outcome == DwaOutcome::NoAdmissible,
+        }
+    }
+}
+
+/// Per-trajectory scratch, sized `steps + 1`.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    dirs: Vec<(f64, f64)>,
+    points: Vec<Point2>,
+    lower: Vec<f64>,
+    exact: Vec<f64>,
+}
+
+/// Constants of one cycle's trajectory evaluation.
+#[derive(Debug, Clone, Copy)]
+struct EvalConfig {
+    radius: f64,
+    decel: f64,
+    angular_decel: f64,
+    obstacle_cap: f64,
+    admissibility: Admissibility,
+    predict_dynamic: bool,
+    dt: f64,
+    steps: usize,
+}
+
+impl EvalConfig {
+    /// Contact threshold on the centre path's clearance for `(v, ω)`.
+    fn threshold(&self, v: f64, w: f64) -> f64 {
+        match self.admissibility {
+            Admissibility::Literal => {
+                self.radius + (v * v / (2.0 * self.decel)).max(w * w / (2.0 * self.angular_decel))
+            }
+            Admissibility::BrakingArc => self.radius,
+        }
+    }
+}
+
+/// What the evaluation of one trajectory found.
+struct Evaluated {
+    admissible: bool,
+    first_contact_step: Option<usize>,
+    obstacle_m: f64,
+}
+
+/// The Dynamic Window Approach local planner (see the module docs of `dwa.rs`, reproduced on
+/// [`Dwa::command`]). Holds its buffers across cycles.
+#[derive(Debug, Clone)]
+pub struct Dwa {
+    limits: RobotLimits,
+    params: DwaParams,
+    steps: usize,
+    v_samples: Vec<f64>,
+    w_samples: Vec<f64>,
+    records: Vec<SampleEvaluation>,
+    scratch: Scratch,
+    index: StaticIndex,
+    trajectory: Vec<Pose2>,
+}
+
+impl Dwa {
+    /// A planner for a robot with `limits`, after validating both and sizing every buffer for
+    /// the worst-case window.
+    pub fn new(limits: RobotLimits, params: DwaParams) -> Result<Self, LocalError> {
+        limits.validate()?;
+        params.validate()?;
+        let steps = params.steps();
+        let (nv, nw) = max_axis_samples(&limits, &params);
+        let count = nv.saturating_mul(nw);
+        if count > MAX_SAMPLES {
+            return Err(LocalError::TooManySamples {
+                count,
+                max: MAX_SAMPLES,
+            });
+        }
+        Ok(Self {
+            limits,
+            params,
+            steps,
+            v_samples: Vec::with_capacity(nv),
+            w_samples: Vec::with_capacity(nw),
+            records: Vec::with_capacity(count),
+            scratch: Scratch {
+                dirs: vec![(1.0, 0.0); steps],
+                points: vec![Point2::default(); steps + 1],
+                lower: vec![0.0; steps + 1],
+                exact: vec![0.0; steps + 1],
+            },
+            index: StaticIndex::default(),
+            trajectory: Vec::with_capacity(steps + 1),
+        })
+    }
+
+    /// The robot's limits.
+    pub fn limits(&self) -> &RobotLimits {
+        &self.limits
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &DwaParams {
+        &self.params
+    }
+
+    /// Prediction steps per trajectory.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Every sample of the last cycle, `v` ascending within `ω` ascending.
+    pub fn last_samples(&self) -> &[SampleEvaluation] {
+        &self.records
+    }
+
+    /// The window one cycle samples: `V_m ∩ V_d` for `state` over one control period, with the
+    /// stop-at-goal cap when it is switched on and `final_goal_distance_m` is given.
+    pub fn window(&self, state: &RobotState, final_goal_distance_m: Option<f64>) -> VelocityWindow {
+        let mut w = self
+            .limits
+            .reachable_window(state, self.params.control_period_s);
+        if let (true, Some(g)) = (self.params.stop_at_goal, final_goal_distance_m) {
+            let cap = (2.0 * self.limits.linear_decel_m_s2 * g.max(0.0)).sqrt();
+            let lo = w.v_min_m_s.max(-cap);
+            let hi = w.v_max_m_s.min(cap);
+            if lo <= hi {
+                w.v_min_m_s = lo;
+                w.v_max_m_s = hi;
+            } else {
+                // Nothing under the cap is reachable: brake as hard as possible.
+                let v = if w.v_min_m_s > cap {
+                    w.v_min_m_s
+                } else {
+                    w.v_max_m_s
+                };
+                w.v_min_m_s = v;
+                w.v_max_m_s = v;
+            }
+        }
+        w
+    }
+
+    /// One DWA cycle (module docs of `dwa.rs`): the command for the next control period from
+    /// `state`, toward `local_goal`, among the obstacles of `view`, weighted by `weights`, with
+    /// the optional global term `global_cost` (`F(p)`, smaller is better, must be finite and
+    /// >= 0) and the distance to the final goal for the stop-at-goal cap.
+    ///
+    /// Errors: non-finite state, goal or distance, negative distance, invalid weights, or a global
+    /// cost that returns NaN, an infinity or a negative value.
+    pub fn command(
+        &mut self,
+        state: &RobotState,
+        local_goal: Point2,
+        view: &ObstacleView<'_>,
+        weights: Weights,
+        global_cost: Option<&dyn Fn(Point2) -> f64>,
+        final_goal_distance_m: Option<f64>,
+    ) -> Result<DwaDecision<'_>, LocalError> {
+        check_inputs(state, local_goal, final_goal_distance_m)?;
+        weights.validate()?;
+        let window = self.window(state, final_goal_distance_m);
+        let Dwa {
+            limits,
+            params,
+            steps,
+            v_samples,
+            w_samples,
+            records,
+            scratch,
+            index,
+            trajectory,
+        } = self;
+        let steps = *steps;
+        let (v_axis, w_axis) = axis_specs(params);
+        sample_axis(
+            window.v_min_m_s,
+            window.v_max_m_s,
+            state.v_m_s,
+            v_axis,
+            v_samples,
+        );
+        sample_axis(
+            window.omega_min_rad_s,
+            window.omega_max_rad_s,
+            state.omega_rad_s,
+            w_axis,
+            w_samples,
+        );
+        let cfg = EvalConfig {
+            radius: limits.radius_m,
+            decel: limits.linear_decel_m_s2,
+            angular_decel: limits.angular_accel_rad_s2,
+            obstacle_cap: params.obstacle_cap_m,
+            admissibility: params.admissibility,
+            predict_dynamic: params.predict_dynamic_obstacles,
+            dt: params.dt_s,
+            steps,
+        };
+
+        // The static index covers every cell an exact query of this cycle can reach.
+        let r = view.clearance_map().resolution_m();
+        let v_abs = window.v_min_m_s.abs().max(window.v_max_m_s.abs());
+        let w_abs = window
+            .omega_min_rad_s
+            .abs()
+            .max(window.omega_max_rad_s.abs());
+        let half = query_reach(&cfg, v_abs, w_abs) + r;
+        let lim_half = query_reach(
+            &cfg,
+            limits.min_speed_m_s.abs().max(limits.max_speed_m_s),
+            limits.max_angular_speed_rad_s,
+        ) + r;
+        let per_axis = |n: usize| {
+            ((2.0 * lim_half / r).ceil() as usize)
+                .saturating_add(3)
+                .min(n)
+        };
+        let (cw, ch) = (
+            per_axis(view.clearance_map().width()),
+            per_axis(view.clearance_map().height()),
+        );
+        index.reserve(cw.saturating_mul(ch), cw);
+        let p0 = state.pose.position();
+        let query = index.prepare(view, p0, half);
+        let dynamic = view.dynamic();
+
+        records.clear();
+        for &w in w_samples.iter() {
+            directions(state.pose.yaw, w, cfg.dt, &mut scratch.dirs[..steps]);
+            let yaw_end = state.pose.yaw + w * cfg.dt * steps as f64;
+            for &v in v_samples.iter() {
+                positions(p0, v, cfg.dt, &scratch.dirs[..steps], &mut scratch.points);
+                let e = evaluate(&query, dynamic, scratch, &cfg, v, w);
+                let end = scratch.points[steps];
+                let mut raw = ScoreTerms {
+                    heading: heading_score(end, yaw_end, local_goal),
+                    velocity: v.abs(),
+                    obstacle: e.obstacle_m,
+                    global: 0.0,
+                };
+                if e.admissible
+                    && let Some(f) = global_cost
+                {
+                    let g = f(end);
+                    if !(g.is_finite() && g >= 0.0) {
+                        return Err(LocalError::InvalidGlobalCost { at: end, value: g });
+                    }
+                    raw.global = g;
+                }
+                records.push(SampleEvaluation {
+                    v_m_s: v,
+                    omega_rad_s: w,
+                    admissible: e.admissible,
+                    first_contact_step: e.first_contact_step,
+                    scores: SampleScores {
+                        raw,
+                        ..SampleScores::default()
+                    },
+                });
+            }
+        }
+
+        // Normalise across the admissible set and choose.
+        let mut sums = ScoreTerms::default();
+        let mut admissible_count = 0;
+        for s in records.iter().filter(|s| s.admissible) {
+            admissible_count += 1;
+            sums.heading += s.scores.raw.heading;
+            sums.velocity += s.scores.raw.velocity;
+            sums.obstacle += s.scores.raw.obstacle;
+            sums.global += s.scores.raw.global;
+        }
+        let mut best: Option<usize> = None;
+        for i in 0..records.len() {
+            let s = &mut records[i];
+            if !s.admissible {
+                continue;
+            }
+            let raw = s.scores.raw;
+            let n = ScoreTerms {
+                heading: normalise_method_i(raw.heading, sums.heading),
+                velocity: normalise_method_i(raw.velocity, sums.velocity),
+                obstacle: normalise_method_i(raw.obstacle, sums.obstacle),
+                global: if global_cost.is_some() {
+                    normalise_method_ii(raw.global, sums.global)
+                } else {
+                    0.0
+                },
+            };
+            s.scores.normalised = n;
+            s.scores.total = weights.heading * n.heading
+                + weights.velocity * n.velocity
+                + weights.obstacle * n.obstacle
+                + weights.global * n.global;
+            if best.is_none_or(|b| better(&records[i], &records[b])) {
+                best = Some(i);
+            }
+        }
+
+        let (v, w, outcome, scores) = match best {
+            Some(i) => {
+                let s = records[i];
+                (s.v_m_s, s.omega_rad_s, DwaOutcome::Selected, Some(s.scores))
+            }
+            None => {
+                let (v, w) = fallback(state, local_goal, &window);
+                (v, w, DwaOutcome::NoAdmissible, None)
+            }
+        };
+        directions(state.pose.yaw, w, cfg.dt, &mut scratch.dirs[..steps]);
+        positions(p0, v, cfg.dt, &scratch.dirs[..steps], &mut scratch.points);
+        trajectory.clear();
+        let mut yaw = state.pose.yaw;
+        for (k, p) in scratch.points.iter().enumerate() {
+            trajectory.push(Pose2::new(p.x, p.y, wrap_angle(yaw)));
+            if k < steps {
+                yaw += w * cfg.dt;
+            }
+        }
+        Ok(DwaDecision {
+            v_m_s: v,
+            omega_rad_s: w,
+            outcome,
+            admissible_count,
+            sample_count: records.len(),
+            window,
+            trajectory: trajectory.as_slice(),
+            scores,
+        })
+    }
+}
+
+impl LocalPlanner for Dwa {
+    fn name(&self) -> &str {
+        "dwa"
+    }
+
+    fn command(&mut self, request: &LocalRequest<'_>) -> Result<LocalCommand, LocalError> {
+        let weights = request.weights.unwrap_or(self.params.weights);
+        Dwa::command(
+            self,
+            &request.state,
+            request.local_goal,
+            &request.view,
+            weights,
+            request.global_cost,
+            request.final_goal_distance_m,
+        )
+        .map(|d| d.command())
+    }
+}
+
+fn check_inputs(
+    state: &RobotState,
+    goal: Point2,
+    final_goal_distance_m: Option<f64>,
+) -> Result<(), LocalError> {
+    let finite = |name: &'static str, value: f64| {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(LocalError::InvalidInput {
+                name,
+                value,
+                reason: "must be finite",
+            })
+        }
+    };
+    finite("state.pose.x", state.pose.x)?;
+    finite("state.pose.y", state.pose.y)?;
+    finite("state.pose.yaw", state.pose.yaw)?;
+    finite("state.v_m_s", state.v_m_s)?;
+    finite("state.omega_rad_s", state.omega_rad_s)?;
+    finite("local_goal.x", goal.x)?;
+    finite("local_goal.y", goal.y)?;
+    if let Some(g) = final_goal_distance_m
+        && !(g.is_finite() && g >= 0.0)
+    {
+        return Err(LocalError::InvalidInput {
+            name: "final_goal_distance_m",
+            value: g,
+            reason: "must be finite and >= 0",
+        });
+    }
+    Ok(())
+}
+
+/// How far from the robot an exact query of a cycle can look: the farthest predicted position
+/// plus the largest cap of any query.
+fn query_reach(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
+    let reach = v_abs * cfg.dt * cfg.steps as f64;
+    let cap = (cfg.obstacle_cap + cfg.radius).max(cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt);
+    reach + cap
+}
+
+/// One axis of the sampling.
+#[derive(Debug, Clone, Copy)]
+enum AxisSpec {
+    Resolution(f64),
+    Count(usize),
+}
+
+fn axis_specs(params: &DwaParams) -> (AxisSpec, AxisSpec) {
+    match params.sampling {
+        Sampling::Resolution {
+            v_res_m_s,
+            omega_res_rad_s,
+        } => (
+            AxisSpec::Resolution(v_res_m_s),
+            AxisSpec::Resolution(omega_res_rad_s),
+        ),
+        Sampling::Counts {
+            v_samples,
+            omega_samples,
+        } => (AxisSpec::Count(v_samples), AxisSpec::Count(omega_samples)),
+    }
+}
+
+/// Worst-case samples per axis for any state inside the limits (buffers are sized for it).
+fn max_axis_samples(limits: &RobotLimits, params: &DwaParams) -> (usize, usize) {
+    let t = params.control_period_s;
+    let a = limits.linear_accel_m_s2.max(limits.linear_decel_m_s2);
+    let v_width = (limits.max_speed_m_s - limits.min_speed_m_s).min(2.0 * a * t);
+    let w_width = (2.0 * limits.max_angular_speed_rad_s).min(2.0 * limits.angular_accel_rad_s2 * t);
+    let by_res = |width: f64, res: f64| {
+        let n = (width / res).floor() + 3.0;
+        if n.is_finite() && n < usize::MAX as f64 {
+            n as usize
+        } else {
+            usize::MAX
+        }
+    };
+    match params.sampling {
+        Sampling::Resolution {
+            v_res_m_s,
+            omega_res_rad_s,
+        } => (by_res(v_width, v_res_m_s), by_res(w_width, omega_res_rad_s)),
+        Sampling::Counts {
+            v_samples,
+            omega_samples,
+        } => (v_samples, omega_samples),
+    }
+}
+
+/// Fills `out` with the samples of `[lo, hi]` (module docs, step 2), ascending.
+fn sample_axis(lo: f64, hi: f64, current: f64, spec: AxisSpec, out: &mut Vec<f64>) {
+    out.clear();
+    if hi <= lo {
+        out.push(lo);
+        return;
+    }
+    match spec {
+        AxisSpec::Count(n) => {
+            if n <= 1 {
+                out.push(current.clamp(lo, hi));
+            } else {
+                for i in 0..n {
+                    let x = if i + 1 == n {
+                        hi
+                    } else {
+                        lo + (hi - lo) * i as f64 / (n - 1) as f64
+                    };
+                    out.push(x);
+                }
+            }
+        }
+        AxisSpec::Resolution(res) => {
+            let eps = res * 1e-6;
+            // Room for the edges plus the lattice; never more than the buffer was sized for.
+            let room = out.capacity().max(2) - 2;
+            out.push(lo);
+            let k0 = ((lo - current) / res).ceil();
+            let k1 = ((hi - current) / res).floor();
+            let (base, first, count) = if k0.is_finite() && k1.is_finite() && k1 - k0 < room as f64
+            {
+                (current, k0, (k1 - k0 + 1.0).max(0.0) as usize)
+            } else {
+                // Degenerate (the current velocity far outside the window): lattice from lo.
+                (lo, 1.0, (((hi - lo) / res).floor() as usize).min(room))
+            };
+            for i in 0..count {
+                let x = base + (first + i as f64) * res;
+                let last = out.last().copied().unwrap_or(lo);
+                if x - last > eps && hi - x > eps {
+                    out.push(x);
+                }
+            }
+            out.push(hi);
+        }
+    }
+}
+
+/// Unit directions `(cos θ_k, sin θ_k)` of the steps, `θ_k = yaw + k ω dt`, by exact rotation.
+fn directions(yaw: f64, w: f64, dt: f64, dirs: &mut [(f64, f64)]) {
+    let (sw, cw) = (w * dt).sin_cos();
+    let (mut s, mut c) = yaw.sin_cos();
+    for d in dirs.iter_mut() {
+        *d = (c, s);
+        let c2 = c * cw - s * sw;
+        s = s * cw + c * sw;
+        c = c2;
+    }
+}
+
+/// Positions of eq 8 from `p0`: `p_{k+1} = p_k + v dt (cos θ_k, sin θ_k)`.
+fn positions(p0: Point2, v: f64, dt: f64, dirs: &[(f64, f64)], points: &mut [Point2]) {
+    let step = v * dt;
+    let mut p = p0;
+    points[0] = p;
+    for (d, out) in dirs.iter().zip(points[1..].iter_mut()) {
+        p = Point2::new(p.x + step * d.0, p.y + step * d.1);
+        *out = p;
+    }
+}
+
+/// Heading term `π - |wrap(φ - θ_end)|`; π when the end is on the goal.
+fn heading_score(end: Point2, yaw_end: f64, goal: Point2) -> f64 {
+    let (dx, dy) = (goal.x - end.x, goal.y - end.y);
+    if dx.hypot(dy) <= 1e-9 {
+        return std::f64::consts::PI;
+    }
+    std::f64::consts::PI - wrap_angle(dy.atan2(dx) - yaw_end).abs()
+}
+
+/// Deterministic order: larger total, then smaller |ω|, then larger v, then larger ω.
+fn better(a: &SampleEvaluation, b: &SampleEvaluation) -> bool {
+    if a.scores.total != b.scores.total {
+        return a.scores.total > b.scores.total;
+    }
+    let (wa, wb) = (a.omega_rad_s.abs(), b.omega_rad_s.abs());
+    if wa != wb {
+        return wa < wb;
+    }
+    if a.v_m_s != b.v_m_s {
+        return a.v_m_s > b.v_m_s;
+    }
+    a.omega_rad_s > b.omega_rad_s
+}
+
+/// No admissible sample: the window's speed nearest to 0, and its edge toward the goal.
+fn fallback(state: &RobotState, goal: Point2, window: &VelocityWindow) -> (f64, f64) {
+    let v = 0.0f64.clamp(window.v_min_m_s, window.v_max_m_s);
+    let (dx, dy) = (goal.x - state.pose.x, goal.y - state.pose.y);
+    let err = if dx.hypot(dy) <= 1e-9 {
+        0.0
+    } else {
+        wrap_angle(dy.atan2(dx) - state.pose.yaw)
+    };
+    let w = if err > 0.0 {
+        window.omega_max_rad_s
+    } else if err < 0.0 {
+        window.omega_min_rad_s
+    } else {
+        0.0f64.clamp(window.omega_min_rad_s, window.omega_max_rad_s)
+    };
+    (v, w)
+}
+
+/// Admissibility and obstacle term of the trajectory in `sc.points` for `(v, ω)`.
+fn evaluate(
+    q: &StaticQuery<'_>,
+    dynamic: &[DynamicObstacle],
+    sc: &mut Scratch,
+    cfg: &EvalConfig,
+    v: f64,
+    w: f64,
+) -> Evaluated {
+    let n = cfg.steps;
+    let len = v.abs() * cfg.dt;
+    let thr = cfg.threshold(v, w);
+    // Exact values are cached capped here: enough for D and for every contact decision.
+    let cap = (cfg.obstacle_cap + cfg.radius).max(thr + len);
+    let time = |k: usize| {
+        if cfg.predict_dynamic {
+            k as f64 * cfg.dt
+        } else {
+            0.0
+        }
+    };
+    let Scratch {
+        points,
+        lower,
+        exact,
+        ..
+    } = sc;
+    let points = &points[..=n];
+    let mut lb_min = f64::INFINITY;
+    let mut lb_arg = 0;
+    for (k, p) in points.iter().enumerate() {
+        let lb = q.lower_bound(*p);
+        lower[k] = lb;
+        exact[k] = -1.0;
+        if lb < lb_min {
+            lb_min = lb;
+            lb_arg = k;
+        }
+    }
+    let mut exact_at = |k: usize| {
+        if exact[k] < 0.0 {
+            exact[k] = q.exact(points[k], cap);
+        }
+        exact[k]
+    };
+
+    let mut contact = None;
+    for k in 0..n {
+        let (a, b) = (points[k], points[k + 1]);
+        let mut hit = false;
+        if lower[k].min(lower[k + 1]) - 0.5 * len < thr {
+            let (e0, e1) = (exact_at(k), exact_at(k + 1));
+            if e0 < thr || e1 < thr {
+                hit = true;
+            } else if 0.5 * (e0 + e1 - len) < thr {
+                hit = q.segment_exact(a, b, thr) < thr;
+            }
+        }
+        if !hit {
+            let (t0, t1) = (time(k), time(k + 1));
+            hit = dynamic
+                .iter()
+                .any(|o| o.distance_to_moving_point(a, t0, b, t1) < thr);
+        }
+        if hit {
+            contact = Some(k);
+            break;
+        }
+    }
+
+    match (cfg.admissibility, contact) {
+        (Admissibility::Literal, Some(_)) => Evaluated {
+            admissible: false,
+            first_contact_step: contact,
+            obstacle_m: 0.0,
+        },
+        (Admissibility::BrakingArc, Some(k)) => {
+            let d = k as f64 * len;
+            Evaluated {
+                admissible: v * v <= 2.0 * d * cfg.decel && w * w <= 2.0 * d * cfg.angular_decel,
+                first_contact_step: contact,
+                obstacle_m: 0.0,
+            }
+        }
+        (_, None) => {
+            let mut best = cfg.obstacle_cap + cfg.radius;
+            for (k, p) in points.iter().enumerate() {
+                let t = time(k);
+                for o in dynamic {
+                    best = best.min(o.distance_to_point(*p, t));
+                }
+            }
+            best = best.min(exact_at(lb_arg));
+            for k in 0..=n {
+                if lower[k] < best {
+                    best = best.min(exact_at(k));
+                }
+            }
+            Evaluated {
+                admissible: true,
+                first_contact_step: None,
+                obstacle_m: (best - cfg.radius).clamp(0.0, cfg.obstacle_cap),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clearance::ClearanceMap;
+    use crate::grid::OccupancyGrid;
+
+    #[test]
+    fn method_i_and_ii_by_hand() {
+        // Three samples 1, 2, 5: Σ = 8.
+        let xs = [1.0, 2.0, 5.0];
+        let sum: f64 = xs.iter().sum();
+        let i: Vec<f64> = xs.iter().map(|&x| normalise_method_i(x, sum)).collect();
+        let ii: Vec<f64> = xs.iter().map(|&x| normalise_method_ii(x, sum)).collect();
+        for (got, want) in i.iter().zip([0.125, 0.25, 0.625]) {
+            assert!((got - want).abs() < 1e-15);
+        }
+        for (got, want) in ii.iter().zip([0.875, 0.75, 0.375]) {
+            assert!((got - want).abs() < 1e-15);
+        }
+        // Two samples 3, 1: Σ = 4.
+        assert_eq!(normalise_method_i(3.0, 4.0), 0.75);
+        assert_eq!(normalise_method_ii(3.0, 4.0), 0.25);
+        // Σ = 0: the term contributes 0, not NaN.
+        assert_eq!(normalise_method_i(0.0, 0.0), 0.0);
+        assert_eq!(normalise_method_ii(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn resolution_sampling_includes_edges_and_current() {
+        let mut out = Vec::with_capacity(16);
+        sample_axis(0.48, 0.52, 0.5, AxisSpec::Resolution(0.01), &mut out);
+        assert_eq!(out.len(), 5);
+        for (got, want) in out.iter().zip([0.48, 0.49, 0.5, 0.51, 0.52]) {
+            assert!((got - want).abs() < 1e-12, "{out:?}");
+        }
+        assert!(out.contains(&0.5));
+        // Off-lattice edge: both edges and the lattice around the current value.
+        sample_axis(0.0, 0.033, 0.013, AxisSpec::Resolution(0.01), &mut out);
+        let want = [0.0, 0.003, 0.013, 0.023, 0.033];
+        assert_eq!(out.len(), want.len(), "{out:?}");
+        for (got, want) in out.iter().zip(want) {
+            assert!((got - want).abs() < 1e-12, "{out:?}");
+        }
+        sample_axis(0.0, 0.6, 0.3, AxisSpec::Count(4), &mut out);
+        assert_eq!(out.len(), 4);
+        for (got, want) in out.iter().zip([0.0, 0.2, 0.4, 0.6]) {
+            assert!((got - want).abs() < 1e-12, "{out:?}");
+        }
+        assert_eq!((out[0], out[3]), (0.0, 0.6));
+        sample_axis(0.2, 0.2, 0.3, AxisSpec::Count(4), &mut out);
+        assert_eq!(out, vec![0.2]);
+    }
+
+    #[test]
+    fn paper_cycle_has_55_samples() {
+        let g = OccupancyGrid::new(20, 20, 0.2, Point2::default()).unwrap();
+        let cl = ClearanceMap::new(&g);
+        let view = ObstacleView::new(&g, &cl, &[]).unwrap();
+        let mut dwa = Dwa::new(
+            RobotLimits::paper_simulation(),
+            DwaParams::paper_simulation(),
+        )
+        .unwrap();
+        let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.5, 0.0);
+        let d = dwa
+            .command(
+                &s,
+                Point2::new(3.0, 2.0),
+                &view,
+                Weights::paper(),
+                None,
+                None,
+            )
+            .unwrap();
+        assert_eq!(d.sample_count, 55);
+        assert_eq!(d.trajectory.len(), 31);
+        assert_eq!(d.outcome, DwaOutcome::Selected);
+    }
+}

@@ -1,0 +1,165 @@
+//! Local planning: the robot model and dynamic window (eqs 8-10), what the local planner knows
+//! about obstacles, the Dynamic Window Approach (eqs 11-16, 21) and the adaptive weight strategy
+//! (section 3.2, eqs 17-20).
+//!
+//! The seam is the small [`LocalPlanner`] trait: the fusion loop asks a local planner for one
+//! velocity command per control period. [`Dwa`] is the paper's planner; an APF planner can be
+//! added behind the same trait.
+
+use crate::geometry::Point2;
+
+pub(crate) mod adaptive;
+pub(crate) mod dwa;
+pub(crate) mod obstacles;
+pub(crate) mod robot;
+
+use dwa::Weights;
+use obstacles::ObstacleView;
+use robot::RobotState;
+
+/// Why a local planner (or one of its parameter sets) refused its input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LocalError {
+    /// A parameter is NaN, infinite, negative or zero where it must be positive, or too large.
+    #[error("parameter `{name}` = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// The field's name, e.g. `"linear_accel_m_s2"`.
+        name: &'static str,
+        /// The value supplied.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// A lower limit exceeds its upper limit.
+    #[error("`{min_name}` = {min} exceeds `{max_name}` = {max}")]
+    MinAboveMax {
+        /// Name of the lower limit.
+        min_name: &'static str,
+        /// Value of the lower limit.
+        min: f64,
+        /// Name of the upper limit.
+        max_name: &'static str,
+        /// Value of the upper limit.
+        max: f64,
+    },
+    /// A per-call input (state, goal, distance) is not finite or out of range.
+    #[error("input `{name}` = {value} is invalid: {reason}")]
+    InvalidInput {
+        /// The input's name, e.g. `"state.pose.x"`.
+        name: &'static str,
+        /// The value supplied.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// The caller's global cost function returned NaN, an infinity or a negative number.
+    #[error("global cost at ({}, {}) is {value}; it must be finite and >= 0", .at.x, .at.y)]
+    InvalidGlobalCost {
+        /// Where it was evaluated (end of a predicted trajectory, m).
+        at: Point2,
+        /// What it returned.
+        value: f64,
+    },
+    /// The sampling would produce more velocity samples than the planner accepts.
+    #[error("{count} velocity samples per cycle exceed the limit of {max}")]
+    TooManySamples {
+        /// Samples the parameters ask for (worst case).
+        count: usize,
+        /// The limit ([`dwa::MAX_SAMPLES`]).
+        max: usize,
+    },
+    /// The prediction horizon needs more steps than the planner accepts.
+    #[error("{steps} prediction steps exceed the limit of {max}")]
+    TooManySteps {
+        /// Steps the parameters ask for (`ceil(horizon / dt)`).
+        steps: usize,
+        /// The limit ([`dwa::MAX_STEPS`]).
+        max: usize,
+    },
+    /// The occupancy grid and the clearance map given together do not describe the same map.
+    #[error(
+        "grid ({grid_width} x {grid_height}, {grid_resolution_m} m) does not match the clearance \
+         map ({map_width} x {map_height}, {map_resolution_m} m)"
+    )]
+    MapMismatch {
+        /// Grid width in cells.
+        grid_width: usize,
+        /// Grid height in cells.
+        grid_height: usize,
+        /// Grid resolution (m).
+        grid_resolution_m: f64,
+        /// Clearance map width in cells.
+        map_width: usize,
+        /// Clearance map height in cells.
+        map_height: usize,
+        /// Clearance map resolution (m).
+        map_resolution_m: f64,
+    },
+    /// A dynamic obstacle has a non-finite or negative field.
+    #[error("dynamic obstacle #{index}: `{field}` = {value} is invalid: {reason}")]
+    InvalidObstacle {
+        /// Index in the slice given to the view.
+        index: usize,
+        /// The field, e.g. `"radius_m"`.
+        field: &'static str,
+        /// The value supplied.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+}
+
+/// One local planning query: everything a local planner may use for one control period.
+#[derive(Clone, Copy)]
+pub struct LocalRequest<'a> {
+    /// The robot's current pose and velocity.
+    pub state: RobotState,
+    /// The current local goal (a key turning node in the fusion), world metres.
+    pub local_goal: Point2,
+    /// The known obstacles: the map's clearance and the dynamic obstacles.
+    pub view: ObstacleView<'a>,
+    /// Evaluation weights for planners that weigh terms (the DWA's α, β, γ, η); `None` uses the
+    /// planner's configured weights. Planners without weighted terms ignore it.
+    pub weights: Option<Weights>,
+    /// The fusion's global path term `G' = F(p)` (eq 21), smaller is better; `None` leaves the
+    /// term out.
+    pub global_cost: Option<&'a dyn Fn(Point2) -> f64>,
+    /// Distance (m) from the robot to the final goal, for planners that cap their speed so they
+    /// can stop there; `None` disables the cap.
+    pub final_goal_distance_m: Option<f64>,
+}
+
+impl std::fmt::Debug for LocalRequest<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LocalRequest")
+            .field("state", &self.state)
+            .field("local_goal", &self.local_goal)
+            .field("view", &self.view)
+            .field("weights", &self.weights)
+            .field("global_cost", &self.global_cost.map(|_| "<fn>"))
+            .field("final_goal_distance_m", &self.final_goal_distance_m)
+            .finish()
+    }
+}
+
+/// A local planner's answer: the velocity command for the next control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalCommand {
+    /// Commanded linear velocity (m/s).
+    pub v_m_s: f64,
+    /// Commanded angular velocity (rad/s, counter-clockwise positive).
+    pub omega_rad_s: f64,
+    /// True when the planner found no admissible command and fell back to stopping and turning
+    /// toward the local goal.
+    pub fallback: bool,
+}
+
+/// A local planner: one velocity command per control period. Implementations keep their own
+/// buffers across calls.
+pub trait LocalPlanner {
+    /// A short name for reports (`"dwa"`).
+    fn name(&self) -> &str;
+
+    /// The command for the next control period.
+    fn command(&mut self, request: &LocalRequest<'_>) -> Result<LocalCommand, LocalError>;
+}

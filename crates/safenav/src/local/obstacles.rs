@@ -1,0 +1,756 @@
+//! What the local planner knows about obstacles: the map's static squares (through its
+//! [`ClearanceMap`]) and dynamic obstacles (axis-aligned squares like the paper's red cells, or
+//! discs) with a constant velocity.
+//!
+//! "Clearance" is always the Euclidean distance from a point to the nearest point of the nearest
+//! known obstacle surface (0 inside one); the outside of the map is an obstacle.
+//!
+//! Two query paths:
+//! - [`ObstacleView`]'s public methods are exact and allocation-free, for occasional use
+//!   (adaptive weights, tests, callers).
+//! - The DWA's hot path ([`StaticIndex`], crate-private) answers a conservative lower bound in a
+//!   few ns (`clearance(cell) - |p - centre|`, valid because clearance is 1-Lipschitz) and an
+//!   exact value in O(k) for the k columns within the queried cap, from a per-cycle column
+//!   profile of the window the robot can reach. The DWA asks for the exact value only where
+//!   the bound cannot decide, so its decisions are exact (see [`crate::Dwa`]).
+
+use serde::{Deserialize, Serialize};
+
+use crate::clearance::ClearanceMap;
+use crate::geometry::{Point2, Rect, point_segment_distance};
+use crate::grid::OccupancyGrid;
+use crate::local::LocalError;
+
+/// The shape of a dynamic obstacle, centred on its position.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ObstacleShape {
+    /// An axis-aligned square of side `2 * half_side_m` (m), like the paper's cell-sized red
+    /// squares (`half_side_m` = half the map resolution).
+    Square {
+        /// Half the side (m, >= 0).
+        half_side_m: f64,
+    },
+    /// A disc.
+    Disc {
+        /// Radius (m, >= 0).
+        radius_m: f64,
+    },
+}
+
+impl ObstacleShape {
+    /// Distance (m) from the shape centred at the origin to the point `p` (0 inside).
+    #[inline]
+    fn distance_to_point(self, p: Point2) -> f64 {
+        match self {
+            ObstacleShape::Square { half_side_m: h } => {
+                let dx = (p.x.abs() - h).max(0.0);
+                let dy = (p.y.abs() - h).max(0.0);
+                dx.hypot(dy)
+            }
+            ObstacleShape::Disc { radius_m } => (p.x.hypot(p.y) - radius_m).max(0.0),
+        }
+    }
+
+    /// Distance (m) from the shape centred at the origin to the closed segment `a`-`b`.
+    #[inline]
+    fn distance_to_segment(self, a: Point2, b: Point2) -> f64 {
+        match self {
+            ObstacleShape::Square { half_side_m: h } => Rect {
+                min: Point2::new(-h, -h),
+                max: Point2::new(h, h),
+            }
+            .distance_to_segment(a, b),
+            ObstacleShape::Disc { radius_m } => {
+                (point_segment_distance(Point2::default(), a, b) - radius_m).max(0.0)
+            }
+        }
+    }
+}
+
+/// An obstacle the map does not show, moving at a constant velocity.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DynamicObstacle {
+    /// Its shape, centred on `position`.
+    pub shape: ObstacleShape,
+    /// Centre now (t = 0), world metres.
+    pub position: Point2,
+    /// Velocity (m/s, world frame); zero for an unmapped static obstacle.
+    pub velocity_m_s: Point2,
+}
+
+impl DynamicObstacle {
+    /// Centre at time `t_s` (s from now) under constant velocity: `position + velocity * t`.
+    pub fn position_at(&self, t_s: f64) -> Point2 {
+        Point2::new(
+            self.position.x + self.velocity_m_s.x * t_s,
+            self.position.y + self.velocity_m_s.y * t_s,
+        )
+    }
+
+    /// Distance (m) from `p` to the obstacle's surface at time `t_s` (0 inside).
+    pub fn distance_to_point(&self, p: Point2, t_s: f64) -> f64 {
+        let c = self.position_at(t_s);
+        self.shape
+            .distance_to_point(Point2::new(p.x - c.x, p.y - c.y))
+    }
+
+    /// Smallest distance (m) between a point moving linearly from `a` (at `t0_s`) to `b` (at
+    /// `t1_s`) and the obstacle moving over the same interval: exact, since the relative motion
+    /// is a segment in the obstacle's frame.
+    pub fn distance_to_moving_point(&self, a: Point2, t0_s: f64, b: Point2, t1_s: f64) -> f64 {
+        let c0 = self.position_at(t0_s);
+        let c1 = self.position_at(t1_s);
+        self.shape.distance_to_segment(
+            Point2::new(a.x - c0.x, a.y - c0.y),
+            Point2::new(b.x - c1.x, b.y - c1.y),
+        )
+    }
+
+    fn check(&self, index: usize) -> Result<(), LocalError> {
+        let bad = |field: &'static str, value: f64, reason: &'static str| {
+            Err(LocalError::InvalidObstacle {
+                index,
+                field,
+                value,
+                reason,
+            })
+        };
+        for (field, value) in [
+            ("position.x", self.position.x),
+            ("position.y", self.position.y),
+            ("velocity_m_s.x", self.velocity_m_s.x),
+            ("velocity_m_s.y", self.velocity_m_s.y),
+        ] {
+            if !value.is_finite() {
+                return bad(field, value, "must be finite");
+            }
+        }
+        let (field, size) = match self.shape {
+            ObstacleShape::Square { half_side_m } => ("half_side_m", half_side_m),
+            ObstacleShape::Disc { radius_m } => ("radius_m", radius_m),
+        };
+        if !(size.is_finite() && size >= 0.0) {
+            return bad(field, size, "must be finite and >= 0");
+        }
+        Ok(())
+    }
+}
+
+/// What the local planner knows: the map's static obstacles (its clearance map and the map's
+/// origin) and the dynamic obstacles. Cheap to build (it borrows), validated once.
+///
+/// The map origin is needed to place cells in the world and [`ClearanceMap`] does not expose
+/// it, so a view is built from the grid ([`ObstacleView::new`]) or given the origin
+/// ([`ObstacleView::with_origin`]).
+#[derive(Debug, Clone, Copy)]
+pub struct ObstacleView<'a> {
+    clearance: &'a ClearanceMap,
+    origin: Point2,
+    dynamic: &'a [DynamicObstacle],
+}
+
+impl<'a> ObstacleView<'a> {
+    /// A view of `clearance` (computed from `grid`) and `dynamic`. Fails when the two maps do
+    /// not have the same size and resolution, or a dynamic obstacle has a NaN, infinite or
+    /// negative field.
+    pub fn new(
+        grid: &OccupancyGrid,
+        clearance: &'a ClearanceMap,
+        dynamic: &'a [DynamicObstacle],
+    ) -> Result<Self, LocalError> {
+        if grid.width() != clearance.width()
+            || grid.height() != clearance.height()
+            || grid.resolution_m() != clearance.resolution_m()
+        {
+            return Err(LocalError::MapMismatch {
+                grid_width: grid.width(),
+                grid_height: grid.height(),
+                grid_resolution_m: grid.resolution_m(),
+                map_width: clearance.width(),
+                map_height: clearance.height(),
+                map_resolution_m: clearance.resolution_m(),
+            });
+        }
+        Self::with_origin(clearance, grid.origin(), dynamic)
+    }
+
+    /// A view of `clearance`, whose lower-left corner is at `map_origin` (world m), and
+    /// `dynamic`.
+    pub fn with_origin(
+        clearance: &'a ClearanceMap,
+        map_origin: Point2,
+        dynamic: &'a [DynamicObstacle],
+    ) -> Result<Self, LocalError> {
+        for (name, value) in [
+            ("map_origin.x", map_origin.x),
+            ("map_origin.y", map_origin.y),
+        ] {
+            if !value.is_finite() {
+                return Err(LocalError::InvalidInput {
+                    name,
+                    value,
+                    reason: "must be finite",
+                });
+            }
+        }
+        for (i, o) in dynamic.iter().enumerate() {
+            o.check(i)?;
+        }
+        Ok(Self {
+            clearance,
+            origin: map_origin,
+            dynamic,
+        })
+    }
+
+    /// The static map's clearance.
+    pub fn clearance_map(&self) -> &'a ClearanceMap {
+        self.clearance
+    }
+
+    /// World position of the map's lower-left corner (m).
+    pub fn map_origin(&self) -> Point2 {
+        self.origin
+    }
+
+    /// The dynamic obstacles.
+    pub fn dynamic(&self) -> &'a [DynamicObstacle] {
+        self.dynamic
+    }
+
+    fn geometry(&self) -> MapGeometry<'a> {
+        MapGeometry::new(self.clearance, self.origin)
+    }
+
+    /// Exact distance (m) from `p` to the nearest static obstacle (occupied or unknown square,
+    /// or the map's outside); 0 inside one or for a non-finite `p`.
+    pub fn static_clearance_m(&self, p: Point2) -> f64 {
+        self.clearance.point_clearance_m(p)
+    }
+
+    /// A lower bound on [`Self::static_clearance_m`] in O(1): `clearance(cell) - |p - centre|`,
+    /// clamped at 0 (exact 0 inside a blocked cell or outside the map). It is below the exact
+    /// value by at most `2 |p - centre| <= √2 · resolution`.
+    pub fn static_clearance_lower_bound_m(&self, p: Point2) -> f64 {
+        self.geometry().lower_bound(p)
+    }
+
+    /// Distance (m) from `p` to the nearest dynamic obstacle's surface, each moved to
+    /// `position + velocity * t_s` (`t_s = 0`: where they are now); infinite without dynamic
+    /// obstacles, 0 for a non-finite `p` or `t_s`.
+    pub fn dynamic_clearance_m(&self, p: Point2, t_s: f64) -> f64 {
+        if !(p.is_finite() && t_s.is_finite()) {
+            return 0.0;
+        }
+        self.dynamic
+            .iter()
+            .map(|o| o.distance_to_point(p, t_s))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Exact clearance (m) of `p`: the smaller of [`Self::static_clearance_m`] and
+    /// [`Self::dynamic_clearance_m`] at time `t_s`.
+    pub fn clearance_m(&self, p: Point2, t_s: f64) -> f64 {
+        self.static_clearance_m(p)
+            .min(self.dynamic_clearance_m(p, t_s))
+    }
+
+    /// Exact distance (m) from the closed segment `a`-`b` to the nearest known obstacle (static
+    /// squares, the map's outside, dynamic obstacles where they are now), capped at `cap_m`:
+    /// the result is `min(exact, cap_m)`. Allocation-free (unlike
+    /// [`ClearanceMap::segment_clearance_m`], which it equals below the cap); the cost grows
+    /// with the segment's length and with `cap_m`. 0 for non-finite input.
+    pub fn segment_clearance_m(&self, a: Point2, b: Point2, cap_m: f64) -> f64 {
+        if !(a.is_finite() && b.is_finite()) || cap_m.is_nan() {
+            return 0.0;
+        }
+        let dynamic = self
+            .dynamic
+            .iter()
+            .map(|o| o.distance_to_moving_point(a, 0.0, b, 0.0))
+            .fold(f64::INFINITY, f64::min);
+        self.geometry().segment_exact(a, b, cap_m.min(dynamic))
+    }
+}
+
+/// Borrowed geometry of a clearance map: exact and bounding queries without a window.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MapGeometry<'a> {
+    map: &'a ClearanceMap,
+    values: &'a [f64],
+    blocked: &'a [bool],
+    origin: Point2,
+    r: f64,
+    inv_r: f64,
+    width: usize,
+    height: usize,
+    width_m: f64,
+    height_m: f64,
+}
+
+impl<'a> MapGeometry<'a> {
+    pub(crate) fn new(map: &'a ClearanceMap, origin: Point2) -> Self {
+        let r = map.resolution_m();
+        Self {
+            map,
+            values: map.values_m(),
+            blocked: map.blocked(),
+            origin,
+            r,
+            inv_r: 1.0 / r,
+            width: map.width(),
+            height: map.height(),
+            width_m: map.width() as f64 * r,
+            height_m: map.height() as f64 * r,
+        }
+    }
+
+    /// Cell of the map-relative point `(px, py)`, or `None` outside (or NaN).
+    #[inline]
+    fn cell(&self, px: f64, py: f64) -> Option<(usize, usize)> {
+        let fx = (px * self.inv_r).floor();
+        let fy = (py * self.inv_r).floor();
+        if fx >= 0.0 && fy >= 0.0 && fx < self.width as f64 && fy < self.height as f64 {
+            Some((fx as usize, fy as usize))
+        } else {
+            None
+        }
+    }
+
+    /// Distance from the map-relative point to the map's outside (0 outside).
+    #[inline]
+    fn boundary(&self, px: f64, py: f64) -> f64 {
+        px.min(self.width_m - px)
+            .min(py)
+            .min(self.height_m - py)
+            .max(0.0)
+    }
+
+    /// Conservative lower bound of the static clearance (see
+    /// [`ObstacleView::static_clearance_lower_bound_m`]).
+    #[inline]
+    pub(crate) fn lower_bound(&self, p: Point2) -> f64 {
+        let (px, py) = (p.x - self.origin.x, p.y - self.origin.y);
+        let Some((cx, cy)) = self.cell(px, py) else {
+            return 0.0;
+        };
+        let i = cy * self.width + cx;
+        let at = self.values.get(i).copied().unwrap_or(0.0);
+        let dx = px - (cx as f64 + 0.5) * self.r;
+        let dy = py - (cy as f64 + 0.5) * self.r;
+        (at - dx.hypot(dy)).max(0.0)
+    }
+
+    /// `min(exact static clearance of the segment a-b, cap)`, allocation-free: the segment is cut
+    /// into pieces no longer than a cell; a piece is searched (blocked squares in its box grown by
+    /// the current best) only when its Lipschitz lower bound can beat the best so far.
+    pub(crate) fn segment_exact(&self, a: Point2, b: Point2, cap: f64) -> f64 {
+        let (ax, ay) = (a.x - self.origin.x, a.y - self.origin.y);
+        let (bx, by) = (b.x - self.origin.x, b.y - self.origin.y);
+        if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
+            return 0.0;
+        }
+        // The map rectangle is convex: the distance to its outside is concave along the segment.
+        let mut best = cap.min(self.boundary(ax, ay)).min(self.boundary(bx, by));
+        if best.is_nan() || best <= 0.0 {
+            return 0.0;
+        }
+        let len = (bx - ax).hypot(by - ay);
+        let pieces = ((len * self.inv_r).ceil()).clamp(1.0, 1e9) as usize;
+        let at = |t: f64| (ax + (bx - ax) * t, ay + (by - ay) * t);
+        let piece = |i: usize| {
+            let (x0, y0) = at(i as f64 / pieces as f64);
+            let (x1, y1) = at((i + 1) as f64 / pieces as f64);
+            let (mx, my) = at((i as f64 + 0.5) / pieces as f64);
+            (Point2::new(x0, y0), Point2::new(x1, y1), self.cell(mx, my))
+        };
+        // Upper bounds first (cheap), so the searches below start with a small radius.
+        for i in 0..pieces {
+            let (p0, p1, cell) = piece(i);
+            let Some((x, y)) = cell else {
+                return 0.0;
+            };
+            let c = self.centre(x, y);
+            let v = self.values[y * self.width + x];
+            best = best.min(v + point_segment_distance(c, p0, p1));
+        }
+        for i in 0..pieces {
+            let (p0, p1, cell) = piece(i);
+            let Some((x, y)) = cell else {
+                return 0.0;
+            };
+            let c = self.centre(x, y);
+            let v = self.values[y * self.width + x];
+            if v - c.distance(p0).max(c.distance(p1)) >= best {
+                continue;
+            }
+            best = self.min_over_box(p0, p1, best);
+            if best <= 0.0 {
+                return 0.0;
+            }
+        }
+        best
+    }
+
+    /// Centre of cell `(x, y)`, map-relative.
+    #[inline]
+    fn centre(&self, x: usize, y: usize) -> Point2 {
+        Point2::new((x as f64 + 0.5) * self.r, (y as f64 + 0.5) * self.r)
+    }
+
+    /// `min(best, distance from the map-relative segment p0-p1 to every blocked square in its
+    /// bounding box grown by best)`.
+    fn min_over_box(&self, p0: Point2, p1: Point2, mut best: f64) -> f64 {
+        let lo = Point2::new(p0.x.min(p1.x), p0.y.min(p1.y));
+        let hi = Point2::new(p0.x.max(p1.x), p0.y.max(p1.y));
+        let clampi =
+            |v: f64, n: usize| (v * self.inv_r).floor().clamp(0.0, n as f64 - 1.0) as usize;
+        let x0 = clampi(lo.x - best, self.width);
+        let x1 = clampi(hi.x + best, self.width);
+        let y0 = clampi(lo.y - best, self.height);
+        let y1 = clampi(hi.y + best, self.height);
+        for y in y0..=y1 {
+            let row = &self.blocked[y * self.width..(y + 1) * self.width];
+            let sy0 = y as f64 * self.r;
+            // Vertical gap between this row and the segment's box: skip rows already too far.
+            let gy = (sy0 - hi.y).max(lo.y - (sy0 + self.r)).max(0.0);
+            if gy >= best {
+                continue;
+            }
+            for (x, _) in row
+                .iter()
+                .enumerate()
+                .take(x1 + 1)
+                .skip(x0)
+                .filter(|(_, b)| **b)
+            {
+                let sx0 = x as f64 * self.r;
+                let gx = (sx0 - hi.x).max(lo.x - (sx0 + self.r)).max(0.0);
+                if gx * gx + gy * gy >= best * best {
+                    continue;
+                }
+                let sq = Rect {
+                    min: Point2::new(sx0, sy0),
+                    max: Point2::new(sx0 + self.r, sy0 + self.r),
+                };
+                best = best.min(sq.distance_to_segment(p0, p1));
+            }
+        }
+        best
+    }
+}
+
+/// The DWA's reusable static-obstacle index: a column profile of the cells the robot can reach
+/// in one cycle. For each cell of the window it stores the top edge of the nearest blocked square
+/// at or below it in its column and the bottom edge of the nearest one at or above it, so the
+/// exact clearance of a point is a minimum over the columns within the queried cap, O(1) each.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StaticIndex {
+    /// Per window cell, row-major: (top edge of the nearest blocked square at or below,
+    /// bottom edge of the nearest at or above), map-relative metres; -inf / +inf for none in
+    /// the map (or the window's edge when the window does not reach the map's edge).
+    profile: Vec<[f64; 2]>,
+    last: Vec<usize>,
+}
+
+impl StaticIndex {
+    /// Reserves room for windows of up to `cells` cells (so later cycles do not allocate).
+    pub(crate) fn reserve(&mut self, cells: usize, columns: usize) {
+        self.profile
+            .reserve(cells.saturating_sub(self.profile.len()));
+        self.last.reserve(columns.saturating_sub(self.last.len()));
+    }
+
+    /// Builds the profile of the window of cells within `half_extent_m` (both axes) of
+    /// `centre`, clipped to the map, and returns the query object for this cycle.
+    pub(crate) fn prepare<'a>(
+        &'a mut self,
+        view: &ObstacleView<'a>,
+        centre: Point2,
+        half_extent_m: f64,
+    ) -> StaticQuery<'a> {
+        let g = view.geometry();
+        let cx = centre.x - g.origin.x;
+        let cy = centre.y - g.origin.y;
+        let span = |v: f64, n: usize| (v * g.inv_r).floor().clamp(0.0, n as f64 - 1.0) as usize;
+        let x0 = span(cx - half_extent_m, g.width);
+        let x1 = span(cx + half_extent_m, g.width);
+        let y0 = span(cy - half_extent_m, g.height);
+        let y1 = span(cy + half_extent_m, g.height);
+        let ww = x1 - x0 + 1;
+        let wh = y1 - y0 + 1;
+        self.profile.clear();
+        self.profile.resize(ww * wh, [0.0, 0.0]);
+        const NONE: usize = usize::MAX;
+        self.last.clear();
+        self.last.resize(ww, NONE);
+        let below_none = if y0 == 0 {
+            f64::NEG_INFINITY
+        } else {
+            y0 as f64 * g.r
+        };
+        for y in y0..=y1 {
+            let row = &g.blocked[y * g.width + x0..y * g.width + x1 + 1];
+            let out = &mut self.profile[(y - y0) * ww..(y - y0 + 1) * ww];
+            for ((b, last), o) in row.iter().zip(self.last.iter_mut()).zip(out.iter_mut()) {
+                if *b {
+                    *last = y;
+                }
+                o[0] = if *last == NONE {
+                    below_none
+                } else {
+                    (*last + 1) as f64 * g.r
+                };
+            }
+        }
+        self.last.fill(NONE);
+        let above_none = if y1 + 1 == g.height {
+            f64::INFINITY
+        } else {
+            (y1 + 1) as f64 * g.r
+        };
+        for y in (y0..=y1).rev() {
+            let row = &g.blocked[y * g.width + x0..y * g.width + x1 + 1];
+            let out = &mut self.profile[(y - y0) * ww..(y - y0 + 1) * ww];
+            for ((b, last), o) in row.iter().zip(self.last.iter_mut()).zip(out.iter_mut()) {
+                if *b {
+                    *last = y;
+                }
+                o[1] = if *last == NONE {
+                    above_none
+                } else {
+                    *last as f64 * g.r
+                };
+            }
+        }
+        StaticQuery {
+            g,
+            profile: &self.profile,
+            wx0: x0,
+            wx1: x1,
+            wy0: y0,
+            wy1: y1,
+            ww,
+        }
+    }
+}
+
+/// One cycle's static queries (see [`StaticIndex`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StaticQuery<'a> {
+    g: MapGeometry<'a>,
+    profile: &'a [[f64; 2]],
+    wx0: usize,
+    wx1: usize,
+    wy0: usize,
+    wy1: usize,
+    ww: usize,
+}
+
+impl StaticQuery<'_> {
+    /// Conservative lower bound (see [`ObstacleView::static_clearance_lower_bound_m`]).
+    #[inline]
+    pub(crate) fn lower_bound(&self, p: Point2) -> f64 {
+        self.g.lower_bound(p)
+    }
+
+    /// `min(exact static clearance of p, cap)`.
+    pub(crate) fn exact(&self, p: Point2, cap: f64) -> f64 {
+        let g = &self.g;
+        let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
+        let Some((cx, cy)) = g.cell(px, py) else {
+            return 0.0;
+        };
+        let i = cy * g.width + cx;
+        if g.blocked[i] {
+            return 0.0;
+        }
+        let mut best = cap.min(g.boundary(px, py));
+        let dx = px - (cx as f64 + 0.5) * g.r;
+        let dy = py - (cy as f64 + 0.5) * g.r;
+        let delta = dx.hypot(dy);
+        let at = g.values[i];
+        if at - delta >= best {
+            return best;
+        }
+        best = best.min(at + delta);
+        if cx < self.wx0 || cx > self.wx1 || cy < self.wy0 || cy > self.wy1 {
+            return g.map.point_clearance_m(p).min(cap);
+        }
+        let row = &self.profile[(cy - self.wy0) * self.ww..(cy - self.wy0 + 1) * self.ww];
+        let vertical = |x: usize| {
+            let [below_top, above_bottom] = row[x - self.wx0];
+            (py - below_top).min(above_bottom - py).max(0.0)
+        };
+        let v = vertical(cx);
+        let mut best2 = (best * best).min(v * v);
+        // Columns to the left, nearest first, until the horizontal gap alone exceeds the best.
+        let mut x = cx;
+        while x > 0 {
+            x -= 1;
+            let gx = px - (x + 1) as f64 * g.r;
+            let gx2 = gx * gx;
+            if gx2 >= best2 {
+                break;
+            }
+            if x < self.wx0 {
+                return g.map.point_clearance_m(p).min(cap);
+            }
+            let v = vertical(x);
+            best2 = best2.min(gx2 + v * v);
+        }
+        let mut x = cx;
+        while x + 1 < g.width {
+            x += 1;
+            let gx = x as f64 * g.r - px;
+            let gx2 = gx * gx;
+            if gx2 >= best2 {
+                break;
+            }
+            if x > self.wx1 {
+                return g.map.point_clearance_m(p).min(cap);
+            }
+            let v = vertical(x);
+            best2 = best2.min(gx2 + v * v);
+        }
+        let best = best2.sqrt();
+        // A column without a blocked square inside the window reports the window's edge as if it
+        // were one (conservative); if that edge is within reach, the window was too small.
+        if (self.wy0 > 0 && py - self.wy0 as f64 * g.r <= best)
+            || (self.wy1 + 1 < g.height && (self.wy1 + 1) as f64 * g.r - py <= best)
+        {
+            return g.map.point_clearance_m(p).min(cap);
+        }
+        best
+    }
+
+    /// `min(exact static clearance of the segment a-b, cap)`.
+    pub(crate) fn segment_exact(&self, a: Point2, b: Point2, cap: f64) -> f64 {
+        self.g.segment_exact(a, b, cap)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Cell, CellState};
+
+    fn grid() -> OccupancyGrid {
+        let mut g = OccupancyGrid::new(20, 20, 0.2, Point2::new(-1.0, 0.5)).unwrap();
+        for (x, y) in [(5, 5), (6, 5), (12, 14), (12, 13), (3, 17), (18, 2)] {
+            g.set(Cell::new(x, y), CellState::Occupied).unwrap();
+        }
+        g
+    }
+
+    #[test]
+    fn index_is_exact_against_the_clearance_map() {
+        let g = grid();
+        let cl = ClearanceMap::new(&g);
+        let view = ObstacleView::new(&g, &cl, &[]).unwrap();
+        let mut index = StaticIndex::default();
+        let q = index.prepare(&view, Point2::new(1.0, 2.5), 10.0);
+        let mut state = 12345u64;
+        let mut rnd = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % 100_000) as f64 / 100_000.0
+        };
+        for _ in 0..5000 {
+            let p = Point2::new(-1.2 + 4.4 * rnd(), 0.3 + 4.4 * rnd());
+            let exact = cl.point_clearance_m(p);
+            for cap in [0.05, 0.3, 1.0, 10.0] {
+                let got = q.exact(p, cap);
+                assert!(
+                    (got - exact.min(cap)).abs() < 1e-9,
+                    "{p:?} cap {cap}: {got} vs {exact}"
+                );
+            }
+            let lb = q.lower_bound(p);
+            assert!(lb <= exact + 1e-12 && exact - lb <= 0.2 * 2f64.sqrt() + 1e-9);
+            let b = Point2::new(p.x + 0.3 * (rnd() - 0.5), p.y + 0.3 * (rnd() - 0.5));
+            let seg = cl.segment_clearance_m(p, b);
+            for cap in [0.1, 10.0] {
+                let got = view.segment_clearance_m(p, b, cap);
+                assert!(
+                    (got - seg.min(cap)).abs() < 1e-9,
+                    "{p:?}-{b:?}: {got} vs {seg}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_small_window_stays_exact_through_its_fallback() {
+        let g = grid();
+        let cl = ClearanceMap::new(&g);
+        let view = ObstacleView::new(&g, &cl, &[]).unwrap();
+        let mut index = StaticIndex::default();
+        // A window far too small for the queries: the fallback keeps answers exact.
+        let q = index.prepare(&view, Point2::new(0.0, 1.5), 0.1);
+        for p in [
+            Point2::new(0.3, 1.6),
+            Point2::new(1.4, 3.0),
+            Point2::new(-0.5, 3.9),
+        ] {
+            let exact = cl.point_clearance_m(p);
+            assert!((q.exact(p, 10.0) - exact).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn dynamic_shapes_are_exact() {
+        let sq = DynamicObstacle {
+            shape: ObstacleShape::Square { half_side_m: 0.1 },
+            position: Point2::new(1.0, 1.0),
+            velocity_m_s: Point2::new(1.0, 0.0),
+        };
+        assert!((sq.distance_to_point(Point2::new(1.5, 1.0), 0.0) - 0.4).abs() < 1e-12);
+        assert!((sq.distance_to_point(Point2::new(1.5, 1.0), 0.3) - 0.1).abs() < 1e-12);
+        assert_eq!(sq.distance_to_point(Point2::new(1.5, 1.0), 0.5), 0.0);
+        let corner = sq.distance_to_point(Point2::new(1.4, 1.4), 0.0);
+        assert!((corner - 0.3 * 2f64.sqrt()).abs() < 1e-12);
+        let disc = DynamicObstacle {
+            shape: ObstacleShape::Disc { radius_m: 0.2 },
+            position: Point2::new(0.0, 0.0),
+            velocity_m_s: Point2::new(0.0, 1.0),
+        };
+        // The robot moves from (1, 0) to (1, 2) over [0, 2] s while the disc moves up with it:
+        // their relative position stays (1, 0).
+        let d =
+            disc.distance_to_moving_point(Point2::new(1.0, 0.0), 0.0, Point2::new(1.0, 2.0), 2.0);
+        assert!((d - 0.8).abs() < 1e-12);
+        // Head-on: relative segment passes through the disc.
+        let d =
+            disc.distance_to_moving_point(Point2::new(0.0, 2.0), 0.0, Point2::new(0.0, 0.0), 1.0);
+        assert_eq!(d, 0.0);
+    }
+
+    #[test]
+    fn view_rejects_bad_input() {
+        let g = grid();
+        let cl = ClearanceMap::new(&g);
+        let other = OccupancyGrid::new(10, 20, 0.2, Point2::default()).unwrap();
+        assert!(matches!(
+            ObstacleView::new(&other, &cl, &[]),
+            Err(LocalError::MapMismatch { .. })
+        ));
+        let bad = [DynamicObstacle {
+            shape: ObstacleShape::Disc { radius_m: -1.0 },
+            position: Point2::default(),
+            velocity_m_s: Point2::default(),
+        }];
+        assert!(matches!(
+            ObstacleView::new(&g, &cl, &bad),
+            Err(LocalError::InvalidObstacle {
+                index: 0,
+                field: "radius_m",
+                ..
+            })
+        ));
+        let view = ObstacleView::new(&g, &cl, &[]).unwrap();
+        assert_eq!(view.clearance_m(Point2::new(f64::NAN, 1.0), 0.0), 0.0);
+        assert_eq!(view.clearance_m(Point2::new(-5.0, 1.0), 0.0), 0.0);
+    }
+}
