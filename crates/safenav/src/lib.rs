@@ -30,7 +30,7 @@ mod clearance;
 mod geometry;
 mod global;
 mod grid;
-mod local;
+pub mod local;
 mod metrics;
 mod profile;
 

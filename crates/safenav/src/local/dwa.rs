@@ -52,7 +52,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Pose2, wrap_angle};
-use crate::local::obstacles::{DynamicObstacle, ObstacleView, StaticIndex, StaticQuery};
+use crate::local::obstacles::{DynamicObstacle, ObstacleView, StaticIndex, StaticQuery, fmin};
 use crate::local::robot::{RobotLimits, RobotState, VelocityWindow, non_negative, positive};
 use crate::local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
 use crate::profile::Profile;
@@ -366,6 +366,9 @@ impl DwaDecision<'_> {
 #[derive(Debug, Clone, Default)]
 struct Scratch {
     dirs: Vec<(f64, f64)>,
+    /// Time of each pose at which dynamic obstacles are placed: `k dt`, or 0 when they are not
+    /// predicted.
+    times: Vec<f64>,
     points: Vec<Point2>,
     lower: Vec<f64>,
     exact: Vec<f64>,
@@ -442,6 +445,7 @@ impl Dwa {
             records: Vec::with_capacity(count),
             scratch: Scratch {
                 dirs: vec![(1.0, 0.0); steps],
+                times: vec![0.0; steps + 1],
                 points: vec![Point2::default(); steps + 1],
                 lower: vec![0.0; steps + 1],
                 exact: vec![0.0; steps + 1],
@@ -581,14 +585,22 @@ impl Dwa {
         let p0 = state.pose.position();
         let query = index.prepare(view, p0, half);
         let dynamic = view.dynamic();
+        let start_clearance = query.exact(p0, cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt);
 
+        for (k, t) in scratch.times.iter_mut().enumerate() {
+            *t = if cfg.predict_dynamic {
+                k as f64 * cfg.dt
+            } else {
+                0.0
+            };
+        }
         records.clear();
         for &w in w_samples.iter() {
             directions(state.pose.yaw, w, cfg.dt, &mut scratch.dirs[..steps]);
             let yaw_end = state.pose.yaw + w * cfg.dt * steps as f64;
             for &v in v_samples.iter() {
                 positions(p0, v, cfg.dt, &scratch.dirs[..steps], &mut scratch.points);
-                let e = evaluate(&query, dynamic, scratch, &cfg, v, w);
+                let e = evaluate(&query, dynamic, scratch, &cfg, start_clearance, v, w);
                 let end = scratch.points[steps];
                 let mut raw = ScoreTerms {
                     heading: heading_score(end, yaw_end, local_goal),
@@ -877,7 +889,24 @@ fn heading_score(end: Point2, yaw_end: f64, goal: Point2) -> f64 {
     if dx.hypot(dy) <= 1e-9 {
         return std::f64::consts::PI;
     }
-    std::f64::consts::PI - wrap_angle(dy.atan2(dx) - yaw_end).abs()
+    std::f64::consts::PI - fast_wrap(dy.atan2(dx) - yaw_end).abs()
+}
+
+/// [`wrap_angle`] without `fmod` for the usual few turns; the same result up to rounding.
+#[inline]
+fn fast_wrap(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if a.abs() > 4.0 * TAU {
+        return wrap_angle(a);
+    }
+    let mut a = a;
+    while a > PI {
+        a -= TAU;
+    }
+    while a <= -PI {
+        a += TAU;
+    }
+    a
 }
 
 /// Deterministic order: larger total, then smaller |ω|, then larger v, then larger ω.
@@ -920,67 +949,77 @@ fn evaluate(
     dynamic: &[DynamicObstacle],
     sc: &mut Scratch,
     cfg: &EvalConfig,
+    start_clearance: f64,
     v: f64,
     w: f64,
 ) -> Evaluated {
     let n = cfg.steps;
     let len = v.abs() * cfg.dt;
     let thr = cfg.threshold(v, w);
-    // Exact values are cached capped here: enough for D and for every contact decision.
-    let cap = (cfg.obstacle_cap + cfg.radius).max(thr + len);
-    let time = |k: usize| {
-        if cfg.predict_dynamic {
-            k as f64 * cfg.dt
-        } else {
-            0.0
-        }
-    };
+    // Contact decisions need exact values only up to this cap (a cached value equal to it means
+    // "at least"); a small cap keeps the exact search short.
+    let cap = thr + len;
     let Scratch {
         points,
+        times,
         lower,
         exact,
         ..
     } = sc;
+    let time = |k: usize| times[k];
     let points = &points[..=n];
-    let mut lb_min = f64::INFINITY;
-    let mut lb_arg = 0;
-    for (k, p) in points.iter().enumerate() {
-        let lb = q.lower_bound(*p);
-        lower[k] = lb;
-        exact[k] = -1.0;
-        if lb < lb_min {
-            lb_min = lb;
-            lb_arg = k;
-        }
-    }
-    let mut exact_at = |k: usize| {
+    let exact_at = |k: usize, exact: &mut [f64]| {
         if exact[k] < 0.0 {
             exact[k] = q.exact(points[k], cap);
         }
         exact[k]
     };
-
+    // Bounds are computed as the scan advances, so an early contact costs little.
+    exact[..=n].fill(-1.0);
+    // Every trajectory starts at the robot: its clearance is computed once per cycle, capped
+    // at the largest cap of the cycle.
+    exact[0] = fmin(start_clearance, cap);
+    let seg_thr = thr + 0.5 * len;
+    let mut prev = q.weak_lower_bound(points[0]);
+    lower[0] = prev;
     let mut contact = None;
     for k in 0..n {
         let (a, b) = (points[k], points[k + 1]);
+        let lb = q.weak_lower_bound(b);
+        lower[k + 1] = lb;
         let mut hit = false;
-        if lower[k].min(lower[k + 1]) - 0.5 * len < thr {
-            let (e0, e1) = (exact_at(k), exact_at(k + 1));
-            if e0 < thr || e1 < thr {
+        if fmin(prev, lb) < seg_thr {
+            let e0 = exact_at(k, exact);
+            if e0 < thr {
                 hit = true;
-            } else if 0.5 * (e0 + e1 - len) < thr {
-                hit = q.segment_exact(a, b, thr) < thr;
+            } else {
+                let e1 = exact_at(k + 1, exact);
+                if e1 < thr {
+                    hit = true;
+                } else if 0.5 * (e0 + e1 - len) < thr {
+                    hit = q.segment_exact(a, b, thr) < thr;
+                }
             }
-        }
-        if !hit {
-            let (t0, t1) = (time(k), time(k + 1));
-            hit = dynamic
-                .iter()
-                .any(|o| o.distance_to_moving_point(a, t0, b, t1) < thr);
         }
         if hit {
             contact = Some(k);
             break;
+        }
+        prev = lb;
+    }
+    // Dynamic obstacles, one at a time, only on the steps before the contact found so far.
+    let mut limit = contact.unwrap_or(n);
+    for o in dynamic {
+        let reach2 = o.reach2(thr);
+        let mut ra = o.relative(points[0], time(0));
+        for k in 0..limit {
+            let rb = o.relative(points[k + 1], time(k + 1));
+            if o.relative_segment_closer(ra, rb, thr, reach2) {
+                contact = Some(k);
+                limit = k;
+                break;
+            }
+            ra = rb;
         }
     }
 
@@ -999,18 +1038,34 @@ fn evaluate(
             }
         }
         (_, None) => {
-            let mut best = cfg.obstacle_cap + cfg.radius;
-            for (k, p) in points.iter().enumerate() {
-                let t = time(k);
-                for o in dynamic {
-                    best = best.min(o.distance_to_point(*p, t));
+            let (mut lb_min, mut lb_arg) = (lower[0], 0);
+            for (k, &lb) in lower[..=n].iter().enumerate() {
+                if lb < lb_min {
+                    (lb_min, lb_arg) = (lb, k);
                 }
             }
-            best = best.min(exact_at(lb_arg));
-            for k in 0..=n {
-                if lower[k] < best {
-                    best = best.min(exact_at(k));
+            // Start from an upper bound of the minimum (the weakest point's bound plus the
+            // bound's slack), so the exact searches below stay short.
+            let mut best = (cfg.obstacle_cap + cfg.radius).min(lb_min + q.weak_bound_slack());
+            for o in dynamic {
+                for (k, p) in points.iter().enumerate() {
+                    best = o.relative_point_distance_min(o.relative(*p, time(k)), best);
                 }
+            }
+            // Exact values where the bound can beat the best so far, the likeliest first;
+            // queried with the best as cap (cheap early exit), cached values reused.
+            let refine = |k: usize, best: f64| {
+                if exact[k] >= 0.0 && (exact[k] < cap || cap >= best) {
+                    fmin(best, exact[k])
+                } else if lower[k] < best {
+                    fmin(best, q.exact(points[k], best))
+                } else {
+                    best
+                }
+            };
+            best = refine(lb_arg, best);
+            for k in 0..=n {
+                best = refine(k, best);
             }
             Evaluated {
                 admissible: true,

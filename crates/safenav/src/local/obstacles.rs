@@ -45,9 +45,18 @@ impl ObstacleShape {
             ObstacleShape::Square { half_side_m: h } => {
                 let dx = (p.x.abs() - h).max(0.0);
                 let dy = (p.y.abs() - h).max(0.0);
-                dx.hypot(dy)
+                norm(dx, dy)
             }
-            ObstacleShape::Disc { radius_m } => (p.x.hypot(p.y) - radius_m).max(0.0),
+            ObstacleShape::Disc { radius_m } => (norm(p.x, p.y) - radius_m).max(0.0),
+        }
+    }
+
+    /// Radius of the smallest disc centred at the origin that contains the shape (m).
+    #[inline]
+    fn circumradius(self) -> f64 {
+        match self {
+            ObstacleShape::Square { half_side_m } => half_side_m * std::f64::consts::SQRT_2,
+            ObstacleShape::Disc { radius_m } => radius_m,
         }
     }
 
@@ -55,14 +64,8 @@ impl ObstacleShape {
     #[inline]
     fn distance_to_segment(self, a: Point2, b: Point2) -> f64 {
         match self {
-            ObstacleShape::Square { half_side_m: h } => Rect {
-                min: Point2::new(-h, -h),
-                max: Point2::new(h, h),
-            }
-            .distance_to_segment(a, b),
-            ObstacleShape::Disc { radius_m } => {
-                (point_segment_distance(Point2::default(), a, b) - radius_m).max(0.0)
-            }
+            ObstacleShape::Square { half_side_m: h } => square_segment_distance(h, a, b),
+            ObstacleShape::Disc { radius_m } => (origin_segment_distance(a, b) - radius_m).max(0.0),
         }
     }
 }
@@ -104,6 +107,50 @@ impl DynamicObstacle {
             Point2::new(a.x - c0.x, a.y - c0.y),
             Point2::new(b.x - c1.x, b.y - c1.y),
         )
+    }
+
+    /// `p - position_at(t_s)`: `p` in the obstacle's frame.
+    #[inline]
+    pub(crate) fn relative(&self, p: Point2, t_s: f64) -> Point2 {
+        let c = self.position_at(t_s);
+        Point2::new(p.x - c.x, p.y - c.y)
+    }
+
+    /// `(circumradius + threshold)²`: the squared reach of [`Self::relative_segment_closer`].
+    #[inline]
+    pub(crate) fn reach2(&self, threshold_m: f64) -> f64 {
+        let reach = self.shape.circumradius() + threshold_m;
+        reach * reach
+    }
+
+    /// True when the relative segment `ra`-`rb` (see [`Self::relative`]) comes closer than
+    /// `threshold_m` to the obstacle (exact; a bounding-box test against `reach2 =
+    /// self.reach2(threshold_m)` rejects far segments first).
+    #[inline]
+    pub(crate) fn relative_segment_closer(
+        &self,
+        ra: Point2,
+        rb: Point2,
+        threshold_m: f64,
+        reach2: f64,
+    ) -> bool {
+        let gx = fmax(fmax(fmin(ra.x, rb.x), -fmax(ra.x, rb.x)), 0.0);
+        let gy = fmax(fmax(fmin(ra.y, rb.y), -fmax(ra.y, rb.y)), 0.0);
+        if gx * gx + gy * gy >= reach2 {
+            return false;
+        }
+        self.shape.distance_to_segment(ra, rb) < threshold_m
+    }
+
+    /// `min(best, distance from the relative point rel to the obstacle)`, skipping the exact
+    /// distance when the circumscribed disc is already farther than `best`.
+    #[inline]
+    pub(crate) fn relative_point_distance_min(&self, rel: Point2, best: f64) -> f64 {
+        let reach = self.shape.circumradius() + best;
+        if rel.x * rel.x + rel.y * rel.y >= reach * reach {
+            return best;
+        }
+        fmin(best, self.shape.distance_to_point(rel))
     }
 
     fn check(&self, index: usize) -> Result<(), LocalError> {
@@ -273,6 +320,60 @@ impl<'a> ObstacleView<'a> {
     }
 }
 
+/// `min` without NaN handling (one instruction; the hot path never sees NaN).
+#[inline(always)]
+pub(crate) fn fmin(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
+}
+
+/// `max` without NaN handling (one instruction; the hot path never sees NaN).
+#[inline(always)]
+pub(crate) fn fmax(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
+/// `sqrt(x² + y²)` without `hypot`'s overflow care (slow in libm; our values are small).
+#[inline]
+fn norm(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
+}
+
+/// Distance from the origin to the closed segment `a`-`b`.
+#[inline]
+fn origin_segment_distance(a: Point2, b: Point2) -> f64 {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (-(a.x * dx + a.y * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    norm(a.x + t * dx, a.y + t * dy)
+}
+
+/// Distance from the square `[-h, h]²` to the closed segment `a`-`b` (0 when they meet).
+fn square_segment_distance(h: f64, a: Point2, b: Point2) -> f64 {
+    let sq = Rect {
+        min: Point2::new(-h, -h),
+        max: Point2::new(h, h),
+    };
+    if sq.intersects_segment(a, b) {
+        return 0.0;
+    }
+    // Disjoint convex sets: the minimum is between an endpoint and the square or between a
+    // corner and the segment.
+    let point = |p: Point2| norm((p.x.abs() - h).max(0.0), (p.y.abs() - h).max(0.0));
+    let mut best = point(a).min(point(b));
+    for (cx, cy) in [(-h, -h), (h, -h), (h, h), (-h, h)] {
+        let d = origin_segment_distance(
+            Point2::new(a.x - cx, a.y - cy),
+            Point2::new(b.x - cx, b.y - cy),
+        );
+        best = best.min(d);
+    }
+    best
+}
+
 /// Borrowed geometry of a clearance map: exact and bounding queries without a window.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct MapGeometry<'a> {
@@ -308,10 +409,15 @@ impl<'a> MapGeometry<'a> {
     /// Cell of the map-relative point `(px, py)`, or `None` outside (or NaN).
     #[inline]
     fn cell(&self, px: f64, py: f64) -> Option<(usize, usize)> {
-        let fx = (px * self.inv_r).floor();
-        let fy = (py * self.inv_r).floor();
-        if fx >= 0.0 && fy >= 0.0 && fx < self.width as f64 && fy < self.height as f64 {
-            Some((fx as usize, fy as usize))
+        // Truncation is floor here (both non-negative); the first test also rejects NaN.
+        if !(px >= 0.0 && py >= 0.0) {
+            return None;
+        }
+        let fx = px * self.inv_r;
+        let fy = py * self.inv_r;
+        if fx < self.width as f64 && fy < self.height as f64 {
+            // Through i64: a signed conversion is one instruction, an unsigned one is not.
+            Some((fx as i64 as usize, fy as i64 as usize))
         } else {
             None
         }
@@ -320,10 +426,10 @@ impl<'a> MapGeometry<'a> {
     /// Distance from the map-relative point to the map's outside (0 outside).
     #[inline]
     fn boundary(&self, px: f64, py: f64) -> f64 {
-        px.min(self.width_m - px)
-            .min(py)
-            .min(self.height_m - py)
-            .max(0.0)
+        fmax(
+            fmin(fmin(px, self.width_m - px), fmin(py, self.height_m - py)),
+            0.0,
+        )
     }
 
     /// Conservative lower bound of the static clearance (see
@@ -338,7 +444,7 @@ impl<'a> MapGeometry<'a> {
         let at = self.values.get(i).copied().unwrap_or(0.0);
         let dx = px - (cx as f64 + 0.5) * self.r;
         let dy = py - (cy as f64 + 0.5) * self.r;
-        (at - dx.hypot(dy)).max(0.0)
+        (at - norm(dx, dy)).max(0.0)
     }
 
     /// `min(exact static clearance of the segment a-b, cap)`, allocation-free: the segment is cut
@@ -525,6 +631,7 @@ impl StaticIndex {
         }
         StaticQuery {
             g,
+            half_diagonal: g.r * std::f64::consts::FRAC_1_SQRT_2,
             profile: &self.profile,
             wx0: x0,
             wx1: x1,
@@ -539,6 +646,7 @@ impl StaticIndex {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct StaticQuery<'a> {
     g: MapGeometry<'a>,
+    half_diagonal: f64,
     profile: &'a [[f64; 2]],
     wx0: usize,
     wx1: usize,
@@ -548,10 +656,24 @@ pub(crate) struct StaticQuery<'a> {
 }
 
 impl StaticQuery<'_> {
-    /// Conservative lower bound (see [`ObstacleView::static_clearance_lower_bound_m`]).
+    /// A weaker lower bound without a square root: `clearance(cell) - √2·r/2` (every point of a
+    /// cell is within `√2·r/2` of its centre), clamped at 0; exact 0 outside the map.
     #[inline]
-    pub(crate) fn lower_bound(&self, p: Point2) -> f64 {
-        self.g.lower_bound(p)
+    pub(crate) fn weak_lower_bound(&self, p: Point2) -> f64 {
+        let g = &self.g;
+        let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
+        let Some((cx, cy)) = g.cell(px, py) else {
+            return 0.0;
+        };
+        let at = g.values.get(cy * g.width + cx).copied().unwrap_or(0.0);
+        fmax(at - self.half_diagonal, 0.0)
+    }
+
+    /// What [`Self::weak_lower_bound`] may be below the exact value (m): `lb + 2 · this` is an
+    /// upper bound of the exact clearance.
+    #[inline]
+    pub(crate) fn weak_bound_slack(&self) -> f64 {
+        2.0 * self.half_diagonal
     }
 
     /// `min(exact static clearance of p, cap)`.
@@ -565,25 +687,25 @@ impl StaticQuery<'_> {
         if g.blocked[i] {
             return 0.0;
         }
-        let mut best = cap.min(g.boundary(px, py));
+        let mut best = fmin(cap, g.boundary(px, py));
         let dx = px - (cx as f64 + 0.5) * g.r;
         let dy = py - (cy as f64 + 0.5) * g.r;
-        let delta = dx.hypot(dy);
+        let delta = norm(dx, dy);
         let at = g.values[i];
         if at - delta >= best {
             return best;
         }
-        best = best.min(at + delta);
+        best = fmin(best, at + delta);
         if cx < self.wx0 || cx > self.wx1 || cy < self.wy0 || cy > self.wy1 {
             return g.map.point_clearance_m(p).min(cap);
         }
         let row = &self.profile[(cy - self.wy0) * self.ww..(cy - self.wy0 + 1) * self.ww];
         let vertical = |x: usize| {
             let [below_top, above_bottom] = row[x - self.wx0];
-            (py - below_top).min(above_bottom - py).max(0.0)
+            fmax(fmin(py - below_top, above_bottom - py), 0.0)
         };
         let v = vertical(cx);
-        let mut best2 = (best * best).min(v * v);
+        let mut best2 = fmin(best * best, v * v);
         // Columns to the left, nearest first, until the horizontal gap alone exceeds the best.
         let mut x = cx;
         while x > 0 {
@@ -597,7 +719,7 @@ impl StaticQuery<'_> {
                 return g.map.point_clearance_m(p).min(cap);
             }
             let v = vertical(x);
-            best2 = best2.min(gx2 + v * v);
+            best2 = fmin(best2, gx2 + v * v);
         }
         let mut x = cx;
         while x + 1 < g.width {
@@ -611,7 +733,7 @@ impl StaticQuery<'_> {
                 return g.map.point_clearance_m(p).min(cap);
             }
             let v = vertical(x);
-            best2 = best2.min(gx2 + v * v);
+            best2 = fmin(best2, gx2 + v * v);
         }
         let best = best2.sqrt();
         // A column without a blocked square inside the window reports the window's edge as if it
