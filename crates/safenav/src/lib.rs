@@ -30,7 +30,7 @@ mod clearance;
 mod geometry;
 mod global;
 mod grid;
-pub mod local;
+mod local;
 mod metrics;
 mod profile;
 

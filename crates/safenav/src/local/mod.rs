@@ -10,7 +10,7 @@ use crate::geometry::Point2;
 
 pub(crate) mod adaptive;
 pub(crate) mod dwa;
-pub mod obstacles;
+pub(crate) mod obstacles;
 pub(crate) mod robot;
 
 use dwa::Weights;
