@@ -789,8 +789,12 @@ mod tests {
                     "{p:?} cap {cap}: {got} vs {exact}"
                 );
             }
-            let lb = q.lower_bound(p);
-            assert!(lb <= exact + 1e-12 && exact - lb <= 0.2 * 2f64.sqrt() + 1e-9);
+            for lb in [
+                view.static_clearance_lower_bound_m(p),
+                q.weak_lower_bound(p),
+            ] {
+                assert!(lb <= exact + 1e-12 && exact - lb <= 0.2 * 2f64.sqrt() + 1e-9);
+            }
             let b = Point2::new(p.x + 0.3 * (rnd() - 0.5), p.y + 0.3 * (rnd() - 0.5));
             let seg = cl.segment_clearance_m(p, b);
             for cap in [0.1, 10.0] {
