@@ -27,8 +27,9 @@ pub struct RobotLimits {
     pub linear_decel_m_s2: f64,
     /// Angular acceleration and deceleration `ω̇_a = ω̇_b` (rad/s², > 0). Paper simulation: 50°/s².
     pub angular_accel_rad_s2: f64,
-    /// Radius of the robot's disc footprint (m, >= 0). The paper scenarios use 0.05 m (DESIGN.md,
-    /// "Safety distance matrix": the paper's robot is a point protected by L).
+    /// Radius of the robot's disc footprint (m, > 0). The paper scenarios use 0.05 m (DESIGN.md,
+    /// "Safety distance matrix": the paper's robot is a point protected by L). Zero is refused:
+    /// contact is "clearance < radius", which a point would never meet even inside an obstacle.
     pub radius_m: f64,
 }
 
@@ -66,7 +67,7 @@ impl RobotLimits {
     }
 
     /// Checks every field, naming the first bad one: NaN or infinite values, negative speeds,
-    /// non-positive accelerations, a negative radius, `min_speed_m_s > max_speed_m_s`.
+    /// non-positive accelerations or radius, `min_speed_m_s > max_speed_m_s`.
     pub fn validate(&self) -> Result<(), LocalError> {
         finite("min_speed_m_s", self.min_speed_m_s)?;
         non_negative("max_speed_m_s", self.max_speed_m_s)?;
@@ -74,7 +75,7 @@ impl RobotLimits {
         positive("linear_accel_m_s2", self.linear_accel_m_s2)?;
         positive("linear_decel_m_s2", self.linear_decel_m_s2)?;
         positive("angular_accel_rad_s2", self.angular_accel_rad_s2)?;
-        non_negative("radius_m", self.radius_m)?;
+        positive("radius_m", self.radius_m)?;
         if self.min_speed_m_s > self.max_speed_m_s {
             return Err(LocalError::MinAboveMax {
                 min_name: "min_speed_m_s",
