@@ -224,12 +224,10 @@ proptest! {
         let dyn_window = case.limits.dynamic_window(s.state.v_m_s, s.state.omega_rad_s,
             case.params.control_period_s);
         prop_assert!(dyn_window.contains(v, w, 1e-9));
-        if let Some(g) = case.final_goal {
-            if case.params.stop_at_goal {
-                let cap = (2.0 * case.limits.linear_decel_m_s2 * g).sqrt();
-                // Capped unless braking cannot get under the cap within one period.
-                prop_assert!(v.abs() <= cap + 1e-9 || v == window.v_min_m_s || v == window.v_max_m_s);
-            }
+        if let (Some(g), true) = (case.final_goal, case.params.stop_at_goal) {
+            let cap = (2.0 * case.limits.linear_decel_m_s2 * g).sqrt();
+            // Capped unless braking cannot get under the cap within one period.
+            prop_assert!(v.abs() <= cap + 1e-9 || v == window.v_min_m_s || v == window.v_max_m_s);
         }
 
         // Eq 8, step by step.

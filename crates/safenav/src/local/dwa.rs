@@ -1286,7 +1286,7 @@ mod tests {
             )
             .unwrap();
         assert!((d.omega_rad_s + 5f64.to_radians()).abs() < 1e-12);
-        assert_eq!(d.command().fallback, true);
+        assert!(d.command().fallback);
     }
 
     #[test]
