@@ -52,7 +52,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Pose2, wrap_angle};
-use crate::local::obstacles::{DynamicObstacle, ObstacleView, StaticIndex, StaticQuery, fmin};
+use crate::local::obstacles::{
+    DynamicObstacle, ObstacleView, StaticIndex, StaticQuery, fmax, fmin, norm,
+};
 use crate::local::robot::{RobotLimits, RobotState, VelocityWindow, non_negative, positive};
 use crate::local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
 use crate::profile::Profile;
@@ -365,12 +367,12 @@ impl DwaDecision<'_> {
 /// Per-trajectory scratch, sized `steps + 1`.
 #[derive(Debug, Clone, Default)]
 struct Scratch {
-    dirs: Vec<(f64, f64)>,
+    /// Per ω: the unit path `U_k = Σ_{j<k} (cos θ_j, sin θ_j)`, so that the pose k of a sample
+    /// is `p0 + v dt U_k` (eq 8 summed).
+    unit: Vec<Point2>,
     /// Time of each pose at which dynamic obstacles are placed: `k dt`, or 0 when they are not
     /// predicted.
     times: Vec<f64>,
-    points: Vec<Point2>,
-    lower: Vec<f64>,
     exact: Vec<f64>,
 }
 
@@ -444,10 +446,8 @@ impl Dwa {
             w_samples: Vec::with_capacity(nw),
             records: Vec::with_capacity(count),
             scratch: Scratch {
-                dirs: vec![(1.0, 0.0); steps],
+                unit: vec![Point2::default(); steps + 1],
                 times: vec![0.0; steps + 1],
-                points: vec![Point2::default(); steps + 1],
-                lower: vec![0.0; steps + 1],
                 exact: vec![0.0; steps + 1],
             },
             index: StaticIndex::default(),
@@ -585,7 +585,10 @@ impl Dwa {
         let p0 = state.pose.position();
         let query = index.prepare(view, p0, half);
         let dynamic = view.dynamic();
-        let start_clearance = query.exact(p0, cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt);
+        let start_clearance = query.exact(
+            p0,
+            (cfg.obstacle_cap + cfg.radius).max(cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt),
+        );
 
         for (k, t) in scratch.times.iter_mut().enumerate() {
             *t = if cfg.predict_dynamic {
@@ -596,12 +599,11 @@ impl Dwa {
         }
         records.clear();
         for &w in w_samples.iter() {
-            directions(state.pose.yaw, w, cfg.dt, &mut scratch.dirs[..steps]);
+            unit_path(state.pose.yaw, w, cfg.dt, &mut scratch.unit);
             let yaw_end = state.pose.yaw + w * cfg.dt * steps as f64;
             for &v in v_samples.iter() {
-                positions(p0, v, cfg.dt, &scratch.dirs[..steps], &mut scratch.points);
-                let e = evaluate(&query, dynamic, scratch, &cfg, start_clearance, v, w);
-                let end = scratch.points[steps];
+                let e = evaluate(&query, dynamic, scratch, &cfg, p0, start_clearance, v, w);
+                let end = pose_point(p0, v * cfg.dt, scratch.unit[steps]);
                 let mut raw = ScoreTerms {
                     heading: heading_score(end, yaw_end, local_goal),
                     velocity: v.abs(),
@@ -677,11 +679,11 @@ impl Dwa {
                 (v, w, DwaOutcome::NoAdmissible, None)
             }
         };
-        directions(state.pose.yaw, w, cfg.dt, &mut scratch.dirs[..steps]);
-        positions(p0, v, cfg.dt, &scratch.dirs[..steps], &mut scratch.points);
+        unit_path(state.pose.yaw, w, cfg.dt, &mut scratch.unit);
         trajectory.clear();
         let mut yaw = state.pose.yaw;
-        for (k, p) in scratch.points.iter().enumerate() {
+        for (k, u) in scratch.unit.iter().enumerate() {
+            let p = pose_point(p0, v * cfg.dt, *u);
             trajectory.push(Pose2::new(p.x, p.y, wrap_angle(yaw)));
             if k < steps {
                 yaw += w * cfg.dt;
@@ -860,33 +862,35 @@ fn sample_axis(lo: f64, hi: f64, current: f64, spec: AxisSpec, out: &mut Vec<f64
     }
 }
 
-/// Unit directions `(cos θ_k, sin θ_k)` of the steps, `θ_k = yaw + k ω dt`, by exact rotation.
-fn directions(yaw: f64, w: f64, dt: f64, dirs: &mut [(f64, f64)]) {
+/// The unit path of eq 8 for `ω`: `U_0 = 0`, `U_{k+1} = U_k + (cos θ_k, sin θ_k)` with
+/// `θ_k = yaw + k ω dt`, the directions by exact rotation (one `sin_cos` per ω).
+fn unit_path(yaw: f64, w: f64, dt: f64, unit: &mut [Point2]) {
     let (sw, cw) = (w * dt).sin_cos();
     let (mut s, mut c) = yaw.sin_cos();
-    for d in dirs.iter_mut() {
-        *d = (c, s);
+    let mut u = Point2::default();
+    let mut it = unit.iter_mut();
+    if let Some(first) = it.next() {
+        *first = u;
+    }
+    for out in it {
+        u = Point2::new(u.x + c, u.y + s);
+        *out = u;
         let c2 = c * cw - s * sw;
         s = s * cw + c * sw;
         c = c2;
     }
 }
 
-/// Positions of eq 8 from `p0`: `p_{k+1} = p_k + v dt (cos θ_k, sin θ_k)`.
-fn positions(p0: Point2, v: f64, dt: f64, dirs: &[(f64, f64)], points: &mut [Point2]) {
-    let step = v * dt;
-    let mut p = p0;
-    points[0] = p;
-    for (d, out) in dirs.iter().zip(points[1..].iter_mut()) {
-        p = Point2::new(p.x + step * d.0, p.y + step * d.1);
-        *out = p;
-    }
+/// Position k of a sample: `p0 + (v dt) U_k`.
+#[inline]
+fn pose_point(p0: Point2, step_m: f64, u: Point2) -> Point2 {
+    Point2::new(p0.x + step_m * u.x, p0.y + step_m * u.y)
 }
 
 /// Heading term `π - |wrap(φ - θ_end)|`; π when the end is on the goal.
 fn heading_score(end: Point2, yaw_end: f64, goal: Point2) -> f64 {
     let (dx, dy) = (goal.x - end.x, goal.y - end.y);
-    if dx.hypot(dy) <= 1e-9 {
+    if dx * dx + dy * dy <= 1e-18 {
         return std::f64::consts::PI;
     }
     std::f64::consts::PI - fast_wrap(dy.atan2(dx) - yaw_end).abs()
@@ -943,12 +947,36 @@ fn fallback(state: &RobotState, goal: Point2, window: &VelocityWindow) -> (f64, 
     (v, w)
 }
 
-/// Admissibility and obstacle term of the trajectory in `sc.points` for `(v, ω)`.
+/// Whole steps of length `step` that fit in `free` (m), rounded down with a relative margin so
+/// that rounding never certifies one step too many; 0 when `step` is 0.
+#[inline]
+fn steps_within(free: f64, step: f64) -> usize {
+    if step > 0.0 && free > 0.0 {
+        // Positive, so truncation is floor (and avoids a libm call without SSE4.1).
+        let m = free / step * (1.0 - 1e-12);
+        if m < 1e9 {
+            m as i64 as usize
+        } else {
+            1_000_000_000
+        }
+    } else {
+        0
+    }
+}
+
+/// Admissibility and obstacle term of the trajectory of `(v, ω)` from `p0` (unit path in
+/// `sc.unit`).
+///
+/// Bounds are traced along the path: a point whose clearance is at least `c` certifies every
+/// point within arc length `c - threshold` as clear (the path is 1-Lipschitz in arc length and
+/// clearance is 1-Lipschitz in space), so whole runs of steps are skipped on one bound, and exact
+/// values are computed only where a bound cannot decide.
 fn evaluate(
     q: &StaticQuery<'_>,
     dynamic: &[DynamicObstacle],
     sc: &mut Scratch,
     cfg: &EvalConfig,
+    p0: Point2,
     start_clearance: f64,
     v: f64,
     w: f64,
@@ -956,70 +984,87 @@ fn evaluate(
     let n = cfg.steps;
     let len = v.abs() * cfg.dt;
     let thr = cfg.threshold(v, w);
-    // Contact decisions need exact values only up to this cap (a cached value equal to it means
-    // "at least"); a small cap keeps the exact search short.
-    let cap = thr + len;
+    // Exact values are computed up to this cap (a cached value equal to it means "at least"):
+    // enough to decide a step and to certify the next few, small enough to keep the search short.
+    let cap = thr + (8.0 * len).max(1e-3);
     let Scratch {
-        points,
-        times,
-        lower,
-        exact,
-        ..
+        unit, times, exact, ..
     } = sc;
-    let time = |k: usize| times[k];
-    let points = &points[..=n];
+    let step_m = v * cfg.dt;
+    let unit = &unit[..=n];
+    let pt = |k: usize| pose_point(p0, step_m, unit[k]);
+    exact[..=n].fill(-1.0);
+    // Every trajectory starts at the robot: its clearance is computed once per cycle.
+    exact[0] = fmin(start_clearance, cap);
     let exact_at = |k: usize, exact: &mut [f64]| {
         if exact[k] < 0.0 {
-            exact[k] = q.exact(points[k], cap);
+            exact[k] = q.exact(pt(k), cap);
         }
         exact[k]
     };
-    // Bounds are computed as the scan advances, so an early contact costs little.
-    exact[..=n].fill(-1.0);
-    // Every trajectory starts at the robot: its clearance is computed once per cycle, capped
-    // at the largest cap of the cycle.
-    exact[0] = fmin(start_clearance, cap);
-    let seg_thr = thr + 0.5 * len;
-    let mut prev = q.weak_lower_bound(points[0]);
-    lower[0] = prev;
+
+    // Static contact: the first step whose segment comes closer than the threshold.
     let mut contact = None;
-    for k in 0..n {
-        let (a, b) = (points[k], points[k + 1]);
-        let lb = q.weak_lower_bound(b);
-        lower[k + 1] = lb;
-        let mut hit = false;
-        if fmin(prev, lb) < seg_thr {
-            let e0 = exact_at(k, exact);
-            if e0 < thr {
-                hit = true;
-            } else {
-                let e1 = exact_at(k + 1, exact);
-                if e1 < thr {
-                    hit = true;
-                } else if 0.5 * (e0 + e1 - len) < thr {
-                    hit = q.segment_exact(a, b, thr) < thr;
-                }
-            }
+    let mut k = 0;
+    while k < n {
+        let bound = fmax(exact[k], q.weak_lower_bound(pt(k)));
+        let skip = steps_within(bound - thr, len);
+        if skip > 0 {
+            k += skip;
+            continue;
         }
-        if hit {
+        if len == 0.0 && bound >= thr {
+            break; // the robot turns on the spot: the footprint does not change
+        }
+        let e0 = exact_at(k, exact);
+        if e0 < thr {
             contact = Some(k);
             break;
         }
-        prev = lb;
+        let skip = steps_within(e0 - thr, len);
+        if skip > 0 {
+            k += skip;
+            continue;
+        }
+        if len == 0.0 {
+            break;
+        }
+        let e1 = exact_at(k + 1, exact);
+        if e1 < thr || (0.5 * (e0 + e1 - len) < thr && q.segment_exact(pt(k), pt(k + 1), thr) < thr)
+        {
+            contact = Some(k);
+            break;
+        }
+        k += 1;
     }
-    // Dynamic obstacles, one at a time, only on the steps before the contact found so far.
+
+    // Dynamic obstacles, one at a time, only on the steps before the contact found so far. The
+    // point relative to the obstacle moves at most `len + |u| dt` per step.
     let mut limit = contact.unwrap_or(n);
     for o in dynamic {
-        let reach2 = o.reach2(thr);
-        let mut ra = o.relative(points[0], time(0));
-        for k in 0..limit {
-            let rb = o.relative(points[k + 1], time(k + 1));
-            if o.relative_segment_closer(ra, rb, thr, reach2) {
+        let rel_step = len
+            + if cfg.predict_dynamic {
+                norm(o.velocity_m_s.x, o.velocity_m_s.y) * cfg.dt
+            } else {
+                0.0
+            };
+        let circ = o.shape.circumradius();
+        let mut k = 0;
+        while k < limit {
+            let ra = o.relative(pt(k), times[k]);
+            let bound = norm(ra.x, ra.y) - circ;
+            let skip = steps_within(bound - thr, rel_step);
+            if skip > 0 {
+                k += skip;
+                continue;
+            }
+            let rb = o.relative(pt(k + 1), times[k + 1]);
+            if o.shape.segment_within(ra, rb, thr) {
                 contact = Some(k);
                 limit = k;
                 break;
             }
-            ra = rb;
+            k += 1;
         }
     }
 
@@ -1038,34 +1083,54 @@ fn evaluate(
             }
         }
         (_, None) => {
-            let (mut lb_min, mut lb_arg) = (lower[0], 0);
-            for (k, &lb) in lower[..=n].iter().enumerate() {
-                if lb < lb_min {
-                    (lb_min, lb_arg) = (lb, k);
-                }
-            }
-            // Start from an upper bound of the minimum (the weakest point's bound plus the
-            // bound's slack), so the exact searches below stay short.
-            let mut best = (cfg.obstacle_cap + cfg.radius).min(lb_min + q.weak_bound_slack());
+            // D: the smallest clearance over the predicted positions, capped. The start is one
+            // of them, so its clearance bounds the minimum from the outset.
+            let mut best = fmin(cfg.obstacle_cap + cfg.radius, start_clearance);
             for o in dynamic {
-                for (k, p) in points.iter().enumerate() {
-                    best = o.relative_point_distance_min(o.relative(*p, time(k)), best);
+                let rel_step = len
+                    + if cfg.predict_dynamic {
+                        norm(o.velocity_m_s.x, o.velocity_m_s.y) * cfg.dt
+                    } else {
+                        0.0
+                    };
+                let circ = o.shape.circumradius();
+                let mut k = 0;
+                while k <= n {
+                    let rel = o.relative(pt(k), times[k]);
+                    let bound = norm(rel.x, rel.y) - circ;
+                    if bound >= best {
+                        if rel_step == 0.0 {
+                            break;
+                        }
+                        k += steps_within(bound - best, rel_step) + 1;
+                        continue;
+                    }
+                    best = fmin(best, o.shape.distance_to_point(rel));
+                    k += 1;
                 }
             }
-            // Exact values where the bound can beat the best so far, the likeliest first;
-            // queried with the best as cap (cheap early exit), cached values reused.
-            let refine = |k: usize, best: f64| {
-                if exact[k] >= 0.0 && (exact[k] < cap || cap >= best) {
-                    fmin(best, exact[k])
-                } else if lower[k] < best {
-                    fmin(best, q.exact(points[k], best))
-                } else {
-                    best
+            if len > 0.0 {
+                let mut k = 1;
+                while k <= n {
+                    // A cached value is usable when exact (below its cap) or capped above best.
+                    let cached = exact[k];
+                    let usable = cached >= 0.0 && (cached < cap || cap >= best);
+                    let bound = if usable {
+                        cached
+                    } else {
+                        fmax(cached, q.weak_lower_bound(pt(k)))
+                    };
+                    if bound >= best {
+                        k += steps_within(bound - best, len) + 1;
+                        continue;
+                    }
+                    best = if usable {
+                        cached
+                    } else {
+                        fmin(best, q.exact(pt(k), best))
+                    };
+                    k += 1;
                 }
-            };
-            best = refine(lb_arg, best);
-            for k in 0..=n {
-                best = refine(k, best);
             }
             Evaluated {
                 admissible: true,

@@ -40,7 +40,7 @@ pub enum ObstacleShape {
 impl ObstacleShape {
     /// Distance (m) from the shape centred at the origin to the point `p` (0 inside).
     #[inline]
-    fn distance_to_point(self, p: Point2) -> f64 {
+    pub(crate) fn distance_to_point(self, p: Point2) -> f64 {
         match self {
             ObstacleShape::Square { half_side_m: h } => {
                 let dx = (p.x.abs() - h).max(0.0);
@@ -53,16 +53,33 @@ impl ObstacleShape {
 
     /// Radius of the smallest disc centred at the origin that contains the shape (m).
     #[inline]
-    fn circumradius(self) -> f64 {
+    pub(crate) fn circumradius(self) -> f64 {
         match self {
             ObstacleShape::Square { half_side_m } => half_side_m * std::f64::consts::SQRT_2,
             ObstacleShape::Disc { radius_m } => radius_m,
         }
     }
 
+    /// True when the closed segment `a`-`b` comes closer than `threshold_m` to the shape centred
+    /// at the origin (exact; a bounding-box gap test answers far segments first).
+    #[inline]
+    pub(crate) fn segment_within(self, a: Point2, b: Point2, threshold_m: f64) -> bool {
+        let h = match self {
+            ObstacleShape::Square { half_side_m } => half_side_m,
+            ObstacleShape::Disc { radius_m } => radius_m,
+        };
+        // The segment's box versus the shape's box [-h, h]²: its gap bounds the distance below.
+        let gx = fmax(fmax(fmin(a.x, b.x) - h, -h - fmax(a.x, b.x)), 0.0);
+        let gy = fmax(fmax(fmin(a.y, b.y) - h, -h - fmax(a.y, b.y)), 0.0);
+        if gx * gx + gy * gy >= threshold_m * threshold_m {
+            return false;
+        }
+        self.distance_to_segment(a, b) < threshold_m
+    }
+
     /// Distance (m) from the shape centred at the origin to the closed segment `a`-`b`.
     #[inline]
-    fn distance_to_segment(self, a: Point2, b: Point2) -> f64 {
+    pub(crate) fn distance_to_segment(self, a: Point2, b: Point2) -> f64 {
         match self {
             ObstacleShape::Square { half_side_m: h } => square_segment_distance(h, a, b),
             ObstacleShape::Disc { radius_m } => (origin_segment_distance(a, b) - radius_m).max(0.0),
@@ -114,43 +131,6 @@ impl DynamicObstacle {
     pub(crate) fn relative(&self, p: Point2, t_s: f64) -> Point2 {
         let c = self.position_at(t_s);
         Point2::new(p.x - c.x, p.y - c.y)
-    }
-
-    /// `(circumradius + threshold)²`: the squared reach of [`Self::relative_segment_closer`].
-    #[inline]
-    pub(crate) fn reach2(&self, threshold_m: f64) -> f64 {
-        let reach = self.shape.circumradius() + threshold_m;
-        reach * reach
-    }
-
-    /// True when the relative segment `ra`-`rb` (see [`Self::relative`]) comes closer than
-    /// `threshold_m` to the obstacle (exact; a bounding-box test against `reach2 =
-    /// self.reach2(threshold_m)` rejects far segments first).
-    #[inline]
-    pub(crate) fn relative_segment_closer(
-        &self,
-        ra: Point2,
-        rb: Point2,
-        threshold_m: f64,
-        reach2: f64,
-    ) -> bool {
-        let gx = fmax(fmax(fmin(ra.x, rb.x), -fmax(ra.x, rb.x)), 0.0);
-        let gy = fmax(fmax(fmin(ra.y, rb.y), -fmax(ra.y, rb.y)), 0.0);
-        if gx * gx + gy * gy >= reach2 {
-            return false;
-        }
-        self.shape.distance_to_segment(ra, rb) < threshold_m
-    }
-
-    /// `min(best, distance from the relative point rel to the obstacle)`, skipping the exact
-    /// distance when the circumscribed disc is already farther than `best`.
-    #[inline]
-    pub(crate) fn relative_point_distance_min(&self, rel: Point2, best: f64) -> f64 {
-        let reach = self.shape.circumradius() + best;
-        if rel.x * rel.x + rel.y * rel.y >= reach * reach {
-            return best;
-        }
-        fmin(best, self.shape.distance_to_point(rel))
     }
 
     fn check(&self, index: usize) -> Result<(), LocalError> {
@@ -334,7 +314,7 @@ pub(crate) fn fmax(a: f64, b: f64) -> f64 {
 
 /// `sqrt(x² + y²)` without `hypot`'s overflow care (slow in libm; our values are small).
 #[inline]
-fn norm(x: f64, y: f64) -> f64 {
+pub(crate) fn norm(x: f64, y: f64) -> f64 {
     (x * x + y * y).sqrt()
 }
 
@@ -387,6 +367,8 @@ pub(crate) struct MapGeometry<'a> {
     height: usize,
     width_m: f64,
     height_m: f64,
+    width_f: f64,
+    height_f: f64,
 }
 
 impl<'a> MapGeometry<'a> {
@@ -403,6 +385,8 @@ impl<'a> MapGeometry<'a> {
             height: map.height(),
             width_m: map.width() as f64 * r,
             height_m: map.height() as f64 * r,
+            width_f: map.width() as f64,
+            height_f: map.height() as f64,
         }
     }
 
@@ -415,7 +399,7 @@ impl<'a> MapGeometry<'a> {
         }
         let fx = px * self.inv_r;
         let fy = py * self.inv_r;
-        if fx < self.width as f64 && fy < self.height as f64 {
+        if fx < self.width_f && fy < self.height_f {
             // Through i64: a signed conversion is one instruction, an unsigned one is not.
             Some((fx as i64 as usize, fy as i64 as usize))
         } else {
@@ -631,6 +615,8 @@ impl StaticIndex {
         }
         StaticQuery {
             g,
+            window_bottom_m: y0 as f64 * g.r,
+            window_top_m: (y1 + 1) as f64 * g.r,
             half_diagonal: g.r * std::f64::consts::FRAC_1_SQRT_2,
             profile: &self.profile,
             wx0: x0,
@@ -646,6 +632,8 @@ impl StaticIndex {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct StaticQuery<'a> {
     g: MapGeometry<'a>,
+    window_bottom_m: f64,
+    window_top_m: f64,
     half_diagonal: f64,
     profile: &'a [[f64; 2]],
     wx0: usize,
@@ -669,13 +657,6 @@ impl StaticQuery<'_> {
         fmax(at - self.half_diagonal, 0.0)
     }
 
-    /// What [`Self::weak_lower_bound`] may be below the exact value (m): `lb + 2 · this` is an
-    /// upper bound of the exact clearance.
-    #[inline]
-    pub(crate) fn weak_bound_slack(&self) -> f64 {
-        2.0 * self.half_diagonal
-    }
-
     /// `min(exact static clearance of p, cap)`.
     pub(crate) fn exact(&self, p: Point2, cap: f64) -> f64 {
         let g = &self.g;
@@ -688,8 +669,10 @@ impl StaticQuery<'_> {
             return 0.0;
         }
         let mut best = fmin(cap, g.boundary(px, py));
-        let dx = px - (cx as f64 + 0.5) * g.r;
-        let dy = py - (cy as f64 + 0.5) * g.r;
+        // Left edge of the cell, through i64 (a cheap conversion, unlike usize's).
+        let left = (cx as i64) as f64 * g.r;
+        let dx = px - (left + 0.5 * g.r);
+        let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
         let delta = norm(dx, dy);
         let at = g.values[i];
         if at - delta >= best {
@@ -708,9 +691,11 @@ impl StaticQuery<'_> {
         let mut best2 = fmin(best * best, v * v);
         // Columns to the left, nearest first, until the horizontal gap alone exceeds the best.
         let mut x = cx;
+        let mut edge = left;
         while x > 0 {
             x -= 1;
-            let gx = px - (x + 1) as f64 * g.r;
+            let gx = px - edge;
+            edge -= g.r;
             let gx2 = gx * gx;
             if gx2 >= best2 {
                 break;
@@ -722,9 +707,11 @@ impl StaticQuery<'_> {
             best2 = fmin(best2, gx2 + v * v);
         }
         let mut x = cx;
+        let mut edge = left + g.r;
         while x + 1 < g.width {
             x += 1;
-            let gx = x as f64 * g.r - px;
+            let gx = edge - px;
+            edge += g.r;
             let gx2 = gx * gx;
             if gx2 >= best2 {
                 break;
@@ -738,8 +725,8 @@ impl StaticQuery<'_> {
         let best = best2.sqrt();
         // A column without a blocked square inside the window reports the window's edge as if it
         // were one (conservative); if that edge is within reach, the window was too small.
-        if (self.wy0 > 0 && py - self.wy0 as f64 * g.r <= best)
-            || (self.wy1 + 1 < g.height && (self.wy1 + 1) as f64 * g.r - py <= best)
+        if (self.wy0 > 0 && py - self.window_bottom_m <= best)
+            || (self.wy1 + 1 < g.height && self.window_top_m - py <= best)
         {
             return g.map.point_clearance_m(p).min(cap);
         }
