@@ -387,6 +387,10 @@ struct EvalConfig {
     predict_dynamic: bool,
     dt: f64,
     steps: usize,
+    /// The robot's position: where every trajectory starts.
+    start: Point2,
+    /// Exact clearance of `start` (m), capped at the cycle's largest cap.
+    start_clearance: f64,
 }
 
 impl EvalConfig {
@@ -548,7 +552,8 @@ impl Dwa {
             w_axis,
             w_samples,
         );
-        let cfg = EvalConfig {
+        let p0 = state.pose.position();
+        let mut cfg = EvalConfig {
             radius: limits.radius_m,
             decel: limits.linear_decel_m_s2,
             angular_decel: limits.angular_accel_rad_s2,
@@ -557,6 +562,8 @@ impl Dwa {
             predict_dynamic: params.predict_dynamic_obstacles,
             dt: params.dt_s,
             steps,
+            start: p0,
+            start_clearance: 0.0,
         };
 
         // The static index covers every cell an exact query of this cycle can reach.
@@ -582,10 +589,9 @@ impl Dwa {
             per_axis(view.clearance_map().height()),
         );
         index.reserve(cw.saturating_mul(ch), cw);
-        let p0 = state.pose.position();
         let query = index.prepare(view, p0, half);
         let dynamic = view.dynamic();
-        let start_clearance = query.exact(
+        cfg.start_clearance = query.exact(
             p0,
             (cfg.obstacle_cap + cfg.radius).max(cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt),
         );
@@ -602,7 +608,7 @@ impl Dwa {
             unit_path(state.pose.yaw, w, cfg.dt, &mut scratch.unit);
             let yaw_end = state.pose.yaw + w * cfg.dt * steps as f64;
             for &v in v_samples.iter() {
-                let e = evaluate(&query, dynamic, scratch, &cfg, p0, start_clearance, v, w);
+                let e = evaluate(&query, dynamic, scratch, &cfg, v, w);
                 let end = pose_point(p0, v * cfg.dt, scratch.unit[steps]);
                 let mut raw = ScoreTerms {
                     heading: heading_score(end, yaw_end, local_goal),
@@ -976,12 +982,11 @@ fn evaluate(
     dynamic: &[DynamicObstacle],
     sc: &mut Scratch,
     cfg: &EvalConfig,
-    p0: Point2,
-    start_clearance: f64,
     v: f64,
     w: f64,
 ) -> Evaluated {
     let n = cfg.steps;
+    let (p0, start_clearance) = (cfg.start, cfg.start_clearance);
     let len = v.abs() * cfg.dt;
     let thr = cfg.threshold(v, w);
     // Exact values are computed up to this cap (a cached value equal to it means "at least"):
