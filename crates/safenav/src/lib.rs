@@ -33,6 +33,7 @@ mod grid;
 mod local;
 mod metrics;
 mod profile;
+mod shape;
 mod sim;
 
 pub use clearance::ClearanceMap;
@@ -52,15 +53,15 @@ pub use local::dwa::{
     SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights, normalise_method_i,
     normalise_method_ii,
 };
-pub use local::obstacles::{DynamicObstacle, ObstacleShape, ObstacleView};
+pub use local::obstacles::{DynamicObstacle, ObstacleView};
 pub use local::robot::{RobotLimits, RobotState, VelocityWindow, step};
 pub use local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
 pub use metrics::{PathMetrics, path_length_m, turns};
 pub use profile::Profile;
+pub use shape::ObstacleShape;
 pub use sim::{
     CollisionWith, ComputeStats, ControlCommand, ControlNote, Controller, MAX_NOTES, MAX_SIM_STEPS,
-    MAX_VIOLATIONS, MovingObstacle, ObstacleShape, PredictedTrajectory, RandomObstacleParams,
-    RobotState, Sensed, SensedObstacle, Sensor, SimConfig, SimError, SimOutcome, SimResult,
-    StepInfo, TraceRow, World, random_moving_obstacles, simulate, sweep_is_free,
-    with_unmapped_obstacles,
+    MAX_VIOLATIONS, MovingObstacle, PredictedTrajectory, RandomObstacleParams, Sensed,
+    SensedObstacle, Sensor, SimConfig, SimError, SimOutcome, SimResult, StepInfo, TraceRow, World,
+    random_moving_obstacles, simulate, sweep_is_free, with_unmapped_obstacles,
 };

@@ -131,7 +131,8 @@ mod tests {
     use super::*;
     use crate::clearance::ClearanceMap;
     use crate::grid::{Cell, CellState, OccupancyGrid};
-    use crate::local::obstacles::{DynamicObstacle, ObstacleShape};
+    use crate::local::obstacles::DynamicObstacle;
+    use crate::shape::ObstacleShape;
 
     const L: f64 = 0.2;
 

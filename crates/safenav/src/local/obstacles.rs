@@ -20,22 +20,7 @@ use crate::clearance::ClearanceMap;
 use crate::geometry::{Point2, Rect, point_segment_distance};
 use crate::grid::OccupancyGrid;
 use crate::local::LocalError;
-
-/// The shape of a dynamic obstacle, centred on its position.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum ObstacleShape {
-    /// An axis-aligned square of side `2 * half_side_m` (m), like the paper's cell-sized red
-    /// squares (`half_side_m` = half the map resolution).
-    Square {
-        /// Half the side (m, >= 0).
-        half_side_m: f64,
-    },
-    /// A disc.
-    Disc {
-        /// Radius (m, >= 0).
-        radius_m: f64,
-    },
-}
+use crate::shape::ObstacleShape;
 
 impl ObstacleShape {
     /// Distance (m) from the shape centred at the origin to the point `p` (0 inside).

@@ -9,17 +9,7 @@ use crate::geometry::Pose2;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::sim::sensing::SensedObstacle;
 
-/// The robot's state as the simulator hands it to a controller.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct RobotState {
-    /// Pose (world m, rad).
-    pub pose: Pose2,
-    /// Current linear velocity (m/s): the last command, after clamping (the simulated unicycle
-    /// follows commands instantly). 0 at the start.
-    pub v_m_s: f64,
-    /// Current angular velocity (rad/s), likewise.
-    pub omega_rad_s: f64,
-}
+pub use crate::local::robot::RobotState;
 
 /// What the robot senses, handed to the controller at each control period.
 #[derive(Debug, Clone, Copy)]

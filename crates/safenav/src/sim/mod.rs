@@ -11,11 +11,10 @@ pub(crate) mod random_obstacles;
 pub(crate) mod result;
 pub(crate) mod run;
 pub(crate) mod sensing;
-pub(crate) mod shape;
 pub(crate) mod world;
 
 pub use config::{MAX_SIM_STEPS, SimConfig};
-pub use controller::{ControlCommand, Controller, RobotState, Sensed, StepInfo};
+pub use controller::{ControlCommand, Controller, Sensed, StepInfo};
 pub use error::SimError;
 pub use outcome::{CollisionWith, SimOutcome};
 pub use random_obstacles::{RandomObstacleParams, random_moving_obstacles, sweep_is_free};
@@ -24,5 +23,4 @@ pub use result::{
 };
 pub use run::simulate;
 pub use sensing::{SensedObstacle, Sensor};
-pub use shape::ObstacleShape;
 pub use world::{MovingObstacle, World, with_unmapped_obstacles};

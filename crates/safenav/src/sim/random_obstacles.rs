@@ -26,9 +26,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Rect};
 use crate::grid::OccupancyGrid;
+use crate::shape::ObstacleShape;
 use crate::sim::collision::for_blocked_cells_near;
 use crate::sim::error::{SimError, invalid};
-use crate::sim::shape::ObstacleShape;
 use crate::sim::world::MovingObstacle;
 
 /// Parameters of [`random_moving_obstacles`].

@@ -4,12 +4,13 @@ use std::borrow::Cow;
 
 use crate::geometry::{Point2, Pose2, wrap_angle};
 use crate::grid::{Cell, OccupancyGrid};
+use crate::local::robot::RobotState;
 use crate::sim::collision::{
     centre_crosses_wall, goal_crossing, moving_sweep, nearest_moving_at, nearest_static,
     static_sweep,
 };
 use crate::sim::config::SimConfig;
-use crate::sim::controller::{Controller, RobotState, Sensed};
+use crate::sim::controller::{Controller, Sensed};
 use crate::sim::error::{SimError, invalid};
 use crate::sim::outcome::{CollisionWith, SimOutcome};
 use crate::sim::result::{

@@ -16,8 +16,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::Point2;
 use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::shape::ObstacleShape;
 use crate::sim::error::{SimError, invalid};
-use crate::sim::shape::ObstacleShape;
 use crate::sim::world::World;
 
 /// A moving obstacle as the sensor reports it at one instant.

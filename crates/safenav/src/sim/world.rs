@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 use crate::clearance::ClearanceMap;
 use crate::geometry::Point2;
 use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::shape::ObstacleShape;
 use crate::sim::error::{SimError, invalid};
-use crate::sim::shape::ObstacleShape;
 
 /// An obstacle moving at constant speed along the segment `from`-`to`, bouncing at its ends
 /// (ping-pong), as the paper's red squares (section 5.1, Fig. 10).
