@@ -42,6 +42,7 @@ mod pgm;
 mod png_map;
 mod render;
 mod ros;
+mod run_setup;
 mod scenario;
 mod text;
 
@@ -66,6 +67,9 @@ pub use render::{
 pub use ros::{
     RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,
     parse_ros_yaml,
+};
+pub use run_setup::{
+    PreparedRun, RunError, RunOptions, RunOutput, prepare_run, robot_and_dwa, run_scenario,
 };
 pub use scenario::{
     DwaOverrides, RobotPreset, RobotSpec, Scenario, ScenarioError, SimulationSpec, load_scenario,

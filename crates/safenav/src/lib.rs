@@ -27,6 +27,7 @@
 #![deny(missing_docs)]
 
 mod clearance;
+mod fusion;
 mod geometry;
 mod global;
 mod grid;
@@ -37,6 +38,7 @@ mod shape;
 mod sim;
 
 pub use clearance::ClearanceMap;
+pub use fusion::{NavAlgorithm, NavError, Navigator, NavigatorParams};
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};

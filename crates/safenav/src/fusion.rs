@@ -1,0 +1,494 @@
+//! The fused navigator (section 4, eq 21) and its baselines, as a simulator [`Controller`].
+//!
+//! - `fusion`: improved A* once, its key turning nodes after the start as successive local goals,
+//!   improved DWA (adaptive weights) with the global path term `η G'`,
+//!   `G'(p) = F(p) = |p - P_prev| + |p - P_next| + a S(p)` (cells), P_prev / P_next the key nodes
+//!   around the current local goal.
+//! - `astar-dwa` (ref [15]): the same machinery with traditional A*, plain key node extraction,
+//!   fixed weights and `F` without `a S`; an ablation of the fusion.
+//! - `dwa` / `improved-dwa`: no global planner, straight at the goal (the paper's Fig. 8).
+//!
+//! The safenav profile adds, beyond the paper: dynamic obstacles predicted at their observed
+//! velocity, a stop-at-goal speed cap (both in the DWA), and replanning on the known map when an
+//! obstacle the map did not show blocks the path and the robot stops making progress.
+
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use crate::clearance::ClearanceMap;
+use crate::geometry::{Point2, Pose2};
+use crate::global::grid_planner::{GridPlanner, GridPlannerParams};
+use crate::global::plan::{GlobalPlanner, PlanError};
+use crate::global::safety::{SafetyCheck, risk_map};
+use crate::global::turning::KeyNodeRule;
+use crate::grid::{CellState, OccupancyGrid};
+use crate::local::LocalError;
+use crate::local::adaptive::{AdaptiveWeights, WeightMode};
+use crate::local::dwa::{Dwa, DwaParams};
+use crate::local::obstacles::{DynamicObstacle, ObstacleView};
+use crate::local::robot::{RobotLimits, RobotState};
+use crate::profile::Profile;
+use crate::sim::{ControlCommand, Controller, Sensed, StepInfo};
+
+/// Which navigation algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NavAlgorithm {
+    /// Improved A* + improved DWA with the global path term (the paper's method).
+    Fusion,
+    /// Traditional A* + traditional DWA with the global term (ref [15]).
+    AstarDwa,
+    /// Traditional DWA straight at the goal.
+    Dwa,
+    /// Improved (adaptive-weight) DWA straight at the goal.
+    ImprovedDwa,
+}
+
+impl NavAlgorithm {
+    /// Every algorithm, in report order.
+    pub const ALL: [NavAlgorithm; 4] = [
+        NavAlgorithm::Fusion,
+        NavAlgorithm::AstarDwa,
+        NavAlgorithm::Dwa,
+        NavAlgorithm::ImprovedDwa,
+    ];
+
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            NavAlgorithm::Fusion => "fusion",
+            NavAlgorithm::AstarDwa => "astar-dwa",
+            NavAlgorithm::Dwa => "dwa",
+            NavAlgorithm::ImprovedDwa => "improved-dwa",
+        }
+    }
+
+    fn has_global_planner(self) -> bool {
+        matches!(self, NavAlgorithm::Fusion | NavAlgorithm::AstarDwa)
+    }
+
+    fn adaptive(self) -> bool {
+        matches!(self, NavAlgorithm::Fusion | NavAlgorithm::ImprovedDwa)
+    }
+}
+
+/// Everything that configures a navigator.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NavigatorParams {
+    /// The algorithm.
+    pub algorithm: NavAlgorithm,
+    /// The reading of the paper.
+    pub profile: Profile,
+    /// Robot limits (its `radius_m` is the footprint).
+    pub limits: RobotLimits,
+    /// DWA parameters (weights α β γ η among them).
+    pub dwa: DwaParams,
+    /// Safety distance `L` (m).
+    pub safety_distance_m: f64,
+    /// A local goal counts as passed within this distance (m). Default 0.2.
+    pub waypoint_radius_m: f64,
+    /// Replan when the path is blocked and no progress was made for this long (s); `None`
+    /// never replans (the paper). Default: 2 s in the safenav profile.
+    pub replan_after_s: Option<f64>,
+}
+
+impl NavigatorParams {
+    /// The paper's simulation parameters (section 5.1) for `algorithm` in `profile`.
+    pub fn paper_simulation(algorithm: NavAlgorithm, profile: Profile) -> Self {
+        Self {
+            algorithm,
+            profile,
+            limits: RobotLimits::paper_simulation(),
+            dwa: DwaParams::paper_simulation().with_profile(profile),
+            safety_distance_m: 0.2,
+            waypoint_radius_m: 0.2,
+            replan_after_s: (profile == Profile::Safenav).then_some(2.0),
+        }
+    }
+
+    fn validate(&self) -> Result<(), NavError> {
+        let bad = |name, value: f64| {
+            Err(NavError::InvalidParameter {
+                name,
+                reason: format!("must be a finite number > 0, got {value}"),
+            })
+        };
+        if !(self.safety_distance_m.is_finite() && self.safety_distance_m > 0.0) {
+            return bad("safety_distance_m", self.safety_distance_m);
+        }
+        if !(self.waypoint_radius_m.is_finite() && self.waypoint_radius_m > 0.0) {
+            return bad("waypoint_radius_m", self.waypoint_radius_m);
+        }
+        if let Some(r) = self.replan_after_s
+            && !(r.is_finite() && r > 0.0)
+        {
+            return bad("replan_after_s", r);
+        }
+        Ok(())
+    }
+}
+
+/// Why a navigator could not be built or run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NavError {
+    /// The global planner refused the query.
+    #[error("global planning: {0}")]
+    Plan(#[from] PlanError),
+    /// The local planner refused its parameters or input.
+    #[error("local planning: {0}")]
+    Local(#[from] LocalError),
+    /// The global planner found no path (or ran out of budget).
+    #[error("no global path from the start to the goal ({status})")]
+    NoGlobalPath {
+        /// How the search ended.
+        status: &'static str,
+    },
+    /// A parameter is out of range.
+    #[error("parameter `{name}`: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// The current leg of the global path, for eq 21's `F(p)`.
+struct Leg<'a> {
+    prev: Point2,
+    next: Point2,
+    weight_a: f64,
+    known: &'a OccupancyGrid,
+    risk: &'a [f64],
+}
+
+impl Leg<'_> {
+    /// `F(p) = |p - P_prev| + |p - P_next| + a S(p)`, in cells (eq 2's G and H along the leg).
+    fn cost(&self, p: Point2) -> f64 {
+        let r = self.known.resolution_m();
+        let mut f = (p.distance(self.prev) + p.distance(self.next)) / r;
+        if self.weight_a > 0.0
+            && let Some(c) = self.known.cell_from_world(p)
+            && let Some(&s) = self.risk.get(self.known.index(c))
+        {
+            f += self.weight_a * s;
+        }
+        f
+    }
+}
+
+/// The fused navigator: global plan, successive local goals, DWA.
+pub struct Navigator {
+    params: NavigatorParams,
+    known: OccupancyGrid,
+    clearance: ClearanceMap,
+    planner_params: Option<GridPlannerParams>,
+    /// `a` of the global term (0 for A*-DWA), and `S` per cell of the known map.
+    weight_a: f64,
+    risk: Vec<f64>,
+    /// The local goals: the global path's waypoints (start first), the exact goal last.
+    waypoints: Vec<Point2>,
+    /// Index into `waypoints` of the current local goal.
+    goal_index: usize,
+    goal: Point2,
+    dwa: Dwa,
+    adaptive: Option<AdaptiveWeights>,
+    dynamic: Vec<DynamicObstacle>,
+    global_planning_time: Duration,
+    replans: usize,
+    best_goal_distance_m: f64,
+    last_progress_t_s: f64,
+}
+
+impl Navigator {
+    /// Plans globally (for the algorithms that do) from `start` to `goal` on `map`.
+    pub fn new(
+        map: &OccupancyGrid,
+        start: Pose2,
+        goal: Point2,
+        params: NavigatorParams,
+    ) -> Result<Self, NavError> {
+        params.validate()?;
+        let dwa = Dwa::new(params.limits, params.dwa)?;
+        let adaptive = if params.algorithm.adaptive() {
+            Some(AdaptiveWeights::new(params.safety_distance_m)?)
+        } else {
+            None
+        };
+        let planner_params = params.algorithm.has_global_planner().then(|| {
+            let mut p = match params.algorithm {
+                NavAlgorithm::Fusion => GridPlannerParams::improved(params.profile),
+                _ => {
+                    let mut p = GridPlannerParams::traditional(params.profile);
+                    p.key_nodes = Some(KeyNodeRule::Plain);
+                    p
+                }
+            };
+            p.safety_distance_m = params.safety_distance_m;
+            p.robot_radius_m = params.limits.radius_m;
+            p
+        });
+        let clearance = ClearanceMap::new(map);
+        let mut nav = Self {
+            params,
+            known: map.clone(),
+            clearance,
+            planner_params,
+            weight_a: 0.0,
+            risk: Vec::new(),
+            waypoints: vec![start.position(), goal],
+            goal_index: 1,
+            goal,
+            dwa,
+            adaptive,
+            dynamic: Vec::new(),
+            global_planning_time: Duration::ZERO,
+            replans: 0,
+            best_goal_distance_m: f64::INFINITY,
+            last_progress_t_s: 0.0,
+        };
+        if nav.planner_params.is_some() {
+            nav.plan_global(start.position())?;
+        }
+        Ok(nav)
+    }
+
+    /// (Re)plans from `from` on the known map; sets the local goals.
+    fn plan_global(&mut self, from: Point2) -> Result<(), NavError> {
+        let Some(params) = self.planner_params else {
+            return Ok(());
+        };
+        let t0 = Instant::now();
+        let start_cell = self
+            .known
+            .cell_from_world(from)
+            .ok_or(PlanError::StartOutside {
+                cell: crate::grid::Cell::new(0, 0),
+                width: self.known.width(),
+                height: self.known.height(),
+            })?;
+        let goal_cell = self
+            .known
+            .cell_from_world(self.goal)
+            .ok_or(PlanError::GoalOutside {
+                cell: crate::grid::Cell::new(0, 0),
+                width: self.known.width(),
+                height: self.known.height(),
+            })?;
+        let mut planner =
+            GridPlanner::with_clearance("global", &self.known, self.clearance.clone(), params)?;
+        let plan = planner.plan(start_cell, goal_cell)?;
+        if !plan.found() {
+            return Err(NavError::NoGlobalPath {
+                status: match plan.status {
+                    crate::global::astar::SearchStatus::NoPath => "no path",
+                    _ => "budget exhausted",
+                },
+            });
+        }
+        self.weight_a = match (self.params.algorithm, planner.safety()) {
+            (NavAlgorithm::Fusion, Some(s)) => s.weight_a,
+            _ => 0.0,
+        };
+        if self.weight_a > 0.0 {
+            let check = params
+                .safety_matrix
+                .map_or(SafetyCheck::Clearance, |m| m.check);
+            let d = planner.safety().map_or(3, |s| s.window_d);
+            self.risk = risk_map(
+                &self.known,
+                &self.clearance,
+                check,
+                d,
+                params.safety_distance_m,
+            );
+        }
+        let mut waypoints = plan.waypoints.clone();
+        // The exact start and goal replace their cell centres.
+        if let Some(first) = waypoints.first_mut() {
+            *first = from;
+        }
+        if let Some(last) = waypoints.last_mut() {
+            *last = self.goal;
+        }
+        if waypoints.len() < 2 {
+            waypoints.push(self.goal);
+        }
+        self.waypoints = waypoints;
+        self.goal_index = 1;
+        self.global_planning_time += t0.elapsed();
+        Ok(())
+    }
+
+    /// The current local goals (world metres), the start first.
+    pub fn waypoints(&self) -> &[Point2] {
+        &self.waypoints
+    }
+
+    /// Total wall-clock time spent in global planning (initial plan and replans).
+    pub fn global_planning_time(&self) -> Duration {
+        self.global_planning_time
+    }
+
+    /// How many times the navigator replanned.
+    pub fn replans(&self) -> usize {
+        self.replans
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &NavigatorParams {
+        &self.params
+    }
+
+    /// True when a remaining leg of the path passes closer than the robot radius to a known
+    /// obstacle.
+    fn path_blocked(&self, from: Point2) -> bool {
+        let radius = self.params.limits.radius_m;
+        let mut a = from;
+        for &b in &self.waypoints[self.goal_index.min(self.waypoints.len())..] {
+            if self.clearance.segment_clearance_m(a, b) < radius {
+                return true;
+            }
+            a = b;
+        }
+        false
+    }
+
+    fn learn(&mut self, sensed: &Sensed<'_>) {
+        if sensed.new_static_cells.is_empty() {
+            return;
+        }
+        for &c in sensed.new_static_cells {
+            let _ = self.known.set(c, CellState::Occupied);
+        }
+        self.clearance = ClearanceMap::new(&self.known);
+        if self.weight_a > 0.0
+            && let Some(p) = self.planner_params
+        {
+            let check = p.safety_matrix.map_or(SafetyCheck::Clearance, |m| m.check);
+            let d = crate::global::safety::derived_window_d(
+                self.known.resolution_m(),
+                p.safety_distance_m,
+            );
+            let d = p.safety_matrix.and_then(|m| m.window_d).unwrap_or(d);
+            self.risk = risk_map(&self.known, &self.clearance, check, d, p.safety_distance_m);
+        }
+    }
+
+    fn compute(
+        &mut self,
+        t_s: f64,
+        state: &RobotState,
+        sensed: &Sensed<'_>,
+    ) -> Result<ControlCommand, NavError> {
+        let position = state.pose.position();
+        self.learn(sensed);
+        self.dynamic.clear();
+        self.dynamic
+            .extend(sensed.moving.iter().map(|o| DynamicObstacle {
+                shape: o.shape,
+                position: o.position,
+                velocity_m_s: o.velocity_m_s,
+            }));
+
+        // Progress bookkeeping for replanning.
+        let goal_distance = position.distance(self.goal);
+        if goal_distance < self.best_goal_distance_m - 0.05 {
+            self.best_goal_distance_m = goal_distance;
+            self.last_progress_t_s = t_s;
+        }
+        let mut note = None;
+        if let Some(after) = self.params.replan_after_s
+            && self.planner_params.is_some()
+            && t_s - self.last_progress_t_s >= after
+            && self.path_blocked(position)
+        {
+            match self.plan_global(position) {
+                Ok(()) => {
+                    self.replans += 1;
+                    note = Some(format!("replanned ({} waypoints)", self.waypoints.len()));
+                }
+                Err(e) => note = Some(format!("replanning failed: {e}")),
+            }
+            self.last_progress_t_s = t_s;
+        }
+
+        // Pass local goals within the waypoint radius (never the final goal).
+        while self.goal_index + 1 < self.waypoints.len()
+            && position.distance(self.waypoints[self.goal_index]) < self.params.waypoint_radius_m
+        {
+            self.goal_index += 1;
+        }
+        let local_goal = self.waypoints[self.goal_index];
+
+        let view = ObstacleView::new(&self.known, &self.clearance, &self.dynamic)?;
+        let base = self.params.dwa.weights;
+        let (weights, mode) = match &self.adaptive {
+            Some(a) => {
+                let d = a.decide(base, position, local_goal, &view)?;
+                let mode = match d.mode {
+                    WeightMode::HeadingFirst => "heading-first",
+                    WeightMode::ObstacleFirst => "obstacle-first",
+                };
+                (d.weights, mode)
+            }
+            None => (base, "fixed"),
+        };
+        let i = self.goal_index.min(self.waypoints.len() - 1);
+        let leg = Leg {
+            prev: self.waypoints[i.saturating_sub(1)],
+            next: self.waypoints[i],
+            weight_a: self.weight_a,
+            known: &self.known,
+            risk: &self.risk,
+        };
+        let global_term = |p: Point2| leg.cost(p);
+        let global: Option<&dyn Fn(Point2) -> f64> = if self.planner_params.is_some() {
+            Some(&global_term)
+        } else {
+            None
+        };
+        let final_distance = (self.params.profile == Profile::Safenav).then_some(goal_distance);
+        let d = self
+            .dwa
+            .command(state, local_goal, &view, weights, global, final_distance)?;
+        let (v, w, predicted, admissible) = (
+            d.v_m_s,
+            d.omega_rad_s,
+            d.trajectory.to_vec(),
+            d.admissible_count,
+        );
+        if admissible == 0 && note.is_none() {
+            note = Some("no admissible command: stop and turn".into());
+        }
+        Ok(ControlCommand {
+            v_m_s: v,
+            omega_rad_s: w,
+            info: StepInfo {
+                local_goal_index: Some(self.goal_index),
+                weight_mode: Some(mode.into()),
+                compute_time: Duration::ZERO,
+                predicted,
+                note,
+            },
+        })
+    }
+}
+
+impl Controller for Navigator {
+    fn control(&mut self, t_s: f64, state: &RobotState, sensed: &Sensed<'_>) -> ControlCommand {
+        let t0 = Instant::now();
+        let mut command = match self.compute(t_s, state, sensed) {
+            Ok(c) => c,
+            // Never drive on an error: stop, and say why.
+            Err(e) => {
+                let mut c = ControlCommand::new(0.0, 0.0);
+                c.info.note = Some(format!("navigator error: {e}"));
+                c
+            }
+        };
+        command.info.compute_time = t0.elapsed();
+        command
+    }
+}
