@@ -1,5 +1,9 @@
-//! The fusion on every built-in scenario, with and without moving obstacles, seeds 1..10: it
-//! reaches the goal without collision. Baselines are run and reported, not asserted.
+//! Surveys of the navigators on the built-in scenarios (run with `--ignored --nocapture`).
+//!
+//! Issue 3 asks that the fusion reach the goal without collision on every built-in scenario,
+//! with and without moving obstacles, for seeds 1..10. It does not yet: the DWA stalls near walls
+//! (see docs/paper-notes.md, "Local planning: open problem"), so these stay surveys, not
+//! assertions, until it does.
 
 use safenav::{NavAlgorithm, Profile};
 use safenav_io::{RunOptions, builtin_scenario_names, load_builtin_scenario, run_scenario};
@@ -41,7 +45,7 @@ fn survey() {
     for name in builtin_scenario_names() {
         for profile in Profile::ALL {
             for algorithm in NavAlgorithm::ALL {
-                for (seed, st) in [(1, true), (1, false), (2, false)] {
+                for (seed, st) in [(1, true), (1, false), (2, false), (3, false)] {
                     println!(
                         "{name} {profile} {} seed {seed} static {st}: {}",
                         algorithm.name(),
@@ -56,7 +60,12 @@ fn survey() {
 #[test]
 #[ignore = "diagnosis, run with --ignored --nocapture"]
 fn diagnose() {
-    let s = load_builtin_scenario("paper-20").unwrap();
+    let mut s = load_builtin_scenario("paper-20").unwrap();
+    let d_max: f64 = std::env::var("DMAX")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1.0);
+    s.dwa.d_max_m = Some(d_max);
     let options = RunOptions {
         algorithm: NavAlgorithm::Fusion,
         profile: Profile::Safenav,
@@ -65,6 +74,10 @@ fn diagnose() {
     };
     let out = run_scenario(&s, &options).unwrap();
     println!("waypoints {:?}", out.waypoints);
+    println!(
+        "outcome {:?} len {:.2}",
+        out.result.outcome, out.result.path_length_m
+    );
     for row in out.result.trace.iter().step_by(20) {
         println!(
             "t {:.1} pose ({:.2},{:.2},{:.0}deg) v {:.2} w {:.2} lg {:?} clr {:.3} mode {:?}",
