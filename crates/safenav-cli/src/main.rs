@@ -4,6 +4,7 @@ mod cmd_demo;
 mod cmd_movingai;
 mod cmd_plan;
 mod cmd_scenarios;
+mod cmd_simulate;
 mod figures;
 mod map_arg;
 mod planner_args;
@@ -30,6 +31,8 @@ enum Command {
     Movingai(cmd_movingai::MovingaiArgs),
     /// Run the built-in demonstration: traditional vs improved A* on paper-20.
     Demo(cmd_demo::DemoArgs),
+    /// Simulate a navigator (fusion, A*-DWA, DWA, improved DWA) on a scenario.
+    Simulate(cmd_simulate::SimulateArgs),
     /// List the built-in scenarios.
     Scenarios,
 }
@@ -40,6 +43,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => cmd_plan::run(&args),
         Command::Movingai(args) => cmd_movingai::run(&args),
         Command::Demo(args) => cmd_demo::run(&args),
+        Command::Simulate(args) => cmd_simulate::run(&args),
         Command::Scenarios => cmd_scenarios::run(),
     };
     match result {

@@ -281,3 +281,57 @@ fn scenarios_and_help() {
         assert!(o.status.success() && !o.stdout.is_empty(), "{sub:?}");
     }
 }
+
+#[test]
+fn simulate_reports_honest_outcomes_deterministically() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sim");
+    let args = [
+        "simulate",
+        "--scenario",
+        "builtin:paper-20",
+        "--algorithm",
+        "astar-dwa",
+        "--seed",
+        "4",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let a = ok_json(&args);
+    for key in [
+        "algorithm",
+        "profile",
+        "outcome",
+        "path_length_m",
+        "dno_m",
+        "min_dynamic_distance_m",
+        "travel_time_s",
+        "global_planning_ms",
+        "local_planning_ms_total",
+        "cycle_ms_p50",
+        "cycle_ms_p99",
+        "cycle_ms_max",
+    ] {
+        assert!(a.get(key).is_some(), "missing {key}: {a}");
+    }
+    assert!(["reached", "collision", "stuck", "timeout"].contains(&a["outcome"].as_str().unwrap()));
+    assert_eq!(a["moving_obstacles"], 1);
+    let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
+    assert!(trace.starts_with(
+        "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode"
+    ));
+    assert!(trace.lines().count() > 10);
+    // Same seed, same run (everything but the wall-clock compute times).
+    let b = ok_json(&args);
+    for key in [
+        "outcome",
+        "outcome_time_s",
+        "path_length_m",
+        "dno_m",
+        "min_dynamic_distance_m",
+    ] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    fails_with(&["simulate", "--scenario", "builtin:nope"], &["nope"]);
+}

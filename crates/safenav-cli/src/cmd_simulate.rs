@@ -1,0 +1,196 @@
+//! `safenav simulate`: one simulated run of a navigator on a scenario.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use safenav::{NavAlgorithm, SimOutcome};
+use safenav_io::{RunOptions, RunOutput, load_builtin_scenario, load_scenario, run_scenario};
+use serde::Serialize;
+
+use crate::planner_args::ProfileArg;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AlgorithmArg {
+    /// Improved A* + improved DWA with the global path term (the paper's method).
+    Fusion,
+    /// Traditional A* + traditional DWA (ref [15]).
+    AstarDwa,
+    /// Traditional DWA straight at the goal.
+    Dwa,
+    /// Adaptive-weight DWA straight at the goal.
+    ImprovedDwa,
+}
+
+impl From<AlgorithmArg> for NavAlgorithm {
+    fn from(a: AlgorithmArg) -> Self {
+        match a {
+            AlgorithmArg::Fusion => NavAlgorithm::Fusion,
+            AlgorithmArg::AstarDwa => NavAlgorithm::AstarDwa,
+            AlgorithmArg::Dwa => NavAlgorithm::Dwa,
+            AlgorithmArg::ImprovedDwa => NavAlgorithm::ImprovedDwa,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Example:\n  safenav simulate --scenario builtin:paper-20 --algorithm fusion --seed 3 --json"
+)]
+pub struct SimulateArgs {
+    /// A scenario .toml, or builtin:NAME (see `safenav scenarios`).
+    #[arg(long)]
+    pub scenario: String,
+    /// The navigation algorithm.
+    #[arg(long, value_enum, default_value = "fusion")]
+    pub algorithm: AlgorithmArg,
+    /// Which reading of the paper.
+    #[arg(long, value_enum, default_value = "safenav")]
+    pub profile: ProfileArg,
+    /// Seed of the random moving obstacles.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Leave out every moving obstacle.
+    #[arg(long)]
+    pub static_only: bool,
+    /// Write trace.csv (one row per step) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `simulate --json` prints.
+#[derive(Debug, Serialize)]
+pub struct SimReport {
+    pub scenario: String,
+    pub algorithm: &'static str,
+    pub profile: safenav::Profile,
+    pub seed: u64,
+    pub outcome: &'static str,
+    pub outcome_time_s: f64,
+    pub collision_with: Option<String>,
+    pub path_length_m: f64,
+    pub dno_m: f64,
+    pub min_dynamic_distance_m: Option<f64>,
+    pub travel_time_s: f64,
+    pub global_planning_ms: f64,
+    pub local_planning_ms_total: f64,
+    pub cycle_ms_p50: f64,
+    pub cycle_ms_p99: f64,
+    pub cycle_ms_max: f64,
+    pub control_cycles: usize,
+    pub replans: usize,
+    pub moving_obstacles: usize,
+    pub invariant_violations: usize,
+}
+
+fn ms(d: std::time::Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    let scenario = match args.scenario.strip_prefix("builtin:") {
+        Some(name) => load_builtin_scenario(name)?,
+        None => load_scenario(&args.scenario)?,
+    };
+    let options = RunOptions {
+        algorithm: args.algorithm.into(),
+        profile: args.profile.into(),
+        seed: args.seed,
+        static_only: args.static_only,
+    };
+    let out = run_scenario(&scenario, &options)?;
+    let r = &out.result;
+    let report = SimReport {
+        scenario: args.scenario.clone(),
+        algorithm: options.algorithm.name(),
+        profile: options.profile,
+        seed: args.seed,
+        outcome: r.outcome.name(),
+        outcome_time_s: r.outcome.t_s(),
+        collision_with: match &r.outcome {
+            SimOutcome::Collision { with, .. } => Some(format!("{with:?}")),
+            _ => None,
+        },
+        path_length_m: r.path_length_m,
+        dno_m: r.min_static_clearance_m,
+        min_dynamic_distance_m: r.min_dynamic_distance_m,
+        travel_time_s: r.travel_time_s,
+        global_planning_ms: out.global_planning_ms,
+        local_planning_ms_total: ms(r.compute.total),
+        cycle_ms_p50: ms(r.compute.p50),
+        cycle_ms_p99: ms(r.compute.p99),
+        cycle_ms_max: ms(r.compute.max),
+        control_cycles: r.compute.cycles,
+        replans: out.replans,
+        moving_obstacles: out.prepared.moving.len(),
+        invariant_violations: r.invariant_violation_count,
+    };
+    if let Some(dir) = &args.out {
+        let path = write_trace(dir, &out)?;
+        if !args.json {
+            println!("wrote {}", path.display());
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!(
+            "{} ({}) on {}, seed {}: {} at {:.1} s",
+            report.algorithm,
+            report.profile,
+            report.scenario,
+            report.seed,
+            report.outcome,
+            report.outcome_time_s
+        );
+        println!(
+            "  driven {:.2} m, DNO {:.3} m, nearest moving obstacle {}, replans {}",
+            report.path_length_m,
+            report.dno_m,
+            report
+                .min_dynamic_distance_m
+                .map_or_else(|| "-".to_string(), |d| format!("{d:.3} m")),
+            report.replans
+        );
+        println!(
+            "  compute: global {:.2} ms, local {:.1} ms total, cycle p50 {:.3} / p99 {:.3} / max {:.3} ms",
+            report.global_planning_ms,
+            report.local_planning_ms_total,
+            report.cycle_ms_p50,
+            report.cycle_ms_p99,
+            report.cycle_ms_max
+        );
+    }
+    Ok(())
+}
+
+/// trace.csv: t, x, y, yaw, v, ω, local goal index, clearance, weight mode.
+fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut csv = String::from(
+        "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode\n",
+    );
+    for row in &out.result.trace {
+        let _ = writeln!(
+            csv,
+            "{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{}",
+            row.t_s,
+            row.pose.x,
+            row.pose.y,
+            row.pose.yaw,
+            row.v_m_s,
+            row.omega_rad_s,
+            row.local_goal_index
+                .map_or_else(String::new, |i| i.to_string()),
+            row.clearance_m,
+            row.weight_mode.as_deref().unwrap_or("")
+        );
+    }
+    let path = dir.join("trace.csv");
+    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
+}
