@@ -763,11 +763,16 @@ fn check_inputs(
     Ok(())
 }
 
+/// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
+/// certify that many steps ahead (larger caps cost a wider search; 16 measured best).
+const CERTIFY_STEPS: f64 = 16.0;
+
 /// How far from the robot an exact query of a cycle can look: the farthest predicted position
 /// plus the largest cap of any query.
 fn query_reach(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
     let reach = v_abs * cfg.dt * cfg.steps as f64;
-    let cap = (cfg.obstacle_cap + cfg.radius).max(cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt);
+    let cap = (cfg.obstacle_cap + cfg.radius)
+        .max(cfg.threshold(v_abs, w_abs) + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3));
     reach + cap
 }
 
@@ -991,7 +996,7 @@ fn evaluate(
     let thr = cfg.threshold(v, w);
     // Exact values are computed up to this cap (a cached value equal to it means "at least"):
     // enough to decide a step and to certify the next few, small enough to keep the search short.
-    let cap = thr + (8.0 * len).max(1e-3);
+    let cap = thr + (CERTIFY_STEPS * len).max(1e-3);
     let Scratch {
         unit, times, exact, ..
     } = sc;
