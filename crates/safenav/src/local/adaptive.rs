@@ -34,7 +34,7 @@ pub enum WeightMode {
 /// One cycle's adaptive decision.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AdaptiveDecision {
-    /// Conditions 1, 2, 3 (module docs), in order.
+    /// Conditions 1, 2, 3 (see [`AdaptiveWeights`]), in order.
     pub conditions: [bool; 3],
     /// The resulting order.
     pub mode: WeightMode,
@@ -42,7 +42,21 @@ pub struct AdaptiveDecision {
     pub weights: Weights,
 }
 
-/// The adaptive weight strategy with safety distance `L`.
+/// The adaptive weight strategy (section 3.2, eqs 17-20) with safety distance `L`.
+///
+/// With `L` the safety distance, heading outweighs obstacle (`α > γ`) when at least one of these
+/// holds, and obstacle outweighs heading (`γ > α`) otherwise:
+/// 1. no known obstacle within `3·√2·L/2` of the robot (the robot's exact clearance is larger);
+/// 2. the segment from the robot to the current local goal keeps more than `√2·L/2` from every
+///    known obstacle (eqs 18-19, computed exactly over the whole segment against every obstacle,
+///    not only those inside eq 17's bounding box);
+/// 3. the robot is within `√2·L/2` of the local goal (eq 20).
+///
+/// "Known obstacle" = the map's static squares and its outside, and the dynamic obstacles where
+/// they are now. The order is realised by swapping: `α' = max(α, γ)`, `γ' = min(α, γ)` for
+/// heading first, the reverse for obstacle first; β and η are kept. (With `α = γ` both orders
+/// are the same weights.) Cost: O(1) for conditions 1 and 3, O(segment length × search box) for
+/// condition 2, no allocation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AdaptiveWeights {
     safety_distance_m: f64,

@@ -1,53 +1,7 @@
 //! The Dynamic Window Approach (eqs 8-16), with the fusion's global path term (eq 21), read as
 //! DESIGN.md fixes it.
 //!
-//! One cycle ([`Dwa::command`]):
-//! 1. **Window.** `V_m ∩ V_d` (eqs 9-10, [`RobotLimits::reachable_window`]) over one control
-//!    period; with the stop-at-goal switch and a final goal distance `g`, also `|v| <=
-//!    sqrt(2 v̇_b g)` (when that leaves nothing, the window's speed nearest to it: hardest braking).
-//! 2. **Samples.** [`Sampling::Resolution`]: on each axis, the window's two edges plus the lattice
-//!    `current + k · res` strictly inside the window (so the current velocity and its neighbours
-//!    at the resolution are always sampled; lattice points within `res · 1e-6` of an edge are
-//!    merged into it). [`Sampling::Counts`]: `n` evenly spaced values from edge to edge (both
-//!    included; `n = 1` samples the current velocity clamped into the window). Samples are the
-//!    product `v × ω`, each axis ascending.
-//! 3. **Prediction.** Constant `(v, ω)` for `steps = ceil(horizon / dt)` steps of eq 8
-//!    ([`crate::step`]): a polyline of `steps + 1` poses starting at the current pose.
-//! 4. **Admissibility** (eqs 11-12), on the continuous polyline, robot = disc of `radius_m`,
-//!    contact = clearance of the centre path `< radius_m` (static squares, the map's outside, and
-//!    dynamic obstacles, moving with the robot along each step when predicted):
-//!    - [`Admissibility::Literal`] (paper): the disc never touches an obstacle AND eq 11 holds
-//!      with `d` = the trajectory's clearance from the robot's surface (`clearance - radius`):
-//!      `|v| <= sqrt(2 d v̇_b)` and `|ω| <= sqrt(2 d ω̇_b)`. Together: the centre path keeps
-//!      clearance `>= radius + max(v²/2v̇_b, ω²/2ω̇_b)`.
-//!    - [`Admissibility::BrakingArc`] (safenav, Fox-Burgard-Thrun): `d` = arc length driven
-//!      before the first contact (to the start of the first step that touches; infinite without
-//!      contact); admissible iff `|v| <= sqrt(2 d v̇_b)` and `|ω| <= sqrt(2 d ω̇_b)`. A trajectory
-//!      that touches late stays admissible but scores `D = 0`.
-//! 5. **Scores** over the admissible set (eqs 13-16, 21), each normalised across the set:
-//!    heading `H = π - |wrap(φ - θ_end)|` (φ the bearing from the end position to the local
-//!    goal; `H = π` when the end is on the goal), method I; velocity `S = |v|`, method I;
-//!    obstacle `D` = the smallest clearance from the robot's surface at the predicted positions
-//!    (eq 16: "the predicted position of the robot"), clamped to `[0, D_max]`, and 0 for a
-//!    trajectory with a contact, method I; global `G' = F(p_end)` from the caller (smaller is
-//!    better), method II. Method I is `x / Σx`, method II `1 - x / Σx`; a term whose Σ is 0
-//!    contributes 0 to every sample. The command maximises `αH + βS + γD (+ ηG')`; ties go to
-//!    the smaller `|ω|`, then the larger `v`, then the larger `ω`.
-//! 6. **No admissible sample:** `v` = the window's speed nearest to 0 (0 when the window allows
-//!    it) and `ω` = the window's edge toward the local goal (the window's `ω` nearest to 0 when
-//!    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`].
-//!
-//! **Accuracy.** Every decision above is exact in real arithmetic: clearances are first bounded
-//! from below in O(1) (`clearance(cell) - |p - centre|`, valid because clearance is 1-Lipschitz)
-//! and computed exactly (a column profile of the reachable window, O(columns within the cap))
-//! wherever the bound cannot decide a contact, eq 11 or the minimum of `D`; a step's segment is
-//! searched exactly only when its end values leave the decision open. So an admissibility
-//! decision is never optimistic, and `D` is exact.
-//!
-//! **Cost.** O(samples × steps) bound evaluations plus the exact refinements; the per-cycle
-//! index is O(cells of the reachable window). After the first cycle on a map, a cycle allocates
-//! nothing: sample, trajectory and index buffers are reused, and the chosen trajectory is
-//! returned as a slice of the planner's own buffer.
+//! The algorithm, its accuracy and its cost are documented on [`Dwa`].
 
 use serde::{Deserialize, Serialize};
 
@@ -64,7 +18,7 @@ pub const MAX_SAMPLES: usize = 100_000;
 /// The most prediction steps a horizon may need.
 pub const MAX_STEPS: usize = 10_000;
 
-/// How the velocity window is sampled (see the module docs for the exact lattice).
+/// How the velocity window is sampled (see [`Dwa`], step 2, for the exact lattice).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Sampling {
     /// Fixed resolutions (section 5.1: 0.01 m/s and 1°/s).
@@ -412,8 +366,78 @@ struct Evaluated {
     obstacle_m: f64,
 }
 
-/// The Dynamic Window Approach local planner (see the module docs of `dwa.rs`, reproduced on
-/// [`Dwa::command`]). Holds its buffers across cycles.
+/// The Dynamic Window Approach local planner (eqs 8-16, with eq 21's global term), read as
+/// DESIGN.md fixes it. Holds its buffers across cycles.
+///
+/// One cycle ([`Dwa::command`]):
+/// 1. **Window.** `V_m ∩ V_d` (eqs 9-10, [`RobotLimits::reachable_window`]) over one control
+///    period; with the stop-at-goal switch and a final goal distance `g`, also `|v| <=
+///    sqrt(2 v̇_b g)` (when that leaves nothing, the window's speed nearest to it: hardest braking).
+/// 2. **Samples.** [`Sampling::Resolution`]: on each axis, the window's two edges plus the lattice
+///    `current + k · res` strictly inside the window (so the current velocity and its neighbours
+///    at the resolution are always sampled; lattice points within `res · 1e-6` of an edge are
+///    merged into it). [`Sampling::Counts`]: `n` evenly spaced values from edge to edge (both
+///    included; `n = 1` samples the current velocity clamped into the window). Samples are the
+///    product `v × ω`, each axis ascending.
+/// 3. **Prediction.** Constant `(v, ω)` for `steps = ceil(horizon / dt)` steps of eq 8
+///    ([`crate::step`]): a polyline of `steps + 1` poses starting at the current pose.
+/// 4. **Admissibility** (eqs 11-12), on the continuous polyline, robot = disc of `radius_m`,
+///    contact = clearance of the centre path `< radius_m` (static squares, the map's outside, and
+///    dynamic obstacles, moving with the robot along each step when predicted):
+///    - [`Admissibility::Literal`] (paper): the disc never touches an obstacle AND eq 11 holds
+///      with `d` = the trajectory's clearance from the robot's surface (`clearance - radius`):
+///      `|v| <= sqrt(2 d v̇_b)` and `|ω| <= sqrt(2 d ω̇_b)`. Together: the centre path keeps
+///      clearance `>= radius + max(v²/2v̇_b, ω²/2ω̇_b)`.
+///    - [`Admissibility::BrakingArc`] (safenav, Fox-Burgard-Thrun): `d` = arc length driven
+///      before the first contact (to the start of the first step that touches; infinite without
+///      contact); admissible iff `|v| <= sqrt(2 d v̇_b)` and `|ω| <= sqrt(2 d ω̇_b)`. A trajectory
+///      that touches late stays admissible but scores `D = 0`.
+/// 5. **Scores** over the admissible set (eqs 13-16, 21), each normalised across the set:
+///    heading `H = π - |wrap(φ - θ_end)|` (φ the bearing from the end position to the local
+///    goal; `H = π` when the end is on the goal), method I; velocity `S = |v|`, method I;
+///    obstacle `D` = the smallest clearance from the robot's surface at the predicted positions
+///    (eq 16: "the predicted position of the robot"), clamped to `[0, D_max]`, and 0 for a
+///    trajectory with a contact, method I; global `G' = F(p_end)` from the caller (smaller is
+///    better), method II. Method I is `x / Σx`, method II `1 - x / Σx`; a term whose Σ is 0
+///    contributes 0 to every sample. The command maximises `αH + βS + γD (+ ηG')`; ties go to
+///    the smaller `|ω|`, then the larger `v`, then the larger `ω`.
+/// 6. **No admissible sample:** `v` = the window's speed nearest to 0 (0 when the window allows
+///    it) and `ω` = the window's edge toward the local goal (the window's `ω` nearest to 0 when
+///    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`].
+///
+/// **Accuracy.** Every decision above is exact up to floating-point rounding, never optimistic:
+/// static clearances are first bounded from below in O(1) (`clearance(cell) - √2·r/2`, valid
+/// because clearance is 1-Lipschitz and every point of a cell is within `√2·r/2` of its centre),
+/// and a bound `c` at pose k certifies every pose and step within arc length `c - threshold`
+/// (the path advances `|v| dt` per step), so whole runs of steps are skipped. Where a bound cannot
+/// decide a contact, eq 11 or the minimum of `D`, the clearance is computed exactly (a column
+/// profile of the reachable window, O(columns within the cap)); a step's segment is searched
+/// exactly only when its end values leave the decision open. Dynamic obstacles are handled the
+/// same way in their own frame (the relative point moves at most `(|v| + |u|) dt` per step), with
+/// exact square/disc-to-segment distances. `D` is exact.
+///
+/// **Cost.** Per sample, a handful of bound evaluations and exact queries where the trajectory
+/// passes near an obstacle (worst case O(steps × columns)); the per-cycle index is O(cells of
+/// the reachable window). After the first cycle on a map a cycle allocates nothing: sample,
+/// trajectory and index buffers are reused, and the chosen trajectory is returned as a slice of
+/// the planner's own buffer.
+///
+/// ```
+/// use safenav::{ClearanceMap, Dwa, DwaOutcome, DwaParams, ObstacleView, OccupancyGrid, Point2,
+///     Pose2, RobotLimits, RobotState, Weights};
+///
+/// // An empty 4 m x 4 m room of 0.2 m cells; the robot at rest, goal 2 m ahead.
+/// let grid = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+/// let clearance = ClearanceMap::new(&grid);
+/// let view = ObstacleView::new(&grid, &clearance, &[]).unwrap();
+/// let mut dwa = Dwa::new(RobotLimits::paper_simulation(), DwaParams::paper_simulation()).unwrap();
+/// let state = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.0, 0.0);
+/// let goal = Point2::new(3.0, 2.0);
+/// let d = dwa.command(&state, goal, &view, Weights::paper(), None, Some(2.0)).unwrap();
+/// assert_eq!(d.outcome, DwaOutcome::Selected);
+/// assert!(d.v_m_s > 0.0 && d.v_m_s <= 0.02 + 1e-12); // one period of 0.2 m/s² from rest
+/// assert_eq!(d.trajectory.len(), dwa.steps() + 1);
+/// ```
 #[derive(Debug, Clone)]
 pub struct Dwa {
     limits: RobotLimits,
@@ -506,7 +530,7 @@ impl Dwa {
         w
     }
 
-    /// One DWA cycle (module docs of `dwa.rs`): the command for the next control period from
+    /// One DWA cycle (see [`Dwa`]): the command for the next control period from
     /// `state`, toward `local_goal`, among the obstacles of `view`, weighted by `weights`, with
     /// the optional global term `global_cost` (`F(p)`, smaller is better, must be finite and
     /// >= 0) and the distance to the final goal for the stop-at-goal cap.
@@ -825,7 +849,7 @@ fn max_axis_samples(limits: &RobotLimits, params: &DwaParams) -> (usize, usize) 
     }
 }
 
-/// Fills `out` with the samples of `[lo, hi]` (module docs, step 2), ascending.
+/// Fills `out` with the samples of `[lo, hi]` ([`Dwa`], step 2), ascending.
 fn sample_axis(lo: f64, hi: f64, current: f64, spec: AxisSpec, out: &mut Vec<f64>) {
     out.clear();
     if hi <= lo {

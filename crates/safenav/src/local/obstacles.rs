@@ -9,10 +9,11 @@
 //! - [`ObstacleView`]'s public methods are exact and allocation-free, for occasional use
 //!   (adaptive weights, tests, callers).
 //! - The DWA's hot path ([`StaticIndex`], crate-private) answers a conservative lower bound in a
-//!   few ns (`clearance(cell) - |p - centre|`, valid because clearance is 1-Lipschitz) and an
-//!   exact value in O(k) for the k columns within the queried cap, from a per-cycle column
-//!   profile of the window the robot can reach. The DWA asks for the exact value only where
-//!   the bound cannot decide, so its decisions are exact (see [`crate::Dwa`]).
+//!   few ns (`clearance(cell) - √2·r/2`, valid because clearance is 1-Lipschitz) and an exact
+//!   value in O(k) for the k columns within the queried cap, from a per-cycle column profile of
+//!   the window the robot can reach (outside that window it falls back to the exact
+//!   [`ClearanceMap::point_clearance_m`]). The DWA asks for the exact value only where a bound
+//!   cannot decide, so its decisions are exact (see [`crate::Dwa`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -165,6 +166,17 @@ impl DynamicObstacle {
 
 /// What the local planner knows: the map's static obstacles (its clearance map and the map's
 /// origin) and the dynamic obstacles. Cheap to build (it borrows), validated once.
+///
+/// "Clearance" is the Euclidean distance from a point to the nearest point of the nearest known
+/// obstacle surface (0 inside one): occupied or unknown squares and the map's outside (static),
+/// and the dynamic shapes, exactly.
+///
+/// Accuracy. The public queries here are exact (static ones through [`ClearanceMap`]), except
+/// [`ObstacleView::static_clearance_lower_bound_m`], a conservative bound in O(1). The DWA's hot
+/// path uses its own per-cycle index of the reachable window: an O(1) lower bound
+/// `clearance(cell) - √2·r/2` (clearance is 1-Lipschitz), traced along each trajectory, and an
+/// exact value (a column profile: O(columns within the cap)) wherever a bound cannot decide;
+/// so its admissibility decisions and its obstacle term are exact, never optimistic.
 ///
 /// The map origin is needed to place cells in the world and [`ClearanceMap`] does not expose
 /// it, so a view is built from the grid ([`ObstacleView::new`]) or given the origin
