@@ -2,7 +2,9 @@
 //! - `paper_parameters`: section 5.1's robot and sampling (55 samples, 30 steps) on a 20 x 20
 //!   map of 0.2 m cells with a few obstacles and one moving cell-sized square;
 //! - `samples_20x20`: the same scene with 20 x 20 counted samples and a 3 s horizon;
-//! - both for the safenav and the paper profile.
+//! - both for the safenav and the paper profile, and from two states: `approach` (0.3 m/s, the
+//!   trajectories end at the wall ahead, so most of them need exact clearance near their end) and
+//!   `cruise` (0.6 m/s, 10° to the left: fewer trajectories admissible in the paper profile).
 
 use std::hint::black_box;
 
@@ -42,52 +44,50 @@ fn scene() -> (OccupancyGrid, ClearanceMap, Vec<DynamicObstacle>) {
 fn bench(c: &mut Criterion) {
     let (g, cl, dynamic) = scene();
     let view = ObstacleView::new(&g, &cl, &dynamic).unwrap();
-    let state = RobotState::new(Pose2::new(0.9, 1.3, 0.35), 0.3, 0.05);
     let goal = Point2::new(3.4, 3.2);
+    // The fusion's global term along the current leg (DESIGN.md, "Fusion").
     let global = |p: Point2| p.distance(Point2::new(0.6, 1.0)) + p.distance(goal);
     let limits = RobotLimits::paper_simulation();
+    let states = [
+        (
+            "approach",
+            RobotState::new(Pose2::new(0.9, 1.3, 0.35), 0.3, 0.05),
+        ),
+        (
+            "cruise",
+            RobotState::new(Pose2::new(0.9, 1.3, 0.52), 0.6, 0.05),
+        ),
+    ];
     for profile in Profile::ALL {
-        let params = DwaParams::paper_simulation().with_profile(profile);
-        let mut dwa = Dwa::new(limits, params).unwrap();
-        c.bench_function(&format!("dwa_cycle/paper_parameters/{profile}"), |b| {
-            b.iter(|| {
-                let d = dwa
-                    .command(
-                        black_box(&state),
-                        goal,
-                        &view,
-                        Weights::paper(),
-                        Some(&global),
-                        Some(3.0),
-                    )
-                    .unwrap();
-                black_box((d.v_m_s, d.omega_rad_s, d.admissible_count))
-            })
-        });
-        let params = DwaParams {
+        let paper = DwaParams::paper_simulation().with_profile(profile);
+        let square = DwaParams {
             sampling: Sampling::Counts {
                 v_samples: 20,
                 omega_samples: 20,
             },
             horizon_s: 3.0,
-            ..params
+            ..paper
         };
-        let mut dwa = Dwa::new(limits, params).unwrap();
-        c.bench_function(&format!("dwa_cycle/samples_20x20/{profile}"), |b| {
-            b.iter(|| {
-                let d = dwa
-                    .command(
-                        black_box(&state),
-                        goal,
-                        &view,
-                        Weights::paper(),
-                        Some(&global),
-                        Some(3.0),
-                    )
-                    .unwrap();
-                black_box((d.v_m_s, d.omega_rad_s, d.admissible_count))
-            })
-        });
+        for (name, params) in [("paper_parameters", paper), ("samples_20x20", square)] {
+            let mut dwa = Dwa::new(limits, params).unwrap();
+            for (state_name, state) in states {
+                c.bench_function(&format!("dwa_cycle/{name}/{profile}/{state_name}"), |b| {
+                    b.iter(|| {
+                        let d = dwa
+                            .command(
+                                black_box(&state),
+                                goal,
+                                &view,
+                                Weights::paper(),
+                                Some(&global),
+                                Some(3.0),
+                            )
+                            .unwrap();
+                        black_box((d.v_m_s, d.omega_rad_s, d.admissible_count))
+                    })
+                });
+            }
+        }
     }
 }
 

@@ -3,7 +3,7 @@
 //! (section 3.2, eqs 17-20).
 //!
 //! The seam is the small [`LocalPlanner`] trait: the fusion loop asks a local planner for one
-//! velocity command per control period. [`Dwa`] is the paper's planner; an APF planner can be
+//! velocity command per control period. [`crate::Dwa`] is the paper's planner; an APF planner can be
 //! added behind the same trait.
 
 use crate::geometry::Point2;
@@ -65,7 +65,7 @@ pub enum LocalError {
     TooManySamples {
         /// Samples the parameters ask for (worst case).
         count: usize,
-        /// The limit ([`dwa::MAX_SAMPLES`]).
+        /// The limit ([`crate::MAX_SAMPLES`]).
         max: usize,
     },
     /// The prediction horizon needs more steps than the planner accepts.
@@ -73,7 +73,7 @@ pub enum LocalError {
     TooManySteps {
         /// Steps the parameters ask for (`ceil(horizon / dt)`).
         steps: usize,
-        /// The limit ([`dwa::MAX_STEPS`]).
+        /// The limit ([`crate::MAX_STEPS`]).
         max: usize,
     },
     /// The occupancy grid and the clearance map given together do not describe the same map.
