@@ -406,9 +406,8 @@ struct Evaluated {
 ///    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`].
 ///
 /// **Accuracy.** Every decision above is exact up to floating-point rounding, never optimistic:
-/// static clearances are first bounded from below in O(1) (`clearance(cell) - √2·r/2`, valid
-/// because clearance is 1-Lipschitz and every point of a cell is within `√2·r/2` of its centre),
-/// and a bound `c` at pose k certifies every pose and step within arc length `c - threshold`
+/// static clearances are first bounded from below in O(1) (`clearance(cell) - |p - centre|`,
+/// valid because clearance is 1-Lipschitz), and a bound `c` at pose k certifies every pose and step within arc length `c - threshold`
 /// (the path advances `|v| dt` per step), so whole runs of steps are skipped. Where a bound cannot
 /// decide a contact, eq 11 or the minimum of `D`, the clearance is computed exactly (a column
 /// profile of the reachable window, O(columns within the cap)); a step's segment is searched
@@ -1041,7 +1040,7 @@ fn evaluate(
     let mut contact = None;
     let mut k = 0;
     while k < n {
-        let bound = fmax(exact[k], q.weak_lower_bound(pt(k)));
+        let bound = fmax(exact[k], q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
         if skip > 0 {
             k += skip;
@@ -1152,7 +1151,7 @@ fn evaluate(
                     let bound = if usable {
                         cached
                     } else {
-                        fmax(cached, q.weak_lower_bound(pt(k)))
+                        fmax(cached, q.lower_bound(pt(k)))
                     };
                     if bound >= best {
                         k += steps_within(bound - best, len) + 1;

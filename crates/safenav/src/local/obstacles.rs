@@ -9,7 +9,7 @@
 //! - [`ObstacleView`]'s public methods are exact and allocation-free, for occasional use
 //!   (adaptive weights, tests, callers).
 //! - The DWA's hot path ([`StaticIndex`], crate-private) answers a conservative lower bound in a
-//!   few ns (`clearance(cell) - √2·r/2`, valid because clearance is 1-Lipschitz) and an exact
+//!   few ns (`clearance(cell) - |p - centre|`, valid because clearance is 1-Lipschitz) and an exact
 //!   value in O(k) for the k columns within the queried cap, from a per-cycle column profile of
 //!   the window the robot can reach (outside that window it falls back to the exact
 //!   [`ClearanceMap::point_clearance_m`]). The DWA asks for the exact value only where a bound
@@ -174,7 +174,7 @@ impl DynamicObstacle {
 /// Accuracy. The public queries here are exact (static ones through [`ClearanceMap`]), except
 /// [`ObstacleView::static_clearance_lower_bound_m`], a conservative bound in O(1). The DWA's hot
 /// path uses its own per-cycle index of the reachable window: an O(1) lower bound
-/// `clearance(cell) - √2·r/2` (clearance is 1-Lipschitz), traced along each trajectory, and an
+/// `clearance(cell) - |p - centre|` (clearance is 1-Lipschitz), traced along each trajectory, and an
 /// exact value (a column profile: O(columns within the cap)) wherever a bound cannot decide;
 /// so its admissibility decisions and its obstacle term are exact, never optimistic.
 ///
@@ -629,7 +629,6 @@ impl StaticIndex {
             g,
             window_bottom_m: y0 as f64 * g.r,
             window_top_m: (y1 + 1) as f64 * g.r,
-            half_diagonal: g.r * std::f64::consts::FRAC_1_SQRT_2,
             profile: &self.profile,
             wx0: x0,
             wx1: x1,
@@ -646,7 +645,6 @@ pub(crate) struct StaticQuery<'a> {
     g: MapGeometry<'a>,
     window_bottom_m: f64,
     window_top_m: f64,
-    half_diagonal: f64,
     profile: &'a [[f64; 2]],
     wx0: usize,
     wx1: usize,
@@ -656,17 +654,19 @@ pub(crate) struct StaticQuery<'a> {
 }
 
 impl StaticQuery<'_> {
-    /// A weaker lower bound without a square root: `clearance(cell) - √2·r/2` (every point of a
-    /// cell is within `√2·r/2` of its centre), clamped at 0; exact 0 outside the map.
+    /// Conservative lower bound in O(1): `clearance(cell) - |p - centre|` (clearance is
+    /// 1-Lipschitz), clamped at 0; exact 0 outside the map and inside a blocked cell.
     #[inline]
-    pub(crate) fn weak_lower_bound(&self, p: Point2) -> f64 {
+    pub(crate) fn lower_bound(&self, p: Point2) -> f64 {
         let g = &self.g;
         let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
         let Some((cx, cy)) = g.cell(px, py) else {
             return 0.0;
         };
         let at = g.values.get(cy * g.width + cx).copied().unwrap_or(0.0);
-        fmax(at - self.half_diagonal, 0.0)
+        let dx = px - ((cx as i64) as f64 + 0.5) * g.r;
+        let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
+        fmax(at - norm(dx, dy), 0.0)
     }
 
     /// `min(exact static clearance of p, cap)`.
@@ -788,10 +788,7 @@ mod tests {
                     "{p:?} cap {cap}: {got} vs {exact}"
                 );
             }
-            for lb in [
-                view.static_clearance_lower_bound_m(p),
-                q.weak_lower_bound(p),
-            ] {
+            for lb in [view.static_clearance_lower_bound_m(p), q.lower_bound(p)] {
                 assert!(lb <= exact + 1e-12 && exact - lb <= 0.2 * 2f64.sqrt() + 1e-9);
             }
             let b = Point2::new(p.x + 0.3 * (rnd() - 0.5), p.y + 0.3 * (rnd() - 0.5));
