@@ -670,6 +670,7 @@ impl StaticQuery<'_> {
     }
 
     /// `min(exact static clearance of p, cap)`.
+    #[inline]
     pub(crate) fn exact(&self, p: Point2, cap: f64) -> f64 {
         let g = &self.g;
         let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
