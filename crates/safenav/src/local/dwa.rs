@@ -614,10 +614,7 @@ impl Dwa {
         index.reserve(cw.saturating_mul(ch), cw);
         let query = index.prepare(view, p0, half);
         let dynamic = view.dynamic();
-        cfg.start_clearance = query.exact(
-            p0,
-            (cfg.obstacle_cap + cfg.radius).max(cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt),
-        );
+        cfg.start_clearance = query.exact(p0, largest_cap(&cfg, v_abs, w_abs));
 
         for (k, t) in scratch.times.iter_mut().enumerate() {
             *t = if cfg.predict_dynamic {
@@ -793,10 +790,14 @@ const CERTIFY_STEPS: f64 = 16.0;
 /// How far from the robot an exact query of a cycle can look: the farthest predicted position
 /// plus the largest cap of any query.
 fn query_reach(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
-    let reach = v_abs * cfg.dt * cfg.steps as f64;
-    let cap = (cfg.obstacle_cap + cfg.radius)
-        .max(cfg.threshold(v_abs, w_abs) + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3));
-    reach + cap
+    v_abs * cfg.dt * cfg.steps as f64 + largest_cap(cfg, v_abs, w_abs)
+}
+
+/// The largest cap of any exact query of a cycle whose samples stay within `|v| <= v_abs`,
+/// `|ω| <= w_abs`: the obstacle term's, or a contact threshold plus the certified steps.
+fn largest_cap(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
+    (cfg.obstacle_cap + cfg.radius)
+        .max(cfg.threshold(v_abs, w_abs) + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3))
 }
 
 /// One axis of the sampling.
