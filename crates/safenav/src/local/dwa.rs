@@ -406,9 +406,8 @@ struct Evaluated {
 ///    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`].
 ///
 /// **Accuracy.** Every decision above is exact up to floating-point rounding, never optimistic:
-/// static clearances are first bounded from below in O(1) (`clearance(cell) - √2·r/2`, valid
-/// because clearance is 1-Lipschitz and every point of a cell is within `√2·r/2` of its centre),
-/// and a bound `c` at pose k certifies every pose and step within arc length `c - threshold`
+/// static clearances are first bounded from below in O(1) (`clearance(cell) - |p - centre|`,
+/// valid because clearance is 1-Lipschitz), and a bound `c` at pose k certifies every pose and step within arc length `c - threshold`
 /// (the path advances `|v| dt` per step), so whole runs of steps are skipped. Where a bound cannot
 /// decide a contact, eq 11 or the minimum of `D`, the clearance is computed exactly (a column
 /// profile of the reachable window, O(columns within the cap)); a step's segment is searched
@@ -615,10 +614,7 @@ impl Dwa {
         index.reserve(cw.saturating_mul(ch), cw);
         let query = index.prepare(view, p0, half);
         let dynamic = view.dynamic();
-        cfg.start_clearance = query.exact(
-            p0,
-            (cfg.obstacle_cap + cfg.radius).max(cfg.threshold(v_abs, w_abs) + v_abs * cfg.dt),
-        );
+        cfg.start_clearance = query.exact(p0, largest_cap(&cfg, v_abs, w_abs));
 
         for (k, t) in scratch.times.iter_mut().enumerate() {
             *t = if cfg.predict_dynamic {
@@ -794,10 +790,14 @@ const CERTIFY_STEPS: f64 = 16.0;
 /// How far from the robot an exact query of a cycle can look: the farthest predicted position
 /// plus the largest cap of any query.
 fn query_reach(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
-    let reach = v_abs * cfg.dt * cfg.steps as f64;
-    let cap = (cfg.obstacle_cap + cfg.radius)
-        .max(cfg.threshold(v_abs, w_abs) + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3));
-    reach + cap
+    v_abs * cfg.dt * cfg.steps as f64 + largest_cap(cfg, v_abs, w_abs)
+}
+
+/// The largest cap of any exact query of a cycle whose samples stay within `|v| <= v_abs`,
+/// `|ω| <= w_abs`: the obstacle term's, or a contact threshold plus the certified steps.
+fn largest_cap(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
+    (cfg.obstacle_cap + cfg.radius)
+        .max(cfg.threshold(v_abs, w_abs) + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3))
 }
 
 /// One axis of the sampling.
@@ -1041,7 +1041,7 @@ fn evaluate(
     let mut contact = None;
     let mut k = 0;
     while k < n {
-        let bound = fmax(exact[k], q.weak_lower_bound(pt(k)));
+        let bound = fmax(exact[k], q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
         if skip > 0 {
             k += skip;
@@ -1152,7 +1152,7 @@ fn evaluate(
                     let bound = if usable {
                         cached
                     } else {
-                        fmax(cached, q.weak_lower_bound(pt(k)))
+                        fmax(cached, q.lower_bound(pt(k)))
                     };
                     if bound >= best {
                         k += steps_within(bound - best, len) + 1;
