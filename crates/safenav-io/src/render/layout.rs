@@ -10,7 +10,7 @@ use safenav::{OccupancyGrid, Point2};
 use super::figure::{PlanFigure, Rgb};
 use super::font;
 use super::style::{
-    self, AUTO_GRID_LINES_MIN_PX, GOAL, MARKER_COLOUR, PALETTE, RenderOptions, START,
+    self, AUTO_GRID_LINES_MIN_PX, GOAL, MARKER_COLOUR, PALETTE, PATH_WIDTH, RenderOptions, START,
 };
 
 /// Space around the figure (px).
@@ -66,16 +66,61 @@ pub(crate) struct ScaleBar {
     pub label: Text,
 }
 
-/// One legend row: a swatch line from `x0` to `x1` at height `y`, then the label.
+/// What a legend row shows before its label.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Swatch {
+    /// A line of `width` px (a path), dashed or solid, with a key-node circle on it or not.
+    Line {
+        dashed: bool,
+        key_nodes: bool,
+        width: f64,
+    },
+    /// A filled square (a kind of cell or obstacle).
+    Patch,
+    /// A point mark of this shape (outlined like the marks on the map).
+    Mark(Shape),
+}
+
+/// One legend row: a swatch from `x0` to `x1` centred at height `y`, then the label.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct LegendEntry {
     pub x0: f64,
     pub x1: f64,
     pub y: f64,
     pub colour: Rgb,
-    pub dashed: bool,
-    pub key_nodes: bool,
+    pub swatch: Swatch,
     pub label: Text,
+}
+
+/// A legend row to add after the paths' rows.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct LegendItem {
+    pub label: String,
+    pub colour: Rgb,
+    pub swatch: Swatch,
+}
+
+/// A point mark to add after the figure's markers, start and goal.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct MarkSpec {
+    pub shape: Shape,
+    pub at: Point2,
+    pub colour: Rgb,
+    pub label: String,
+}
+
+/// What a figure needs beyond a [`PlanFigure`] (run figures, animation frames).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct LayoutExtras {
+    /// Stroke width of each path (px), by index; paths without an entry get `PATH_WIDTH`.
+    pub path_widths: Vec<f64>,
+    /// Legend rows after the paths' rows.
+    pub legend: Vec<LegendItem>,
+    /// Reserve a line of text under the map, at least as wide as this text (the animation's
+    /// caption).
+    pub caption: Option<String>,
+    /// Point marks drawn after the markers, start and goal.
+    pub marks: Vec<MarkSpec>,
 }
 
 /// The legend: a box with one row per path.
@@ -94,6 +139,8 @@ pub(crate) enum Shape {
     Star,
     /// Filled diamond.
     Diamond,
+    /// Filled diagonal cross (a collision site).
+    Cross,
 }
 
 /// A start, goal or marker, at pixel (`x`, `y`), with its label (if inside the map).
@@ -126,6 +173,10 @@ pub(crate) struct Layout {
     pub legend: Option<Legend>,
     /// The colour of each path, in order.
     pub path_colours: Vec<Rgb>,
+    /// The stroke width of each path (px), in order.
+    pub path_widths: Vec<f64>,
+    /// The caption line under the map, if reserved (its text is the reserved sample).
+    pub caption: Option<Text>,
     /// Start, goal and markers, in drawing order.
     pub marks: Vec<PointMark>,
 }
@@ -172,6 +223,15 @@ pub(crate) fn scale_bar_length(width_m: f64) -> Option<(f64, String)> {
 impl Layout {
     /// Lays out `figure` with `options`.
     pub(crate) fn new(figure: &PlanFigure<'_>, options: &RenderOptions) -> Self {
+        Self::with_extras(figure, options, &LayoutExtras::default())
+    }
+
+    /// Lays out `figure` with `options` and `extras`.
+    pub(crate) fn with_extras(
+        figure: &PlanFigure<'_>,
+        options: &RenderOptions,
+        extras: &LayoutExtras,
+    ) -> Self {
         let grid: &OccupancyGrid = figure.grid;
         let ppc = options.resolved_pixels_per_cell(grid);
         let ppm = ppc / grid.resolution_m();
@@ -220,8 +280,34 @@ impl Layout {
                 c
             }));
         }
-        let labels: Vec<String> = figure.paths.iter().map(|p| clean_text(&p.label)).collect();
-        let show_legend = !options.hide_legend && !figure.paths.is_empty();
+        let path_widths: Vec<f64> = (0..figure.paths.len())
+            .map(|i| {
+                extras
+                    .path_widths
+                    .get(i)
+                    .copied()
+                    .filter(|w| w.is_finite() && *w > 0.0)
+                    .unwrap_or(PATH_WIDTH)
+            })
+            .collect();
+        let items: Vec<LegendItem> = figure
+            .paths
+            .iter()
+            .zip(&path_colours)
+            .zip(&path_widths)
+            .map(|((path, &colour), &width)| LegendItem {
+                label: path.label.clone(),
+                colour,
+                swatch: Swatch::Line {
+                    dashed: path.dashed,
+                    key_nodes: !path.key_nodes.is_empty(),
+                    width,
+                },
+            })
+            .chain(extras.legend.iter().cloned())
+            .collect();
+        let labels: Vec<String> = items.iter().map(|i| clean_text(&i.label)).collect();
+        let show_legend = !options.hide_legend && !items.is_empty();
         let (legend_w, legend_h) = if show_legend {
             let text_w = labels
                 .iter()
@@ -242,8 +328,12 @@ impl Layout {
             (false, false) => 0.0,
         };
         let footer_h = scale_h.max(legend_h);
+        let caption_text = extras.caption.as_deref().map(clean_text);
+        let caption_w = caption_text
+            .as_deref()
+            .map_or(0.0, |t| font::text_width(t, s));
 
-        let content_w = map_w.max(footer_w).max(title_w);
+        let content_w = map_w.max(footer_w).max(title_w).max(caption_w);
         let width = (2.0 * MARGIN + content_w).ceil();
         let map_x = MARGIN + ((content_w - map_w) / 2.0).floor();
         let map_y = if title_text.is_some() {
@@ -263,7 +353,15 @@ impl Layout {
             text,
         });
 
-        let footer_y = (map_y + map_h + GAP).ceil();
+        let caption = caption_text.map(|text| Text {
+            x: map_x.min(MARGIN + content_w - caption_w).max(MARGIN).round(),
+            y: (map_y + map_h + GAP).ceil(),
+            text,
+        });
+        let footer_y = match &caption {
+            Some(c) => (c.y + line_h + GAP).ceil(),
+            None => (map_y + map_h + GAP).ceil(),
+        };
         let (fx0, fx1) = if footer_w <= map_w {
             (map_x, map_x + map_w)
         } else {
@@ -292,19 +390,17 @@ impl Layout {
             };
             let entries = labels
                 .into_iter()
-                .zip(&figure.paths)
-                .zip(&path_colours)
+                .zip(&items)
                 .enumerate()
-                .map(|(i, ((text, path), &colour))| {
+                .map(|(i, (text, item))| {
                     let top = frame.y + LEGEND_PAD + i as f64 * (line_h + LEGEND_SPACING);
                     let x0 = frame.x + LEGEND_PAD;
                     LegendEntry {
                         x0,
                         x1: x0 + SWATCH,
                         y: top + (cap_h / 2.0).floor(),
-                        colour,
-                        dashed: path.dashed,
-                        key_nodes: !path.key_nodes.is_empty(),
+                        colour: item.colour,
+                        swatch: item.swatch,
                         label: Text {
                             x: x0 + SWATCH + LEGEND_SPACING,
                             y: top,
@@ -317,6 +413,8 @@ impl Layout {
         });
         let height = if footer_h > 0.0 {
             footer_y + footer_h + MARGIN
+        } else if let Some(c) = &caption {
+            c.y + line_h + MARGIN
         } else {
             map_y + map_h + MARGIN
         }
@@ -335,6 +433,8 @@ impl Layout {
             scale_bar,
             legend,
             path_colours,
+            path_widths,
+            caption,
             marks: Vec::new(),
         };
         let mut marks = Vec::new();
@@ -364,6 +464,9 @@ impl Layout {
         if let Some(p) = figure.goal {
             mark(Shape::Star, p, GOAL, "goal");
         }
+        for m in &extras.marks {
+            mark(m.shape, m.at, m.colour, &m.label);
+        }
         layout.marks = marks;
         layout
     }
@@ -387,7 +490,7 @@ impl Layout {
 
     /// Places `label` next to the mark at pixel (`x`, `y`): above right, flipped left or below to
     /// stay inside the map. `None` for an empty label or a mark outside the map.
-    fn label_near(&self, x: f64, y: f64, label: &str) -> Option<Text> {
+    pub(crate) fn label_near(&self, x: f64, y: f64, label: &str) -> Option<Text> {
         let text = clean_text(label);
         if text.trim().is_empty() || !self.map.contains(x, y) {
             return None;
@@ -410,6 +513,11 @@ impl Layout {
     }
 }
 
+/// Side of a legend patch swatch at text scale `s` (px): the cap height, 8 to 16 px.
+pub(crate) fn patch_side(s: u32) -> f64 {
+    f64::from(font::HEIGHT * s).clamp(8.0, 16.0)
+}
+
 /// Vertices of the goal star centred at (`x`, `y`) (px): ten points, outer and inner in turn,
 /// starting at the top.
 pub(crate) fn star(x: f64, y: f64) -> [(f64, f64); 10] {
@@ -428,6 +536,29 @@ pub(crate) fn star(x: f64, y: f64) -> [(f64, f64); 10] {
 pub(crate) fn diamond(x: f64, y: f64) -> [(f64, f64); 4] {
     let r = style::MARKER_RADIUS;
     [(x, y - r), (x + r, y), (x, y + r), (x - r, y)]
+}
+
+/// Vertices of a collision cross centred at (`x`, `y`) (px): an "x" of two bars
+/// `2 CROSS_HALF_WIDTH` thick reaching `CROSS_RADIUS` from the centre along the diagonals.
+pub(crate) fn cross(x: f64, y: f64) -> [(f64, f64); 12] {
+    let (r, h) = (style::CROSS_RADIUS, style::CROSS_HALF_WIDTH);
+    // A plus sign, counter-clockwise from the right arm, then turned by 45 degrees.
+    let plus = [
+        (r, -h),
+        (r, h),
+        (h, h),
+        (h, r),
+        (-h, r),
+        (-h, h),
+        (-r, h),
+        (-r, -h),
+        (-h, -h),
+        (-h, -r),
+        (h, -r),
+        (h, -h),
+    ];
+    let c = std::f64::consts::FRAC_1_SQRT_2;
+    plus.map(|(px, py)| (x + c * (px - py), y + c * (px + py)))
 }
 
 /// Offsets of each panel of a multi-panel figure, and the total size: panels fill rows of

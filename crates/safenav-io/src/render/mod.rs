@@ -28,6 +28,7 @@ mod error;
 mod figure;
 mod font;
 mod layout;
+mod overlay;
 mod raster;
 mod style;
 mod svg;

@@ -1,23 +1,21 @@
 //! PNG output: the grid rasterised cell by cell (nearest neighbour), then paths and symbols drawn
 //! with tiny-skia's anti-aliased strokes, and text in the built-in 5 x 7 bitmap font.
 
-use safenav::{CellState, OccupancyGrid};
+use safenav::OccupancyGrid;
 use tiny_skia::{
     FillRule, LineCap, LineJoin, Mask, Paint, Path, PathBuilder, Pixmap, Rect, Stroke, StrokeDash,
     Transform,
 };
 
 use super::error::{MAX_IMAGE_PIXELS, RenderError};
-use super::figure::{PlanFigure, Rgb};
+use super::figure::{FigurePath, PlanFigure, Rgb};
 use super::font;
-use super::layout::{self, Layout, Shape, Text, panel_offsets};
+use super::layout::{self, Layout, PointMark, Shape, Swatch, Text, panel_offsets};
+use super::overlay::{self, ObstacleMark, Overlay, Sweep};
 use super::style::{
-    self, FREE, GRID_LINE, INK, KEY_NODE_RADIUS, KEY_NODE_WIDTH, OCCUPIED, OUTLINE_WIDTH,
-    PATH_WIDTH, RenderOptions, START_RADIUS, UNKNOWN,
+    self, FREE, GRID_LINE, INK, KEY_NODE_RADIUS, KEY_NODE_WIDTH, LEGEND_FRAME, OUTLINE_WIDTH,
+    PATH_WIDTH, RenderOptions, START_RADIUS,
 };
-
-/// Colour of the frame of the legend box.
-const LEGEND_FRAME: Rgb = Rgb(0x99, 0x99, 0x99);
 
 /// Renders `figure` as PNG bytes (8-bit RGB).
 ///
@@ -28,7 +26,7 @@ pub fn render_png(
     options: &RenderOptions,
 ) -> Result<Vec<u8>, RenderError> {
     let layout = Layout::new(figure, options);
-    let pixmap = draw(figure, &layout)?;
+    let pixmap = draw(figure, &layout, &Overlay::default())?;
     encode_pixmap(&pixmap)
 }
 
@@ -46,16 +44,19 @@ pub fn render_panels_png(
     let (offsets, width, height) = panel_offsets(&layouts, columns);
     let mut canvas = new_pixmap(width, height)?;
     for ((figure, layout), (dx, dy)) in figures.iter().zip(&layouts).zip(offsets) {
-        let panel = draw(figure, layout)?;
+        let panel = draw(figure, layout, &Overlay::default())?;
         blit(&mut canvas, &panel, dx as usize, dy as usize);
     }
     encode_pixmap(&canvas)
 }
 
-/// The grid alone at one pixel per cell (row 0 at the bottom of the image), as 8-bit greyscale
-/// PNG bytes (every cell colour is a grey); the SVG writer embeds it for maps too detailed for
-/// vector cells.
-pub(crate) fn grid_png(grid: &OccupancyGrid) -> Result<Vec<u8>, RenderError> {
+/// The grid alone at one pixel per cell (row 0 at the bottom of the image), as PNG bytes; the SVG
+/// writer embeds it for maps too detailed for vector cells. 8-bit greyscale (every cell colour
+/// is a grey), or 8-bit RGB when `truth` makes some cells unmapped.
+pub(crate) fn grid_png(
+    grid: &OccupancyGrid,
+    truth: Option<&OccupancyGrid>,
+) -> Result<Vec<u8>, RenderError> {
     let (w, h) = (grid.width(), grid.height());
     if w == 0 || h == 0 || (w as u64).saturating_mul(h as u64) > MAX_IMAGE_PIXELS {
         return Err(RenderError::ImageTooLarge {
@@ -63,16 +64,32 @@ pub(crate) fn grid_png(grid: &OccupancyGrid) -> Result<Vec<u8>, RenderError> {
             height: h as u64,
         });
     }
+    let truth = truth.filter(|t| overlay::any_unmapped(grid, t));
+    let colour = |x, y| {
+        overlay::cell_colour(
+            overlay::state_at(grid, x, y),
+            truth.and_then(|t| overlay::state_at(t, x, y)),
+        )
+    };
+    if truth.is_some() {
+        let mut rgb = Vec::with_capacity(w * h * 3);
+        for y in (0..h).rev() {
+            rgb.extend((0..w).flat_map(|x| {
+                let Rgb(r, g, b) = colour(x, y);
+                [r, g, b]
+            }));
+        }
+        return encode(w as u32, h as u32, png::ColorType::Rgb, &rgb);
+    }
     let mut grey = Vec::with_capacity(w * h);
     for y in (0..h).rev() {
-        let cells = grid.cells().get(y * w..(y + 1) * w).unwrap_or(&[]);
-        grey.extend((0..w).map(|x| cell_colour(cells.get(x).copied()).0));
+        grey.extend((0..w).map(|x| colour(x, y).0));
     }
     encode(w as u32, h as u32, png::ColorType::Grayscale, &grey)
 }
 
 /// Encodes an opaque pixmap as 8-bit RGB PNG (premultiplied = straight colour when opaque).
-fn encode_pixmap(pixmap: &Pixmap) -> Result<Vec<u8>, RenderError> {
+pub(crate) fn encode_pixmap(pixmap: &Pixmap) -> Result<Vec<u8>, RenderError> {
     let rgb: Vec<u8> = pixmap
         .data()
         .chunks_exact(4)
@@ -109,16 +126,8 @@ fn encode(
     Ok(out)
 }
 
-fn cell_colour(state: Option<CellState>) -> Rgb {
-    match state {
-        Some(CellState::Free) => FREE,
-        Some(CellState::Occupied) => OCCUPIED,
-        Some(CellState::Unknown) | None => UNKNOWN,
-    }
-}
-
 /// A white pixmap of `width` x `height` px, refusing sizes over [`MAX_IMAGE_PIXELS`].
-fn new_pixmap(width: f64, height: f64) -> Result<Pixmap, RenderError> {
+pub(crate) fn new_pixmap(width: f64, height: f64) -> Result<Pixmap, RenderError> {
     let (w, h) = (width.max(1.0) as u64, height.max(1.0) as u64);
     let too_large = RenderError::ImageTooLarge {
         width: w,
@@ -149,7 +158,7 @@ fn blit(dst: &mut Pixmap, src: &Pixmap, x: usize, y: usize) {
 }
 
 /// Fills the whole-pixel rectangle (`x`, `y`, `w`, `h`) with an opaque colour, clipped.
-fn fill_px(pixmap: &mut Pixmap, x: f64, y: f64, w: f64, h: f64, c: Rgb) {
+pub(crate) fn fill_px(pixmap: &mut Pixmap, x: f64, y: f64, w: f64, h: f64, c: Rgb) {
     let (pw, ph) = (f64::from(pixmap.width()), f64::from(pixmap.height()));
     let (x0, y0) = (x.floor().clamp(0.0, pw), y.floor().clamp(0.0, ph));
     let (x1, y1) = (
@@ -171,94 +180,221 @@ fn fill_px(pixmap: &mut Pixmap, x: f64, y: f64, w: f64, h: f64, c: Rgb) {
     }
 }
 
-/// Draws the whole figure into a new pixmap.
-fn draw(figure: &PlanFigure<'_>, layout: &Layout) -> Result<Pixmap, RenderError> {
+/// Draws the whole figure, with `overlay`'s layers, into a new pixmap: the map, swept bands,
+/// paths, moving obstacles, marks, then title, scale bar and legend.
+pub(crate) fn draw(
+    figure: &PlanFigure<'_>,
+    layout: &Layout,
+    overlay: &Overlay<'_>,
+) -> Result<Pixmap, RenderError> {
     let mut pixmap = new_pixmap(layout.width, layout.height)?;
-    rasterise_grid(&mut pixmap, layout, figure.grid);
-    if layout.grid_lines {
-        draw_grid_lines(&mut pixmap, layout, figure.grid);
-    }
-    let m = layout.map;
-    // Map frame, just outside the map.
-    fill_px(&mut pixmap, m.x - 1.0, m.y - 1.0, m.w + 2.0, 1.0, INK);
-    fill_px(&mut pixmap, m.x - 1.0, m.y + m.h, m.w + 2.0, 1.0, INK);
-    fill_px(&mut pixmap, m.x - 1.0, m.y, 1.0, m.h, INK);
-    fill_px(&mut pixmap, m.x + m.w, m.y, 1.0, m.h, INK);
-
+    draw_map(&mut pixmap, layout, figure.grid, overlay.truth);
     let clip = map_clip(&pixmap, layout);
     let clip = clip.as_ref();
-    for (path, &colour) in figure.paths.iter().zip(&layout.path_colours) {
-        let points = layout.polyline(&path.points);
-        match points.as_slice() {
-            [] => {}
-            [(x, y)] => fill_shape(&mut pixmap, circle(*x, *y, PATH_WIDTH), colour, clip),
-            _ => {
-                let stroke = line_stroke(PATH_WIDTH, path.dashed);
-                stroke_shape(&mut pixmap, polyline(&points, false), colour, &stroke, clip);
-            }
-        }
-        let ring = line_stroke(KEY_NODE_WIDTH, false);
-        for (x, y) in layout.polyline(&path.key_nodes) {
-            stroke_shape(
-                &mut pixmap,
-                circle(x, y, KEY_NODE_RADIUS),
-                colour,
-                &ring,
-                clip,
-            );
-        }
+    for sweep in &overlay.sweeps {
+        draw_sweep(&mut pixmap, sweep, clip);
     }
-    let outline = line_stroke(OUTLINE_WIDTH, false);
-    for mark in &layout.marks {
-        let shape = match mark.shape {
-            Shape::Disc => circle(mark.x, mark.y, START_RADIUS),
-            Shape::Star => polyline(&layout::star(mark.x, mark.y), true),
-            Shape::Diamond => polyline(&layout::diamond(mark.x, mark.y), true),
-        };
-        if let Some(shape) = shape {
-            fill_shape(&mut pixmap, Some(shape.clone()), mark.colour, clip);
-            stroke_shape(&mut pixmap, Some(shape), INK, &outline, clip);
-        }
+    for (i, path) in figure.paths.iter().enumerate() {
+        draw_path(&mut pixmap, layout, i, path, clip);
     }
-    let s = layout.text_scale;
-    for label in layout.marks.iter().filter_map(|m| m.label.as_ref()) {
-        draw_text(&mut pixmap, label, s, true);
+    for o in &overlay.obstacles {
+        draw_obstacle(&mut pixmap, o, clip);
     }
-
-    if let Some(title) = &layout.title {
-        draw_text(&mut pixmap, title, s, false);
-    }
-    if let Some(bar) = &layout.scale_bar {
-        let (x, y, len) = (bar.x, bar.y.floor(), bar.length_px.round());
-        fill_px(&mut pixmap, x, y - 1.0, len, 2.0, INK);
-        fill_px(&mut pixmap, x, y - 4.0, 2.0, 8.0, INK);
-        fill_px(&mut pixmap, x + len - 2.0, y - 4.0, 2.0, 8.0, INK);
-        draw_text(&mut pixmap, &bar.label, s, false);
-    }
-    if let Some(legend) = &layout.legend {
-        let f = legend.frame;
-        fill_px(&mut pixmap, f.x, f.y, f.w, f.h, FREE);
-        fill_px(&mut pixmap, f.x, f.y, f.w, 1.0, LEGEND_FRAME);
-        fill_px(&mut pixmap, f.x, f.y + f.h - 1.0, f.w, 1.0, LEGEND_FRAME);
-        fill_px(&mut pixmap, f.x, f.y, 1.0, f.h, LEGEND_FRAME);
-        fill_px(&mut pixmap, f.x + f.w - 1.0, f.y, 1.0, f.h, LEGEND_FRAME);
-        for e in &legend.entries {
-            let stroke = line_stroke(PATH_WIDTH, e.dashed);
-            let swatch = polyline(&[(e.x0, e.y), (e.x1, e.y)], false);
-            stroke_shape(&mut pixmap, swatch, e.colour, &stroke, None);
-            if e.key_nodes {
-                let ring = line_stroke(KEY_NODE_WIDTH, false);
-                let c = circle((e.x0 + e.x1) / 2.0, e.y, KEY_NODE_RADIUS);
-                stroke_shape(&mut pixmap, c, e.colour, &ring, None);
-            }
-            draw_text(&mut pixmap, &e.label, s, false);
-        }
-    }
+    draw_marks(&mut pixmap, layout, &layout.marks, clip);
+    draw_chrome(&mut pixmap, layout);
     Ok(pixmap)
 }
 
-/// Fills the map rectangle with the cells' colours, each pixel taking the cell under its centre.
-fn rasterise_grid(pixmap: &mut Pixmap, layout: &Layout, grid: &OccupancyGrid) {
+/// The map: the grid (unmapped cells of `truth` in their own colour), grid lines, the frame.
+pub(crate) fn draw_map(
+    pixmap: &mut Pixmap,
+    layout: &Layout,
+    grid: &OccupancyGrid,
+    truth: Option<&OccupancyGrid>,
+) {
+    rasterise_grid(pixmap, layout, grid, truth);
+    if layout.grid_lines {
+        draw_grid_lines(pixmap, layout, grid);
+    }
+    let m = layout.map;
+    // Map frame, just outside the map.
+    fill_px(pixmap, m.x - 1.0, m.y - 1.0, m.w + 2.0, 1.0, INK);
+    fill_px(pixmap, m.x - 1.0, m.y + m.h, m.w + 2.0, 1.0, INK);
+    fill_px(pixmap, m.x - 1.0, m.y, 1.0, m.h, INK);
+    fill_px(pixmap, m.x + m.w, m.y, 1.0, m.h, INK);
+}
+
+/// Path `index` of the figure: its polyline (a dot for a single point) and key-node circles.
+pub(crate) fn draw_path(
+    pixmap: &mut Pixmap,
+    layout: &Layout,
+    index: usize,
+    path: &FigurePath,
+    clip: Option<&Mask>,
+) {
+    let colour = layout.path_colours.get(index).copied().unwrap_or(INK);
+    let width = layout.path_widths.get(index).copied().unwrap_or(PATH_WIDTH);
+    let points = layout.polyline(&path.points);
+    stroke_polyline(pixmap, &points, colour, width, path.dashed, clip);
+    let ring = line_stroke(KEY_NODE_WIDTH, false);
+    for (x, y) in layout.polyline(&path.key_nodes) {
+        stroke_shape(pixmap, circle(x, y, KEY_NODE_RADIUS), colour, &ring, clip);
+    }
+}
+
+/// A pixel polyline `width` px wide (round caps unless dashed); a single point is a dot.
+pub(crate) fn stroke_polyline(
+    pixmap: &mut Pixmap,
+    points: &[(f64, f64)],
+    colour: Rgb,
+    width: f64,
+    dashed: bool,
+    clip: Option<&Mask>,
+) {
+    match points {
+        [] => {}
+        [(x, y)] => fill_shape(pixmap, circle(*x, *y, width), colour, clip),
+        _ => {
+            let stroke = line_stroke(width, dashed);
+            stroke_shape(pixmap, polyline(points, false), colour, &stroke, clip);
+        }
+    }
+}
+
+/// A band swept by a moving obstacle.
+pub(crate) fn draw_sweep(pixmap: &mut Pixmap, sweep: &Sweep, clip: Option<&Mask>) {
+    let mut stroke = line_stroke(sweep.width, false);
+    if sweep.square {
+        stroke.line_cap = LineCap::Square;
+        stroke.line_join = LineJoin::Miter;
+    }
+    match sweep.points.as_slice() {
+        [] => {}
+        [(x, y)] => {
+            let o = ObstacleMark {
+                x: *x,
+                y: *y,
+                half: sweep.width / 2.0,
+                square: sweep.square,
+            };
+            fill_shape(pixmap, obstacle_path(&o), style::SWEEP_COLOUR, clip);
+        }
+        points => stroke_shape(
+            pixmap,
+            polyline(points, false),
+            style::SWEEP_COLOUR,
+            &stroke,
+            clip,
+        ),
+    }
+}
+
+/// A moving obstacle: a filled red square or disc of its true size.
+pub(crate) fn draw_obstacle(pixmap: &mut Pixmap, o: &ObstacleMark, clip: Option<&Mask>) {
+    fill_shape(pixmap, obstacle_path(o), style::OBSTACLE_COLOUR, clip);
+}
+
+fn obstacle_path(o: &ObstacleMark) -> Option<Path> {
+    if o.square {
+        let side = (2.0 * o.half) as f32;
+        let rect = Rect::from_xywh((o.x - o.half) as f32, (o.y - o.half) as f32, side, side)?;
+        Some(PathBuilder::from_rect(rect))
+    } else {
+        circle(o.x, o.y, o.half)
+    }
+}
+
+/// The outline of a point mark of `shape` centred at (`x`, `y`).
+fn mark_path(shape: Shape, x: f64, y: f64) -> Option<Path> {
+    match shape {
+        Shape::Disc => circle(x, y, START_RADIUS),
+        Shape::Star => polyline(&layout::star(x, y), true),
+        Shape::Diamond => polyline(&layout::diamond(x, y), true),
+        Shape::Cross => polyline(&layout::cross(x, y), true),
+    }
+}
+
+/// A filled, ink-outlined point mark.
+fn draw_mark_shape(pixmap: &mut Pixmap, shape: Shape, x: f64, y: f64, c: Rgb, clip: Option<&Mask>) {
+    if let Some(path) = mark_path(shape, x, y) {
+        let outline = line_stroke(OUTLINE_WIDTH, false);
+        fill_shape(pixmap, Some(path.clone()), c, clip);
+        stroke_shape(pixmap, Some(path), INK, &outline, clip);
+    }
+}
+
+/// Point marks, then their labels on top.
+pub(crate) fn draw_marks(
+    pixmap: &mut Pixmap,
+    layout: &Layout,
+    marks: &[PointMark],
+    clip: Option<&Mask>,
+) {
+    for mark in marks {
+        draw_mark_shape(pixmap, mark.shape, mark.x, mark.y, mark.colour, clip);
+    }
+    for label in marks.iter().filter_map(|m| m.label.as_ref()) {
+        draw_text(pixmap, label, layout.text_scale, true);
+    }
+}
+
+/// Title, scale bar and legend.
+pub(crate) fn draw_chrome(pixmap: &mut Pixmap, layout: &Layout) {
+    let s = layout.text_scale;
+    if let Some(title) = &layout.title {
+        draw_text(pixmap, title, s, false);
+    }
+    if let Some(bar) = &layout.scale_bar {
+        let (x, y, len) = (bar.x, bar.y.floor(), bar.length_px.round());
+        fill_px(pixmap, x, y - 1.0, len, 2.0, INK);
+        fill_px(pixmap, x, y - 4.0, 2.0, 8.0, INK);
+        fill_px(pixmap, x + len - 2.0, y - 4.0, 2.0, 8.0, INK);
+        draw_text(pixmap, &bar.label, s, false);
+    }
+    if let Some(legend) = &layout.legend {
+        let f = legend.frame;
+        fill_px(pixmap, f.x, f.y, f.w, f.h, FREE);
+        fill_px(pixmap, f.x, f.y, f.w, 1.0, LEGEND_FRAME);
+        fill_px(pixmap, f.x, f.y + f.h - 1.0, f.w, 1.0, LEGEND_FRAME);
+        fill_px(pixmap, f.x, f.y, 1.0, f.h, LEGEND_FRAME);
+        fill_px(pixmap, f.x + f.w - 1.0, f.y, 1.0, f.h, LEGEND_FRAME);
+        for e in &legend.entries {
+            let cx = (e.x0 + e.x1) / 2.0;
+            match e.swatch {
+                Swatch::Line {
+                    dashed,
+                    key_nodes,
+                    width,
+                } => {
+                    let stroke = line_stroke(width, dashed);
+                    let swatch = polyline(&[(e.x0, e.y), (e.x1, e.y)], false);
+                    stroke_shape(pixmap, swatch, e.colour, &stroke, None);
+                    if key_nodes {
+                        let ring = line_stroke(KEY_NODE_WIDTH, false);
+                        let c = circle(cx, e.y, KEY_NODE_RADIUS);
+                        stroke_shape(pixmap, c, e.colour, &ring, None);
+                    }
+                }
+                Swatch::Patch => {
+                    let side = layout::patch_side(s);
+                    let (x, y) = ((cx - side / 2.0).round(), (e.y - side / 2.0).round());
+                    fill_px(pixmap, x, y, side, side, e.colour);
+                }
+                Swatch::Mark(shape) => draw_mark_shape(pixmap, shape, cx, e.y, e.colour, None),
+            }
+            draw_text(pixmap, &e.label, s, false);
+        }
+    }
+}
+
+/// Fills the map rectangle with the cells' colours, each pixel taking the cell under its centre
+/// (cells free on `grid` but blocked in `truth` in the unmapped colour).
+fn rasterise_grid(
+    pixmap: &mut Pixmap,
+    layout: &Layout,
+    grid: &OccupancyGrid,
+    truth: Option<&OccupancyGrid>,
+) {
     let (w, h) = (grid.width(), grid.height());
     if w == 0 || h == 0 {
         return;
@@ -282,9 +418,11 @@ fn rasterise_grid(pixmap: &mut Pixmap, layout: &Layout, grid: &OccupancyGrid) {
             (((py as f64 + 0.5 - m.y) / layout.ppc).floor().max(0.0) as usize).min(h - 1);
         let y = h - 1 - from_top;
         if y != cached_row {
-            let cells = grid.cells().get(y * w..(y + 1) * w).unwrap_or(&[]);
             for (x, c) in row_colours.iter_mut().enumerate() {
-                let Rgb(r, g, b) = cell_colour(cells.get(x).copied());
+                let Rgb(r, g, b) = overlay::cell_colour(
+                    overlay::state_at(grid, x, y),
+                    truth.and_then(|t| overlay::state_at(t, x, y)),
+                );
                 *c = [r, g, b, 255];
             }
             cached_row = y;
@@ -314,7 +452,7 @@ fn draw_grid_lines(pixmap: &mut Pixmap, layout: &Layout, grid: &OccupancyGrid) {
 }
 
 /// A mask that keeps drawing inside the map.
-fn map_clip(pixmap: &Pixmap, layout: &Layout) -> Option<Mask> {
+pub(crate) fn map_clip(pixmap: &Pixmap, layout: &Layout) -> Option<Mask> {
     let m = layout.map;
     let rect = Rect::from_xywh(m.x as f32, m.y as f32, m.w as f32, m.h as f32)?;
     let mut mask = Mask::new(pixmap.width(), pixmap.height())?;
@@ -327,7 +465,7 @@ fn map_clip(pixmap: &Pixmap, layout: &Layout) -> Option<Mask> {
     Some(mask)
 }
 
-fn line_stroke(width: f64, dashed: bool) -> Stroke {
+pub(crate) fn line_stroke(width: f64, dashed: bool) -> Stroke {
     Stroke {
         width: width as f32,
         line_cap: if dashed {
@@ -345,11 +483,11 @@ fn line_stroke(width: f64, dashed: bool) -> Stroke {
     }
 }
 
-fn circle(x: f64, y: f64, r: f64) -> Option<Path> {
+pub(crate) fn circle(x: f64, y: f64, r: f64) -> Option<Path> {
     PathBuilder::from_circle(x as f32, y as f32, r as f32)
 }
 
-fn polyline(points: &[(f64, f64)], closed: bool) -> Option<Path> {
+pub(crate) fn polyline(points: &[(f64, f64)], closed: bool) -> Option<Path> {
     let mut pb = PathBuilder::new();
     let (first, rest) = points.split_first()?;
     pb.move_to(first.0 as f32, first.1 as f32);
@@ -369,14 +507,14 @@ fn paint(c: Rgb) -> Paint<'static> {
     paint
 }
 
-fn fill_shape(pixmap: &mut Pixmap, shape: Option<Path>, c: Rgb, clip: Option<&Mask>) {
+pub(crate) fn fill_shape(pixmap: &mut Pixmap, shape: Option<Path>, c: Rgb, clip: Option<&Mask>) {
     if let Some(shape) = shape {
         let t = Transform::identity();
         pixmap.fill_path(&shape, &paint(c), FillRule::Winding, t, clip);
     }
 }
 
-fn stroke_shape(
+pub(crate) fn stroke_shape(
     pixmap: &mut Pixmap,
     shape: Option<Path>,
     c: Rgb,
@@ -390,7 +528,7 @@ fn stroke_shape(
 
 /// Draws `text` in the bitmap font, in ink; with `halo`, on a one-pixel white outline so it reads
 /// over obstacles.
-fn draw_text(pixmap: &mut Pixmap, text: &Text, scale: u32, halo: bool) {
+pub(crate) fn draw_text(pixmap: &mut Pixmap, text: &Text, scale: u32, halo: bool) {
     let s = f64::from(scale);
     if halo {
         font::for_each_pixel(&text.text, text.x, text.y, scale, |x, y| {

@@ -1,6 +1,6 @@
 //! Rendering options and the fixed visual style (colours, sizes) shared by SVG and PNG output.
 
-use safenav::OccupancyGrid;
+use safenav::{CellState, OccupancyGrid};
 
 use super::figure::Rgb;
 
@@ -35,6 +35,28 @@ pub(crate) const INK: Rgb = Rgb(0x1a, 0x1a, 0x1a);
 pub(crate) const START: Rgb = Rgb(0x1a, 0xa3, 0x1a);
 /// The goal star.
 pub(crate) const GOAL: Rgb = Rgb(0xe0, 0x1b, 0x1b);
+/// The frame of the legend box.
+pub(crate) const LEGEND_FRAME: Rgb = Rgb(0x99, 0x99, 0x99);
+
+/// Cells free on the planner's map but blocked in the true world (run figures).
+pub const UNMAPPED_COLOUR: Rgb = Rgb(0x8b, 0x1a, 0x1a);
+/// Moving obstacles (run figures and animations): the paper's red squares.
+pub const OBSTACLE_COLOUR: Rgb = Rgb(0xe8, 0x10, 0x10);
+/// The light band a moving obstacle swept during a run (run figures).
+pub const SWEEP_COLOUR: Rgb = Rgb(0xf7, 0xc9, 0xc9);
+/// The robot's footprint disc (animations).
+pub const ROBOT_COLOUR: Rgb = Rgb(0xf2, 0xb7, 0x01);
+/// The global path of a run figure when it gives no colour of its own.
+pub const GLOBAL_PATH_COLOUR: Rgb = Rgb(0x55, 0x55, 0x55);
+
+/// The colour of a cell in `state` (`None`: outside the grid, drawn as unknown).
+pub(crate) fn cell_state_colour(state: Option<CellState>) -> Rgb {
+    match state {
+        Some(CellState::Free) => FREE,
+        Some(CellState::Occupied) => OCCUPIED,
+        Some(CellState::Unknown) | None => UNKNOWN,
+    }
+}
 
 /// Path stroke width (px).
 pub(crate) const PATH_WIDTH: f64 = 2.0;
@@ -51,6 +73,20 @@ pub(crate) const GOAL_INNER: f64 = 3.6;
 pub(crate) const MARKER_RADIUS: f64 = 6.0;
 /// Outline width of start, goal and markers (px).
 pub(crate) const OUTLINE_WIDTH: f64 = 1.0;
+/// Reach from the centre and half thickness of a collision cross's bars (px).
+pub(crate) const CROSS_RADIUS: f64 = 7.0;
+pub(crate) const CROSS_HALF_WIDTH: f64 = 1.8;
+/// Stroke width of a run figure's global path (px): thinner than the driven trajectories.
+pub(crate) const GLOBAL_PATH_WIDTH: f64 = 1.5;
+/// Stroke width of an animation's predicted trajectory (px).
+pub(crate) const PREDICTED_WIDTH: f64 = 1.5;
+/// Stroke width of the robot's heading tick (px), and how far it reaches past the disc.
+pub(crate) const HEADING_WIDTH: f64 = 1.5;
+pub(crate) const HEADING_REACH: f64 = 4.0;
+/// Smallest radius at which the robot's disc is drawn (px), so that it stays visible.
+pub(crate) const MIN_ROBOT_RADIUS: f64 = 2.5;
+/// Smallest half size at which a moving obstacle is drawn (px).
+pub(crate) const MIN_OBSTACLE_HALF: f64 = 1.0;
 
 /// Target map width of the automatic scale (px).
 pub const AUTO_TARGET_WIDTH_PX: f64 = 800.0;

@@ -13,13 +13,14 @@ use std::fmt::Write as _;
 
 use safenav::{CellState, OccupancyGrid};
 
-use super::figure::PlanFigure;
+use super::figure::{PlanFigure, Rgb};
 use super::font;
-use super::layout::{self, Layout, Shape, Text, panel_offsets};
+use super::layout::{self, Layout, Shape, Swatch, Text, panel_offsets};
+use super::overlay::{self, ObstacleMark, Overlay};
 use super::raster::grid_png;
 use super::style::{
-    self, FREE, GRID_LINE, INK, KEY_NODE_RADIUS, KEY_NODE_WIDTH, OCCUPIED, OUTLINE_WIDTH,
-    PATH_WIDTH, RenderOptions, START_RADIUS, UNKNOWN,
+    self, FREE, GRID_LINE, INK, KEY_NODE_RADIUS, KEY_NODE_WIDTH, LEGEND_FRAME, OCCUPIED,
+    OUTLINE_WIDTH, PATH_WIDTH, RenderOptions, START_RADIUS, UNKNOWN, UNMAPPED_COLOUR,
 };
 
 /// Above this many merged cell rectangles the SVG embeds the grid as a PNG image.
@@ -34,9 +35,18 @@ const FONT_FAMILY: &str = "DejaVu Sans Mono, Menlo, Consolas, monospace";
 /// that are not finite are skipped, drawing is clipped to the map.
 pub fn render_svg(figure: &PlanFigure<'_>, options: &RenderOptions) -> String {
     let layout = Layout::new(figure, options);
+    render_layout(figure, &layout, &Overlay::default())
+}
+
+/// A standalone SVG document of `figure` laid out as `layout`, with `overlay`'s layers.
+pub(crate) fn render_layout(
+    figure: &PlanFigure<'_>,
+    layout: &Layout,
+    overlay: &Overlay<'_>,
+) -> String {
     let mut out = String::new();
     header(&mut out, layout.width, layout.height);
-    write_figure(&mut out, figure, &layout, "p0-");
+    write_figure(&mut out, figure, layout, overlay, "p0-");
     out.push_str("</svg>\n");
     out
 }
@@ -55,14 +65,20 @@ pub fn render_panels_svg(
     header(&mut out, width.max(1.0), height.max(1.0));
     for (i, ((figure, layout), (dx, dy))) in figures.iter().zip(&layouts).zip(offsets).enumerate() {
         let _ = writeln!(out, r#"<g transform="translate({} {})">"#, num(dx), num(dy));
-        write_figure(&mut out, figure, layout, &format!("p{i}-"));
+        write_figure(
+            &mut out,
+            figure,
+            layout,
+            &Overlay::default(),
+            &format!("p{i}-"),
+        );
         out.push_str("</g>\n");
     }
     out.push_str("</svg>\n");
     out
 }
 
-fn header(out: &mut String, width: f64, height: f64) {
+pub(crate) fn header(out: &mut String, width: f64, height: f64) {
     let (w, h) = (num(width), num(height));
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
@@ -76,8 +92,14 @@ fn header(out: &mut String, width: f64, height: f64) {
     );
 }
 
-/// Writes one figure's elements (all ids prefixed with `id`).
-fn write_figure(out: &mut String, figure: &PlanFigure<'_>, layout: &Layout, id: &str) {
+/// Writes one figure's elements, with `overlay`'s layers (all ids prefixed with `id`).
+fn write_figure(
+    out: &mut String,
+    figure: &PlanFigure<'_>,
+    layout: &Layout,
+    overlay: &Overlay<'_>,
+    id: &str,
+) {
     let m = layout.map;
     let s = layout.text_scale;
     out.push_str("<g class=\"figure\">\n");
@@ -103,7 +125,7 @@ fn write_figure(out: &mut String, figure: &PlanFigure<'_>, layout: &Layout, id: 
         num(m.h),
         FREE.hex()
     );
-    write_grid(out, figure.grid, layout);
+    write_grid(out, figure.grid, overlay.truth, layout);
     if layout.grid_lines {
         let mut d = String::new();
         for i in 1..figure.grid.width() {
@@ -132,24 +154,40 @@ fn write_figure(out: &mut String, figure: &PlanFigure<'_>, layout: &Layout, id: 
         INK.hex()
     );
 
-    // Paths and marks, clipped to the map.
+    // Sweeps, paths, obstacles and marks, clipped to the map.
     let _ = writeln!(out, r#"<g clip-path="url(#{id}map)">"#);
-    for (path, &colour) in figure.paths.iter().zip(&layout.path_colours) {
+    for sweep in &overlay.sweeps {
+        let mut points = sweep.points.clone();
+        if points.len() == 1 {
+            points.push(points[0]);
+        }
+        let (cap, join) = if sweep.square {
+            ("square", "miter")
+        } else {
+            ("round", "round")
+        };
+        let _ = writeln!(
+            out,
+            r#"<polyline class="sweep" points="{}" fill="none" stroke="{}" stroke-width="{}" stroke-linecap="{cap}" stroke-linejoin="{join}"/>"#,
+            points_attr(&points),
+            style::SWEEP_COLOUR.hex(),
+            num(sweep.width)
+        );
+    }
+    for (i, path) in figure.paths.iter().enumerate() {
+        let colour = layout.path_colours.get(i).copied().unwrap_or(INK);
+        let width = layout.path_widths.get(i).copied().unwrap_or(PATH_WIDTH);
         let mut points = layout.polyline(&path.points);
         if points.len() == 1 {
             // A zero-length segment: round caps draw it as a dot.
             points.push(points[0]);
         }
-        let pts: Vec<String> = points
-            .iter()
-            .map(|&(x, y)| format!("{},{}", num(x), num(y)))
-            .collect();
         let _ = writeln!(
             out,
             r#"<polyline class="path" points="{}" fill="none" stroke="{}" stroke-width="{}" stroke-linecap="round" stroke-linejoin="round"{}><title>{}</title></polyline>"#,
-            pts.join(" "),
+            points_attr(&points),
             colour.hex(),
-            num(PATH_WIDTH),
+            num(width),
             dash_attr(path.dashed),
             escape(&layout::clean_text(&path.label))
         );
@@ -165,32 +203,17 @@ fn write_figure(out: &mut String, figure: &PlanFigure<'_>, layout: &Layout, id: 
             );
         }
     }
+    for o in &overlay.obstacles {
+        write_obstacle(out, o);
+    }
     for mark in &layout.marks {
-        let style = format!(
-            r#"fill="{}" stroke="{}" stroke-width="{}""#,
-            mark.colour.hex(),
-            INK.hex(),
-            num(OUTLINE_WIDTH)
-        );
-        match mark.shape {
-            Shape::Disc => {
-                let _ = writeln!(
-                    out,
-                    r#"<circle class="start" cx="{}" cy="{}" r="{}" {style}/>"#,
-                    num(mark.x),
-                    num(mark.y),
-                    num(START_RADIUS)
-                );
-            }
-            Shape::Star => {
-                let pts = points_attr(&layout::star(mark.x, mark.y));
-                let _ = writeln!(out, r#"<polygon class="goal" points="{pts}" {style}/>"#);
-            }
-            Shape::Diamond => {
-                let pts = points_attr(&layout::diamond(mark.x, mark.y));
-                let _ = writeln!(out, r#"<polygon class="marker" points="{pts}" {style}/>"#);
-            }
-        }
+        let class = match mark.shape {
+            Shape::Disc => "start",
+            Shape::Star => "goal",
+            Shape::Diamond => "marker",
+            Shape::Cross => "collision",
+        };
+        write_mark(out, mark.shape, mark.x, mark.y, mark.colour, Some(class));
     }
     out.push_str("</g>\n");
     for label in layout.marks.iter().filter_map(|m| m.label.as_ref()) {
@@ -222,42 +245,86 @@ fn write_figure(out: &mut String, figure: &PlanFigure<'_>, layout: &Layout, id: 
         let f = legend.frame;
         let _ = writeln!(
             out,
-            r##"<g class="legend"><rect x="{}" y="{}" width="{}" height="{}" fill="{}" stroke="#999999" stroke-width="1"/>"##,
+            r#"<g class="legend"><rect x="{}" y="{}" width="{}" height="{}" fill="{}" stroke="{}" stroke-width="1"/>"#,
             num(f.x + 0.5),
             num(f.y + 0.5),
             num(f.w - 1.0),
             num(f.h - 1.0),
-            FREE.hex()
+            FREE.hex(),
+            LEGEND_FRAME.hex()
         );
         for e in &legend.entries {
-            let _ = writeln!(
-                out,
-                r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{}" stroke-linecap="{}"{}/>"#,
-                num(e.x0),
-                num(e.y),
-                num(e.x1),
-                num(e.y),
-                e.colour.hex(),
-                num(PATH_WIDTH),
-                if e.dashed { "butt" } else { "round" },
-                dash_attr(e.dashed)
-            );
-            if e.key_nodes {
-                let _ = writeln!(
-                    out,
-                    r#"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="{}" stroke-width="{}"/>"#,
-                    num((e.x0 + e.x1) / 2.0),
-                    num(e.y),
-                    num(KEY_NODE_RADIUS),
-                    e.colour.hex(),
-                    num(KEY_NODE_WIDTH)
-                );
+            let cx = (e.x0 + e.x1) / 2.0;
+            match e.swatch {
+                Swatch::Line {
+                    dashed,
+                    key_nodes,
+                    width,
+                } => {
+                    let _ = writeln!(
+                        out,
+                        r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{}" stroke-linecap="{}"{}/>"#,
+                        num(e.x0),
+                        num(e.y),
+                        num(e.x1),
+                        num(e.y),
+                        e.colour.hex(),
+                        num(width),
+                        if dashed { "butt" } else { "round" },
+                        dash_attr(dashed)
+                    );
+                    if key_nodes {
+                        let _ = writeln!(
+                            out,
+                            r#"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="{}" stroke-width="{}"/>"#,
+                            num(cx),
+                            num(e.y),
+                            num(KEY_NODE_RADIUS),
+                            e.colour.hex(),
+                            num(KEY_NODE_WIDTH)
+                        );
+                    }
+                }
+                Swatch::Patch => {
+                    let side = layout::patch_side(s);
+                    let _ = writeln!(
+                        out,
+                        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{}"/>"#,
+                        num((cx - side / 2.0).round()),
+                        num((e.y - side / 2.0).round()),
+                        num(side),
+                        num(side),
+                        e.colour.hex()
+                    );
+                }
+                Swatch::Mark(shape) => write_mark(out, shape, cx, e.y, e.colour, None),
             }
             write_text(out, &e.label, s, "legend-label", false);
         }
         out.push_str("</g>\n");
     }
     out.push_str("</g>\n");
+}
+
+/// What a cell rectangle is drawn as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum CellKind {
+    /// Not drawn (the free background).
+    Free,
+    Occupied,
+    Unknown,
+    /// Free on the map, blocked in the truth.
+    Unmapped,
+}
+
+impl From<CellState> for CellKind {
+    fn from(s: CellState) -> Self {
+        match s {
+            CellState::Free => CellKind::Free,
+            CellState::Occupied => CellKind::Occupied,
+            CellState::Unknown => CellKind::Unknown,
+        }
+    }
 }
 
 /// One rectangle of equal cells: columns `x..x + w`, image rows `top..top + h` (row 0 at the top).
@@ -267,28 +334,45 @@ struct CellRect {
     top: usize,
     w: usize,
     h: usize,
-    state: CellState,
+    state: CellKind,
 }
 
 /// The non-free cells as rectangles: runs of equal cells in each row, merged downwards with
 /// identical runs (same columns and state) of the next rows. Deterministic order.
 fn cell_rects(grid: &OccupancyGrid) -> Vec<CellRect> {
-    let (w, h) = (grid.width(), grid.height());
+    rects_by(grid.width(), grid.height(), |x, y| {
+        overlay::state_at(grid, x, y).map_or(CellKind::Unknown, CellKind::from)
+    })
+}
+
+/// The cells free on `grid` but blocked in `truth`, as rectangles like [`cell_rects`].
+fn unmapped_rects(grid: &OccupancyGrid, truth: &OccupancyGrid) -> Vec<CellRect> {
+    rects_by(grid.width(), grid.height(), |x, y| {
+        if overlay::is_unmapped(overlay::state_at(grid, x, y), overlay::state_at(truth, x, y)) {
+            CellKind::Unmapped
+        } else {
+            CellKind::Free
+        }
+    })
+}
+
+/// Rectangles of the `w` x `h` cells whose kind (by cell (x, y), row 0 at the bottom) is not
+/// free, merged as [`cell_rects`] says.
+fn rects_by(w: usize, h: usize, kind: impl Fn(usize, usize) -> CellKind) -> Vec<CellRect> {
     let mut done = Vec::new();
     let mut open: Vec<CellRect> = Vec::new();
     for top in 0..h {
         let y = h - 1 - top;
-        let cells = grid.cells().get(y * w..(y + 1) * w).unwrap_or(&[]);
         let mut next_open = Vec::with_capacity(open.len());
         let mut j = 0;
         let mut x = 0;
         while x < w {
-            let state = cells.get(x).copied().unwrap_or(CellState::Unknown);
+            let state = kind(x, y);
             let start = x;
-            while x < w && cells.get(x).copied().unwrap_or(CellState::Unknown) == state {
+            while x < w && kind(x, y) == state {
                 x += 1;
             }
-            if state == CellState::Free {
+            if state == CellKind::Free {
                 continue;
             }
             let run_w = x - start;
@@ -317,12 +401,19 @@ fn cell_rects(grid: &OccupancyGrid) -> Vec<CellRect> {
     done
 }
 
-/// Writes the grid's occupied and unknown cells (free cells are the background).
-fn write_grid(out: &mut String, grid: &OccupancyGrid, layout: &Layout) {
+/// Writes the grid's occupied and unknown cells (free cells are the background), and the cells
+/// free on it but blocked in `truth` as unmapped.
+fn write_grid(
+    out: &mut String,
+    grid: &OccupancyGrid,
+    truth: Option<&OccupancyGrid>,
+    layout: &Layout,
+) {
     let m = layout.map;
-    let rects = cell_rects(grid);
-    if rects.len() > SVG_MAX_CELL_RECTS
-        && let Ok(png) = grid_png(grid)
+    let mut rects = cell_rects(grid);
+    let unmapped = truth.map_or_else(Vec::new, |t| unmapped_rects(grid, t));
+    if rects.len() + unmapped.len() > SVG_MAX_CELL_RECTS
+        && let Ok(png) = grid_png(grid, truth)
     {
         let _ = writeln!(
             out,
@@ -335,6 +426,7 @@ fn write_grid(out: &mut String, grid: &OccupancyGrid, layout: &Layout) {
         );
         return;
     }
+    rects.extend(unmapped);
     if rects.is_empty() {
         return;
     }
@@ -345,20 +437,16 @@ fn write_grid(out: &mut String, grid: &OccupancyGrid, layout: &Layout) {
         num(m.y),
         num_precise(layout.ppc)
     );
-    for (state, colour) in [
-        (CellState::Occupied, OCCUPIED),
-        (CellState::Unknown, UNKNOWN),
+    for (kind, colour, class) in [
+        (CellKind::Occupied, OCCUPIED, "occupied"),
+        (CellKind::Unknown, UNKNOWN, "unknown"),
+        (CellKind::Unmapped, UNMAPPED_COLOUR, "unmapped"),
     ] {
         let mut d = String::new();
-        for r in rects.iter().filter(|r| r.state == state) {
+        for r in rects.iter().filter(|r| r.state == kind) {
             let _ = write!(d, "M{} {}h{}v{}h-{}z", r.x, r.top, r.w, r.h, r.w);
         }
         if !d.is_empty() {
-            let class = if state == CellState::Occupied {
-                "occupied"
-            } else {
-                "unknown"
-            };
             let _ = writeln!(
                 out,
                 r#"<path class="{class}" fill="{}" d="{d}"/>"#,
@@ -367,6 +455,64 @@ fn write_grid(out: &mut String, grid: &OccupancyGrid, layout: &Layout) {
         }
     }
     out.push_str("</g>\n");
+}
+
+/// A filled, ink-outlined point mark of `shape` centred at (`x`, `y`).
+fn write_mark(out: &mut String, shape: Shape, x: f64, y: f64, colour: Rgb, class: Option<&str>) {
+    let class = class.map_or_else(String::new, |c| format!(r#" class="{c}""#));
+    let style = format!(
+        r#"fill="{}" stroke="{}" stroke-width="{}""#,
+        colour.hex(),
+        INK.hex(),
+        num(OUTLINE_WIDTH)
+    );
+    let _ = match shape {
+        Shape::Disc => writeln!(
+            out,
+            r#"<circle{class} cx="{}" cy="{}" r="{}" {style}/>"#,
+            num(x),
+            num(y),
+            num(START_RADIUS)
+        ),
+        Shape::Star => writeln!(
+            out,
+            r#"<polygon{class} points="{}" {style}/>"#,
+            points_attr(&layout::star(x, y))
+        ),
+        Shape::Diamond => writeln!(
+            out,
+            r#"<polygon{class} points="{}" {style}/>"#,
+            points_attr(&layout::diamond(x, y))
+        ),
+        Shape::Cross => writeln!(
+            out,
+            r#"<polygon{class} points="{}" {style}/>"#,
+            points_attr(&layout::cross(x, y))
+        ),
+    };
+}
+
+/// A moving obstacle: a red square or disc of its true size.
+fn write_obstacle(out: &mut String, o: &ObstacleMark) {
+    let fill = style::OBSTACLE_COLOUR.hex();
+    let _ = if o.square {
+        writeln!(
+            out,
+            r#"<rect class="moving-obstacle" x="{}" y="{}" width="{}" height="{}" fill="{fill}"/>"#,
+            num(o.x - o.half),
+            num(o.y - o.half),
+            num(2.0 * o.half),
+            num(2.0 * o.half)
+        )
+    } else {
+        writeln!(
+            out,
+            r#"<circle class="moving-obstacle" cx="{}" cy="{}" r="{}" fill="{fill}"/>"#,
+            num(o.x),
+            num(o.y),
+            num(o.half)
+        )
+    };
 }
 
 fn write_text(out: &mut String, text: &Text, scale: u32, class: &str, halo: bool) {
@@ -531,14 +677,14 @@ mod tests {
             top: 1,
             w: 2,
             h: 2,
-            state: CellState::Occupied
+            state: CellKind::Occupied
         }));
         assert!(rects.contains(&CellRect {
             x: 4,
             top: 3,
             w: 1,
             h: 1,
-            state: CellState::Unknown
+            state: CellKind::Unknown
         }));
         // Every non-free cell is covered exactly once.
         let covered: usize = rects.iter().map(|r| r.w * r.h).sum();
