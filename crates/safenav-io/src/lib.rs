@@ -57,11 +57,14 @@ pub use movingai::{
 pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
 pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
 pub use render::{
+    ANIMATION_FINAL_HOLD_S, ANIMATION_MAX_PIXELS_PER_CELL, ANIMATION_TARGET_WIDTH_PX,
     AUTO_GRID_LINES_MIN_PX, AUTO_MAX_PIXELS_PER_CELL, AUTO_MIN_PIXELS_PER_CELL,
-    AUTO_TARGET_WIDTH_PX, FigureMarker, FigurePath, MARKER_COLOUR, MAX_IMAGE_PIXELS, PALETTE,
-    PIXELS_PER_CELL_RANGE, PlanFigure, RenderError, RenderOptions, Rgb, SVG_MAX_CELL_RECTS,
-    auto_pixels_per_cell, pixel_from_world, render_panels_png, render_panels_svg, render_png,
-    render_svg,
+    AUTO_TARGET_WIDTH_PX, AnimationOptions, FigureMarker, FigurePath, GLOBAL_PATH_COLOUR,
+    MARKER_COLOUR, MAX_IMAGE_PIXELS, OBSTACLE_COLOUR, PALETTE, PIXELS_PER_CELL_RANGE, PlanFigure,
+    ROBOT_COLOUR, RenderError, RenderOptions, Rgb, RunFigure, RunTrack, SVG_MAX_CELL_RECTS,
+    SWEEP_COLOUR, UNMAPPED_COLOUR, animation_pixel_from_world, auto_animation_pixels_per_cell,
+    auto_pixels_per_cell, outcome_text, pixel_from_world, render_panels_png, render_panels_svg,
+    render_png, render_run_gif, render_run_png, render_run_svg, render_svg,
 };
 pub use ros::{
     RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,

@@ -3,7 +3,7 @@
 /// The largest raster image produced, in pixels (256 MiB of RGBA).
 pub const MAX_IMAGE_PIXELS: u64 = 1 << 26;
 
-/// Why rendering a PNG failed. (SVG rendering cannot fail.)
+/// Why rendering a PNG or GIF failed. (SVG rendering cannot fail.)
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum RenderError {
     /// The image would exceed [`MAX_IMAGE_PIXELS`]; choose a smaller `pixels_per_cell`.
@@ -23,4 +23,15 @@ pub enum RenderError {
     /// The PNG encoder failed.
     #[error("PNG encoding failed: {0}")]
     Encode(String),
+    /// An animation was asked for a run the figure does not have.
+    #[error("no run {index} to animate: the figure has {runs} run(s)")]
+    NoSuchRun {
+        /// The run index asked for.
+        index: usize,
+        /// How many runs the figure has.
+        runs: usize,
+    },
+    /// The GIF encoder failed.
+    #[error("GIF encoding failed: {0}")]
+    GifEncode(String),
 }

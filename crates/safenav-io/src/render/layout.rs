@@ -7,7 +7,7 @@
 
 use safenav::{OccupancyGrid, Point2};
 
-use super::figure::{PlanFigure, Rgb};
+use super::figure::{FigurePath, PlanFigure, Rgb};
 use super::font;
 use super::style::{
     self, AUTO_GRID_LINES_MIN_PX, GOAL, MARKER_COLOUR, PALETTE, PATH_WIDTH, RenderOptions, START,
@@ -79,6 +79,8 @@ pub(crate) enum Swatch {
     Patch,
     /// A point mark of this shape (outlined like the marks on the map).
     Mark(Shape),
+    /// A hollow circle `RING_RADIUS` px in radius (the animation's local goal).
+    Ring,
 }
 
 /// One legend row: a swatch from `x0` to `x1` centred at height `y`, then the label.
@@ -220,6 +222,21 @@ pub(crate) fn scale_bar_length(width_m: f64) -> Option<(f64, String)> {
     Some((length, format!("{length:.decimals$} m")))
 }
 
+/// The colour of each path: its own, or the next colour of [`PALETTE`] in turn.
+pub(crate) fn path_colours(paths: &[FigurePath]) -> Vec<Rgb> {
+    let mut next = 0usize;
+    paths
+        .iter()
+        .map(|p| {
+            p.colour.unwrap_or_else(|| {
+                let c = PALETTE[next % PALETTE.len()];
+                next += 1;
+                c
+            })
+        })
+        .collect()
+}
+
 impl Layout {
     /// Lays out `figure` with `options`.
     pub(crate) fn new(figure: &PlanFigure<'_>, options: &RenderOptions) -> Self {
@@ -271,15 +288,7 @@ impl Layout {
             0.0
         };
 
-        let mut path_colours = Vec::with_capacity(figure.paths.len());
-        let mut next = 0usize;
-        for p in &figure.paths {
-            path_colours.push(p.colour.unwrap_or_else(|| {
-                let c = PALETTE[next % PALETTE.len()];
-                next += 1;
-                c
-            }));
-        }
+        let path_colours = path_colours(&figure.paths);
         let path_widths: Vec<f64> = (0..figure.paths.len())
             .map(|i| {
                 extras
@@ -354,7 +363,10 @@ impl Layout {
         });
 
         let caption = caption_text.map(|text| Text {
-            x: map_x.min(MARGIN + content_w - caption_w).max(MARGIN).round(),
+            x: map_x
+                .min(MARGIN + content_w - caption_w)
+                .max(MARGIN)
+                .round(),
             y: (map_y + map_h + GAP).ceil(),
             text,
         });

@@ -24,22 +24,31 @@
 //! assert!(svg.contains("<polyline"));
 //! ```
 
+mod animation;
 mod error;
 mod figure;
 mod font;
 mod layout;
 mod overlay;
+mod quantise;
 mod raster;
+mod run_figure;
 mod style;
 mod svg;
 
+pub use animation::{
+    ANIMATION_FINAL_HOLD_S, ANIMATION_MAX_PIXELS_PER_CELL, ANIMATION_TARGET_WIDTH_PX,
+    AnimationOptions, animation_pixel_from_world, auto_animation_pixels_per_cell, render_run_gif,
+};
 pub use error::{MAX_IMAGE_PIXELS, RenderError};
 pub use figure::{FigureMarker, FigurePath, PlanFigure, Rgb};
 pub use layout::pixel_from_world;
 pub use raster::{render_panels_png, render_png};
+pub use run_figure::{RunFigure, RunTrack, outcome_text, render_run_png, render_run_svg};
 pub use style::{
     AUTO_GRID_LINES_MIN_PX, AUTO_MAX_PIXELS_PER_CELL, AUTO_MIN_PIXELS_PER_CELL,
-    AUTO_TARGET_WIDTH_PX, MARKER_COLOUR, PALETTE, PIXELS_PER_CELL_RANGE, RenderOptions,
+    AUTO_TARGET_WIDTH_PX, GLOBAL_PATH_COLOUR, MARKER_COLOUR, OBSTACLE_COLOUR, PALETTE,
+    PIXELS_PER_CELL_RANGE, ROBOT_COLOUR, RenderOptions, SWEEP_COLOUR, UNMAPPED_COLOUR,
     auto_pixels_per_cell,
 };
 pub use svg::{SVG_MAX_CELL_RECTS, render_panels_svg, render_svg};

@@ -4,9 +4,9 @@
 
 use safenav::{CellState, ObstacleShape, OccupancyGrid, Point2};
 
+use super::figure::Rgb;
 use super::layout::Layout;
 use super::style::{MIN_OBSTACLE_HALF, UNMAPPED_COLOUR};
-use super::figure::Rgb;
 
 /// Extra layers of a figure. `Default` is none (a plan figure).
 #[derive(Debug, Clone, Default)]
@@ -64,13 +64,9 @@ pub(crate) fn any_unmapped(map: &OccupancyGrid, truth: &OccupancyGrid) -> bool {
         .any(|y| (0..map.width()).any(|x| is_unmapped(state_at(map, x, y), state_at(truth, x, y))))
 }
 
-/// The obstacle of `shape` centred at `at`, in pixels; `None` when `at` is not finite.
-pub(crate) fn obstacle_mark(
-    layout: &Layout,
-    shape: &ObstacleShape,
-    at: Point2,
-) -> Option<ObstacleMark> {
-    let (x, y) = layout.to_px(at)?;
+/// The half size of `shape` in pixels (half side of a square, radius of a disc; at least
+/// `MIN_OBSTACLE_HALF`), and whether it is a square.
+pub(crate) fn obstacle_half_px(layout: &Layout, shape: &ObstacleShape) -> (f64, bool) {
     let (size_m, square) = match *shape {
         ObstacleShape::Square { half_side_m } => (half_side_m, true),
         ObstacleShape::Disc { radius_m } => (radius_m, false),
@@ -81,6 +77,17 @@ pub(crate) fn obstacle_mark(
     } else {
         MIN_OBSTACLE_HALF
     };
+    (half, square)
+}
+
+/// The obstacle of `shape` centred at `at`, in pixels; `None` when `at` is not finite.
+pub(crate) fn obstacle_mark(
+    layout: &Layout,
+    shape: &ObstacleShape,
+    at: Point2,
+) -> Option<ObstacleMark> {
+    let (x, y) = layout.to_px(at)?;
+    let (half, square) = obstacle_half_px(layout, shape);
     Some(ObstacleMark { x, y, half, square })
 }
 

@@ -323,6 +323,12 @@ fn draw_mark_shape(pixmap: &mut Pixmap, shape: Shape, x: f64, y: f64, c: Rgb, cl
     }
 }
 
+/// A hollow ring of `RING_RADIUS` px around (`x`, `y`).
+pub(crate) fn draw_ring(pixmap: &mut Pixmap, x: f64, y: f64, c: Rgb, clip: Option<&Mask>) {
+    let stroke = line_stroke(style::RING_WIDTH, false);
+    stroke_shape(pixmap, circle(x, y, style::RING_RADIUS), c, &stroke, clip);
+}
+
 /// Point marks, then their labels on top.
 pub(crate) fn draw_marks(
     pixmap: &mut Pixmap,
@@ -381,6 +387,11 @@ pub(crate) fn draw_chrome(pixmap: &mut Pixmap, layout: &Layout) {
                     fill_px(pixmap, x, y, side, side, e.colour);
                 }
                 Swatch::Mark(shape) => draw_mark_shape(pixmap, shape, cx, e.y, e.colour, None),
+                Swatch::Ring => {
+                    let stroke = line_stroke(style::RING_WIDTH, false);
+                    let c = circle(cx, e.y, style::LEGEND_RING_RADIUS);
+                    stroke_shape(pixmap, c, e.colour, &stroke, None);
+                }
             }
             draw_text(pixmap, &e.label, s, false);
         }

@@ -83,6 +83,11 @@ pub(crate) const PREDICTED_WIDTH: f64 = 1.5;
 /// Stroke width of the robot's heading tick (px), and how far it reaches past the disc.
 pub(crate) const HEADING_WIDTH: f64 = 1.5;
 pub(crate) const HEADING_REACH: f64 = 4.0;
+/// Radius and stroke width of the ring that highlights an animation's current local goal (px).
+pub(crate) const RING_RADIUS: f64 = 8.0;
+/// Radius of the ring swatch in a legend (px), small enough for a legend row.
+pub(crate) const LEGEND_RING_RADIUS: f64 = 5.5;
+pub(crate) const RING_WIDTH: f64 = 2.5;
 /// Smallest radius at which the robot's disc is drawn (px), so that it stays visible.
 pub(crate) const MIN_ROBOT_RADIUS: f64 = 2.5;
 /// Smallest half size at which a moving obstacle is drawn (px).

@@ -298,6 +298,17 @@ fn write_figure(
                     );
                 }
                 Swatch::Mark(shape) => write_mark(out, shape, cx, e.y, e.colour, None),
+                Swatch::Ring => {
+                    let _ = writeln!(
+                        out,
+                        r#"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="{}" stroke-width="{}"/>"#,
+                        num(cx),
+                        num(e.y),
+                        num(style::LEGEND_RING_RADIUS),
+                        e.colour.hex(),
+                        num(style::RING_WIDTH)
+                    );
+                }
             }
             write_text(out, &e.label, s, "legend-label", false);
         }
@@ -348,7 +359,10 @@ fn cell_rects(grid: &OccupancyGrid) -> Vec<CellRect> {
 /// The cells free on `grid` but blocked in `truth`, as rectangles like [`cell_rects`].
 fn unmapped_rects(grid: &OccupancyGrid, truth: &OccupancyGrid) -> Vec<CellRect> {
     rects_by(grid.width(), grid.height(), |x, y| {
-        if overlay::is_unmapped(overlay::state_at(grid, x, y), overlay::state_at(truth, x, y)) {
+        if overlay::is_unmapped(
+            overlay::state_at(grid, x, y),
+            overlay::state_at(truth, x, y),
+        ) {
             CellKind::Unmapped
         } else {
             CellKind::Free
