@@ -6,7 +6,11 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use safenav::{NavAlgorithm, SimOutcome};
-use safenav_io::{RunOptions, RunOutput, load_builtin_scenario, load_scenario, run_scenario};
+use safenav_io::{
+    AnimationOptions, FigurePath, RenderOptions, RunFigure, RunOptions, RunOutput, RunTrack,
+    Scenario, load_builtin_scenario, load_scenario, render_run_gif, render_run_png, render_run_svg,
+    run_scenario,
+};
 use serde::Serialize;
 
 use crate::planner_args::ProfileArg;
@@ -54,7 +58,8 @@ pub struct SimulateArgs {
     /// Leave out every moving obstacle.
     #[arg(long)]
     pub static_only: bool,
-    /// Write trace.csv (one row per step) into this directory.
+    /// Write run.gif (animation), run.svg and run.png (final state) and trace.csv (one row per
+    /// step) into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print one JSON object instead of the summary.
@@ -130,9 +135,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         invariant_violations: r.invariant_violation_count,
     };
     if let Some(dir) = &args.out {
-        let path = write_trace(dir, &out)?;
+        let label = format!("{} ({})", options.algorithm.name(), options.profile);
+        let mut paths = vec![write_trace(dir, &out)?];
+        paths.extend(write_run_pictures(dir, &scenario, &out, &label)?);
         if !args.json {
-            println!("wrote {}", path.display());
+            for p in &paths {
+                println!("wrote {}", p.display());
+            }
         }
     }
     if args.json {
@@ -193,4 +202,44 @@ fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
     let path = dir.join("trace.csv");
     std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
+}
+
+/// run.gif, run.svg and run.png of one run.
+pub fn write_run_pictures(
+    dir: &Path,
+    scenario: &Scenario,
+    out: &RunOutput,
+    label: &str,
+) -> Result<Vec<PathBuf>> {
+    let mut figure = RunFigure::new(&scenario.map.grid, scenario.start, scenario.goal);
+    figure.set_world(&out.prepared.world);
+    figure.title = Some(format!("{}: {label}", scenario.name));
+    if matches!(
+        out.prepared.params.algorithm,
+        NavAlgorithm::Fusion | NavAlgorithm::AstarDwa
+    ) {
+        let mut path = FigurePath::new("global path", out.waypoints.clone());
+        path.key_nodes = out.waypoints.clone();
+        path.dashed = true;
+        figure.global_path = Some(path);
+    }
+    figure.runs.push(RunTrack::new(label, &out.result));
+    let mut written = Vec::new();
+    let svg = dir.join("run.svg");
+    std::fs::write(&svg, render_run_svg(&figure, &RenderOptions::default()))
+        .with_context(|| format!("cannot write {}", svg.display()))?;
+    written.push(svg);
+    let png = dir.join("run.png");
+    std::fs::write(&png, render_run_png(&figure, &RenderOptions::default())?)
+        .with_context(|| format!("cannot write {}", png.display()))?;
+    written.push(png);
+    let animation = AnimationOptions {
+        robot_radius_m: scenario.robot_radius_m,
+        ..AnimationOptions::default()
+    };
+    let gif = dir.join("run.gif");
+    std::fs::write(&gif, render_run_gif(&figure, 0, &animation)?)
+        .with_context(|| format!("cannot write {}", gif.display()))?;
+    written.push(gif);
+    Ok(written)
 }

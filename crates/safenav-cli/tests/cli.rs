@@ -322,6 +322,14 @@ fn simulate_reports_honest_outcomes_deterministically() {
         "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode"
     ));
     assert!(trace.lines().count() > 10);
+    for f in ["run.gif", "run.svg", "run.png"] {
+        assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");
+    }
+    assert!(
+        std::fs::read(out.join("run.gif"))
+            .unwrap()
+            .starts_with(b"GIF89a")
+    );
     // Same seed, same run (everything but the wall-clock compute times).
     let b = ok_json(&args);
     for key in [

@@ -197,6 +197,8 @@ pub struct Navigator {
     dynamic: Vec<DynamicObstacle>,
     global_planning_time: Duration,
     replans: usize,
+    /// Obstacles the map did not show were learned since the last global plan.
+    learned_since_plan: bool,
     best_goal_distance_m: f64,
     last_progress_t_s: f64,
 }
@@ -245,6 +247,7 @@ impl Navigator {
             dynamic: Vec::new(),
             global_planning_time: Duration::ZERO,
             replans: 0,
+            learned_since_plan: false,
             best_goal_distance_m: f64::INFINITY,
             last_progress_t_s: 0.0,
         };
@@ -317,6 +320,7 @@ impl Navigator {
         }
         self.waypoints = waypoints;
         self.goal_index = 1;
+        self.learned_since_plan = false;
         self.global_planning_time += t0.elapsed();
         Ok(())
     }
@@ -342,7 +346,7 @@ impl Navigator {
     }
 
     /// True when a remaining leg of the path passes closer than the robot radius to a known
-    /// obstacle.
+    /// obstacle (only asked once obstacles the map did not show have been learned).
     fn path_blocked(&self, from: Point2) -> bool {
         let radius = self.params.limits.radius_m;
         let mut a = from;
@@ -362,6 +366,7 @@ impl Navigator {
         for &c in sensed.new_static_cells {
             let _ = self.known.set(c, CellState::Occupied);
         }
+        self.learned_since_plan = true;
         self.clearance = ClearanceMap::new(&self.known);
         if self.weight_a > 0.0
             && let Some(p) = self.planner_params
@@ -401,6 +406,7 @@ impl Navigator {
         let mut note = None;
         if let Some(after) = self.params.replan_after_s
             && self.planner_params.is_some()
+            && self.learned_since_plan
             && t_s - self.last_progress_t_s >= after
             && self.path_blocked(position)
         {
