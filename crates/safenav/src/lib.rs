@@ -51,7 +51,7 @@ pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
 pub use local::dwa::{
-    Admissibility, Dwa, DwaDecision, DwaOutcome, DwaParams, MAX_SAMPLES, MAX_STEPS,
+    Admissibility, Dwa, DwaDecision, DwaOutcome, DwaParams, MAX_SAMPLES, MAX_STEPS, ObstacleTerm,
     SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights, normalise_method_i,
     normalise_method_ii,
 };

@@ -5,8 +5,8 @@
 use proptest::prelude::*;
 use safenav::{
     Admissibility, Cell, CellState, ClearanceMap, Dwa, DwaOutcome, DwaParams, DynamicObstacle,
-    LocalPlanner, LocalRequest, ObstacleShape, ObstacleView, OccupancyGrid, Point2, Pose2, Profile,
-    RobotLimits, RobotState, Sampling, Weights, step, wrap_angle,
+    LocalPlanner, LocalRequest, ObstacleShape, ObstacleTerm, ObstacleView, OccupancyGrid, Point2,
+    Pose2, Profile, RobotLimits, RobotState, Sampling, Weights, step, wrap_angle,
 };
 
 fn random_grid() -> impl Strategy<Value = OccupancyGrid> {
@@ -323,8 +323,18 @@ proptest! {
                     prop_assert_eq!(x.admissible, ok);
                 }
             }
-            // D: the exact smallest surface clearance at the predicted positions, in [0, D_max].
-            if x.admissible && x.first_contact_step.is_none() {
+            // D, safenav reading: the arc length before the first contact, capped at D_max.
+            if case.params.obstacle_term == ObstacleTerm::ArcToContact {
+                if x.admissible {
+                    let want = x.first_contact_step.map_or(case.params.obstacle_cap_m, |k| {
+                        (k as f64 * v.abs() * dt).min(case.params.obstacle_cap_m)
+                    });
+                    prop_assert!((x.scores.raw.obstacle - want).abs() < 1e-9,
+                        "D {} vs arc {want}", x.scores.raw.obstacle);
+                }
+            // D, DESIGN's reading: the exact smallest surface clearance at the predicted
+            // positions, in [0, D_max].
+            } else if x.admissible && x.first_contact_step.is_none() {
                 let min = poses
                     .iter()
                     .enumerate()

@@ -47,6 +47,19 @@ pub enum Admissibility {
     BrakingArc,
 }
 
+/// What the obstacle term `D` of eq 16 measures along a predicted trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ObstacleTerm {
+    /// DESIGN.md's reading: the smallest clearance from the robot's surface over the predicted
+    /// positions (0 once it touches), capped at `D_max`.
+    Clearance,
+    /// Fox, Burgard & Thrun 1997's `dist`: the arc length the robot can drive along the
+    /// trajectory before its first contact, `D_max` when it never touches. A trajectory that
+    /// merely passes near an obstacle is not penalised for it, so the robot no longer slows down
+    /// whenever a wall enters its horizon.
+    ArcToContact,
+}
+
 /// Evaluation weights (eqs 13 and 21).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Weights {
@@ -105,6 +118,9 @@ pub struct DwaParams {
     pub obstacle_cap_m: f64,
     /// Eq 11's reading. Paper: [`Admissibility::Literal`]; safenav: [`Admissibility::BrakingArc`].
     pub admissibility: Admissibility,
+    /// What `D` measures. Paper: [`ObstacleTerm::Clearance`]; safenav:
+    /// [`ObstacleTerm::ArcToContact`].
+    pub obstacle_term: ObstacleTerm,
     /// Move dynamic obstacles along their velocity while checking and scoring trajectories
     /// (safenav); otherwise they stay where they are now (paper).
     pub predict_dynamic_obstacles: bool,
@@ -129,6 +145,7 @@ impl DwaParams {
             weights: Weights::paper(),
             obstacle_cap_m: 1.0,
             admissibility: Admissibility::BrakingArc,
+            obstacle_term: ObstacleTerm::ArcToContact,
             predict_dynamic_obstacles: true,
             stop_at_goal: true,
         }
@@ -156,6 +173,11 @@ impl DwaParams {
             Admissibility::BrakingArc
         } else {
             Admissibility::Literal
+        };
+        self.obstacle_term = if safenav {
+            ObstacleTerm::ArcToContact
+        } else {
+            ObstacleTerm::Clearance
         };
         self.predict_dynamic_obstacles = safenav;
         self.stop_at_goal = safenav;
@@ -338,6 +360,7 @@ struct EvalConfig {
     angular_decel: f64,
     obstacle_cap: f64,
     admissibility: Admissibility,
+    obstacle_term: ObstacleTerm,
     predict_dynamic: bool,
     dt: f64,
     steps: usize,
@@ -582,6 +605,7 @@ impl Dwa {
             angular_decel: limits.angular_accel_rad_s2,
             obstacle_cap: params.obstacle_cap_m,
             admissibility: params.admissibility,
+            obstacle_term: params.obstacle_term,
             predict_dynamic: params.predict_dynamic_obstacles,
             dt: params.dt_s,
             steps,
@@ -1113,9 +1137,17 @@ fn evaluate(
             Evaluated {
                 admissible: v * v <= 2.0 * d * cfg.decel && w * w <= 2.0 * d * cfg.angular_decel,
                 first_contact_step: contact,
-                obstacle_m: 0.0,
+                obstacle_m: match cfg.obstacle_term {
+                    ObstacleTerm::Clearance => 0.0,
+                    ObstacleTerm::ArcToContact => d.min(cfg.obstacle_cap),
+                },
             }
         }
+        (_, None) if cfg.obstacle_term == ObstacleTerm::ArcToContact => Evaluated {
+            admissible: true,
+            first_contact_step: None,
+            obstacle_m: cfg.obstacle_cap,
+        },
         (_, None) => {
             // D: the smallest clearance over the predicted positions, capped. The start is one
             // of them, so its clearance bounds the minimum from the outset.
@@ -1332,7 +1364,23 @@ mod tests {
         let straight = sample(&dwa, 0.5, 0.0);
         assert!(straight.admissible);
         assert_eq!(straight.first_contact_step, Some(18));
-        assert_eq!(straight.scores.raw.obstacle, 0.0);
+        // Safenav's D: the arc length before the first contact, 18 steps of 0.05 m.
+        assert!((straight.scores.raw.obstacle - 0.9).abs() < 1e-9);
+        // DESIGN's clearance reading of D scores the touching trajectory 0.
+        let mut clearance_params = DwaParams::paper_simulation().with_profile(Profile::Safenav);
+        clearance_params.obstacle_term = ObstacleTerm::Clearance;
+        let mut by_clearance = Dwa::new(RobotLimits::paper_simulation(), clearance_params).unwrap();
+        by_clearance
+            .command(
+                &s,
+                Point2::new(3.5, 2.0),
+                &view,
+                Weights::paper(),
+                None,
+                None,
+            )
+            .unwrap();
+        assert_eq!(sample(&by_clearance, 0.5, 0.0).scores.raw.obstacle, 0.0);
         // Closer in, the same speed cannot stop in time: 0.5 m of arc allows only 0.447 m/s.
         let s = RobotState::new(Pose2::new(1.45, 2.0, 0.0), 0.5, 0.0);
         dwa.command(
