@@ -1,7 +1,8 @@
 //! # safenav-io
 //!
 //! File formats and pictures for safenav: map loaders with typed errors that name the file and the
-//! problem, scenario files, and SVG / PNG rendering.
+//! problem, scenario files, SVG / PNG pictures of plans and simulated runs, and GIF animations of
+//! runs.
 //!
 //! ## Map loaders
 //!

@@ -7,9 +7,9 @@ use safenav::{
     with_unmapped_obstacles, wrap_angle,
 };
 use safenav_io::{
-    AnimationOptions, FigurePath, MARKER_COLOUR, OBSTACLE_COLOUR, ROBOT_COLOUR, RenderError,
-    RenderOptions, Rgb, RunFigure, RunTrack, UNMAPPED_COLOUR, animation_pixel_from_world,
-    render_run_gif, render_run_png, render_run_svg,
+    AnimationOptions, FigurePath, MARKER_COLOUR, OBSTACLE_COLOUR, PALETTE, ROBOT_COLOUR,
+    RenderError, RenderOptions, Rgb, RunFigure, RunTrack, UNMAPPED_COLOUR,
+    animation_pixel_from_world, render_run_gif, render_run_png, render_run_svg,
 };
 
 const RES: f64 = 0.2;
@@ -427,6 +427,10 @@ fn gif_subsamples_to_max_frames_keeping_the_last_row() {
     );
     let at = animation_pixel_from_world(&f, 1, &o, behind).unwrap();
     assert_eq!(g.pixel(6, at), ROBOT_COLOUR);
+    // The run collided: its last frame marks the contact with a cross in the run's colour (the
+    // second palette colour, as in the still figure).
+    let centre = animation_pixel_from_world(&f, 1, &o, last.position()).unwrap();
+    assert_eq!(g.pixel(6, centre), PALETTE[1]);
     // The default keeps at most 300 frames.
     let g = decode_gif(&render_run_gif(&f, 0, &AnimationOptions::default()).unwrap());
     assert_eq!(g.canvases.len(), s.follow.trace.len().min(300));

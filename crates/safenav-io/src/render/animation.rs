@@ -3,7 +3,8 @@
 //! Each frame shows one trace row: the map with its unmapped cells, the global path and its key
 //! nodes with the current local goal highlighted, the moving obstacles where they were at that
 //! time, the driven trajectory so far, the predicted trajectory the controller chose at that
-//! time (faint), the robot's footprint disc with a heading tick, and a caption line
+//! time (faint), the robot's footprint disc with a heading tick (and, on the last frame of a run
+//! that collided, the still figure's cross), and a caption line
 //! (`t = 3.2 s  v = 0.41 m/s  w = -0.12 rad/s  mode: heading-first`).
 //!
 //! How it stays small and fast: the map, global path, start, goal, title and legend are drawn
@@ -13,12 +14,12 @@
 //! the previous frame, with unchanged pixels transparent. A 300-frame animation of a 20 x 20
 //! map is a few hundred kB and takes a few tens of milliseconds in release builds.
 
-use safenav::{OccupancyGrid, Point2, SimResult, TraceRow};
+use safenav::{OccupancyGrid, Point2, SimOutcome, SimResult, TraceRow};
 use tiny_skia::{Mask, Pixmap};
 
 use super::error::{MAX_IMAGE_PIXELS, RenderError};
 use super::figure::{FigurePath, PlanFigure, Rgb};
-use super::layout::{self, Layout, LayoutExtras, LegendItem, Shape, Swatch, Text};
+use super::layout::{self, Layout, LayoutExtras, LegendItem, PointMark, Shape, Swatch, Text};
 use super::overlay;
 use super::quantise::{Quantiser, blend};
 use super::raster::{self, circle, fill_shape, line_stroke, polyline, stroke_shape};
@@ -333,6 +334,7 @@ pub fn render_run_gif(
         let mut trail_last_px: Option<(f64, f64)> = None;
         let mut prev: Vec<u8> = Vec::new();
         let mut cur: Vec<u8> = Vec::new();
+        let mut rect: Vec<u8> = Vec::new();
         let delay = options.delay_cs();
         let hold = ((ANIMATION_FINAL_HOLD_S * 100.0) as u16).max(delay);
         let last_frame = scene.frames.len().saturating_sub(1);
@@ -376,20 +378,23 @@ pub fn render_run_gif(
             }
 
             quantiser.map_pixels(frame.data(), Some((base.data(), &base_idx)), &mut cur);
-            let gif_frame = if k == 0 {
-                gif::Frame {
-                    width: w16,
-                    height: h16,
-                    buffer: std::borrow::Cow::Borrowed(&cur),
-                    ..gif::Frame::default()
-                }
+            let (left, top, fw, fh, buffer, transparent) = if k == 0 {
+                (0, 0, w16, h16, &cur, None)
             } else {
-                changed_rect(&prev, &cur, usize::from(w16), transparent)
+                let (l, t, fw, fh) =
+                    changed_rect(&prev, &cur, usize::from(w16), transparent, &mut rect);
+                (l, t, fw, fh, &rect, Some(transparent))
             };
             let gif_frame = gif::Frame {
                 delay: if k == last_frame { hold } else { delay },
                 dispose: gif::DisposalMethod::Keep,
-                ..gif_frame
+                transparent,
+                left,
+                top,
+                width: fw,
+                height: fh,
+                buffer: std::borrow::Cow::Borrowed(buffer),
+                ..gif::Frame::default()
             };
             encoder.write_frame(&gif_frame).map_err(err)?;
             std::mem::swap(&mut prev, &mut cur);
@@ -399,9 +404,17 @@ pub fn render_run_gif(
     Ok(out)
 }
 
-/// The part of `cur` that differs from `prev` (images `width` px wide), as a frame whose
-/// unchanged pixels are `transparent`; one transparent pixel when nothing changed.
-fn changed_rect(prev: &[u8], cur: &[u8], width: usize, transparent: u8) -> gif::Frame<'static> {
+/// The part of `cur` that differs from `prev` (images `width` px wide), written into `buffer`
+/// with unchanged pixels `transparent`: `(left, top, width, height)`; one transparent pixel at
+/// the corner when nothing changed.
+fn changed_rect(
+    prev: &[u8],
+    cur: &[u8],
+    width: usize,
+    transparent: u8,
+    buffer: &mut Vec<u8>,
+) -> (u16, u16, u16, u16) {
+    buffer.clear();
     let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0usize, 0usize);
     for (y, (p, c)) in prev
         .chunks_exact(width)
@@ -419,15 +432,9 @@ fn changed_rect(prev: &[u8], cur: &[u8], width: usize, transparent: u8) -> gif::
         y1 = y;
     }
     if x0 == usize::MAX {
-        return gif::Frame {
-            width: 1,
-            height: 1,
-            transparent: Some(transparent),
-            buffer: std::borrow::Cow::Owned(vec![transparent]),
-            ..gif::Frame::default()
-        };
+        buffer.push(transparent);
+        return (0, 0, 1, 1);
     }
-    let mut buffer = Vec::with_capacity((x1 - x0 + 1) * (y1 - y0 + 1));
     for y in y0..=y1 {
         let row = y * width;
         let (p, c) = (
@@ -440,15 +447,12 @@ fn changed_rect(prev: &[u8], cur: &[u8], width: usize, transparent: u8) -> gif::
                 .map(|(&a, &b)| if a == b { transparent } else { b }),
         );
     }
-    gif::Frame {
-        left: x0 as u16,
-        top: y0 as u16,
-        width: (x1 - x0 + 1) as u16,
-        height: (y1 - y0 + 1) as u16,
-        transparent: Some(transparent),
-        buffer: std::borrow::Cow::Owned(buffer),
-        ..gif::Frame::default()
-    }
+    (
+        x0 as u16,
+        y0 as u16,
+        (x1 - x0 + 1) as u16,
+        (y1 - y0 + 1) as u16,
+    )
 }
 
 /// The parts of frame row `r` that move: predicted trajectory, local goal, moving obstacles,
@@ -508,6 +512,17 @@ fn draw_moving_parts(
             let tip = (x + reach * yaw.cos(), y - reach * yaw.sin());
             let tick = line_stroke(HEADING_WIDTH, false);
             stroke_shape(frame, polyline(&[(x, y), tip], false), INK, &tick, clip);
+        }
+        // The last row of a run that collided: the cross of the still figure.
+        if r + 1 == result.trace.len() && matches!(result.outcome, SimOutcome::Collision { .. }) {
+            let cross = PointMark {
+                shape: Shape::Cross,
+                x,
+                y,
+                colour: scene.colour,
+                label: None,
+            };
+            raster::draw_marks(frame, layout, &[cross], clip);
         }
     }
 }

@@ -1,6 +1,12 @@
 //! Pictures of plans: a [`PlanFigure`] (a grid with paths, start, goal and markers) rendered as
 //! SVG ([`render_svg`]) or PNG ([`render_png`]), alone or as side-by-side panels
-//! ([`render_panels_svg`], [`render_panels_png`]).
+//! ([`render_panels_svg`], [`render_panels_png`]). Pictures of simulated runs: a [`RunFigure`]
+//! (the map, the true world's unmapped cells, the global path, driven runs, moving obstacles)
+//! rendered as the runs' final state ([`render_run_svg`], [`render_run_png`], like the paper's
+//! Fig. 10) or as an animated GIF of one run ([`render_run_gif`]).
+//!
+//! All of them share one layout (title, map, footer with scale bar and legend), one bitmap font
+//! for raster text, one palette and one world -> pixel transform.
 //!
 //! Free cells are white, occupied near-black, unknown mid grey. Each path is a 2 px polyline in
 //! its own colour with its key nodes as hollow circles; the start is a green disc, the goal a red

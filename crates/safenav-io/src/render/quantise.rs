@@ -124,12 +124,21 @@ impl Quantiser {
             Some((ref_rgba, ref_idx))
                 if ref_rgba.len() == rgba.len() && ref_idx.len() * 4 == rgba.len() =>
             {
-                for ((px, r), &idx) in rgba
-                    .chunks_exact(4)
-                    .zip(ref_rgba.chunks_exact(4))
-                    .zip(ref_idx)
-                {
-                    out.push(if px == r { idx } else { lookup(px) });
+                // Blocks equal to the reference (most of them) are compared with one memcmp
+                // and copied.
+                const BLOCK: usize = 16;
+                let blocks = rgba
+                    .chunks(4 * BLOCK)
+                    .zip(ref_rgba.chunks(4 * BLOCK))
+                    .zip(ref_idx.chunks(BLOCK));
+                for ((px, r), idx) in blocks {
+                    if px == r {
+                        out.extend_from_slice(idx);
+                        continue;
+                    }
+                    for ((p, q), &i) in px.chunks_exact(4).zip(r.chunks_exact(4)).zip(idx) {
+                        out.push(if p == q { i } else { lookup(p) });
+                    }
                 }
             }
             _ => out.extend(rgba.chunks_exact(4).map(lookup)),
