@@ -257,15 +257,23 @@ impl<'f, 'a> Scene<'f, 'a> {
 ///
 /// One frame per trace row, at most `options.max_frames` (evenly subsampled, the last row always
 /// included; an empty trace gives one frame of the map captioned "no trace"). Every frame is
-/// shown `1 / fps` s, the last at least [`ANIMATION_FINAL_HOLD_S`]. See the module docs for what a
-/// frame shows; the local goal highlighted is key node `local_goal_index` of the figure's global
-/// path (see [`RunFigure`]); the predicted trajectory shown is the last one recorded at or before
-/// the frame's time. Rows whose pose is not finite show no robot and add nothing to the
-/// trajectory.
+/// shown `1 / fps` s, the last at least [`ANIMATION_FINAL_HOLD_S`].
+///
+/// Each frame shows, for its trace row: the map with its unmapped cells, the global path
+/// (dashed) and its key nodes, the current local goal ringed (key node `local_goal_index` of the
+/// global path, see [`RunFigure`]), the moving obstacles where they were at that time (red
+/// squares or discs of their true size), the driven trajectory so far, the predicted trajectory
+/// of the last control call recorded at or before that time (faint), the robot's footprint disc
+/// ([`AnimationOptions::robot_radius_m`], in [`ROBOT_COLOUR`](crate::ROBOT_COLOUR)) with a heading
+/// tick, a cross over it on the last frame of a run that collided, and the caption
+/// `t = 3.2 s  v = 0.41 m/s  w = -0.12 rad/s  mode: heading-first` (the row's `weight_mode`, or
+/// "-"). Title, legend and scale bar are laid out as in the still figures. Rows whose pose is not
+/// finite show no robot and add nothing to the trajectory.
 ///
 /// The colours come from one fixed global palette (fewer than 256 entries: the drawing colours
-/// and their anti-aliasing blends), so the output is deterministic: identical input gives
-/// identical bytes.
+/// and their anti-aliasing blends, each pixel mapped to the nearest), so the output is
+/// deterministic: identical input gives identical bytes. Only what changed since the previous
+/// frame is stored.
 ///
 /// Errors: [`RenderError::NoSuchRun`] for a `run_index` past the runs,
 /// [`RenderError::ImageTooLarge`] for frames over [`MAX_IMAGE_PIXELS`] or 65535 px a side,

@@ -2,45 +2,6 @@
 //! global path, one or more driven runs, the moving obstacles) rendered as the final state of the
 //! runs, like the paper's Fig. 10 ([`render_run_svg`], [`render_run_png`]), or animated
 //! ([`render_run_gif`](crate::render_run_gif)).
-//!
-//! ```
-//! use safenav::{
-//!     ControlCommand, Controller, MovingObstacle, ObstacleShape, OccupancyGrid, Point2, Pose2,
-//!     RobotState, Sensed, SimConfig, World, simulate,
-//! };
-//! use safenav_io::{
-//!     AnimationOptions, FigurePath, RenderOptions, RunFigure, RunTrack, render_run_gif,
-//!     render_run_svg,
-//! };
-//!
-//! /// Drives straight ahead at 0.5 m/s.
-//! struct Straight;
-//! impl Controller for Straight {
-//!     fn control(&mut self, _t_s: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
-//!         ControlCommand::new(0.5, 0.0)
-//!     }
-//! }
-//!
-//! let map = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
-//! let square = ObstacleShape::cell_square(0.2);
-//! let crossing = MovingObstacle::new(
-//!     square, Point2::new(2.0, 0.5), Point2::new(2.0, 3.5), 0.4, 0.0,
-//! ).unwrap();
-//! let world = World::new(map.clone(), vec![crossing]).unwrap();
-//! let (start, goal) = (Pose2::new(0.5, 2.0, 0.0), Point2::new(3.5, 2.0));
-//! let result = simulate(&world, &map, start, goal, &SimConfig::default(), &mut Straight).unwrap();
-//!
-//! let mut figure = RunFigure::new(&map, start, goal);
-//! figure.set_world(&world);
-//! let mut global = FigurePath::new("global path", vec![start.position(), goal]);
-//! global.key_nodes = vec![start.position(), goal];
-//! figure.global_path = Some(global);
-//! figure.runs.push(RunTrack::new("straight", &result));
-//! let svg = render_run_svg(&figure, &RenderOptions::default());
-//! assert!(svg.contains("straight ("));
-//! let gif = render_run_gif(&figure, 0, &AnimationOptions::default()).unwrap();
-//! assert!(gif.starts_with(b"GIF89a"));
-//! ```
 
 use safenav::{ObstacleShape, OccupancyGrid, Point2, Pose2, SimOutcome, SimResult, World};
 
@@ -95,6 +56,45 @@ impl<'a> RunTrack<'a> {
 ///   [`SimResult::obstacle_positions`] row (take them from [`World::moving`], or call
 ///   [`RunFigure::set_world`]); an obstacle without a shape is drawn as a square one grid cell
 ///   wide.
+///
+/// ```
+/// use safenav::{
+///     ControlCommand, Controller, MovingObstacle, ObstacleShape, OccupancyGrid, Point2, Pose2,
+///     RobotState, Sensed, SimConfig, World, simulate,
+/// };
+/// use safenav_io::{
+///     AnimationOptions, FigurePath, RenderOptions, RunFigure, RunTrack, render_run_gif,
+///     render_run_svg,
+/// };
+///
+/// /// Drives straight ahead at 0.5 m/s.
+/// struct Straight;
+/// impl Controller for Straight {
+///     fn control(&mut self, _t_s: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
+///         ControlCommand::new(0.5, 0.0)
+///     }
+/// }
+///
+/// let map = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+/// let square = ObstacleShape::cell_square(0.2);
+/// let crossing = MovingObstacle::new(
+///     square, Point2::new(2.0, 0.5), Point2::new(2.0, 3.5), 0.4, 0.0,
+/// ).unwrap();
+/// let world = World::new(map.clone(), vec![crossing]).unwrap();
+/// let (start, goal) = (Pose2::new(0.5, 2.0, 0.0), Point2::new(3.5, 2.0));
+/// let result = simulate(&world, &map, start, goal, &SimConfig::default(), &mut Straight).unwrap();
+///
+/// let mut figure = RunFigure::new(&map, start, goal);
+/// figure.set_world(&world);
+/// let mut global = FigurePath::new("global path", vec![start.position(), goal]);
+/// global.key_nodes = vec![start.position(), goal];
+/// figure.global_path = Some(global);
+/// figure.runs.push(RunTrack::new("straight", &result));
+/// let svg = render_run_svg(&figure, &RenderOptions::default());
+/// assert!(svg.contains("straight ("));
+/// let gif = render_run_gif(&figure, 0, &AnimationOptions::default()).unwrap();
+/// assert!(gif.starts_with(b"GIF89a"));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunFigure<'a> {
     /// The planner's map.
