@@ -263,22 +263,18 @@ impl Navigator {
             return Ok(());
         };
         let t0 = Instant::now();
+        let outside = |name: &'static str, p: Point2| NavError::InvalidParameter {
+            name,
+            reason: format!("({}, {}) m is outside the map", p.x, p.y),
+        };
         let start_cell = self
             .known
             .cell_from_world(from)
-            .ok_or(PlanError::StartOutside {
-                cell: crate::grid::Cell::new(0, 0),
-                width: self.known.width(),
-                height: self.known.height(),
-            })?;
+            .ok_or_else(|| outside("start", from))?;
         let goal_cell = self
             .known
             .cell_from_world(self.goal)
-            .ok_or(PlanError::GoalOutside {
-                cell: crate::grid::Cell::new(0, 0),
-                width: self.known.width(),
-                height: self.known.height(),
-            })?;
+            .ok_or_else(|| outside("goal", self.goal))?;
         let mut planner =
             GridPlanner::with_clearance("global", &self.known, self.clearance.clone(), params)?;
         let plan = planner.plan(start_cell, goal_cell)?;
