@@ -1,12 +1,16 @@
 //! `safenav demo`: traditional vs improved A* (both profiles) on the built-in paper-20, as in
-//! the paper's Table 1 and Fig. 5.
+//! the paper's Table 1 and Fig. 5; then the fusion vs A*-DWA with a moving obstacle (Table 3,
+//! Fig. 10).
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Args;
-use safenav::{GlobalPlanner, GridPlanner, GridPlannerParams, Profile};
-use safenav_io::load_builtin_scenario;
+use safenav::{GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm, Profile};
+use safenav_io::{
+    AnimationOptions, FigurePath, RenderOptions, RunFigure, RunOptions, RunTrack,
+    load_builtin_scenario, render_run_gif, render_run_svg, run_scenario,
+};
 
 use crate::figures::{DrawnPath, write_plan_figure};
 use crate::report::{PlanReport, table};
@@ -99,5 +103,72 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     print!("{}", table(&reports));
     println!();
     println!("figures: {} and {}", files[0].display(), files[1].display());
+    println!();
+    table_three(&scenario, &args.out)
+}
+
+/// Table 3 / Fig. 10: the fusion and A*-DWA on paper-20 with a randomly placed moving obstacle
+/// (seed 1, safenav profile): a comparison table, the fusion's GIF and both runs overlaid.
+fn table_three(scenario: &safenav_io::Scenario, out: &std::path::Path) -> Result<()> {
+    let mut runs = Vec::new();
+    for algorithm in [NavAlgorithm::Fusion, NavAlgorithm::AstarDwa] {
+        let options = RunOptions {
+            algorithm,
+            profile: Profile::Safenav,
+            seed: 1,
+            static_only: false,
+        };
+        runs.push((algorithm, run_scenario(scenario, &options)?));
+    }
+    println!(
+        "Table 3 (paper: A*-DWA 5.26 m, DNO 0.02 m; fusion 4.95 m, DNO 0.07 m), one moving obstacle, seed 1"
+    );
+    println!(
+        "{:<20} {:>10} {:>11} {:>8} {:>13} {:>10} {:>13}",
+        "algorithm", "outcome", "driven (m)", "DNO (m)", "moving (m)", "time (s)", "compute (ms)"
+    );
+    for (algorithm, run) in &runs {
+        let r = &run.result;
+        println!(
+            "{:<20} {:>10} {:>11.3} {:>8.3} {:>13} {:>10.1} {:>13.2}",
+            format!("{} (safenav)", algorithm.name()),
+            r.outcome.name(),
+            r.path_length_m,
+            r.min_static_clearance_m,
+            r.min_dynamic_distance_m
+                .map_or_else(|| "-".to_string(), |d| format!("{d:.3}")),
+            r.travel_time_s,
+            run.global_planning_ms + r.compute.total.as_secs_f64() * 1e3,
+        );
+    }
+    let (_, fusion) = &runs[0];
+    let mut figure = RunFigure::new(&scenario.map.grid, scenario.start, scenario.goal);
+    figure.set_world(&fusion.prepared.world);
+    figure.title = Some("paper-20: fusion vs A*-DWA, one moving obstacle".into());
+    let mut path = FigurePath::new("fusion global path", fusion.waypoints.clone());
+    path.key_nodes = fusion.waypoints.clone();
+    path.dashed = true;
+    figure.global_path = Some(path);
+    for (algorithm, run) in &runs {
+        figure
+            .runs
+            .push(RunTrack::new(algorithm.name(), &run.result));
+    }
+    let svg = out.join("run.svg");
+    std::fs::write(&svg, render_run_svg(&figure, &RenderOptions::default()))
+        .with_context(|| format!("cannot write {}", svg.display()))?;
+    let animation = AnimationOptions {
+        robot_radius_m: scenario.robot_radius_m,
+        ..AnimationOptions::default()
+    };
+    let gif = out.join("run.gif");
+    std::fs::write(&gif, render_run_gif(&figure, 0, &animation)?)
+        .with_context(|| format!("cannot write {}", gif.display()))?;
+    println!();
+    println!(
+        "figures: {} (both runs) and {} (the fusion)",
+        svg.display(),
+        gif.display()
+    );
     Ok(())
 }

@@ -252,10 +252,15 @@ fn demo_prints_table_one_and_writes_the_figure() {
         "improved A* (safenav)",
         "DNO (m)",
         "Table 1",
+        "Table 3",
+        "fusion (safenav)",
+        "astar-dwa (safenav)",
     ] {
         assert!(text.contains(needle), "{needle} in {text}");
     }
-    assert!(out.join("plan.svg").exists() && out.join("plan.png").exists());
+    for f in ["plan.svg", "plan.png", "run.svg", "run.gif"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
 }
 
 #[test]
