@@ -96,3 +96,101 @@ fn diagnose() {
         println!("note {:?}", n);
     }
 }
+
+/// Dumps the best DWA samples at times `AT` (comma-separated seconds) of a run.
+/// `SCEN=paper-30a AT=28.3 cargo test --release -p safenav-io --test fusion_runs probe -- --ignored --nocapture`
+#[test]
+#[ignore = "diagnosis, run with --ignored --nocapture"]
+fn probe() {
+    use safenav::{Controller, Navigator, RobotState, Sensed, simulate};
+    let name = std::env::var("SCEN").unwrap_or_else(|_| "paper-30a".into());
+    let seed: u64 = std::env::var("SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1);
+    let at: Vec<f64> = std::env::var("AT")
+        .unwrap_or_else(|_| "10".into())
+        .split(',')
+        .filter_map(|t| t.parse().ok())
+        .collect();
+    let s = load_builtin_scenario(&name).unwrap();
+    let options = RunOptions {
+        algorithm: NavAlgorithm::Fusion,
+        profile: Profile::Safenav,
+        seed,
+        static_only: std::env::var("STATIC").is_ok(),
+    };
+    let prepared = safenav_io::prepare_run(&s, &options).unwrap();
+    struct Probe {
+        nav: Navigator,
+        at: Vec<f64>,
+    }
+    impl Controller for Probe {
+        fn control(
+            &mut self,
+            t_s: f64,
+            state: &RobotState,
+            sensed: &Sensed<'_>,
+        ) -> safenav::ControlCommand {
+            let c = self.nav.control(t_s, state, sensed);
+            if self.at.iter().any(|&a| (a - t_s).abs() < 0.05) {
+                println!(
+                    "t {t_s:.1} pose ({:.3},{:.3},{:.1}deg) v {:.3} w {:.3} lg {:?} -> ({:.3},{:.3}) mode {:?}",
+                    state.pose.x,
+                    state.pose.y,
+                    state.pose.yaw.to_degrees(),
+                    state.v_m_s,
+                    state.omega_rad_s,
+                    c.info.local_goal_index,
+                    c.v_m_s,
+                    c.omega_rad_s,
+                    c.info.weight_mode
+                );
+                let mut samples: Vec<_> = self
+                    .nav
+                    .last_dwa_samples()
+                    .iter()
+                    .filter(|s| s.admissible)
+                    .copied()
+                    .collect();
+                samples.sort_by(|a, b| b.scores.total.total_cmp(&a.scores.total));
+                let n = samples.len();
+                for s in samples
+                    .iter()
+                    .take(8)
+                    .chain(samples.iter().skip(n.saturating_sub(3)))
+                {
+                    let (r, q) = (s.scores.raw, s.scores.normalised);
+                    println!(
+                        "  v {:.3} w {:+.3} tot {:.5} | H {:.3}/{:.4} S {:.3}/{:.4} D {:.3}/{:.4} G {:.2}/{:.4}",
+                        s.v_m_s,
+                        s.omega_rad_s,
+                        s.scores.total,
+                        r.heading,
+                        q.heading,
+                        r.velocity,
+                        q.velocity,
+                        r.obstacle,
+                        q.obstacle,
+                        r.global,
+                        q.global
+                    );
+                }
+                println!("  waypoints {:?}", self.nav.waypoints());
+            }
+            c
+        }
+    }
+    let nav = Navigator::new(&s.map.grid, s.start, s.goal, prepared.params).unwrap();
+    let mut probe = Probe { nav, at };
+    let r = simulate(
+        &prepared.world,
+        &s.map.grid,
+        s.start,
+        s.goal,
+        &prepared.config,
+        &mut probe,
+    )
+    .unwrap();
+    println!("outcome {:?}", r.outcome);
+}

@@ -17,15 +17,16 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::clearance::ClearanceMap;
-use crate::geometry::{Point2, Pose2};
+use crate::geometry::{Point2, Pose2, wrap_angle};
 use crate::global::grid_planner::{GridPlanner, GridPlannerParams};
+use crate::global::line_of_sight::supercover;
 use crate::global::plan::{GlobalPlanner, PlanError};
 use crate::global::safety::{SafetyCheck, risk_map};
 use crate::global::turning::KeyNodeRule;
-use crate::grid::{CellState, OccupancyGrid};
+use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::local::LocalError;
 use crate::local::adaptive::{AdaptiveWeights, WeightMode};
-use crate::local::dwa::{Dwa, DwaParams};
+use crate::local::dwa::{Dwa, DwaParams, SampleEvaluation};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, RobotState};
 use crate::profile::Profile;
@@ -91,6 +92,13 @@ pub struct NavigatorParams {
     /// Replan when the path is blocked and no progress was made for this long (s); `None`
     /// never replans (the paper). Default: 2 s in the safenav profile.
     pub replan_after_s: Option<f64>,
+    /// Slow down before each turn of the global path to the speed at which the robot can make
+    /// it ([`Navigator`]'s corner speeds; safenav). The paper's robot turns at most 20°/s, a
+    /// 0.86 m radius at 0.3 m/s, too wide for the 0.6-0.8 m openings of its own maps.
+    pub corner_speed_cap: bool,
+    /// Charge `a S(p)` of eq 21 also on the cells the global path passes through (the paper,
+    /// literally). safenav charges it only off the path: the planner accepted that risk.
+    pub charge_accepted_risk: bool,
 }
 
 impl NavigatorParams {
@@ -104,6 +112,8 @@ impl NavigatorParams {
             safety_distance_m: 0.2,
             waypoint_radius_m: 0.2,
             replan_after_s: (profile == Profile::Safenav).then_some(2.0),
+            corner_speed_cap: profile == Profile::Safenav,
+            charge_accepted_risk: profile == Profile::Paper,
         }
     }
 
@@ -187,10 +197,16 @@ pub struct Navigator {
     /// `a` of the global term (0 for A*-DWA), and `S` per cell of the known map.
     weight_a: f64,
     risk: Vec<f64>,
+    /// Cells the global path's legs pass through (indices into the known map), whose risk the
+    /// global plan accepted ([`NavigatorParams::charge_accepted_risk`]).
+    path_cells: Vec<usize>,
     /// The local goals: the global path's waypoints (start first), the exact goal last.
     waypoints: Vec<Point2>,
     /// Index into `waypoints` of the current local goal.
     goal_index: usize,
+    /// Per waypoint, the speed (m/s) at which the robot can turn onto the next leg there
+    /// (infinite where the path does not turn; 0 at the final goal).
+    corner_speed_m_s: Vec<f64>,
     goal: Point2,
     dwa: Dwa,
     adaptive: Option<AdaptiveWeights>,
@@ -239,8 +255,10 @@ impl Navigator {
             planner_params,
             weight_a: 0.0,
             risk: Vec::new(),
+            path_cells: Vec::new(),
             waypoints: vec![start.position(), goal],
             goal_index: 1,
+            corner_speed_m_s: vec![f64::INFINITY, 0.0],
             goal,
             dwa,
             adaptive,
@@ -315,6 +333,9 @@ impl Navigator {
             waypoints.push(self.goal);
         }
         self.waypoints = waypoints;
+        self.path_cells = self.leg_cells(&plan.waypoint_cells);
+        self.forgive_accepted_risk();
+        self.corner_speed_m_s = self.corner_speeds();
         self.goal_index = 1;
         self.learned_since_plan = false;
         self.global_planning_time += t0.elapsed();
@@ -339,6 +360,80 @@ impl Navigator {
     /// The parameters.
     pub fn params(&self) -> &NavigatorParams {
         &self.params
+    }
+
+    /// Every sample of the DWA's last cycle with its scores (for diagnosis and teaching).
+    pub fn last_dwa_samples(&self) -> &[SampleEvaluation] {
+        self.dwa.last_samples()
+    }
+
+    /// [`NavigatorParams::corner_speed_cap`]: the speed at which the robot, turning at its
+    /// largest rate, can turn from the incoming leg onto the outgoing one at each waypoint while
+    /// its arc cuts the corner by no more than the waypoint's clearance beyond the robot radius
+    /// (at least a tenth of the safety distance). A circular arc tangent to two legs that meet at
+    /// angle `Δ` passes the corner at `R (1 / cos(Δ/2) - 1)`, so `R <= e / (1 / cos(Δ/2) - 1)`
+    /// and `v = ω_max R`.
+    fn corner_speeds(&self) -> Vec<f64> {
+        let n = self.waypoints.len();
+        let radius = self.params.limits.radius_m;
+        let w_max = self.params.limits.max_angular_speed_rad_s;
+        let min_cut = 0.1 * self.params.safety_distance_m;
+        (0..n)
+            .map(|i| {
+                if i + 1 == n {
+                    return 0.0;
+                }
+                if i == 0 {
+                    return f64::INFINITY;
+                }
+                let (a, k, b) = (
+                    self.waypoints[i - 1],
+                    self.waypoints[i],
+                    self.waypoints[i + 1],
+                );
+                let (h_in, h_out) = ((k.y - a.y).atan2(k.x - a.x), (b.y - k.y).atan2(b.x - k.x));
+                let turn = wrap_angle(h_out - h_in).abs();
+                let excess = 1.0 / (0.5 * turn).cos() - 1.0;
+                if !(excess > 1e-9) || !excess.is_finite() {
+                    return if excess.is_finite() {
+                        f64::INFINITY
+                    } else {
+                        0.0
+                    };
+                }
+                let cut = (self.clearance.point_clearance_m(k) - radius).max(min_cut);
+                w_max * cut / excess
+            })
+            .collect()
+    }
+
+    /// The room (m) within which the robot must be able to brake to its next corner speed:
+    /// the smallest, over the waypoints ahead, of the path distance to where that waypoint
+    /// is passed plus the distance needed to brake from the corner speed to rest. Equal to the
+    /// distance to the goal on the last leg. Passed to the DWA's stop-at-goal cap, which then
+    /// keeps `v <= sqrt(2 v̇_b room)`.
+    fn braking_room_m(&self, position: Point2) -> f64 {
+        let decel = self.params.limits.linear_decel_m_s2;
+        let pass = self.params.waypoint_radius_m;
+        let mut room = position.distance(self.goal);
+        if !self.params.corner_speed_cap {
+            return room;
+        }
+        let mut along = position.distance(self.waypoints[self.goal_index]);
+        // The goal itself is already in `room`; the interior waypoints ahead follow.
+        for i in self.goal_index..self.waypoints.len().saturating_sub(1) {
+            if along - pass > room {
+                break;
+            }
+            let v = self.corner_speed_m_s.get(i).copied().unwrap_or(0.0);
+            if v.is_finite() {
+                room = room.min((along - pass).max(0.0) + v * v / (2.0 * decel));
+            }
+            if let Some(next) = self.waypoints.get(i + 1) {
+                along += self.waypoints[i].distance(*next);
+            }
+        }
+        room
     }
 
     /// True when a remaining leg of the path passes closer than the robot radius to a known
@@ -374,6 +469,40 @@ impl Navigator {
             );
             let d = p.safety_matrix.and_then(|m| m.window_d).unwrap_or(d);
             self.risk = risk_map(&self.known, &self.clearance, check, d, p.safety_distance_m);
+            self.forgive_accepted_risk();
+        }
+    }
+
+    /// Every cell the straight legs between consecutive waypoint cells touch (exact supercover).
+    fn leg_cells(&self, waypoint_cells: &[Cell]) -> Vec<usize> {
+        let mut out = Vec::new();
+        for pair in waypoint_cells.windows(2) {
+            supercover(pair[0], pair[1], |x, y| {
+                if x >= 0 && y >= 0 {
+                    let c = Cell::new(x as usize, y as usize);
+                    if self.known.contains(c) {
+                        out.push(self.known.index(c));
+                    }
+                }
+                true
+            });
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// Unless the paper's literal `F` is asked for, the risk of cells the global path passes
+    /// through is not charged again: the planner already weighed it against the alternatives,
+    /// and charging it would make the DWA refuse to follow a path through a narrow passage.
+    fn forgive_accepted_risk(&mut self) {
+        if self.params.charge_accepted_risk {
+            return;
+        }
+        for &i in &self.path_cells {
+            if let Some(s) = self.risk.get_mut(i) {
+                *s = 0.0;
+            }
         }
     }
 
@@ -451,7 +580,8 @@ impl Navigator {
         } else {
             None
         };
-        let final_distance = (self.params.profile == Profile::Safenav).then_some(goal_distance);
+        let final_distance =
+            (self.params.profile == Profile::Safenav).then(|| self.braking_room_m(position));
         let d = self
             .dwa
             .command(state, local_goal, &view, weights, global, final_distance)?;

@@ -503,6 +503,29 @@ fn standing_still_is_stuck_after_stuck_after_s() {
 }
 
 #[test]
+fn driving_away_from_the_goal_is_not_stuck() {
+    // A safe global path may lead away from the goal for a while: moving is progress.
+    let world = World::new(open_map(20, 20), vec![]).unwrap();
+    let cfg = SimConfig {
+        stuck_after_s: 2.0,
+        max_time_s: 6.0,
+        ..config()
+    };
+    let r = run(
+        &world,
+        Pose2::new(3.5, 2.1, 0.0),
+        Point2::new(0.5, 2.1),
+        &cfg,
+        &mut Constant { v: 0.05, w: 0.0 },
+    );
+    assert!(
+        matches!(r.outcome, SimOutcome::Timeout { .. }),
+        "{:?}",
+        r.outcome
+    );
+}
+
+#[test]
 fn max_time_gives_timeout() {
     let world = World::new(open_map(20, 20), vec![]).unwrap();
     let cfg = SimConfig {

@@ -31,11 +31,10 @@ pub struct SimConfig {
     /// The run succeeds when the robot's centre comes within this distance of the goal (m),
     /// finite and > 0. Default 0.1.
     pub goal_tolerance_m: f64,
-    /// The run is `Stuck` when the distance to the goal has not improved by more than
-    /// `stuck_progress_m` for this long (s), > 0; `+inf` disables it. Default 10.
+    /// The run is `Stuck` when the robot has not moved more than `stuck_progress_m` away from
+    /// where it last made progress for this long (s), > 0; `+inf` disables it. Default 10.
     pub stuck_after_s: f64,
-    /// The improvement of the best distance to the goal that counts as progress (m), finite and
-    /// > 0. Default 0.05.
+    /// The displacement that counts as progress (m), finite and > 0. Default 0.05.
     pub stuck_progress_m: f64,
     /// Largest |v| the robot can drive (m/s), finite and > 0: commands beyond it are clamped
     /// and recorded as violations. Default 1.0 (the paper's v_max).

@@ -39,7 +39,7 @@ pub enum SimOutcome {
         /// What it hit.
         with: CollisionWith,
     },
-    /// The distance to the goal did not improve by more than `stuck_progress_m` for
+    /// The robot stayed within `stuck_progress_m` of the point where it last made progress for
     /// `stuck_after_s`.
     Stuck {
         /// When the run was declared stuck (s).

@@ -39,8 +39,10 @@ use crate::sim::world::World;
 /// 5. check the swept step against the true grid and the moving obstacles (exact, see the
 ///    collision module), and whether the centre entered the goal circle during the step;
 ///    the earliest event ends the run at its exact time (a collision wins a tie with arrival);
-/// 6. otherwise end with `Stuck` (the best distance to the goal has not improved by more than
-///    `stuck_progress_m` for `stuck_after_s`) or `Timeout` (`max_time_s` reached).
+/// 6. otherwise end with `Stuck` (the robot has stayed within `stuck_progress_m` of the point
+///    where it last made progress for `stuck_after_s`) or `Timeout` (`max_time_s` reached).
+///    Progress is measured by motion, not by the distance to the goal: a safe global path may
+///    lead away from the goal for a while, and that is not being stuck.
 ///
 /// At t = 0 a start pose overlapping an obstacle is a collision and one within the goal
 /// tolerance is an arrival. Deterministic: the controller's reported compute time is recorded
@@ -143,7 +145,7 @@ pub fn simulate<C: Controller + ?Sized>(
         ));
     }
 
-    let mut best_goal_distance = p0.distance(goal);
+    let mut progress_anchor = p0;
     let mut last_progress_step = 0usize;
     let mut control_index = 0usize;
     let mut outcome = SimOutcome::Timeout {
@@ -247,9 +249,8 @@ pub fn simulate<C: Controller + ?Sized>(
         pose = Pose2::new(b.x, b.y, yaw_end);
 
         let steps_done = k + 1;
-        let d_goal = b.distance(goal);
-        if d_goal < best_goal_distance - config.stuck_progress_m {
-            best_goal_distance = d_goal;
+        if b.distance(progress_anchor) > config.stuck_progress_m {
+            progress_anchor = b;
             last_progress_step = steps_done;
         }
         if let Some(stuck_steps) = plan.stuck_steps
