@@ -28,6 +28,7 @@ use crate::local::LocalError;
 use crate::local::adaptive::{AdaptiveWeights, WeightMode};
 use crate::local::dwa::{Dwa, DwaParams, SampleEvaluation};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
+use crate::local::patrol::PatrolTracker;
 use crate::local::robot::{RobotLimits, RobotState};
 use crate::profile::Profile;
 use crate::sim::{ControlCommand, Controller, Sensed, StepInfo};
@@ -99,6 +100,9 @@ pub struct NavigatorParams {
     /// Charge `a S(p)` of eq 21 also on the cells the global path passes through (the paper,
     /// literally). safenav charges it only off the path: the planner accepted that risk.
     pub charge_accepted_risk: bool,
+    /// Predict that moving obstacles turn back at walls and where they were seen turning
+    /// ([`PatrolTracker`]; safenav): the DWA then also avoids their mirror images.
+    pub predict_turns: bool,
 }
 
 impl NavigatorParams {
@@ -114,6 +118,7 @@ impl NavigatorParams {
             replan_after_s: (profile == Profile::Safenav).then_some(2.0),
             corner_speed_cap: profile == Profile::Safenav,
             charge_accepted_risk: profile == Profile::Paper,
+            predict_turns: profile == Profile::Safenav,
         }
     }
 
@@ -211,6 +216,9 @@ pub struct Navigator {
     dwa: Dwa,
     adaptive: Option<AdaptiveWeights>,
     dynamic: Vec<DynamicObstacle>,
+    /// The dynamic obstacles plus their predicted mirror images, for the DWA.
+    dynamic_with_turns: Vec<DynamicObstacle>,
+    patrol: PatrolTracker,
     global_planning_time: Duration,
     replans: usize,
     /// Obstacles the map did not show were learned since the last global plan.
@@ -263,6 +271,8 @@ impl Navigator {
             dwa,
             adaptive,
             dynamic: Vec::new(),
+            dynamic_with_turns: Vec::new(),
+            patrol: PatrolTracker::new(),
             global_planning_time: Duration::ZERO,
             replans: 0,
             learned_since_plan: false,
@@ -582,9 +592,26 @@ impl Navigator {
         };
         let final_distance =
             (self.params.profile == Profile::Safenav).then(|| self.braking_room_m(position));
-        let d = self
-            .dwa
-            .command(state, local_goal, &view, weights, global, final_distance)?;
+        self.dynamic_with_turns.clear();
+        self.dynamic_with_turns.extend_from_slice(&self.dynamic);
+        if self.params.predict_turns {
+            self.patrol.observe(sensed.moving);
+            self.patrol.mirrors(
+                sensed.moving,
+                &self.known,
+                self.params.dwa.horizon_s,
+                &mut self.dynamic_with_turns,
+            );
+        }
+        let dwa_view = ObstacleView::new(&self.known, &self.clearance, &self.dynamic_with_turns)?;
+        let d = self.dwa.command(
+            state,
+            local_goal,
+            &dwa_view,
+            weights,
+            global,
+            final_distance,
+        )?;
         let (v, w, predicted, admissible) = (
             d.v_m_s,
             d.omega_rad_s,

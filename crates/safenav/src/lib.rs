@@ -56,6 +56,7 @@ pub use local::dwa::{
     normalise_method_ii,
 };
 pub use local::obstacles::{DynamicObstacle, ObstacleView};
+pub use local::patrol::PatrolTracker;
 pub use local::robot::{RobotLimits, RobotState, VelocityWindow, step};
 pub use local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
 pub use metrics::{PathMetrics, path_length_m, turns};

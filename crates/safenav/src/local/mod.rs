@@ -11,6 +11,7 @@ use crate::geometry::Point2;
 pub(crate) mod adaptive;
 pub(crate) mod dwa;
 pub(crate) mod obstacles;
+pub(crate) mod patrol;
 pub(crate) mod robot;
 
 use dwa::Weights;
