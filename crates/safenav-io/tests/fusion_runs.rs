@@ -176,7 +176,7 @@ fn probe() {
                         q.global
                     );
                 }
-                println!("  waypoints {:?}", self.nav.waypoints());
+                println!("  note {:?} admissible {}", c.info.note, n);
             }
             c
         }

@@ -26,7 +26,7 @@ use crate::global::turning::KeyNodeRule;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::local::LocalError;
 use crate::local::adaptive::{AdaptiveWeights, WeightMode};
-use crate::local::dwa::{Dwa, DwaParams, SampleEvaluation};
+use crate::local::dwa::{Dwa, DwaOutcome, DwaParams, SampleEvaluation};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::patrol::PatrolTracker;
 use crate::local::robot::{RobotLimits, RobotState};
@@ -612,14 +612,15 @@ impl Navigator {
             global,
             final_distance,
         )?;
-        let (v, w, predicted, admissible) = (
-            d.v_m_s,
-            d.omega_rad_s,
-            d.trajectory.to_vec(),
-            d.admissible_count,
-        );
-        if admissible == 0 && note.is_none() {
-            note = Some("no admissible command: stop and turn".into());
+        let (v, w, predicted, outcome) = (d.v_m_s, d.omega_rad_s, d.trajectory.to_vec(), d.outcome);
+        if note.is_none() {
+            note = match outcome {
+                DwaOutcome::Selected => None,
+                DwaOutcome::NoAdmissible => Some("no admissible command: stop and turn".into()),
+                DwaOutcome::Evading => {
+                    Some("every command meets a moving obstacle: evading (latest contact)".into())
+                }
+            };
         }
         Ok(ControlCommand {
             v_m_s: v,

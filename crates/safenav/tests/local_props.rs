@@ -254,7 +254,10 @@ proptest! {
         let outcome = d.outcome;
         let counts = (d.admissible_count, d.sample_count);
         let scores = d.scores;
-        prop_assert_eq!(outcome == DwaOutcome::NoAdmissible, counts.0 == 0);
+        prop_assert_eq!(outcome != DwaOutcome::Selected, counts.0 == 0);
+        if outcome == DwaOutcome::Evading {
+            prop_assert!(case.params.dynamic_contact_inadmissible);
+        }
         for x in dwa.last_samples() {
             prop_assert!(x.scores.total.is_finite() && x.scores.raw.obstacle.is_finite());
             prop_assert!(x.scores.raw.obstacle >= 0.0
@@ -313,13 +316,21 @@ proptest! {
                 None => prop_assert!(clear.iter().all(|&c| c >= thr - 1e-9),
                     "{:?} vs {thr}", clear),
             }
+            prop_assert!(!x.dynamic_contact || x.first_contact_step.is_some());
+            prop_assert!(!x.admissible || x.static_admissible);
             match (case.params.admissibility, x.first_contact_step) {
                 (Admissibility::Literal, c) => prop_assert_eq!(x.admissible, c.is_none()),
                 (Admissibility::BrakingArc, None) => prop_assert!(x.admissible),
                 (Admissibility::BrakingArc, Some(k)) => {
+                    // Held for one control period, then braking; a contact with a moving
+                    // obstacle is never admissible when the switch says so.
                     let d = k as f64 * v.abs() * dt;
-                    let ok = v * v <= 2.0 * d * l.linear_decel_m_s2
+                    let brakes = v.abs() * case.params.control_period_s
+                        + v * v / (2.0 * l.linear_decel_m_s2)
+                        <= d
                         && w * w <= 2.0 * d * l.angular_accel_rad_s2;
+                    let ok = brakes
+                        && !(x.dynamic_contact && case.params.dynamic_contact_inadmissible);
                     prop_assert_eq!(x.admissible, ok);
                 }
             }

@@ -124,6 +124,13 @@ pub struct DwaParams {
     /// Move dynamic obstacles along their velocity while checking and scoring trajectories
     /// (safenav); otherwise they stay where they are now (paper).
     pub predict_dynamic_obstacles: bool,
+    /// With [`Admissibility::BrakingArc`]: a trajectory that touches a *moving* obstacle within
+    /// the horizon is not admissible, however early the robot could stop (safenav). Braking
+    /// before a wall keeps the robot safe; braking before an obstacle that comes on does not.
+    /// When this leaves no admissible sample and some sample touches a moving obstacle, the
+    /// robot evades: the sample whose first contact comes latest is chosen
+    /// ([`DwaOutcome::Evading`]).
+    pub dynamic_contact_inadmissible: bool,
     /// Cap `|v| <= sqrt(2 v̇_b g)` when the caller passes the final goal distance `g`, so the robot
     /// can stop on the goal (safenav); ignored otherwise (paper).
     pub stop_at_goal: bool,
@@ -147,6 +154,7 @@ impl DwaParams {
             admissibility: Admissibility::BrakingArc,
             obstacle_term: ObstacleTerm::ArcToContact,
             predict_dynamic_obstacles: true,
+            dynamic_contact_inadmissible: true,
             stop_at_goal: true,
         }
         .with_profile(Profile::default())
@@ -180,6 +188,7 @@ impl DwaParams {
             ObstacleTerm::Clearance
         };
         self.predict_dynamic_obstacles = safenav;
+        self.dynamic_contact_inadmissible = safenav;
         self.stop_at_goal = safenav;
         self
     }
@@ -294,6 +303,10 @@ pub struct SampleEvaluation {
     /// robot's disc touches an obstacle; with [`Admissibility::Literal`], on which the clearance
     /// falls below `radius + eq 11's margin`. `None` when none does.
     pub first_contact_step: Option<usize>,
+    /// That first contact is with a moving obstacle.
+    pub dynamic_contact: bool,
+    /// Admissible when moving obstacles are left out (only these samples may evade).
+    pub static_admissible: bool,
     /// Scores (raw terms for every sample; normalised terms and total for admissible ones, else
     /// 0).
     pub scores: SampleScores,
@@ -306,6 +319,9 @@ pub enum DwaOutcome {
     Selected,
     /// No sample was admissible: stop (as far as the window allows) and turn toward the goal.
     NoAdmissible,
+    /// No sample was admissible because every one touches a moving obstacle within the horizon
+    /// ([`DwaParams::dynamic_contact_inadmissible`]): the one whose contact comes latest.
+    Evading,
 }
 
 /// The result of one DWA cycle. Borrows the planner's trajectory buffer.
@@ -335,7 +351,7 @@ impl DwaDecision<'_> {
         LocalCommand {
             v_m_s: self.v_m_s,
             omega_rad_s: self.omega_rad_s,
-            fallback: self.outcome == DwaOutcome::NoAdmissible,
+            fallback: self.outcome != DwaOutcome::Selected,
         }
     }
 }
@@ -362,6 +378,9 @@ struct EvalConfig {
     admissibility: Admissibility,
     obstacle_term: ObstacleTerm,
     predict_dynamic: bool,
+    strict_dynamic: bool,
+    /// The control period (s): a command is held this long before braking can start.
+    period: f64,
     dt: f64,
     steps: usize,
     /// The robot's position: where every trajectory starts.
@@ -371,6 +390,16 @@ struct EvalConfig {
 }
 
 impl EvalConfig {
+    /// Braking-arc admissibility for a first contact after arc length `d`: the command is held
+    /// for one control period, then the robot brakes, so it must stop within `d` after driving
+    /// `|v| T` first: `|v| T + v² / 2v̇_b <= d` (Fox et al.'s `v <= sqrt(2 d v̇_b)` plus the
+    /// period they leave out; without it a robot creeping at a wall scraped it), and eq 11's
+    /// `ω² <= 2 d ω̇_b`.
+    fn brakes_within(&self, v: f64, w: f64, d: f64) -> bool {
+        v.abs() * self.period + v * v / (2.0 * self.decel) <= d
+            && w * w <= 2.0 * d * self.angular_decel
+    }
+
     /// Contact threshold on the centre path's clearance for `(v, ω)`.
     fn threshold(&self, v: f64, w: f64) -> f64 {
         match self.admissibility {
@@ -385,6 +414,10 @@ impl EvalConfig {
 /// What the evaluation of one trajectory found.
 struct Evaluated {
     admissible: bool,
+    /// The first contact is with a moving obstacle.
+    dynamic_contact: bool,
+    /// Admissible against the static obstacles alone.
+    static_admissible: bool,
     first_contact_step: Option<usize>,
     obstacle_m: f64,
 }
@@ -607,6 +640,8 @@ impl Dwa {
             admissibility: params.admissibility,
             obstacle_term: params.obstacle_term,
             predict_dynamic: params.predict_dynamic_obstacles,
+            strict_dynamic: params.dynamic_contact_inadmissible,
+            period: params.control_period_s,
             dt: params.dt_s,
             steps,
             start: p0,
@@ -674,6 +709,8 @@ impl Dwa {
                     omega_rad_s: w,
                     admissible: e.admissible,
                     first_contact_step: e.first_contact_step,
+                    dynamic_contact: e.dynamic_contact,
+                    static_admissible: e.static_admissible,
                     scores: SampleScores {
                         raw,
                         ..SampleScores::default()
@@ -719,12 +756,36 @@ impl Dwa {
             }
         }
 
-        let (v, w, outcome, scores) = match best {
-            Some(i) => {
+        // Evasion: every sample touches something and some touch a moving obstacle; take the
+        // one whose first contact comes latest (ties as `better`).
+        let evading = if best.is_none() && cfg.strict_dynamic {
+            let mut pick: Option<usize> = None;
+            for (i, s) in records.iter().enumerate() {
+                if !(s.dynamic_contact && s.static_admissible) {
+                    continue;
+                }
+                let later = |a: &SampleEvaluation, b: &SampleEvaluation| {
+                    let (ka, kb) = (a.first_contact_step, b.first_contact_step);
+                    if ka != kb { ka > kb } else { better(a, b) }
+                };
+                if pick.is_none_or(|p| later(s, &records[p])) {
+                    pick = Some(i);
+                }
+            }
+            pick
+        } else {
+            None
+        };
+        let (v, w, outcome, scores) = match (best, evading) {
+            (Some(i), _) => {
                 let s = records[i];
                 (s.v_m_s, s.omega_rad_s, DwaOutcome::Selected, Some(s.scores))
             }
-            None => {
+            (None, Some(i)) => {
+                let s = records[i];
+                (s.v_m_s, s.omega_rad_s, DwaOutcome::Evading, None)
+            }
+            (None, None) => {
                 let (v, w) = fallback(state, local_goal, &window);
                 (v, w, DwaOutcome::NoAdmissible, None)
             }
@@ -1098,7 +1159,9 @@ fn evaluate(
 
     // Dynamic obstacles, one at a time, only on the steps before the contact found so far. The
     // point relative to the obstacle moves at most `len + |u| dt` per step.
+    let static_contact = contact;
     let mut limit = contact.unwrap_or(n);
+    let mut dynamic_contact = false;
     for o in dynamic {
         let rel_step = len
             + if cfg.predict_dynamic {
@@ -1120,22 +1183,32 @@ fn evaluate(
             if o.shape.segment_within(ra, rb, thr) {
                 contact = Some(k);
                 limit = k;
+                dynamic_contact = true;
                 break;
             }
             k += 1;
         }
     }
 
+    let static_admissible = match (cfg.admissibility, static_contact) {
+        (_, None) => true,
+        (Admissibility::Literal, Some(_)) => false,
+        (Admissibility::BrakingArc, Some(k)) => cfg.brakes_within(v, w, k as f64 * len),
+    };
     match (cfg.admissibility, contact) {
         (Admissibility::Literal, Some(_)) => Evaluated {
             admissible: false,
+            dynamic_contact,
+            static_admissible,
             first_contact_step: contact,
             obstacle_m: 0.0,
         },
         (Admissibility::BrakingArc, Some(k)) => {
             let d = k as f64 * len;
             Evaluated {
-                admissible: v * v <= 2.0 * d * cfg.decel && w * w <= 2.0 * d * cfg.angular_decel,
+                admissible: cfg.brakes_within(v, w, d) && !(dynamic_contact && cfg.strict_dynamic),
+                dynamic_contact,
+                static_admissible,
                 first_contact_step: contact,
                 obstacle_m: match cfg.obstacle_term {
                     ObstacleTerm::Clearance => 0.0,
@@ -1145,6 +1218,8 @@ fn evaluate(
         }
         (_, None) if cfg.obstacle_term == ObstacleTerm::ArcToContact => Evaluated {
             admissible: true,
+            dynamic_contact: false,
+            static_admissible: true,
             first_contact_step: None,
             obstacle_m: cfg.obstacle_cap,
         },
@@ -1200,6 +1275,8 @@ fn evaluate(
             }
             Evaluated {
                 admissible: true,
+                dynamic_contact: false,
+                static_admissible: true,
                 first_contact_step: None,
                 obstacle_m: (best - cfg.radius).clamp(0.0, cfg.obstacle_cap),
             }
