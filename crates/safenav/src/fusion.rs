@@ -404,12 +404,12 @@ impl Navigator {
                 let (h_in, h_out) = ((k.y - a.y).atan2(k.x - a.x), (b.y - k.y).atan2(b.x - k.x));
                 let turn = wrap_angle(h_out - h_in).abs();
                 let excess = 1.0 / (0.5 * turn).cos() - 1.0;
-                if !(excess > 1e-9) || !excess.is_finite() {
-                    return if excess.is_finite() {
-                        f64::INFINITY
-                    } else {
-                        0.0
-                    };
+                // A straight pass needs no slowing; a degenerate turn (NaN) stops.
+                if excess.is_nan() {
+                    return 0.0;
+                }
+                if excess <= 1e-9 {
+                    return f64::INFINITY;
                 }
                 let cut = (self.clearance.point_clearance_m(k) - radius).max(min_cut);
                 w_max * cut / excess
