@@ -114,8 +114,14 @@ fn probe() {
         .filter_map(|t| t.parse().ok())
         .collect();
     let s = load_builtin_scenario(&name).unwrap();
+    let algorithm = match std::env::var("ALG").as_deref() {
+        Ok("dwa") => NavAlgorithm::Dwa,
+        Ok("improved-dwa") => NavAlgorithm::ImprovedDwa,
+        Ok("astar-dwa") => NavAlgorithm::AstarDwa,
+        _ => NavAlgorithm::Fusion,
+    };
     let options = RunOptions {
-        algorithm: NavAlgorithm::Fusion,
+        algorithm,
         profile: Profile::Safenav,
         seed,
         static_only: std::env::var("STATIC").is_ok(),
@@ -162,9 +168,10 @@ fn probe() {
                 {
                     let (r, q) = (s.scores.raw, s.scores.normalised);
                     println!(
-                        "  v {:.3} w {:+.3} tot {:.5} | H {:.3}/{:.4} S {:.3}/{:.4} D {:.3}/{:.4} G {:.2}/{:.4}",
+                        "  v {:.3} w {:+.3} k {:?} tot {:.5} | H {:.3}/{:.4} S {:.3}/{:.4} D {:.3}/{:.4} G {:.2}/{:.4}",
                         s.v_m_s,
                         s.omega_rad_s,
+                        s.first_contact_step,
                         s.scores.total,
                         r.heading,
                         q.heading,

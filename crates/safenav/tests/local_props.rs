@@ -322,10 +322,10 @@ proptest! {
                 (Admissibility::Literal, c) => prop_assert_eq!(x.admissible, c.is_none()),
                 (Admissibility::BrakingArc, None) => prop_assert!(x.admissible),
                 (Admissibility::BrakingArc, Some(k)) => {
-                    // Held for one control period, then braking; a contact with a moving
+                    // Held for one control period (and one step of slack), then braking; a contact with a moving
                     // obstacle is never admissible when the switch says so.
                     let d = k as f64 * v.abs() * dt;
-                    let brakes = v.abs() * case.params.control_period_s
+                    let brakes = v.abs() * (case.params.control_period_s + dt)
                         + v * v / (2.0 * l.linear_decel_m_s2)
                         <= d
                         && w * w <= 2.0 * d * l.angular_accel_rad_s2;

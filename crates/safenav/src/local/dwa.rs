@@ -390,13 +390,15 @@ struct EvalConfig {
 }
 
 impl EvalConfig {
-    /// Braking-arc admissibility for a first contact after arc length `d`: the command is held
-    /// for one control period, then the robot brakes, so it must stop within `d` after driving
-    /// `|v| T` first: `|v| T + v² / 2v̇_b <= d` (Fox et al.'s `v <= sqrt(2 d v̇_b)` plus the
-    /// period they leave out; without it a robot creeping at a wall scraped it), and eq 11's
-    /// `ω² <= 2 d ω̇_b`.
+    /// Braking-arc admissibility for a first contact after arc length `d` (known to the start
+    /// of the step that touches): the command is held for one control period, then the robot
+    /// brakes, and the next cycle knows the contact only to its own step, so it must stop
+    /// within `d` after driving `|v| (T + Δt)`: `|v| (T + Δt) + v² / 2v̇_b <= d` (Fox et al.'s
+    /// `v <= sqrt(2 d v̇_b)` plus the period and step they leave out; without them a robot
+    /// creeping toward a wall reached a state from which no admissible command was left), and
+    /// eq 11's `ω² <= 2 d ω̇_b`.
     fn brakes_within(&self, v: f64, w: f64, d: f64) -> bool {
-        v.abs() * self.period + v * v / (2.0 * self.decel) <= d
+        v.abs() * (self.period + self.dt) + v * v / (2.0 * self.decel) <= d
             && w * w <= 2.0 * d * self.angular_decel
     }
 
