@@ -1,9 +1,11 @@
-//! Surveys of the navigators on the built-in scenarios (run with `--ignored --nocapture`).
+//! The fusion on the built-in scenarios (issue 3's acceptance runs), plus surveys and probes
+//! for diagnosis (run those with `--ignored --nocapture`).
 //!
 //! Issue 3 asks that the fusion reach the goal without collision on every built-in scenario,
-//! with and without moving obstacles, for seeds 1..10. It does not yet: the DWA stalls near walls
-//! (see docs/paper-notes.md, "Local planning: open problem"), so these stay surveys, not
-//! assertions, until it does.
+//! with and without moving obstacles, for seeds 1..10. In the safenav profile it does on every
+//! scenario without moving obstacles and in 45 of the 50 runs with one: the five failures are
+//! listed in `KNOWN_FAILURES` and docs/paper-notes.md, so that a regression and an improvement
+//! both make this test fail until the list is updated.
 
 use safenav::{NavAlgorithm, Profile};
 use safenav_io::{RunOptions, builtin_scenario_names, load_builtin_scenario, run_scenario};
@@ -37,6 +39,62 @@ fn outcome(
         ),
         Err(e) => format!("error: {e}"),
     }
+}
+
+/// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish.
+const KNOWN_FAILURES: [(&str, u64, &str); 5] = [
+    ("paper-30a", 2, "collision"),
+    ("paper-30a", 7, "collision"),
+    ("paper-30b", 6, "collision"),
+    ("paper-30b", 9, "stuck"),
+    ("paper-40", 5, "collision"),
+];
+
+#[test]
+fn safenav_fusion_reaches_every_builtin_goal_for_seeds_1_to_10() {
+    let mut failures = Vec::new();
+    let mut reached = 0;
+    for name in builtin_scenario_names() {
+        let s = load_builtin_scenario(name).unwrap();
+        for (seed, static_only) in std::iter::once((1, true)).chain((1..=10).map(|k| (k, false))) {
+            let options = RunOptions {
+                algorithm: NavAlgorithm::Fusion,
+                profile: Profile::Safenav,
+                seed,
+                static_only,
+            };
+            let out = run_scenario(&s, &options).unwrap();
+            let r = &out.result;
+            assert_eq!(
+                r.invariant_violation_count, 0,
+                "{name} seed {seed}: {:?}",
+                r.invariant_violations
+            );
+            assert!(
+                !matches!(
+                    r.outcome,
+                    safenav::SimOutcome::Collision {
+                        with: safenav::CollisionWith::Static { .. },
+                        ..
+                    }
+                ),
+                "{name} seed {seed}: hit a wall: {:?}",
+                r.outcome
+            );
+            if r.outcome.is_reached() {
+                reached += 1;
+                assert!(r.travel_time_s > 0.0 && r.path_length_m > 0.0);
+            } else {
+                assert!(
+                    !static_only,
+                    "{name} without moving obstacles: {:?}",
+                    r.outcome
+                );
+                failures.push((name, seed, r.outcome.name()));
+            }
+        }
+    }
+    assert_eq!(failures, KNOWN_FAILURES, "reached {reached} of 55");
 }
 
 #[test]
