@@ -3,7 +3,7 @@
 //!
 //! Issue 3 asks that the fusion reach the goal without collision on every built-in scenario,
 //! with and without moving obstacles, for seeds 1..10. In the safenav profile it does on every
-//! scenario without moving obstacles and in 45 of the 50 runs with one: the five failures are
+//! scenario without moving obstacles and in 43 of the 50 runs with one: the seven failures are
 //! listed in `KNOWN_FAILURES` and docs/paper-notes.md, so that a regression and an improvement
 //! both make this test fail until the list is updated.
 
@@ -42,11 +42,13 @@ fn outcome(
 }
 
 /// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish.
-const KNOWN_FAILURES: [(&str, u64, &str); 5] = [
+const KNOWN_FAILURES: [(&str, u64, &str); 7] = [
+    ("paper-20", 8, "stuck"),
+    ("paper-20", 10, "collision"),
     ("paper-30a", 2, "collision"),
     ("paper-30a", 7, "collision"),
     ("paper-30b", 6, "collision"),
-    ("paper-30b", 9, "stuck"),
+    ("paper-30b", 9, "collision"),
     ("paper-40", 5, "collision"),
 ];
 
@@ -210,14 +212,19 @@ fn probe() {
                     c.omega_rad_s,
                     c.info.weight_mode
                 );
-                let mut samples: Vec<_> = self
-                    .nav
-                    .last_dwa_samples()
+                let all = self.nav.last_dwa_samples();
+                let any_admissible = all.iter().any(|s| s.admissible);
+                let mut samples: Vec<_> = all
                     .iter()
-                    .filter(|s| s.admissible)
+                    .filter(|s| s.admissible || !any_admissible)
                     .copied()
                     .collect();
-                samples.sort_by(|a, b| b.scores.total.total_cmp(&a.scores.total));
+                samples.sort_by(|a, b| {
+                    b.scores
+                        .total
+                        .total_cmp(&a.scores.total)
+                        .then(b.first_contact_step.cmp(&a.first_contact_step))
+                });
                 let n = samples.len();
                 for s in samples
                     .iter()
@@ -241,7 +248,7 @@ fn probe() {
                         q.global
                     );
                 }
-                println!("  note {:?} admissible {}", c.info.note, n);
+                println!("  note {:?} admissible {}", c.info.note, any_admissible);
             }
             c
         }

@@ -37,6 +37,7 @@ fn scene() -> (OccupancyGrid, ClearanceMap, Vec<DynamicObstacle>) {
         shape: ObstacleShape::Square { half_side_m: 0.1 },
         position: Point2::new(2.4, 1.2),
         velocity_m_s: Point2::new(-0.2, 0.1),
+        appears_at_s: 0.0,
     }];
     (g, c, dynamic)
 }

@@ -530,6 +530,7 @@ impl Navigator {
                 shape: o.shape,
                 position: o.position,
                 velocity_m_s: o.velocity_m_s,
+                appears_at_s: 0.0,
             }));
 
         // Progress bookkeeping for replanning.

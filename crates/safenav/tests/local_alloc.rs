@@ -48,6 +48,7 @@ fn dwa_cycles_do_not_allocate_after_warm_up() {
         shape: ObstacleShape::Square { half_side_m: 0.1 },
         position: Point2::new(3.0, 3.0),
         velocity_m_s: Point2::new(-0.2, -0.1),
+        appears_at_s: 0.0,
     }];
     let view = ObstacleView::new(&g, &c, &dynamic).unwrap();
     let goal = Point2::new(3.5, 3.5);

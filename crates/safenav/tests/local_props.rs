@@ -129,6 +129,7 @@ fn random_case() -> impl Strategy<Value = Case> {
                         },
                         position: at(p),
                         velocity_m_s: Point2::new(v.0, v.1),
+                        appears_at_s: 0.0,
                     })
                     .collect();
                 let params = DwaParams {

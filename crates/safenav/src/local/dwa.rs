@@ -1086,6 +1086,17 @@ fn steps_within(free: f64, step: f64) -> usize {
     }
 }
 
+/// The first prediction step (segment k to k + 1) by whose end `o` exists, or `None` when it
+/// never does within the `n` steps (or dynamic obstacles are not predicted and it is a future
+/// one: `times` are then all 0).
+#[inline]
+fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<usize> {
+    if o.appears_at_s <= 0.0 {
+        return Some(0);
+    }
+    (0..n).find(|&k| times.get(k + 1).is_some_and(|&t| o.exists_at(t)))
+}
+
 /// Admissibility and obstacle term of the trajectory of `(v, ω)` from `p0` (unit path in
 /// `sc.unit`).
 ///
@@ -1172,7 +1183,11 @@ fn evaluate(
                 0.0
             };
         let circ = o.shape.circumradius();
-        let mut k = 0;
+        // A predicted future obstacle counts from the step during which it appears.
+        let mut k = match first_step_existing(o, times, n) {
+            Some(k) => k,
+            None => continue,
+        };
         while k < limit {
             let ra = o.relative(pt(k), times[k]);
             let bound = norm(ra.x, ra.y) - circ;
@@ -1237,7 +1252,10 @@ fn evaluate(
                         0.0
                     };
                 let circ = o.shape.circumradius();
-                let mut k = 0;
+                let mut k = match first_step_existing(o, times, n) {
+                    Some(k) => k + usize::from(!o.exists_at(times[k])),
+                    None => continue,
+                };
                 while k <= n {
                     let rel = o.relative(pt(k), times[k]);
                     let bound = norm(rel.x, rel.y) - circ;

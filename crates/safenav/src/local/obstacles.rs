@@ -82,9 +82,30 @@ pub struct DynamicObstacle {
     pub position: Point2,
     /// Velocity (m/s, world frame); zero for an unmapped static obstacle.
     pub velocity_m_s: Point2,
+    /// Prediction time (s, finite, >= 0) from which the obstacle exists; 0 for one that is
+    /// there now. A predicted future of an obstacle (where it will be after it turns back,
+    /// [`crate::PatrolTracker`]) appears only from the turn on.
+    #[serde(default)]
+    pub appears_at_s: f64,
 }
 
 impl DynamicObstacle {
+    /// An obstacle that is there now.
+    pub fn new(shape: ObstacleShape, position: Point2, velocity_m_s: Point2) -> Self {
+        Self {
+            shape,
+            position,
+            velocity_m_s,
+            appears_at_s: 0.0,
+        }
+    }
+
+    /// True when it exists at prediction time `t_s`.
+    #[inline]
+    pub fn exists_at(&self, t_s: f64) -> bool {
+        t_s >= self.appears_at_s
+    }
+
     /// Centre at time `t_s` (s from now) under constant velocity: `position + velocity * t`.
     pub fn position_at(&self, t_s: f64) -> Point2 {
         Point2::new(
@@ -93,8 +114,12 @@ impl DynamicObstacle {
         )
     }
 
-    /// Distance (m) from `p` to the obstacle's surface at time `t_s` (0 inside).
+    /// Distance (m) from `p` to the obstacle's surface at time `t_s` (0 inside; infinite
+    /// before it appears).
     pub fn distance_to_point(&self, p: Point2, t_s: f64) -> f64 {
+        if !self.exists_at(t_s) {
+            return f64::INFINITY;
+        }
         let c = self.position_at(t_s);
         self.shape
             .distance_to_point(Point2::new(p.x - c.x, p.y - c.y))
@@ -102,8 +127,12 @@ impl DynamicObstacle {
 
     /// Smallest distance (m) between a point moving linearly from `a` (at `t0_s`) to `b` (at
     /// `t1_s`) and the obstacle moving over the same interval: exact, since the relative motion
-    /// is a segment in the obstacle's frame.
+    /// is a segment in the obstacle's frame (infinite when it has not appeared by `t1_s`; the
+    /// whole interval counts when it appears within it).
     pub fn distance_to_moving_point(&self, a: Point2, t0_s: f64, b: Point2, t1_s: f64) -> f64 {
+        if !self.exists_at(t1_s) {
+            return f64::INFINITY;
+        }
         let c0 = self.position_at(t0_s);
         let c1 = self.position_at(t1_s);
         self.shape.distance_to_segment(
@@ -137,6 +166,9 @@ impl DynamicObstacle {
             if !value.is_finite() {
                 return bad(field, value, "must be finite");
             }
+        }
+        if !(self.appears_at_s.is_finite() && self.appears_at_s >= 0.0) {
+            return bad("appears_at_s", self.appears_at_s, "must be finite and >= 0");
         }
         let (field, size) = match self.shape {
             ObstacleShape::Square { half_side_m } => ("half_side_m", half_side_m),
@@ -813,6 +845,7 @@ mod tests {
             shape: ObstacleShape::Square { half_side_m: 0.1 },
             position: Point2::new(1.0, 1.0),
             velocity_m_s: Point2::new(1.0, 0.0),
+            appears_at_s: 0.0,
         };
         assert!((sq.distance_to_point(Point2::new(1.5, 1.0), 0.0) - 0.4).abs() < 1e-12);
         assert!((sq.distance_to_point(Point2::new(1.5, 1.0), 0.3) - 0.1).abs() < 1e-12);
@@ -823,6 +856,7 @@ mod tests {
             shape: ObstacleShape::Disc { radius_m: 0.2 },
             position: Point2::new(0.0, 0.0),
             velocity_m_s: Point2::new(0.0, 1.0),
+            appears_at_s: 0.0,
         };
         // The robot moves from (1, 0) to (1, 2) over [0, 2] s while the disc moves up with it:
         // their relative position stays (1, 0).
@@ -848,6 +882,7 @@ mod tests {
             shape: ObstacleShape::Disc { radius_m: -1.0 },
             position: Point2::default(),
             velocity_m_s: Point2::default(),
+            appears_at_s: 0.0,
         }];
         assert!(matches!(
             ObstacleView::new(&g, &cl, &bad),

@@ -6,8 +6,9 @@
 //! reversed. For the local planner it adds *mirror images*: an obstacle at `c` moving with `u`
 //! that will turn at the end `E` ahead of it is, after the turn, exactly where a mirror
 //! obstacle at `2E - c` moving with `-u` is (reflection about `E`); the mirror of that mirror
-//! about the end behind covers the second turn. Before its turn a mirror is beyond the end, where
-//! the real obstacle cannot be, so the prediction errs only on the safe side.
+//! about the end behind covers the second turn. A mirror appears at the time of its turn
+//! ([`DynamicObstacle::appears_at_s`]); before that it would stand beyond the end, where the real
+//! obstacle never is but the robot may well be.
 //!
 //! The end ahead is the nearest turning point observed ahead along the line of motion, or, when
 //! none was seen, the first place along that line where the obstacle's shape would overlap a
@@ -99,6 +100,7 @@ impl PatrolTracker {
                     o.position.y + 2.0 * ahead_m * dir.y,
                 ),
                 velocity_m_s: Point2::new(-u.x, -u.y),
+                appears_at_s: ahead_m / speed,
             };
             out.push(first);
             // After the second turn, at the end behind the obstacle.
@@ -115,6 +117,7 @@ impl PatrolTracker {
                         o.position.y - 2.0 * (ahead_m + behind_m) * dir.y,
                     ),
                     velocity_m_s: u,
+                    appears_at_s: (2.0 * ahead_m + behind_m) / speed,
                 });
             }
         }
