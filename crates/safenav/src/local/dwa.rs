@@ -461,7 +461,9 @@ struct Evaluated {
 ///    the smaller `|ω|`, then the larger `v`, then the larger `ω`.
 /// 6. **No admissible sample:** `v` = the window's speed nearest to 0 (0 when the window allows
 ///    it) and `ω` = the window's edge toward the local goal (the window's `ω` nearest to 0 when
-///    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`].
+///    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`];
+///    while the window does not allow `v = 0` yet, `ω` keeps the current curvature instead
+///    (braking along the arc the previous cycle checked).
 ///
 /// **Accuracy.** Every decision above is exact up to floating-point rounding, never optimistic:
 /// static clearances are first bounded from below in O(1) (`clearance(cell) - |p - centre|`,
@@ -1050,9 +1052,19 @@ fn better(a: &SampleEvaluation, b: &SampleEvaluation) -> bool {
     a.omega_rad_s > b.omega_rad_s
 }
 
-/// No admissible sample: the window's speed nearest to 0, and its edge toward the goal.
+/// No admissible sample: the window's speed nearest to 0, and its edge toward the goal; while
+/// the window does not yet allow a stop, the turn rate that keeps the current arc's curvature
+/// (`ω v_new / v_now`), so the robot brakes along the path it was driving, the one the last
+/// cycle found clear, instead of turning into the unknown at speed.
 fn fallback(state: &RobotState, goal: Point2, window: &VelocityWindow) -> (f64, f64) {
     let v = 0.0f64.clamp(window.v_min_m_s, window.v_max_m_s);
+    if v != 0.0 && state.v_m_s != 0.0 {
+        let w = (state.omega_rad_s * v / state.v_m_s)
+            .clamp(window.omega_min_rad_s, window.omega_max_rad_s);
+        if w.is_finite() {
+            return (v, w);
+        }
+    }
     let (dx, dy) = (goal.x - state.pose.x, goal.y - state.pose.y);
     let err = if dx.hypot(dy) <= 1e-9 {
         0.0
@@ -1531,6 +1543,34 @@ mod tests {
             .unwrap();
         assert!((d.omega_rad_s + 5f64.to_radians()).abs() < 1e-12);
         assert!(d.command().fallback);
+    }
+
+    #[test]
+    fn no_admissible_at_speed_brakes_along_the_current_arc() {
+        // Overlapping the wall at 0.3 m/s, turning at 0.1 rad/s: the window cannot stop the
+        // robot this period, so it keeps the curvature (0.1 / 0.3) at the slowest speed.
+        let (g, c) = room(Some(10));
+        let view = ObstacleView::new(&g, &c, &[]).unwrap();
+        let params = DwaParams::paper_simulation().with_profile(Profile::Paper);
+        let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
+        let s = RobotState::new(Pose2::new(1.97, 2.0, 0.0), 0.3, 0.1);
+        let d = dwa
+            .command(
+                &s,
+                Point2::new(1.97, 3.5),
+                &view,
+                Weights::paper(),
+                None,
+                None,
+            )
+            .unwrap();
+        assert_eq!(d.outcome, DwaOutcome::NoAdmissible);
+        assert!((d.v_m_s - 0.28).abs() < 1e-12, "{}", d.v_m_s);
+        assert!(
+            (d.omega_rad_s - 0.1 * 0.28 / 0.3).abs() < 1e-12,
+            "{}",
+            d.omega_rad_s
+        );
     }
 
     #[test]
