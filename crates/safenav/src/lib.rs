@@ -34,6 +34,7 @@ mod grid;
 mod local;
 mod metrics;
 mod profile;
+mod rng;
 mod shape;
 mod sim;
 
@@ -44,6 +45,7 @@ pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
+pub use global::rrt::{Rrt, RrtParams};
 pub use global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
 };

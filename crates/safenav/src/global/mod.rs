@@ -1,9 +1,11 @@
 //! Global planning on the occupancy grid.
 
 pub(crate) mod astar;
+pub(crate) mod endpoint;
 pub(crate) mod grid_planner;
 pub(crate) mod line_of_sight;
 pub(crate) mod open_list;
 pub(crate) mod plan;
+pub(crate) mod rrt;
 pub(crate) mod safety;
 pub(crate) mod turning;
