@@ -41,6 +41,7 @@ mod sim;
 pub use clearance::ClearanceMap;
 pub use fusion::{NavAlgorithm, NavError, Navigator, NavigatorParams};
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
+pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};
 pub use global::line_of_sight::{line_of_sight, supercover};

@@ -212,7 +212,7 @@ impl SearchWorkspace {
 const SQRT_2: f64 = std::f64::consts::SQRT_2;
 
 /// The 8 moves as (dx, dy): straight first, then diagonal.
-const MOVES: [(isize, isize); 8] = [
+pub(crate) const MOVES: [(isize, isize); 8] = [
     (1, 0),
     (-1, 0),
     (0, 1),
@@ -224,7 +224,7 @@ const MOVES: [(isize, isize); 8] = [
 ];
 
 /// Step cost of each move (cells).
-const MOVE_COST: [f64; 8] = [1.0, 1.0, 1.0, 1.0, SQRT_2, SQRT_2, SQRT_2, SQRT_2];
+pub(crate) const MOVE_COST: [f64; 8] = [1.0, 1.0, 1.0, 1.0, SQRT_2, SQRT_2, SQRT_2, SQRT_2];
 
 #[inline]
 fn heuristic(h: Heuristic, dx: f64, dy: f64) -> f64 {

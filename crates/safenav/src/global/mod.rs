@@ -1,5 +1,6 @@
 //! Global planning on the occupancy grid.
 
+pub(crate) mod aco;
 pub(crate) mod astar;
 pub(crate) mod endpoint;
 pub(crate) mod grid_planner;

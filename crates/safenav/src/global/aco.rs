@@ -1,0 +1,674 @@
+//! Ant colony optimisation on the grid (Ant System, Dorigo et al. 1996): the paper's ref [7] /
+//! [11] baseline (section 5.1, Fig. 6(b) / 7(b), Table 2) and the global half of AC-APF (ref [20],
+//! section 5.1, Tables 3-4).
+//!
+//! Each of `iterations` rounds sends `ants` ants from the start. An ant at cell `i` moves to a
+//! legal, not yet visited neighbour `j` (8-connected, the same corner rule as A*: a diagonal
+//! needs both orthogonal neighbours free) with probability proportional to `τ_ij^α η_j^β`, with
+//! `η_j = 1 / d(j, goal)` the straight-line distance in cells; a legal move onto the goal is
+//! always taken (its `η` is infinite). Loop avoidance: every cell an ant has entered is tabu for
+//! it. Dead ends: the ant **backtracks** (it steps back along its path; the dead-end cell stays
+//! tabu), so its path is always a simple path and an ant fails only when its whole reachable
+//! region is exhausted. After every round the pheromone evaporates, `τ <- (1 - ρ) τ`, and each
+//! ant that reached the goal deposits `Q / L` (L its length in cells) on both directions of
+//! every edge it used. The best path over all rounds is returned.
+//!
+//! The returned [`Plan`] carries the grid path in `cells` and, as `waypoints`, its key turning
+//! nodes under the paper's plain rule (section 2.2), the local goals of AC-APF. A goal that the
+//! start cannot reach is detected first by a flood fill (O(cells)) and reported as
+//! [`SearchStatus::NoPath`] without sending ants.
+//!
+//! Complexity: each ant enters every cell at most once and leaves it at most once, so a round
+//! costs O(ants x cells) in the worst case (O(ants x path length) on open maps), plus O(cells)
+//! for evaporation; memory O(cells) in flat arrays reused across queries, no allocation per
+//! step.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::clearance::ClearanceMap;
+use crate::global::astar::{Heuristic, MOVE_COST, MOVES, SearchGraph, SearchStatus};
+use crate::global::endpoint::check_endpoint;
+use crate::global::plan::{GlobalPlanner, Plan, PlanError};
+use crate::global::rrt::check_radius;
+use crate::global::turning::{KeyNodeRule, key_turning_nodes};
+use crate::grid::{Cell, OccupancyGrid};
+use crate::rng::{seeded, unit_f64};
+
+/// `MOVES[OPPOSITE[k]]` is the reverse of `MOVES[k]`.
+const OPPOSITE: [usize; 8] = [1, 0, 3, 2, 7, 6, 5, 4];
+
+/// Parameters of [`AntColony`]. The paper gives none; the defaults are the usual Ant System
+/// values (docs/paper-notes.md).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AntColonyParams {
+    /// Ants per round (>= 1). Default 20.
+    pub ants: usize,
+    /// Rounds (>= 1). Default 50.
+    pub iterations: usize,
+    /// Pheromone exponent α (finite, >= 0). Default 1.
+    pub alpha: f64,
+    /// Heuristic exponent β (finite, >= 0). Default 3.
+    pub beta: f64,
+    /// Evaporation rate ρ per round (in `(0, 1]`). Default 0.3.
+    pub evaporation: f64,
+    /// Deposit `Q` (cells, finite, > 0): an ant with a path of L cells adds `Q / L`. Default 10.
+    pub deposit: f64,
+    /// Initial pheromone `τ0` on every edge (finite, > 0). Default 1.
+    pub initial_pheromone: f64,
+    /// Allow a diagonal move past a blocked orthogonal neighbour. Default false (A*'s rule).
+    pub allow_corner_cutting: bool,
+    /// Seed of the Xoshiro256++ generator. Default 0.
+    pub seed: u64,
+}
+
+impl Default for AntColonyParams {
+    fn default() -> Self {
+        Self {
+            ants: 20,
+            iterations: 50,
+            alpha: 1.0,
+            beta: 3.0,
+            evaporation: 0.3,
+            deposit: 10.0,
+            initial_pheromone: 1.0,
+            allow_corner_cutting: false,
+            seed: 0,
+        }
+    }
+}
+
+impl AntColonyParams {
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let bad = |name, reason: String| Err(PlanError::InvalidParameter { name, reason });
+        if self.ants == 0 {
+            return bad("ants", "must be at least 1".into());
+        }
+        if self.iterations == 0 {
+            return bad("iterations", "must be at least 1".into());
+        }
+        for (name, v) in [("alpha", self.alpha), ("beta", self.beta)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(name, format!("must be a finite number >= 0, got {v}"));
+            }
+        }
+        if !(self.evaporation.is_finite() && self.evaporation > 0.0 && self.evaporation <= 1.0) {
+            return bad(
+                "evaporation",
+                format!("must be in (0, 1], got {}", self.evaporation),
+            );
+        }
+        for (name, v) in [
+            ("deposit", self.deposit),
+            ("initial_pheromone", self.initial_pheromone),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, format!("must be a finite number > 0, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The ant colony global planner bound to one map (see the module docs).
+#[derive(Debug, Clone)]
+pub struct AntColony {
+    params: AntColonyParams,
+    grid: OccupancyGrid,
+    clearance: ClearanceMap,
+    robot_radius_m: f64,
+    graph: SearchGraph,
+    /// Per padded cell and move: τ.
+    pheromone: Vec<f64>,
+    /// Per padded cell: `η^β`.
+    eta_beta: Vec<f64>,
+    /// Per padded cell: the ant (generation) that last entered it.
+    visited: Vec<u32>,
+    generation: u32,
+    /// The current ant's path (padded indices) and its moves.
+    stack: Vec<u32>,
+    moves: Vec<u8>,
+    /// Successful paths of the current round, concatenated, and (end, length) of each.
+    round_moves: Vec<(u32, u8)>,
+    round_paths: Vec<(usize, f64)>,
+    best: Vec<u32>,
+    best_per_iteration_m: Vec<f64>,
+    iteration_best_m: Vec<f64>,
+}
+
+impl AntColony {
+    /// A planner for `grid` with a robot disc of `robot_radius_m` (m, >= 0): cells whose
+    /// clearance is below the radius are impassable.
+    pub fn new(
+        grid: &OccupancyGrid,
+        params: AntColonyParams,
+        robot_radius_m: f64,
+    ) -> Result<Self, PlanError> {
+        Self::with_clearance(grid, ClearanceMap::new(grid), params, robot_radius_m)
+    }
+
+    /// A planner reusing an already computed clearance of the same grid.
+    pub fn with_clearance(
+        grid: &OccupancyGrid,
+        clearance: ClearanceMap,
+        params: AntColonyParams,
+        robot_radius_m: f64,
+    ) -> Result<Self, PlanError> {
+        params.validate()?;
+        check_radius(robot_radius_m)?;
+        if clearance.width() != grid.width() || clearance.height() != grid.height() {
+            return Err(PlanError::InvalidParameter {
+                name: "clearance",
+                reason: "computed for a grid of another size".into(),
+            });
+        }
+        let values = clearance.values_m();
+        let blocked = clearance.blocked();
+        let graph = SearchGraph::new(
+            grid.width(),
+            grid.height(),
+            |i| !blocked[i] && values[i] >= robot_radius_m,
+            params.allow_corner_cutting,
+            Heuristic::Euclidean,
+        );
+        let padded = graph.passable.len();
+        Ok(Self {
+            params,
+            grid: grid.clone(),
+            clearance,
+            robot_radius_m,
+            graph,
+            pheromone: vec![0.0; padded * 8],
+            eta_beta: vec![0.0; padded],
+            visited: vec![0; padded],
+            generation: 0,
+            stack: Vec::new(),
+            moves: Vec::new(),
+            round_moves: Vec::new(),
+            round_paths: Vec::new(),
+            best: Vec::new(),
+            best_per_iteration_m: Vec::new(),
+            iteration_best_m: Vec::new(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &AntColonyParams {
+        &self.params
+    }
+
+    /// Changes the seed for the next query (the other parameters stay).
+    pub fn set_seed(&mut self, seed: u64) {
+        self.params.seed = seed;
+    }
+
+    /// The map's clearance.
+    pub fn clearance(&self) -> &ClearanceMap {
+        &self.clearance
+    }
+
+    /// The robot radius (m).
+    pub fn robot_radius_m(&self) -> f64 {
+        self.robot_radius_m
+    }
+
+    /// Length (m) of the best path found so far after each round of the last query (infinite
+    /// while none was found): never increases.
+    pub fn best_length_per_iteration_m(&self) -> &[f64] {
+        &self.best_per_iteration_m
+    }
+
+    /// Length (m) of the shortest path found in each round of the last query (infinite when no
+    /// ant of the round arrived).
+    pub fn iteration_best_length_m(&self) -> &[f64] {
+        &self.iteration_best_m
+    }
+
+    fn cell_of_padded(&self, i: u32) -> Cell {
+        let pw = self.graph.padded_width;
+        let i = i as usize;
+        Cell::new(i % pw - 1, i / pw - 1)
+    }
+
+    /// True when a flood fill over legal moves reaches `goal` from `start` (uses `visited`).
+    fn reachable(&mut self, start: usize, goal: usize) -> bool {
+        let generation = self.next_generation();
+        let offsets = self.offsets();
+        self.stack.clear();
+        self.stack.push(start as u32);
+        self.visited[start] = generation;
+        while let Some(i) = self.stack.pop() {
+            let i = i as usize;
+            if i == goal {
+                return true;
+            }
+            let m = self.graph.moves[i];
+            for (k, &off) in offsets.iter().enumerate() {
+                if m & (1 << k) != 0 {
+                    let j = (i as isize + off) as usize;
+                    if self.visited[j] != generation {
+                        self.visited[j] = generation;
+                        self.stack.push(j as u32);
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    fn offsets(&self) -> [isize; 8] {
+        let pw = self.graph.padded_width as isize;
+        MOVES.map(|(dx, dy)| dx + dy * pw)
+    }
+
+    fn next_generation(&mut self) -> u32 {
+        if self.generation == u32::MAX {
+            self.visited.iter_mut().for_each(|v| *v = 0);
+            self.generation = 0;
+        }
+        self.generation += 1;
+        self.generation
+    }
+
+    /// One ant's walk; on success its path is in `stack` / `moves` and its length is returned.
+    fn walk(
+        &mut self,
+        start: usize,
+        goal: usize,
+        rng: &mut rand::rngs::Xoshiro256PlusPlus,
+        steps: &mut usize,
+    ) -> Option<f64> {
+        let generation = self.next_generation();
+        let offsets = self.offsets();
+        let alpha = self.params.alpha;
+        self.stack.clear();
+        self.moves.clear();
+        self.stack.push(start as u32);
+        self.visited[start] = generation;
+        let mut length = 0.0;
+        let mut weights = [0.0f64; 8];
+        while let Some(&top) = self.stack.last() {
+            let i = top as usize;
+            if i == goal {
+                return Some(length);
+            }
+            *steps += 1;
+            let m = self.graph.moves[i];
+            let mut total = 0.0;
+            let mut count = 0;
+            let mut to_goal = None;
+            for k in 0..8 {
+                weights[k] = 0.0;
+                if m & (1 << k) == 0 {
+                    continue;
+                }
+                let j = (i as isize + offsets[k]) as usize;
+                if self.visited[j] == generation {
+                    continue;
+                }
+                if j == goal {
+                    to_goal = Some(k);
+                    break;
+                }
+                let tau = self.pheromone[i * 8 + k];
+                let t = if alpha == 1.0 { tau } else { tau.powf(alpha) };
+                let w = t * self.eta_beta[j];
+                weights[k] = if w.is_finite() { w } else { 0.0 };
+                total += weights[k];
+                count += 1;
+                // Mark candidates with a tiny positive weight so an all-underflow case can fall
+                // back to a uniform choice below.
+                if weights[k] == 0.0 {
+                    weights[k] = -1.0;
+                }
+            }
+            let chosen = if let Some(k) = to_goal {
+                Some(k)
+            } else if count == 0 {
+                None
+            } else if total > 0.0 && total.is_finite() {
+                let mut r = unit_f64(rng) * total;
+                let mut pick = None;
+                for (k, &w) in weights.iter().enumerate() {
+                    if w > 0.0 {
+                        pick = Some(k);
+                        if r < w {
+                            break;
+                        }
+                        r -= w;
+                    }
+                }
+                pick
+            } else {
+                // Every weight underflowed: uniform among the candidates.
+                let target = ((unit_f64(rng) * count as f64) as usize).min(count - 1);
+                weights
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, w)| **w != 0.0)
+                    .nth(target)
+                    .map(|(k, _)| k)
+            };
+            match chosen {
+                Some(k) => {
+                    let j = (i as isize + offsets[k]) as usize;
+                    self.visited[j] = generation;
+                    self.stack.push(j as u32);
+                    self.moves.push(k as u8);
+                    length += MOVE_COST[k];
+                }
+                None => {
+                    // Dead end: step back; the cell stays tabu.
+                    self.stack.pop();
+                    if let Some(k) = self.moves.pop() {
+                        length -= MOVE_COST[k as usize];
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+impl GlobalPlanner for AntColony {
+    fn name(&self) -> &str {
+        "ant-colony"
+    }
+
+    fn plan(&mut self, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        let radius = Some(self.robot_radius_m);
+        check_endpoint(&self.grid, &self.clearance, radius, start, true)?;
+        check_endpoint(&self.grid, &self.clearance, radius, goal, false)?;
+        let t0 = Instant::now();
+        let p = self.params;
+        let s = self.graph.padded_index(start.x, start.y);
+        let g = self.graph.padded_index(goal.x, goal.y);
+        self.best.clear();
+        self.best_per_iteration_m.clear();
+        self.iteration_best_m.clear();
+        let r = self.grid.resolution_m();
+        let empty = |status, search_time, expansions| Plan {
+            status,
+            cells: Vec::new(),
+            waypoints: Vec::new(),
+            waypoint_cells: Vec::new(),
+            cost: f64::INFINITY,
+            expansions,
+            search_time,
+            simplify_time: std::time::Duration::ZERO,
+        };
+        if !self.reachable(s, g) {
+            return Ok(empty(SearchStatus::NoPath, t0.elapsed(), 0));
+        }
+        // η^β of every cell for this goal.
+        let pw = self.graph.padded_width;
+        for (i, e) in self.eta_beta.iter_mut().enumerate() {
+            let (x, y) = ((i % pw) as f64, (i / pw) as f64);
+            let (gx, gy) = ((g % pw) as f64, (g / pw) as f64);
+            let d = ((x - gx).powi(2) + (y - gy).powi(2)).sqrt();
+            *e = if d > 0.0 { d.powf(-p.beta) } else { 1.0 };
+        }
+        self.pheromone.fill(p.initial_pheromone);
+        let mut rng = seeded(p.seed);
+        let mut steps = 0usize;
+        let mut best_len = f64::INFINITY;
+        for _ in 0..p.iterations {
+            self.round_moves.clear();
+            self.round_paths.clear();
+            let mut round_best = f64::INFINITY;
+            for _ in 0..p.ants {
+                let Some(len) = self.walk(s, g, &mut rng, &mut steps) else {
+                    continue;
+                };
+                for (&cell, &k) in self.stack.iter().zip(&self.moves) {
+                    self.round_moves.push((cell, k));
+                }
+                self.round_paths.push((self.round_moves.len(), len));
+                round_best = round_best.min(len);
+                if len < best_len {
+                    best_len = len;
+                    self.best.clear();
+                    self.best.extend_from_slice(&self.stack);
+                }
+            }
+            let keep = 1.0 - p.evaporation;
+            self.pheromone.iter_mut().for_each(|t| *t *= keep);
+            let offsets = self.offsets();
+            let mut from = 0;
+            for &(end, len) in &self.round_paths {
+                let add = p.deposit / len.max(1.0);
+                for &(cell, k) in &self.round_moves[from..end] {
+                    let (i, k) = (cell as usize, k as usize);
+                    let j = (i as isize + offsets[k]) as usize;
+                    self.pheromone[i * 8 + k] += add;
+                    self.pheromone[j * 8 + OPPOSITE[k]] += add;
+                }
+                from = end;
+            }
+            self.iteration_best_m.push(round_best * r);
+            self.best_per_iteration_m.push(best_len * r);
+        }
+        let search_time = t0.elapsed();
+        if self.best.is_empty() {
+            // Cannot happen after a successful flood fill (ants backtrack), but stay honest.
+            return Ok(empty(SearchStatus::NoPath, search_time, steps));
+        }
+        let t1 = Instant::now();
+        let cells: Vec<Cell> = self.best.iter().map(|&i| self.cell_of_padded(i)).collect();
+        let keep = key_turning_nodes(
+            &cells,
+            &self.grid,
+            &self.clearance,
+            KeyNodeRule::Plain,
+            self.robot_radius_m,
+        );
+        let waypoint_cells: Vec<Cell> =
+            keep.iter().filter_map(|&i| cells.get(i).copied()).collect();
+        let waypoints = waypoint_cells
+            .iter()
+            .map(|&c| self.grid.world_from_cell(c))
+            .collect();
+        Ok(Plan {
+            status: SearchStatus::Found,
+            cells,
+            waypoints,
+            waypoint_cells,
+            cost: best_len,
+            expansions: steps,
+            search_time,
+            simplify_time: t1.elapsed(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Point2;
+    use crate::grid::CellState;
+
+    fn open(n: usize) -> OccupancyGrid {
+        OccupancyGrid::new(n, n, 0.2, Point2::new(0.0, 0.0)).unwrap()
+    }
+
+    /// Two offset walls, so the path must zigzag.
+    fn zigzag() -> OccupancyGrid {
+        let mut g = open(20);
+        for y in 0..14 {
+            g.set(Cell::new(6, y), CellState::Occupied).unwrap();
+        }
+        for y in 6..20 {
+            g.set(Cell::new(13, y), CellState::Occupied).unwrap();
+        }
+        // A diagonal pinch that only corner cutting could pass.
+        g.set(Cell::new(9, 9), CellState::Occupied).unwrap();
+        g
+    }
+
+    fn assert_connected(plan: &Plan, grid: &OccupancyGrid, s: Cell, g: Cell) {
+        assert!(plan.found());
+        assert_eq!(plan.cells.first(), Some(&s));
+        assert_eq!(plan.cells.last(), Some(&g));
+        let mut seen = std::collections::HashSet::new();
+        for &c in &plan.cells {
+            assert!(!grid.is_blocked(c), "{c} blocked");
+            assert!(seen.insert(c), "{c} visited twice");
+        }
+        for w in plan.cells.windows(2) {
+            let (dx, dy) = (w[1].x as i64 - w[0].x as i64, w[1].y as i64 - w[0].y as i64);
+            assert!(dx.abs() <= 1 && dy.abs() <= 1 && (dx, dy) != (0, 0));
+            if dx != 0 && dy != 0 {
+                assert!(grid.is_free_signed(w[0].x as i64 + dx, w[0].y as i64));
+                assert!(grid.is_free_signed(w[0].x as i64, w[0].y as i64 + dy));
+            }
+        }
+        assert_eq!(plan.waypoints.first(), Some(&grid.world_from_cell(s)));
+        assert_eq!(plan.waypoints.last(), Some(&grid.world_from_cell(g)));
+    }
+
+    #[test]
+    fn path_is_connected_free_and_respects_the_corner_rule() {
+        let grid = zigzag();
+        let (s, g) = (Cell::new(2, 2), Cell::new(17, 17));
+        for seed in 0..4 {
+            let params = AntColonyParams {
+                seed,
+                ..AntColonyParams::default()
+            };
+            let mut aco = AntColony::new(&grid, params, 0.05).unwrap();
+            let plan = aco.plan(s, g).unwrap();
+            assert_connected(&plan, &grid, s, g);
+            // Key nodes are a subsequence of the cells, in sight of each other.
+            let blocked = |x: i64, y: i64| !grid.is_free_signed(x, y);
+            for w in plan.waypoint_cells.windows(2) {
+                assert!(crate::global::line_of_sight::line_of_sight(
+                    w[0], w[1], blocked
+                ));
+            }
+            let len_m = plan.cost * 0.2;
+            assert_eq!(aco.best_length_per_iteration_m().last(), Some(&len_m));
+        }
+    }
+
+    #[test]
+    fn best_length_never_increases() {
+        let grid = zigzag();
+        let mut aco = AntColony::new(&grid, AntColonyParams::default(), 0.05).unwrap();
+        aco.plan(Cell::new(2, 2), Cell::new(17, 17)).unwrap();
+        let best = aco.best_length_per_iteration_m();
+        assert_eq!(best.len(), 50);
+        assert!(best.windows(2).all(|w| w[1] <= w[0]));
+        let rounds = aco.iteration_best_length_m();
+        assert!(best.iter().zip(rounds).all(|(b, r)| b <= r));
+        // The colony learns: the last best is no longer than the first round's.
+        assert!(best[best.len() - 1] <= best[0]);
+    }
+
+    #[test]
+    fn deterministic_per_seed() {
+        let grid = zigzag();
+        let run = |seed| {
+            let params = AntColonyParams {
+                seed,
+                ..AntColonyParams::default()
+            };
+            let mut aco = AntColony::new(&grid, params, 0.05).unwrap();
+            let plan = aco.plan(Cell::new(2, 2), Cell::new(17, 17)).unwrap();
+            (plan.cells, aco.best_length_per_iteration_m().to_vec())
+        };
+        assert_eq!(run(3), run(3));
+        // Reusing one planner gives the same answer again.
+        let mut aco = AntColony::new(&grid, AntColonyParams::default(), 0.05).unwrap();
+        let a = aco.plan(Cell::new(2, 2), Cell::new(17, 17)).unwrap();
+        let b = aco.plan(Cell::new(2, 2), Cell::new(17, 17)).unwrap();
+        assert_eq!(a.cells, b.cells);
+    }
+
+    #[test]
+    fn unreachable_goal_is_no_path() {
+        let mut grid = open(10);
+        for y in 0..10 {
+            grid.set(Cell::new(5, y), CellState::Occupied).unwrap();
+        }
+        let mut aco = AntColony::new(&grid, AntColonyParams::default(), 0.05).unwrap();
+        let plan = aco.plan(Cell::new(1, 1), Cell::new(8, 8)).unwrap();
+        assert_eq!(plan.status, SearchStatus::NoPath);
+        assert!(plan.cells.is_empty() && plan.waypoints.is_empty());
+        // A diagonal-only connection is not a connection without corner cutting.
+        let mut grid = open(4);
+        grid.set(Cell::new(1, 0), CellState::Occupied).unwrap();
+        grid.set(Cell::new(0, 1), CellState::Occupied).unwrap();
+        let mut aco = AntColony::new(&grid, AntColonyParams::default(), 0.0).unwrap();
+        let plan = aco.plan(Cell::new(0, 0), Cell::new(3, 3)).unwrap();
+        assert_eq!(plan.status, SearchStatus::NoPath);
+        let params = AntColonyParams {
+            allow_corner_cutting: true,
+            ..AntColonyParams::default()
+        };
+        let mut aco = AntColony::new(&grid, params, 0.0).unwrap();
+        assert!(aco.plan(Cell::new(0, 0), Cell::new(3, 3)).unwrap().found());
+    }
+
+    #[test]
+    fn start_is_goal_and_bad_endpoints() {
+        let grid = zigzag();
+        let mut aco = AntColony::new(&grid, AntColonyParams::default(), 0.05).unwrap();
+        let c = Cell::new(3, 3);
+        let plan = aco.plan(c, c).unwrap();
+        assert!(plan.found());
+        assert_eq!(plan.cells, vec![c]);
+        assert!(matches!(
+            aco.plan(Cell::new(6, 0), c),
+            Err(PlanError::StartBlocked { .. })
+        ));
+        assert!(matches!(
+            aco.plan(c, Cell::new(0, 40)),
+            Err(PlanError::GoalOutside { .. })
+        ));
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let grid = open(5);
+        let name = |p: AntColonyParams, r: f64| match AntColony::new(&grid, p, r) {
+            Err(PlanError::InvalidParameter { name, .. }) => name,
+            other => panic!("expected an error, got {other:?}"),
+        };
+        let d = AntColonyParams::default();
+        let nan = f64::NAN;
+        let cases = [
+            (AntColonyParams { ants: 0, ..d }, "ants"),
+            (AntColonyParams { iterations: 0, ..d }, "iterations"),
+            (AntColonyParams { alpha: nan, ..d }, "alpha"),
+            (AntColonyParams { beta: -1.0, ..d }, "beta"),
+            (
+                AntColonyParams {
+                    evaporation: 0.0,
+                    ..d
+                },
+                "evaporation",
+            ),
+            (
+                AntColonyParams {
+                    evaporation: 1.5,
+                    ..d
+                },
+                "evaporation",
+            ),
+            (AntColonyParams { deposit: 0.0, ..d }, "deposit"),
+            (
+                AntColonyParams {
+                    initial_pheromone: f64::INFINITY,
+                    ..d
+                },
+                "initial_pheromone",
+            ),
+        ];
+        for (p, n) in cases {
+            assert_eq!(name(p, 0.05), n);
+        }
+        assert_eq!(name(d, nan), "robot_radius_m");
+    }
+}
