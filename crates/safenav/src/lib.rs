@@ -53,6 +53,7 @@ pub use global::safety::{
 pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
+pub use local::apf::{APF_MIN_DISTANCE_M, Apf, ApfForces, ApfParams};
 pub use local::dwa::{
     Admissibility, Dwa, DwaDecision, DwaOutcome, DwaParams, MAX_SAMPLES, MAX_STEPS, ObstacleTerm,
     SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights, normalise_method_i,

@@ -3,12 +3,13 @@
 //! (section 3.2, eqs 17-20).
 //!
 //! The seam is the small [`LocalPlanner`] trait: the fusion loop asks a local planner for one
-//! velocity command per control period. [`crate::Dwa`] is the paper's planner; an APF planner can be
-//! added behind the same trait.
+//! velocity command per control period. [`crate::Dwa`] is the paper's planner; [`crate::Apf`], the
+//! artificial potential field of the AC-APF baseline, sits behind the same trait.
 
 use crate::geometry::Point2;
 
 pub(crate) mod adaptive;
+pub(crate) mod apf;
 pub(crate) mod dwa;
 pub(crate) mod obstacles;
 pub(crate) mod robot;
