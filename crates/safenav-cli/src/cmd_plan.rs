@@ -4,12 +4,12 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use clap::Args;
-use safenav::{GlobalPlanner, GridPlanner};
+use safenav::{AntColony, ClearanceMap, GlobalPlanner, GridPlanner, Plan, Rrt};
 
 use crate::figures::{DrawnPath, write_plan_figure};
 use crate::map_arg::{load_map_input, resolve_endpoint};
 use crate::planner_args::{PlannerArgs, PlannerKind};
-use crate::report::{PlanReport, table};
+use crate::report::{PlanReport, PlannerFacts, table};
 
 #[derive(Debug, Args)]
 #[command(
@@ -17,7 +17,9 @@ use crate::report::{PlanReport, table};
     after_help = "Examples:\n  \
     safenav plan --map builtin:paper-20 --planner improved-astar\n  \
     safenav plan --map ../shared/data/ros/turtlebot3_world.yaml --start -1.5,-0.5 --goal 1.8,0.5 --json\n  \
-    safenav plan --map arena.map --resolution 1 --start-cell 3,4 --goal-cell 40,40 --planner astar"
+    safenav plan --map arena.map --resolution 1 --start-cell 3,4 --goal-cell 40,40 --planner astar\n  \
+    safenav plan --map builtin:paper-30a --planner rrt --seed 3 --json\n  \
+    safenav plan --map builtin:paper-30b --planner ant-colony --ants 20 --iterations 50 --seed 1"
 )]
 pub struct PlanArgs {
     /// The map: a map file (.yaml ROS, .map Moving AI, .png, .pgm, .txt ASCII), a scenario
@@ -73,26 +75,45 @@ pub fn run(args: &PlanArgs) -> Result<()> {
         scenario.map(|s| s.goal_cell).or(map.goal),
     )?;
     let kind = args.planner.kind(PlannerKind::ImprovedAstar);
-    let params = args.planner.params(
-        kind,
-        scenario.map_or(0.2, |s| s.safety_distance_m),
-        scenario.map_or(0.05, |s| s.robot_radius_m),
-    )?;
+    let default_l = scenario.map_or(0.2, |s| s.safety_distance_m);
+    let default_radius = scenario.map_or(0.05, |s| s.robot_radius_m);
     let name = kind.name();
-    let mut planner = GridPlanner::new(name, &map.grid, params)?;
-    let plan = planner.plan(start, goal)?;
-    let report = PlanReport::new(
-        &planner,
-        name,
-        args.planner.profile(),
-        map,
-        &input.label,
-        start,
-        goal,
-        &plan,
-    );
+    let profile = args.planner.profile();
+    let report_of = |facts: PlannerFacts<'_>, plan: &Plan| {
+        PlanReport::from_facts(facts, name, profile, map, &input.label, start, goal, plan)
+    };
+    let (plan, report) = match kind {
+        PlannerKind::Astar | PlannerKind::ImprovedAstar => {
+            let params = args.planner.params(kind, default_l, default_radius)?;
+            let mut planner = GridPlanner::new(name, &map.grid, params)?;
+            let plan = planner.plan(start, goal)?;
+            let report = report_of(PlannerFacts::of_grid_planner(&planner), &plan);
+            (plan, report)
+        }
+        PlannerKind::Rrt | PlannerKind::AntColony => {
+            let radius = args.planner.robot_radius.unwrap_or(default_radius);
+            let clearance = ClearanceMap::new(&map.grid);
+            let plan = if kind == PlannerKind::Rrt {
+                let params = args.planner.rrt_params();
+                Rrt::with_clearance(&map.grid, clearance.clone(), params, radius)?
+                    .plan(start, goal)?
+            } else {
+                let params = args.planner.ant_colony_params();
+                AntColony::with_clearance(&map.grid, clearance.clone(), params, radius)?
+                    .plan(start, goal)?
+            };
+            let facts = PlannerFacts {
+                clearance: &clearance,
+                safety: None,
+                safety_distance_m: args.planner.safety_distance.unwrap_or(default_l),
+                robot_radius_m: radius,
+            };
+            let report = report_of(facts, &plan);
+            (plan, report)
+        }
+    };
     if let Some(dir) = &args.out {
-        let key_nodes = if kind == PlannerKind::ImprovedAstar {
+        let key_nodes = if matches!(kind, PlannerKind::ImprovedAstar | PlannerKind::AntColony) {
             plan.waypoints.clone()
         } else {
             Vec::new()
@@ -101,11 +122,11 @@ pub fn run(args: &PlanArgs) -> Result<()> {
             dir,
             "plan",
             &map.grid,
-            &format!("{name} ({}) on {}", args.planner.profile(), input.label),
+            &format!("{name} ({profile}) on {}", input.label),
             map.grid.world_from_cell(start),
             map.grid.world_from_cell(goal),
             &[DrawnPath {
-                label: format!("{name} ({})", args.planner.profile()),
+                label: format!("{name} ({profile})"),
                 points: plan.waypoints.clone(),
                 key_nodes,
             }],

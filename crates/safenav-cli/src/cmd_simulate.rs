@@ -25,6 +25,9 @@ pub enum AlgorithmArg {
     Dwa,
     /// Adaptive-weight DWA straight at the goal.
     ImprovedDwa,
+    /// Ant colony global path + artificial potential field (ref [20]); --seed also seeds the
+    /// ant colony.
+    AcApf,
 }
 
 impl From<AlgorithmArg> for NavAlgorithm {
@@ -34,6 +37,7 @@ impl From<AlgorithmArg> for NavAlgorithm {
             AlgorithmArg::AstarDwa => NavAlgorithm::AstarDwa,
             AlgorithmArg::Dwa => NavAlgorithm::Dwa,
             AlgorithmArg::ImprovedDwa => NavAlgorithm::ImprovedDwa,
+            AlgorithmArg::AcApf => NavAlgorithm::AcApf,
         }
     }
 }
@@ -52,7 +56,7 @@ pub struct SimulateArgs {
     /// Which reading of the paper.
     #[arg(long, value_enum, default_value = "safenav")]
     pub profile: ProfileArg,
-    /// Seed of the random moving obstacles.
+    /// Seed of the random moving obstacles (and of the ant colony for ac-apf).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Leave out every moving obstacle.
@@ -216,7 +220,7 @@ pub fn write_run_pictures(
     figure.title = Some(format!("{}: {label}", scenario.name));
     if matches!(
         out.prepared.params.algorithm,
-        NavAlgorithm::Fusion | NavAlgorithm::AstarDwa
+        NavAlgorithm::Fusion | NavAlgorithm::AstarDwa | NavAlgorithm::AcApf
     ) {
         let mut path = FigurePath::new("global path", out.waypoints.clone());
         path.key_nodes = out.waypoints.clone();

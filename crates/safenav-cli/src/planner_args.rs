@@ -4,7 +4,10 @@ use std::time::Duration;
 
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
-use safenav::{GridPlannerParams, Heuristic, KeyNodeRule, Profile, SafetyCheck, SafetyCost};
+use safenav::{
+    AntColonyParams, GridPlannerParams, Heuristic, KeyNodeRule, Profile, RrtParams, SafetyCheck,
+    SafetyCost,
+};
 
 /// Which global planner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -13,6 +16,11 @@ pub enum PlannerKind {
     Astar,
     /// Improved A*: safety distance matrix + key turning nodes (section 2).
     ImprovedAstar,
+    /// RRT in continuous space (ref [8], Table 2 baseline); seeded by --seed.
+    Rrt,
+    /// Ant colony on the grid (ref [7], Table 2 baseline); seeded by --seed; waypoints are its
+    /// key turning nodes.
+    AntColony,
 }
 
 impl PlannerKind {
@@ -20,6 +28,8 @@ impl PlannerKind {
         match self {
             PlannerKind::Astar => "astar",
             PlannerKind::ImprovedAstar => "improved-astar",
+            PlannerKind::Rrt => "rrt",
+            PlannerKind::AntColony => "ant-colony",
         }
     }
 }
@@ -118,6 +128,48 @@ pub struct PlannerArgs {
     /// Stop the search after this many milliseconds.
     #[arg(long, value_name = "MS")]
     pub deadline_ms: Option<f64>,
+    /// Seed of the stochastic planners (rrt, ant-colony).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// RRT: largest step from the nearest tree node, metres [default: 0.4].
+    #[arg(long, value_name = "M")]
+    pub step_size: Option<f64>,
+    /// RRT: probability of sampling the goal [default: 0.1].
+    #[arg(long, value_name = "P")]
+    pub goal_bias: Option<f64>,
+    /// RRT: samples before giving up [default: 20000].
+    #[arg(long, value_name = "N")]
+    pub max_iterations: Option<usize>,
+    /// RRT: a node this close to the goal connects to it, metres [default: 0.4].
+    #[arg(long, value_name = "M")]
+    pub goal_tolerance: Option<f64>,
+    /// RRT: greedy shortcut of the tree path (not in the paper).
+    #[arg(long)]
+    pub shortcut: bool,
+    /// Ant colony: ants per round [default: 20].
+    #[arg(long, value_name = "N")]
+    pub ants: Option<usize>,
+    /// Ant colony: rounds [default: 50].
+    #[arg(long, value_name = "N")]
+    pub iterations: Option<usize>,
+    /// Ant colony: pheromone exponent alpha [default: 1].
+    #[arg(long, value_name = "X")]
+    pub alpha: Option<f64>,
+    /// Ant colony: heuristic exponent beta [default: 5].
+    #[arg(long, value_name = "X")]
+    pub beta: Option<f64>,
+    /// Ant colony: evaporation rate rho in (0, 1] [default: 0.3].
+    #[arg(long, value_name = "X")]
+    pub evaporation: Option<f64>,
+    /// Ant colony: deposit Q, in cells [default: 10].
+    #[arg(long, value_name = "X")]
+    pub deposit: Option<f64>,
+    /// Ant colony: keep the ants' detours (no detour removal before the deposit).
+    #[arg(long)]
+    pub keep_detours: bool,
+    /// Ant colony: elitist weight e on the best path so far (0 = plain Ant System) [default: 0].
+    #[arg(long, value_name = "X")]
+    pub elitist: Option<f64>,
 }
 
 impl PlannerArgs {
@@ -141,6 +193,9 @@ impl PlannerArgs {
         let mut p = match kind {
             PlannerKind::Astar => GridPlannerParams::traditional(profile),
             PlannerKind::ImprovedAstar => GridPlannerParams::improved(profile),
+            PlannerKind::Rrt | PlannerKind::AntColony => {
+                bail!("--planner {} is not a grid A* planner here", kind.name())
+            }
         };
         p.safety_distance_m = self.safety_distance.unwrap_or(default_l_m);
         p.robot_radius_m = self.robot_radius.unwrap_or(default_radius_m);
@@ -193,5 +248,36 @@ impl PlannerArgs {
             p.budget.deadline = Some(Duration::from_secs_f64(ms / 1e3));
         }
         Ok(p)
+    }
+
+    /// RRT parameters: the defaults, then every option given.
+    pub fn rrt_params(&self) -> RrtParams {
+        let d = RrtParams::default();
+        RrtParams {
+            step_size_m: self.step_size.unwrap_or(d.step_size_m),
+            goal_bias: self.goal_bias.unwrap_or(d.goal_bias),
+            max_iterations: self.max_iterations.unwrap_or(d.max_iterations),
+            goal_tolerance_m: self.goal_tolerance.unwrap_or(d.goal_tolerance_m),
+            seed: self.seed,
+            shortcut: self.shortcut,
+        }
+    }
+
+    /// Ant colony parameters: the defaults, then every option given.
+    pub fn ant_colony_params(&self) -> AntColonyParams {
+        let d = AntColonyParams::default();
+        AntColonyParams {
+            ants: self.ants.unwrap_or(d.ants),
+            iterations: self.iterations.unwrap_or(d.iterations),
+            alpha: self.alpha.unwrap_or(d.alpha),
+            beta: self.beta.unwrap_or(d.beta),
+            evaporation: self.evaporation.unwrap_or(d.evaporation),
+            deposit: self.deposit.unwrap_or(d.deposit),
+            initial_pheromone: d.initial_pheromone,
+            elitist_weight: self.elitist.unwrap_or(d.elitist_weight),
+            allow_corner_cutting: self.corner_cutting,
+            remove_detours: !self.keep_detours,
+            seed: self.seed,
+        }
     }
 }

@@ -1,6 +1,9 @@
 //! What a plan reports: the JSON object of `plan --json`, and the human table.
 
-use safenav::{Cell, GridPlanner, PathMetrics, Plan, Profile, SearchStatus};
+use safenav::{
+    Cell, ClearanceMap, GridPlanner, PathMetrics, Plan, Profile, ResolvedSafety, SearchStatus,
+    path_length_m,
+};
 use safenav_io::LoadedMap;
 use serde::Serialize;
 
@@ -29,10 +32,38 @@ pub struct PlanReport {
     pub robot_radius_m: f64,
     pub start_m: [f64; 2],
     pub goal_m: [f64; 2],
+    /// Length of the grid path through every cell centre (m), for planners that return one;
+    /// `path_length_m` is the length of the waypoints.
+    pub grid_path_length_m: Option<f64>,
     /// The path to follow, world metres.
     pub waypoints: Vec<[f64; 2]>,
     /// The grid path, in the map file's own (column, row) convention (row 0 = top).
     pub cells: Vec<[usize; 2]>,
+}
+
+/// What a report needs to know about the planner besides its plan.
+#[derive(Debug, Clone, Copy)]
+pub struct PlannerFacts<'a> {
+    /// The map's clearance (for DNO).
+    pub clearance: &'a ClearanceMap,
+    /// The safety matrix's `a` and `d`, where the planner has one.
+    pub safety: Option<ResolvedSafety>,
+    /// L (m).
+    pub safety_distance_m: f64,
+    /// The robot radius (m).
+    pub robot_radius_m: f64,
+}
+
+impl<'a> PlannerFacts<'a> {
+    /// The facts of a grid planner.
+    pub fn of_grid_planner(planner: &'a GridPlanner) -> Self {
+        Self {
+            clearance: planner.clearance(),
+            safety: planner.safety(),
+            safety_distance_m: planner.params().safety_distance_m,
+            robot_radius_m: planner.params().robot_radius_m,
+        }
+    }
 }
 
 impl PlanReport {
@@ -47,14 +78,42 @@ impl PlanReport {
         goal: Cell,
         plan: &Plan,
     ) -> Self {
+        Self::from_facts(
+            PlannerFacts::of_grid_planner(planner),
+            name,
+            profile,
+            map,
+            map_label,
+            start,
+            goal,
+            plan,
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub fn from_facts(
+        facts: PlannerFacts<'_>,
+        name: &str,
+        profile: Profile,
+        map: &LoadedMap,
+        map_label: &str,
+        start: Cell,
+        goal: Cell,
+        plan: &Plan,
+    ) -> Self {
         let metrics = plan
             .found()
-            .then(|| PathMetrics::of_polyline(&plan.waypoints, planner.clearance()));
-        let safety = planner.safety();
+            .then(|| PathMetrics::of_polyline(&plan.waypoints, facts.clearance));
+        let safety = facts.safety;
         let world = |c: Cell| {
             let p = map.grid.world_from_cell(c);
             [p.x, p.y]
         };
+        let centres: Vec<_> = plan
+            .cells
+            .iter()
+            .map(|&c| map.grid.world_from_cell(c))
+            .collect();
         Self {
             planner: name.to_string(),
             profile,
@@ -71,10 +130,12 @@ impl PlanReport {
             cost_cells: plan.found().then_some(plan.cost),
             safety_weight_a: safety.map(|s| s.weight_a),
             safety_window_d: safety.map(|s| s.window_d),
-            safety_distance_m: planner.params().safety_distance_m,
-            robot_radius_m: planner.params().robot_radius_m,
+            safety_distance_m: facts.safety_distance_m,
+            robot_radius_m: facts.robot_radius_m,
             start_m: world(start),
             goal_m: world(goal),
+            grid_path_length_m: (plan.found() && !centres.is_empty())
+                .then(|| path_length_m(&centres)),
             waypoints: plan.waypoints.iter().map(|p| [p.x, p.y]).collect(),
             cells: plan.cells.iter().map(|&c| file_coords(map, c)).collect(),
         }

@@ -3,10 +3,10 @@
 //! overrides. No I/O: this is the glue between the file format and the library.
 
 use safenav::{
-    Cell, DwaParams, GlobalPlanner, GridPlanner, GridPlannerParams, MovingObstacle, NavAlgorithm,
-    NavError, Navigator, NavigatorParams, Point2, Pose2, Profile, RandomObstacleParams,
-    RobotLimits, Sampling, SimConfig, SimError, SimResult, World, random_moving_obstacles,
-    simulate, with_unmapped_obstacles,
+    AcApfNavigator, AcApfParams, Cell, DwaParams, GlobalPlanner, GridPlanner, GridPlannerParams,
+    MovingObstacle, NavAlgorithm, NavError, Navigator, NavigatorParams, Point2, Pose2, Profile,
+    RandomObstacleParams, RobotLimits, Sampling, SimConfig, SimError, SimResult, World,
+    random_moving_obstacles, simulate, with_unmapped_obstacles,
 };
 
 use crate::scenario::{RobotPreset, Scenario};
@@ -220,17 +220,42 @@ pub struct RunOutput {
     pub prepared: PreparedRun,
 }
 
-/// Runs `scenario` with `options`.
+/// Runs `scenario` with `options`. AC-APF ([`NavAlgorithm::AcApf`]) runs on
+/// [`AcApfNavigator`] with [`AcApfParams::for_run`]: its ant colony is seeded with
+/// `options.seed`, so a run is deterministic per seed; every other algorithm on [`Navigator`].
 pub fn run_scenario(s: &Scenario, options: &RunOptions) -> Result<RunOutput, RunError> {
     let prepared = prepare_run(s, options)?;
     let start: Pose2 = s.start;
-    let mut nav =
-        Navigator::new(&s.map.grid, start, s.goal, prepared.params).map_err(|source| {
-            RunError::Nav {
-                scenario: s.name.clone(),
-                source,
-            }
-        })?;
+    let nav_err = |source| RunError::Nav {
+        scenario: s.name.clone(),
+        source,
+    };
+    let sim_err = |source| RunError::Sim {
+        scenario: s.name.clone(),
+        source,
+    };
+    if options.algorithm == NavAlgorithm::AcApf {
+        let ac_apf = AcApfParams::for_run(&prepared.params, options.seed);
+        let mut nav = AcApfNavigator::new(&s.map.grid, start, s.goal, prepared.params, ac_apf)
+            .map_err(nav_err)?;
+        let result = simulate(
+            &prepared.world,
+            &s.map.grid,
+            start,
+            s.goal,
+            &prepared.config,
+            &mut nav,
+        )
+        .map_err(sim_err)?;
+        return Ok(RunOutput {
+            result,
+            waypoints: nav.waypoints().to_vec(),
+            global_planning_ms: nav.global_planning_time().as_secs_f64() * 1e3,
+            replans: nav.replans(),
+            prepared,
+        });
+    }
+    let mut nav = Navigator::new(&s.map.grid, start, s.goal, prepared.params).map_err(nav_err)?;
     let result = simulate(
         &prepared.world,
         &s.map.grid,
@@ -239,10 +264,7 @@ pub fn run_scenario(s: &Scenario, options: &RunOptions) -> Result<RunOutput, Run
         &prepared.config,
         &mut nav,
     )
-    .map_err(|source| RunError::Sim {
-        scenario: s.name.clone(),
-        source,
-    })?;
+    .map_err(sim_err)?;
     Ok(RunOutput {
         result,
         waypoints: nav.waypoints().to_vec(),

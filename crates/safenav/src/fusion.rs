@@ -43,15 +43,19 @@ pub enum NavAlgorithm {
     Dwa,
     /// Improved (adaptive-weight) DWA straight at the goal.
     ImprovedDwa,
+    /// Ant colony global path + artificial potential field (ref [20]); run by
+    /// [`crate::AcApfNavigator`], not by [`Navigator`].
+    AcApf,
 }
 
 impl NavAlgorithm {
     /// Every algorithm, in report order.
-    pub const ALL: [NavAlgorithm; 4] = [
+    pub const ALL: [NavAlgorithm; 5] = [
         NavAlgorithm::Fusion,
         NavAlgorithm::AstarDwa,
         NavAlgorithm::Dwa,
         NavAlgorithm::ImprovedDwa,
+        NavAlgorithm::AcApf,
     ];
 
     /// The command-line name.
@@ -61,6 +65,7 @@ impl NavAlgorithm {
             NavAlgorithm::AstarDwa => "astar-dwa",
             NavAlgorithm::Dwa => "dwa",
             NavAlgorithm::ImprovedDwa => "improved-dwa",
+            NavAlgorithm::AcApf => "ac-apf",
         }
     }
 
@@ -212,6 +217,12 @@ impl Navigator {
         params: NavigatorParams,
     ) -> Result<Self, NavError> {
         params.validate()?;
+        if params.algorithm == NavAlgorithm::AcApf {
+            return Err(NavError::InvalidParameter {
+                name: "algorithm",
+                reason: "ac-apf is run by AcApfNavigator".into(),
+            });
+        }
         let dwa = Dwa::new(params.limits, params.dwa)?;
         let adaptive = if params.algorithm.adaptive() {
             Some(AdaptiveWeights::new(params.safety_distance_m)?)

@@ -26,6 +26,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod ac_apf;
 mod clearance;
 mod fusion;
 mod geometry;
@@ -38,6 +39,7 @@ mod rng;
 mod shape;
 mod sim;
 
+pub use ac_apf::{AcApfNavigator, AcApfParams};
 pub use clearance::ClearanceMap;
 pub use fusion::{NavAlgorithm, NavError, Navigator, NavigatorParams};
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};

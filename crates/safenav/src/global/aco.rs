@@ -9,9 +9,13 @@
 //! always taken (its `η` is infinite). Loop avoidance: every cell an ant has entered is tabu for
 //! it. Dead ends: the ant **backtracks** (it steps back along its path; the dead-end cell stays
 //! tabu), so its path is always a simple path and an ant fails only when its whole reachable
-//! region is exhausted. After every round the pheromone evaporates, `τ <- (1 - ρ) τ`, and each
-//! ant that reached the goal deposits `Q / L` (L its length in cells) on both directions of
-//! every edge it used. The best path over all rounds is returned.
+//! region is exhausted. An arrived ant's path then has its detours cut out (option
+//! [`AntColonyParams::remove_detours`], on by default: wherever a later cell of the path is a
+//! legal move away from an earlier one, the cells between are dropped). After every round the
+//! pheromone evaporates, `τ <- (1 - ρ) τ`, and each ant that reached the goal deposits `Q / L`
+//! (L its length in cells) on both directions of every edge it used; an optional elitist term
+//! (`elitist_weight`, off by default) reinforces the best path so far. The best path over all
+//! rounds is returned.
 //!
 //! The returned [`Plan`] carries the grid path in `cells` and, as `waypoints`, its key turning
 //! nodes under the paper's plain rule (section 2.2), the local goals of AC-APF. A goal that the
@@ -49,7 +53,7 @@ pub struct AntColonyParams {
     pub iterations: usize,
     /// Pheromone exponent α (finite, >= 0). Default 1.
     pub alpha: f64,
-    /// Heuristic exponent β (finite, >= 0). Default 3.
+    /// Heuristic exponent β (finite, >= 0). Default 5.
     pub beta: f64,
     /// Evaporation rate ρ per round (in `(0, 1]`). Default 0.3.
     pub evaporation: f64,
@@ -57,8 +61,15 @@ pub struct AntColonyParams {
     pub deposit: f64,
     /// Initial pheromone `τ0` on every edge (finite, > 0). Default 1.
     pub initial_pheromone: f64,
+    /// Elitist reinforcement `e` (finite, >= 0; 0 is the plain Ant System): after every round
+    /// the best path so far also receives `e Q / L_best`. Default 0.
+    pub elitist_weight: f64,
     /// Allow a diagonal move past a blocked orthogonal neighbour. Default false (A*'s rule).
     pub allow_corner_cutting: bool,
+    /// Before depositing, cut every detour out of an arrived ant's path: whenever a later cell
+    /// of the path is a legal move away from an earlier one, the cells between are dropped
+    /// (O(path length), the path stays simple and legal). Default true.
+    pub remove_detours: bool,
     /// Seed of the Xoshiro256++ generator. Default 0.
     pub seed: u64,
 }
@@ -69,11 +80,13 @@ impl Default for AntColonyParams {
             ants: 20,
             iterations: 50,
             alpha: 1.0,
-            beta: 3.0,
+            beta: 5.0,
             evaporation: 0.3,
             deposit: 10.0,
             initial_pheromone: 1.0,
+            elitist_weight: 0.0,
             allow_corner_cutting: false,
+            remove_detours: true,
             seed: 0,
         }
     }
@@ -89,7 +102,11 @@ impl AntColonyParams {
         if self.iterations == 0 {
             return bad("iterations", "must be at least 1".into());
         }
-        for (name, v) in [("alpha", self.alpha), ("beta", self.beta)] {
+        for (name, v) in [
+            ("alpha", self.alpha),
+            ("beta", self.beta),
+            ("elitist_weight", self.elitist_weight),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(name, format!("must be a finite number >= 0, got {v}"));
             }
@@ -126,6 +143,8 @@ pub struct AntColony {
     eta_beta: Vec<f64>,
     /// Per padded cell: the ant (generation) that last entered it.
     visited: Vec<u32>,
+    /// Per padded cell: its index in the current ant's path (valid only where the path agrees).
+    position: Vec<u32>,
     generation: u32,
     /// The current ant's path (padded indices) and its moves.
     stack: Vec<u32>,
@@ -183,6 +202,7 @@ impl AntColony {
             pheromone: vec![0.0; padded * 8],
             eta_beta: vec![0.0; padded],
             visited: vec![0; padded],
+            position: vec![0; padded],
             generation: 0,
             stack: Vec::new(),
             moves: Vec::new(),
@@ -270,6 +290,44 @@ impl AntColony {
         }
         self.generation += 1;
         self.generation
+    }
+
+    /// Cuts the detours out of the path in `stack` / `moves` (see
+    /// [`AntColonyParams::remove_detours`]) and returns its new length (cells).
+    fn remove_detours(&mut self) -> f64 {
+        let n = self.stack.len();
+        for (idx, &c) in self.stack.iter().enumerate() {
+            self.position[c as usize] = idx as u32;
+        }
+        let offsets = self.offsets();
+        let (mut out, mut i) = (0usize, 0usize);
+        // In place: `out <= i`, and only indices above `i` are read ahead.
+        while i + 1 < n {
+            let c = self.stack[i] as usize;
+            self.stack[out] = c as u32;
+            let (mut best_j, mut best_k) = (i + 1, self.moves[i]);
+            let m = self.graph.moves[c];
+            for (k, &off) in offsets.iter().enumerate() {
+                if m & (1 << k) == 0 {
+                    continue;
+                }
+                let nb = (c as isize + off) as usize;
+                let j = self.position[nb] as usize;
+                if j > best_j && j < n && self.stack[j] as usize == nb {
+                    best_j = j;
+                    best_k = k as u8;
+                }
+            }
+            self.moves[out] = best_k;
+            out += 1;
+            i = best_j;
+        }
+        if let Some(&last) = self.stack.last() {
+            self.stack[out] = last;
+        }
+        self.stack.truncate(out + 1);
+        self.moves.truncate(out);
+        self.moves.iter().map(|&k| MOVE_COST[k as usize]).sum()
     }
 
     /// One ant's walk; on success its path is in `stack` / `moves` and its length is returned.
@@ -419,9 +477,12 @@ impl GlobalPlanner for AntColony {
             self.round_paths.clear();
             let mut round_best = f64::INFINITY;
             for _ in 0..p.ants {
-                let Some(len) = self.walk(s, g, &mut rng, &mut steps) else {
+                let Some(mut len) = self.walk(s, g, &mut rng, &mut steps) else {
                     continue;
                 };
+                if p.remove_detours {
+                    len = self.remove_detours();
+                }
                 for (&cell, &k) in self.stack.iter().zip(&self.moves) {
                     self.round_moves.push((cell, k));
                 }
@@ -446,6 +507,16 @@ impl GlobalPlanner for AntColony {
                     self.pheromone[j * 8 + OPPOSITE[k]] += add;
                 }
                 from = end;
+            }
+            if p.elitist_weight > 0.0 && best_len.is_finite() {
+                let add = p.elitist_weight * p.deposit / best_len.max(1.0);
+                for w in self.best.windows(2) {
+                    let (i, j) = (w[0] as usize, w[1] as usize);
+                    if let Some(k) = offsets.iter().position(|&o| i as isize + o == j as isize) {
+                        self.pheromone[i * 8 + k] += add;
+                        self.pheromone[j * 8 + OPPOSITE[k]] += add;
+                    }
+                }
             }
             self.iteration_best_m.push(round_best * r);
             self.best_per_iteration_m.push(best_len * r);
@@ -549,6 +620,31 @@ mod tests {
             }
             let len_m = plan.cost * 0.2;
             assert_eq!(aco.best_length_per_iteration_m().last(), Some(&len_m));
+            // No detour left: no cell is a legal move away from a later, non-adjacent one.
+            let legal = |a: Cell, b: Cell| {
+                let (dx, dy) = (b.x as i64 - a.x as i64, b.y as i64 - a.y as i64);
+                dx.abs() <= 1
+                    && dy.abs() <= 1
+                    && (dx == 0
+                        || dy == 0
+                        || (grid.is_free_signed(a.x as i64 + dx, a.y as i64)
+                            && grid.is_free_signed(a.x as i64, a.y as i64 + dy)))
+            };
+            for i in 0..plan.cells.len() {
+                for j in i + 2..plan.cells.len() {
+                    assert!(!legal(plan.cells[i], plan.cells[j]), "detour {i}..{j}");
+                }
+            }
+            // With detours kept, the path is still valid (and never shorter).
+            let keep = AntColonyParams {
+                remove_detours: false,
+                ..params
+            };
+            let raw = AntColony::new(&grid, keep, 0.05)
+                .unwrap()
+                .plan(s, g)
+                .unwrap();
+            assert_connected(&raw, &grid, s, g);
         }
     }
 
@@ -658,6 +754,13 @@ mod tests {
                 "evaporation",
             ),
             (AntColonyParams { deposit: 0.0, ..d }, "deposit"),
+            (
+                AntColonyParams {
+                    elitist_weight: -1.0,
+                    ..d
+                },
+                "elitist_weight",
+            ),
             (
                 AntColonyParams {
                     initial_pheromone: f64::INFINITY,
