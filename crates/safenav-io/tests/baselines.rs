@@ -2,10 +2,12 @@
 //! AC-APF runs (Tables 3-4).
 
 use safenav::{
-    AntColony, AntColonyParams, GlobalPlanner, NavAlgorithm, PathMetrics, Profile, Rrt, RrtParams,
-    SimOutcome,
+    AcApfNavigator, AcApfParams, AntColony, AntColonyParams, GlobalPlanner, NavAlgorithm,
+    PathMetrics, Profile, Rrt, RrtParams, SimOutcome, simulate,
 };
-use safenav_io::{RunOptions, builtin_scenario_names, load_builtin_scenario, run_scenario};
+use safenav_io::{
+    RunOptions, builtin_scenario_names, load_builtin_scenario, prepare_run, run_scenario,
+};
 
 fn ac_apf(seed: u64, static_only: bool) -> RunOptions {
     RunOptions {
@@ -162,10 +164,14 @@ fn survey_ac_apf() {
         ] {
             let o = match run_scenario(&s, &ac_apf(seed, st)) {
                 Ok(out) => format!(
-                    "{}@{:.1}s/{:.2}m",
+                    "{}@{:.1}s/{:.2}m{}",
                     out.result.outcome.name(),
                     out.result.travel_time_s,
-                    out.result.path_length_m
+                    out.result.path_length_m,
+                    match out.result.outcome {
+                        SimOutcome::Collision { with, .. } => format!("({with:?})"),
+                        _ => String::new(),
+                    }
                 ),
                 Err(e) => format!("error: {e}"),
             };
@@ -173,4 +179,59 @@ fn survey_ac_apf() {
         }
         println!("{line}");
     }
+}
+
+fn env(k: &str, d: f64) -> f64 {
+    std::env::var(k)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(d)
+}
+
+#[test]
+#[ignore = "experiment: APF gains from the environment, run with --release --ignored --nocapture"]
+fn experiment_ac_apf_gains() {
+    let mut counts = std::collections::BTreeMap::new();
+    for name in builtin_scenario_names() {
+        let s = load_builtin_scenario(name).unwrap();
+        let mut line = format!("{name}:");
+        for (seed, st) in [
+            (1, true),
+            (1, false),
+            (2, false),
+            (3, false),
+            (4, false),
+            (5, false),
+        ] {
+            let options = ac_apf(seed, st);
+            let prepared = prepare_run(&s, &options).unwrap();
+            let mut p = AcApfParams::for_run(&prepared.params, seed);
+            let a = &mut p.apf;
+            a.attractive_gain = env("KATT", a.attractive_gain);
+            a.attractive_saturation_m = env("SAT", a.attractive_saturation_m);
+            a.repulsive_gain = env("KREP", a.repulsive_gain);
+            a.influence_distance_m = env("D0", a.influence_distance_m);
+            a.heading_gain = env("KW", a.heading_gain);
+            a.brake_to_clearance = env("BRAKE", 1.0) > 0.0;
+            let o = match AcApfNavigator::new(&s.map.grid, s.start, s.goal, prepared.params, p) {
+                Ok(mut nav) => {
+                    let r = simulate(
+                        &prepared.world,
+                        &s.map.grid,
+                        s.start,
+                        s.goal,
+                        &prepared.config,
+                        &mut nav,
+                    )
+                    .unwrap();
+                    *counts.entry(r.outcome.name()).or_insert(0) += 1;
+                    format!("{}@{:.1}s", r.outcome.name(), r.travel_time_s)
+                }
+                Err(e) => format!("error: {e}"),
+            };
+            line += &format!(" {o}");
+        }
+        println!("{line}");
+    }
+    println!("{counts:?}");
 }

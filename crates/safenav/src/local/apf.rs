@@ -19,7 +19,9 @@
 //! `ω = k_ω e` and `v = min(|F|, v_max) · max(cos e, 0)`; `v` is further capped so the circle
 //! the robot drives at `ω_max` can still pass through the local goal
 //! (`v <= ω_max · |g - p| / (2 |sin e|)`, no orbiting), and, when the caller gives the final
-//! goal distance `D`, so the robot can stop there (`v <= sqrt(2 v̇_b D)`). Both are then clipped
+//! goal distance `D`, so the robot can stop there (`v <= sqrt(2 v̇_b D)`), and (option
+//! [`ApfParams::brake_to_clearance`], on by default) so it can stop within its clearance. The
+//! command is then clipped
 //! to the robot's reachable window `V_m ∩ V_d` over one control period (eqs 9-10). A zero force
 //! away from the goal (a local minimum: the APF's known weakness) stops the robot and turns it
 //! toward the goal, reported as a fallback. Every output is finite.
@@ -44,33 +46,42 @@ const GRADIENT_STEP_M: f64 = 0.01;
 /// Parameters of [`Apf`]. The paper gives none; the defaults are ours (docs/paper-notes.md).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ApfParams {
-    /// Attraction gain `k_att` (1/s, finite, > 0). Default 1.0.
+    /// Attraction gain `k_att` (1/s, finite, > 0). Default 5.0.
     pub attractive_gain: f64,
-    /// Distance beyond which the attraction stops growing (m, finite, > 0). Default 1.0, so the
-    /// attraction is at most 1 m/s.
+    /// Distance beyond which the attraction stops growing (m, finite, > 0). Default 0.2 (the
+    /// waypoint radius), so the attraction toward a local goal is a constant 1 m/s until the
+    /// goal is passed: the local goals are key turning nodes, next to obstacles, where a
+    /// distance-proportional pull would lose against the repulsion.
     pub attractive_saturation_m: f64,
-    /// Repulsion gain `k_rep` (m³/s, finite, >= 0; 0 turns repulsion off). Default 0.002: with
-    /// `d0` = 0.4 m, 1.5 m/s at 0.1 m from the disc's surface and 0.125 m/s at 0.2 m.
+    /// Repulsion gain `k_rep` (m³/s, finite, >= 0; 0 turns repulsion off). Default 0.0005:
+    /// with `d0` = 0.3 m, 3.3 m/s at 0.05 m from the disc's surface, 0.33 m/s at 0.1 m and
+    /// 0.03 m/s at 0.2 m.
     pub repulsive_gain: f64,
-    /// Influence distance `d0` from the robot disc's surface (m, finite, > 0). Default 0.4 (two
-    /// cells of the paper's maps).
+    /// Influence distance `d0` from the robot disc's surface (m, finite, > 0). Default 0.3
+    /// (one and a half cells of the paper's maps).
     pub influence_distance_m: f64,
     /// Heading gain `k_ω` (1/s, finite, > 0): `ω = k_ω e` before the limits. Default 2.0.
     pub heading_gain: f64,
     /// Control period (s, finite, > 0): the window of reachable velocities (eq 10). Default 0.1
     /// (the paper's simulation).
     pub control_period_s: f64,
+    /// Cap the speed so the robot can brake to a stop within its current clearance after
+    /// holding the command for one period, `v T + v² / (2 v̇_b) <= c - r` with `c` the exact
+    /// clearance to every known obstacle and `r` the radius (not in Khatib's APF: without it the paper's 0.2 m/s² robot cannot stop in
+    /// the 0.6 m passages it is sent through). Default true.
+    pub brake_to_clearance: bool,
 }
 
 impl Default for ApfParams {
     fn default() -> Self {
         Self {
-            attractive_gain: 1.0,
-            attractive_saturation_m: 1.0,
-            repulsive_gain: 0.002,
-            influence_distance_m: 0.4,
+            attractive_gain: 5.0,
+            attractive_saturation_m: 0.2,
+            repulsive_gain: 0.0005,
+            influence_distance_m: 0.3,
             heading_gain: 2.0,
             control_period_s: 0.1,
+            brake_to_clearance: true,
         }
     }
 }
@@ -275,6 +286,14 @@ impl LocalPlanner for Apf {
         if let Some(d) = request.final_goal_distance_m {
             v_des = v_des.min((2.0 * limits.linear_decel_m_s2 * d).sqrt());
         }
+        if self.params.brake_to_clearance {
+            // The largest v that can still stop within the free distance when the command is
+            // held for one period first: v T + v² / (2 v̇_b) <= free.
+            let free = (request.view.clearance_m(p, 0.0) - limits.radius_m).max(0.0);
+            let at = limits.linear_decel_m_s2 * self.params.control_period_s;
+            let a = limits.linear_decel_m_s2;
+            v_des = v_des.min((at * at + 2.0 * a * free).sqrt() - at);
+        }
         let w_des = w_des.clamp(
             -limits.max_angular_speed_rad_s,
             limits.max_angular_speed_rad_s,
@@ -378,7 +397,7 @@ mod tests {
         let f = apf().forces(p, Point2::new(3.5, 2.0), &view);
         assert!(f.attractive.x > 0.0 && f.attractive.y == 0.0);
         assert_eq!(f.repulsive, Point2::new(0.0, 0.0));
-        // Saturated at k_att · 1 m.
+        // Saturated at k_att · 0.2 m.
         assert!((f.attractive.x - 1.0).abs() < 1e-12);
         // Goal to the left of the heading: turn left; goal ahead: speed up.
         let state = RobotState::new(Pose2::new(2.0, 2.0, 0.0), 0.2, 0.0);
