@@ -348,3 +348,103 @@ fn simulate_reports_honest_outcomes_deterministically() {
     }
     fails_with(&["simulate", "--scenario", "builtin:nope"], &["nope"]);
 }
+
+#[test]
+fn plan_with_the_baseline_planners() {
+    for planner in ["rrt", "ant-colony"] {
+        let args = [
+            "plan",
+            "--map",
+            "builtin:paper-30a",
+            "--planner",
+            planner,
+            "--seed",
+            "3",
+            "--json",
+        ];
+        let a = ok_json(&args);
+        assert_eq!(a["planner"], planner);
+        assert_eq!(a["found"], true);
+        assert!(a["path_length_m"].as_f64().unwrap() > 0.0);
+        assert!(a["waypoints"].as_array().unwrap().len() >= 2);
+        // Deterministic per seed (times aside).
+        let b = ok_json(&args);
+        assert_eq!(a["waypoints"], b["waypoints"]);
+        assert_eq!(a["cells"], b["cells"]);
+    }
+    // The ant colony returns its grid path and its length too.
+    let r = ok_json(&[
+        "plan",
+        "--map",
+        "builtin:paper-20",
+        "--planner",
+        "ant-colony",
+        "--json",
+    ]);
+    assert!(!r["cells"].as_array().unwrap().is_empty());
+    assert!(r["grid_path_length_m"].as_f64().unwrap() >= r["path_length_m"].as_f64().unwrap());
+    // A one-iteration RRT is reported as out of budget, not hidden.
+    let r = ok_json(&[
+        "plan",
+        "--map",
+        "builtin:paper-30b",
+        "--planner",
+        "rrt",
+        "--max-iterations",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(r["found"], false);
+    assert_eq!(r["status"], "budget_exhausted");
+    fails_with(
+        &[
+            "plan",
+            "--map",
+            "builtin:paper-20",
+            "--planner",
+            "ant-colony",
+            "--ants",
+            "0",
+        ],
+        &["ants"],
+    );
+    fails_with(
+        &[
+            "plan",
+            "--map",
+            "builtin:paper-20",
+            "--planner",
+            "rrt",
+            "--goal-bias",
+            "2",
+        ],
+        &["goal_bias"],
+    );
+}
+
+#[test]
+fn simulate_ac_apf_is_deterministic_per_seed() {
+    let args = [
+        "simulate",
+        "--scenario",
+        "builtin:paper-20",
+        "--algorithm",
+        "ac-apf",
+        "--seed",
+        "2",
+        "--json",
+    ];
+    let a = ok_json(&args);
+    let b = ok_json(&args);
+    assert_eq!(a["algorithm"], "ac-apf");
+    for key in [
+        "outcome",
+        "outcome_time_s",
+        "path_length_m",
+        "dno_m",
+        "control_cycles",
+    ] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    assert_eq!(a["invariant_violations"], 0);
+}
