@@ -43,7 +43,7 @@ pub enum NavAlgorithm {
     Dwa,
     /// Improved (adaptive-weight) DWA straight at the goal.
     ImprovedDwa,
-    /// Ant colony global path + artificial potential field (ref [20]); run by
+    /// Ant colony global path + artificial potential field (ref \[20\]); run by
     /// [`crate::AcApfNavigator`], not by [`Navigator`].
     AcApf,
 }

@@ -4,6 +4,11 @@
 //! Zhai, Tian & Li (2023), "A Real-time Path Planning Algorithm for Mobile Robots Based on Safety
 //! Distance Matrix and Adaptive Weight Adjustment Strategy", with its baselines.
 //!
+//! Besides the paper's improved A*, improved DWA and their fusion ([`Navigator`]), the crate
+//! has the paper's baselines: traditional A* and A*-DWA (through the same types), [`Rrt`] and
+//! [`AntColony`] (Table 2), the potential field [`Apf`] and AC-APF ([`AcApfNavigator`],
+//! Tables 3-4).
+//!
 //! This crate holds the algorithms only: no file I/O, no printing. Formats and pictures live in
 //! `safenav-io`, the command line in `safenav-cli`.
 //!

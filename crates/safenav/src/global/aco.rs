@@ -20,7 +20,8 @@
 //! The returned [`Plan`] carries the grid path in `cells` and, as `waypoints`, its key turning
 //! nodes under the paper's plain rule (section 2.2), the local goals of AC-APF. A goal that the
 //! start cannot reach is detected first by a flood fill (O(cells)) and reported as
-//! [`SearchStatus::NoPath`] without sending ants.
+//! [`SearchStatus::NoPath`] without sending ants. `Plan::expansions` counts ant steps (moves and
+//! backtracks, all ants), `Plan::cost` is the best length in cells.
 //!
 //! Complexity: each ant enters every cell at most once and leaves it at most once, so a round
 //! costs O(ants x cells) in the worst case (O(ants x path length) on open maps), plus O(cells)

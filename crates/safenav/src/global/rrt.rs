@@ -13,6 +13,11 @@
 //! ([`ClearanceMap::segment_clearance_m`]) is at least the robot radius, and positive (so a
 //! point robot may not touch an obstacle either).
 //!
+//! The [`Plan`]'s `waypoints` are the tree path from the start cell's centre to the goal cell's
+//! centre (world metres); `cells` and `waypoint_cells` stay empty (the tree does not live on
+//! cells); `expansions` counts the samples drawn and `cost` is the path length in cells. RRT
+//! cannot prove that no path exists, so a failure is always [`SearchStatus::BudgetExhausted`].
+//!
 //! Complexity: K iterations with a linear nearest-neighbour scan over the N <= K nodes and one
 //! exact segment query each, O(K (N + step / resolution)) time, O(N) memory. The 30 x 30 maps
 //! need a few hundred nodes.
