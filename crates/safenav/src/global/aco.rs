@@ -331,7 +331,8 @@ impl AntColony {
         self.moves.iter().map(|&k| MOVE_COST[k as usize]).sum()
     }
 
-    /// One ant's walk; on success its path is in `stack` / `moves` and its length is returned.
+    /// One ant's walk; on success its path is in `stack` / `moves` and its length (cells) is
+    /// returned.
     fn walk(
         &mut self,
         start: usize,
@@ -346,23 +347,23 @@ impl AntColony {
         self.moves.clear();
         self.stack.push(start as u32);
         self.visited[start] = generation;
-        let mut length = 0.0;
-        let mut weights = [0.0f64; 8];
+        // The candidates of one step: their moves and the running sum of their weights.
+        let mut cand = [0u8; 8];
+        let mut cumulative = [0.0f64; 8];
         while let Some(&top) = self.stack.last() {
             let i = top as usize;
             if i == goal {
-                return Some(length);
+                // Summed once here rather than carried through backtracking (no drift).
+                return Some(self.moves.iter().map(|&k| MOVE_COST[k as usize]).sum());
             }
             *steps += 1;
-            let m = self.graph.moves[i];
-            let mut total = 0.0;
+            let mut bits = self.graph.moves[i];
             let mut count = 0;
+            let mut total = 0.0;
             let mut to_goal = None;
-            for k in 0..8 {
-                weights[k] = 0.0;
-                if m & (1 << k) == 0 {
-                    continue;
-                }
+            while bits != 0 {
+                let k = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
                 let j = (i as isize + offsets[k]) as usize;
                 if self.visited[j] == generation {
                     continue;
@@ -374,41 +375,30 @@ impl AntColony {
                 let tau = self.pheromone[i * 8 + k];
                 let t = if alpha == 1.0 { tau } else { tau.powf(alpha) };
                 let w = t * self.eta_beta[j];
-                weights[k] = if w.is_finite() { w } else { 0.0 };
-                total += weights[k];
-                count += 1;
-                // Mark candidates with a tiny positive weight so an all-underflow case can fall
-                // back to a uniform choice below.
-                if weights[k] == 0.0 {
-                    weights[k] = -1.0;
+                if w.is_finite() {
+                    total += w;
                 }
+                cand[count] = k as u8;
+                cumulative[count] = total;
+                count += 1;
             }
             let chosen = if let Some(k) = to_goal {
                 Some(k)
             } else if count == 0 {
                 None
             } else if total > 0.0 && total.is_finite() {
-                let mut r = unit_f64(rng) * total;
-                let mut pick = None;
-                for (k, &w) in weights.iter().enumerate() {
-                    if w > 0.0 {
-                        pick = Some(k);
-                        if r < w {
-                            break;
-                        }
-                        r -= w;
-                    }
-                }
-                pick
-            } else {
-                // Every weight underflowed: uniform among the candidates.
-                let target = ((unit_f64(rng) * count as f64) as usize).min(count - 1);
-                weights
+                let r = unit_f64(rng) * total;
+                // The first candidate whose running sum exceeds r (the last one if rounding
+                // leaves r at the total).
+                let at = cumulative[..count]
                     .iter()
-                    .enumerate()
-                    .filter(|(_, w)| **w != 0.0)
-                    .nth(target)
-                    .map(|(k, _)| k)
+                    .position(|&c| r < c)
+                    .unwrap_or(count - 1);
+                Some(cand[at] as usize)
+            } else {
+                // Every weight underflowed to 0: uniform among the candidates.
+                let at = ((unit_f64(rng) * count as f64) as usize).min(count - 1);
+                Some(cand[at] as usize)
             };
             match chosen {
                 Some(k) => {
@@ -416,14 +406,11 @@ impl AntColony {
                     self.visited[j] = generation;
                     self.stack.push(j as u32);
                     self.moves.push(k as u8);
-                    length += MOVE_COST[k];
                 }
                 None => {
                     // Dead end: step back; the cell stays tabu.
                     self.stack.pop();
-                    if let Some(k) = self.moves.pop() {
-                        length -= MOVE_COST[k as usize];
-                    }
+                    self.moves.pop();
                 }
             }
         }
