@@ -238,3 +238,105 @@ impl Controller for AcApfNavigator {
         command
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fusion::{NavAlgorithm, Navigator};
+    use crate::grid::Cell;
+    use crate::local::LocalError;
+    use crate::sim::{SimConfig, SimOutcome, World, simulate};
+
+    fn params() -> NavigatorParams {
+        NavigatorParams::paper_simulation(NavAlgorithm::AcApf, Profile::Safenav)
+    }
+
+    /// 20 x 20 cells of 0.2 m with a wall across the middle and a 4-cell opening on the right.
+    fn map() -> OccupancyGrid {
+        let mut g = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+        for x in 0..14 {
+            g.set(Cell::new(x, 10), CellState::Occupied).unwrap();
+        }
+        g
+    }
+
+    #[test]
+    fn reaches_the_goal_through_an_opening() {
+        let grid = map();
+        let start = Pose2::new(0.5, 0.5, 0.0);
+        let goal = Point2::new(0.7, 3.5);
+        let run = |seed| {
+            let mut nav = AcApfNavigator::new(
+                &grid,
+                start,
+                goal,
+                params(),
+                AcApfParams::for_run(&params(), seed),
+            )
+            .unwrap();
+            assert_eq!(nav.waypoints().first(), Some(&start.position()));
+            assert_eq!(nav.waypoints().last(), Some(&goal));
+            let world = World::new(grid.clone(), vec![]).unwrap();
+            let config = SimConfig {
+                robot_radius_m: 0.05,
+                ..SimConfig::default()
+            };
+            let r = simulate(&world, &grid, start, goal, &config, &mut nav).unwrap();
+            (r.outcome, nav.waypoints().to_vec())
+        };
+        let (outcome, waypoints) = run(1);
+        assert!(matches!(outcome, SimOutcome::Reached { .. }), "{outcome:?}");
+        assert_eq!(run(1), (outcome, waypoints));
+    }
+
+    #[test]
+    fn refusals_are_errors_not_panics() {
+        let grid = map();
+        let start = Pose2::new(0.5, 0.5, 0.0);
+        // The fused navigator does not run AC-APF.
+        assert!(matches!(
+            Navigator::new(&grid, start, Point2::new(0.7, 3.5), params()),
+            Err(NavError::InvalidParameter {
+                name: "algorithm",
+                ..
+            })
+        ));
+        let ac = AcApfParams::default();
+        assert!(matches!(
+            AcApfNavigator::new(&grid, start, Point2::new(9.0, 1.0), params(), ac),
+            Err(NavError::InvalidParameter { name: "goal", .. })
+        ));
+        assert!(matches!(
+            AcApfNavigator::new(&grid, start, Point2::new(1.1, 2.1), params(), ac),
+            Err(NavError::Plan(
+                crate::global::plan::PlanError::GoalBlocked { .. }
+            ))
+        ));
+        // A goal walled off completely: no global path, reported.
+        let mut closed = grid.clone();
+        for x in 14..20 {
+            closed.set(Cell::new(x, 10), CellState::Occupied).unwrap();
+        }
+        assert!(matches!(
+            AcApfNavigator::new(&closed, start, Point2::new(0.7, 3.5), params(), ac),
+            Err(NavError::NoGlobalPath { status: "no path" })
+        ));
+        let mut bad = ac;
+        bad.ant_colony.ants = 0;
+        assert!(matches!(
+            AcApfNavigator::new(&grid, start, Point2::new(0.7, 3.5), params(), bad),
+            Err(NavError::Plan(
+                crate::global::plan::PlanError::InvalidParameter { name: "ants", .. }
+            ))
+        ));
+        let mut bad = ac;
+        bad.apf.heading_gain = f64::NAN;
+        assert!(matches!(
+            AcApfNavigator::new(&grid, start, Point2::new(0.7, 3.5), params(), bad),
+            Err(NavError::Local(LocalError::InvalidParameter {
+                name: "heading_gain",
+                ..
+            }))
+        ));
+    }
+}
