@@ -4,6 +4,11 @@
 //! Zhai, Tian & Li (2023), "A Real-time Path Planning Algorithm for Mobile Robots Based on Safety
 //! Distance Matrix and Adaptive Weight Adjustment Strategy", with its baselines.
 //!
+//! Besides the paper's improved A*, improved DWA and their fusion ([`Navigator`]), the crate
+//! has the paper's baselines: traditional A* and A*-DWA (through the same types), [`Rrt`] and
+//! [`AntColony`] (Table 2), the potential field [`Apf`] and AC-APF ([`AcApfNavigator`],
+//! Tables 3-4).
+//!
 //! This crate holds the algorithms only: no file I/O, no printing. Formats and pictures live in
 //! `safenav-io`, the command line in `safenav-cli`.
 //!
@@ -26,6 +31,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod ac_apf;
 mod clearance;
 mod fusion;
 mod geometry;
@@ -34,22 +40,27 @@ mod grid;
 mod local;
 mod metrics;
 mod profile;
+mod rng;
 mod shape;
 mod sim;
 
+pub use ac_apf::{AcApfNavigator, AcApfParams};
 pub use clearance::ClearanceMap;
 pub use fusion::{NavAlgorithm, NavError, Navigator, NavigatorParams};
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
+pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
+pub use global::rrt::{Rrt, RrtParams};
 pub use global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
 };
 pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
+pub use local::apf::{APF_MIN_DISTANCE_M, Apf, ApfForces, ApfParams};
 pub use local::dwa::{
     Admissibility, Dwa, DwaDecision, DwaOutcome, DwaParams, MAX_SAMPLES, MAX_STEPS, ObstacleTerm,
     SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights, normalise_method_i,
