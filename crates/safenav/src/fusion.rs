@@ -4,7 +4,7 @@
 //!   improved DWA (adaptive weights) with the global path term `η G'`,
 //!   `G'(p) = F(p) = |p - P_prev| + |p - P_next| + a S(p)` (cells), P_prev / P_next the key nodes
 //!   around the current local goal.
-//! - `astar-dwa` (ref [15]): the same machinery with traditional A*, plain key node extraction,
+//! - `astar-dwa` (ref \[15\]): the same machinery with traditional A*, plain key node extraction,
 //!   fixed weights and `F` without `a S`; an ablation of the fusion.
 //! - `dwa` / `improved-dwa`: no global planner, straight at the goal (the paper's Fig. 8).
 //!
@@ -39,7 +39,7 @@ use crate::sim::{ControlCommand, Controller, Sensed, StepInfo};
 pub enum NavAlgorithm {
     /// Improved A* + improved DWA with the global path term (the paper's method).
     Fusion,
-    /// Traditional A* + traditional DWA with the global term (ref [15]).
+    /// Traditional A* + traditional DWA with the global term (ref \[15\]).
     AstarDwa,
     /// Traditional DWA straight at the goal.
     Dwa,
