@@ -1,5 +1,6 @@
 //! The `safenav` command-line tool.
 
+mod cmd_bench;
 mod cmd_demo;
 mod cmd_movingai;
 mod cmd_plan;
@@ -35,6 +36,9 @@ enum Command {
     Simulate(cmd_simulate::SimulateArgs),
     /// List the built-in scenarios.
     Scenarios,
+    /// Benchmark suites: the paper's experiments, or every planner on real maps.
+    #[command(subcommand)]
+    Bench(cmd_bench::BenchCommand),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +49,7 @@ fn main() -> ExitCode {
         Command::Demo(args) => cmd_demo::run(&args),
         Command::Simulate(args) => cmd_simulate::run(&args),
         Command::Scenarios => cmd_scenarios::run(),
+        Command::Bench(command) => cmd_bench::run(&command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
