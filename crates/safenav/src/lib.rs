@@ -34,22 +34,26 @@ mod grid;
 mod local;
 mod metrics;
 mod profile;
+mod rng;
 mod shape;
 mod sim;
 
 pub use clearance::ClearanceMap;
 pub use fusion::{NavAlgorithm, NavError, Navigator, NavigatorParams};
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
+pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
+pub use global::rrt::{Rrt, RrtParams};
 pub use global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
 };
 pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
 pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
+pub use local::apf::{APF_MIN_DISTANCE_M, Apf, ApfForces, ApfParams};
 pub use local::dwa::{
     Admissibility, Dwa, DwaDecision, DwaOutcome, DwaParams, MAX_SAMPLES, MAX_STEPS, ObstacleTerm,
     SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights, normalise_method_i,
