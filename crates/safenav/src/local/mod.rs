@@ -12,6 +12,7 @@ pub(crate) mod adaptive;
 pub(crate) mod apf;
 pub(crate) mod dwa;
 pub(crate) mod obstacles;
+pub(crate) mod patrol;
 pub(crate) mod robot;
 
 use dwa::Weights;
