@@ -101,7 +101,7 @@ fn paper_experiments() -> Vec<(&'static str, usize, Vec<&'static str>)> {
                 "improved-astar",
             ],
         ),
-        ("e2-table2", 4, vec!["improved-astar"]),
+        ("e2-table2", 12, vec!["rrt", "ant-colony", "improved-astar"]),
         ("e3-fig8", 4, vec!["dwa", "improved-dwa"]),
         ("e4-tables3-4", 12, vec!["astar-dwa", "fusion"]),
     ]
@@ -189,7 +189,14 @@ fn bench_maps_writes_one_row_per_pair_and_is_identical_whatever_jobs() {
     run("2", &two);
     let table = rows(&one.join("maps.csv"));
     assert_eq!(table[0].join(","), COLUMNS);
-    let algorithms = ["traditional-astar", "improved-astar", "astar-dwa", "fusion"];
+    let algorithms = [
+        "traditional-astar",
+        "improved-astar",
+        "rrt",
+        "ant-colony",
+        "astar-dwa",
+        "fusion",
+    ];
     // 3 pairs x 2 profiles x every algorithm.
     assert_eq!(table.len() - 1, 3 * 2 * algorithms.len());
     for row in &table[1..] {
@@ -197,7 +204,7 @@ fn bench_maps_writes_one_row_per_pair_and_is_identical_whatever_jobs() {
         assert_eq!(row[1], "arena.map");
         assert!(algorithms.contains(&row[3].as_str()), "{}", row[3]);
         // Every pair is connected, so every global planner finds a path.
-        if row[3].ends_with("astar") {
+        if row[3].ends_with("astar") || row[3] == "ant-colony" {
             assert_eq!(row[6], "found", "{row:?}");
         }
     }

@@ -3,8 +3,8 @@
 
 use anyhow::Result;
 use safenav::{
-    ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm, OccupancyGrid,
-    Profile,
+    AntColony, AntColonyParams, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams,
+    NavAlgorithm, OccupancyGrid, Profile, Rrt, RrtParams,
 };
 
 /// One algorithm of a comparison table.
@@ -18,6 +18,10 @@ pub enum Algorithm {
     AstarSafetyMatrix,
     /// Improved A*: safety matrix + key turning nodes (Fig. 5d).
     ImprovedAstar,
+    /// RRT (ref [8], Table 2), default parameters, seeded per run.
+    Rrt,
+    /// Ant colony (Table 2), default parameters, seeded per run.
+    AntColony,
     /// Traditional DWA straight at the goal (Fig. 8a).
     Dwa,
     /// Adaptive-weight DWA straight at the goal (Fig. 8b).
@@ -45,6 +49,8 @@ impl Algorithm {
             Algorithm::AstarKeyNodes => "astar-key-nodes",
             Algorithm::AstarSafetyMatrix => "astar-safety-matrix",
             Algorithm::ImprovedAstar => "improved-astar",
+            Algorithm::Rrt => "rrt",
+            Algorithm::AntColony => "ant-colony",
             Algorithm::Dwa => "dwa",
             Algorithm::ImprovedDwa => "improved-dwa",
             Algorithm::AstarDwa => "astar-dwa",
@@ -59,6 +65,8 @@ impl Algorithm {
             Algorithm::AstarKeyNodes => "A* + key nodes only",
             Algorithm::AstarSafetyMatrix => "A* + safety matrix only",
             Algorithm::ImprovedAstar => "improved A*",
+            Algorithm::Rrt => "RRT",
+            Algorithm::AntColony => "ant colony",
             Algorithm::Dwa => "DWA",
             Algorithm::ImprovedDwa => "improved DWA",
             Algorithm::AstarDwa => "A*-DWA",
@@ -71,7 +79,9 @@ impl Algorithm {
             Algorithm::TraditionalAstar
             | Algorithm::AstarKeyNodes
             | Algorithm::AstarSafetyMatrix
-            | Algorithm::ImprovedAstar => Kind::Global,
+            | Algorithm::ImprovedAstar
+            | Algorithm::Rrt
+            | Algorithm::AntColony => Kind::Global,
             Algorithm::Dwa => Kind::Navigator(NavAlgorithm::Dwa),
             Algorithm::ImprovedDwa => Kind::Navigator(NavAlgorithm::ImprovedDwa),
             Algorithm::AstarDwa => Kind::Navigator(NavAlgorithm::AstarDwa),
@@ -82,12 +92,15 @@ impl Algorithm {
     /// Whether the algorithm itself draws random numbers (so it is run `--runs` times even on a
     /// world without random obstacles).
     pub fn is_stochastic(self) -> bool {
-        false
+        matches!(self, Algorithm::Rrt | Algorithm::AntColony)
     }
 
     /// Whether its path is reduced to key turning nodes (so the figure marks them).
     pub fn has_key_nodes(self) -> bool {
-        matches!(self, Algorithm::AstarKeyNodes | Algorithm::ImprovedAstar)
+        matches!(
+            self,
+            Algorithm::AstarKeyNodes | Algorithm::ImprovedAstar | Algorithm::AntColony
+        )
     }
 
     /// The grid planner parameters of an A* variant in `profile`; `None` for other algorithms.
@@ -112,7 +125,9 @@ impl Algorithm {
     }
 
     /// Builds the global planner of this algorithm for `grid` (whose clearance is `clearance`).
-    /// `seed` drives the stochastic planners.
+    /// `seed` drives the stochastic planners. RRT and ant colony have no profile-specific
+    /// options: both profiles run the same planner with the same seeds, so their rows are equal
+    /// (kept in both so that each profile's table is complete).
     pub fn global_planner(
         self,
         grid: &OccupancyGrid,
@@ -120,8 +135,28 @@ impl Algorithm {
         profile: Profile,
         safety_distance_m: f64,
         robot_radius_m: f64,
-        _seed: u64,
+        seed: u64,
     ) -> Result<Box<dyn GlobalPlanner>> {
+        match self {
+            Algorithm::Rrt => {
+                let params = RrtParams {
+                    seed,
+                    ..RrtParams::default()
+                };
+                let rrt = Rrt::with_clearance(grid, clearance.clone(), params, robot_radius_m)?;
+                return Ok(Box::new(rrt));
+            }
+            Algorithm::AntColony => {
+                let params = AntColonyParams {
+                    seed,
+                    ..AntColonyParams::default()
+                };
+                let aco =
+                    AntColony::with_clearance(grid, clearance.clone(), params, robot_radius_m)?;
+                return Ok(Box::new(aco));
+            }
+            _ => {}
+        }
         let Some(mut params) = self.grid_params(profile) else {
             anyhow::bail!("{} is not a global planner", self.label());
         };

@@ -70,7 +70,14 @@ pub struct MapsArgs {
 /// The algorithms of `bench maps`, in table order.
 fn algorithms() -> Vec<Algorithm> {
     use Algorithm::*;
-    vec![TraditionalAstar, ImprovedAstar, AstarDwa, Fusion]
+    vec![
+        TraditionalAstar,
+        ImprovedAstar,
+        Rrt,
+        AntColony,
+        AstarDwa,
+        Fusion,
+    ]
 }
 
 /// The paper's general claims, carried over to real maps.
