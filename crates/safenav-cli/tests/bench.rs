@@ -103,7 +103,7 @@ fn paper_experiments() -> Vec<(&'static str, usize, Vec<&'static str>)> {
         ),
         ("e2-table2", 12, vec!["rrt", "ant-colony", "improved-astar"]),
         ("e3-fig8", 4, vec!["dwa", "improved-dwa"]),
-        ("e4-tables3-4", 12, vec!["astar-dwa", "fusion"]),
+        ("e4-tables3-4", 18, vec!["astar-dwa", "ac-apf", "fusion"]),
     ]
 }
 
@@ -195,6 +195,7 @@ fn bench_maps_writes_one_row_per_pair_and_is_identical_whatever_jobs() {
         "rrt",
         "ant-colony",
         "astar-dwa",
+        "ac-apf",
         "fusion",
     ];
     // 3 pairs x 2 profiles x every algorithm.

@@ -28,6 +28,9 @@ pub enum Algorithm {
     ImprovedDwa,
     /// Traditional A* + traditional DWA (ref [15]).
     AstarDwa,
+    /// Ant colony global path + artificial potential field local planner (the paper's AC-APF
+    /// baseline), its colony seeded per run.
+    AcApf,
     /// The paper's fusion: improved A* + improved DWA with the global path term.
     Fusion,
 }
@@ -54,6 +57,7 @@ impl Algorithm {
             Algorithm::Dwa => "dwa",
             Algorithm::ImprovedDwa => "improved-dwa",
             Algorithm::AstarDwa => "astar-dwa",
+            Algorithm::AcApf => "ac-apf",
             Algorithm::Fusion => "fusion",
         }
     }
@@ -70,6 +74,7 @@ impl Algorithm {
             Algorithm::Dwa => "DWA",
             Algorithm::ImprovedDwa => "improved DWA",
             Algorithm::AstarDwa => "A*-DWA",
+            Algorithm::AcApf => "AC-APF",
             Algorithm::Fusion => "fusion (this paper)",
         }
     }
@@ -85,6 +90,7 @@ impl Algorithm {
             Algorithm::Dwa => Kind::Navigator(NavAlgorithm::Dwa),
             Algorithm::ImprovedDwa => Kind::Navigator(NavAlgorithm::ImprovedDwa),
             Algorithm::AstarDwa => Kind::Navigator(NavAlgorithm::AstarDwa),
+            Algorithm::AcApf => Kind::Navigator(NavAlgorithm::AcApf),
             Algorithm::Fusion => Kind::Navigator(NavAlgorithm::Fusion),
         }
     }
@@ -92,7 +98,10 @@ impl Algorithm {
     /// Whether the algorithm itself draws random numbers (so it is run `--runs` times even on a
     /// world without random obstacles).
     pub fn is_stochastic(self) -> bool {
-        matches!(self, Algorithm::Rrt | Algorithm::AntColony)
+        matches!(
+            self,
+            Algorithm::Rrt | Algorithm::AntColony | Algorithm::AcApf
+        )
     }
 
     /// Whether its path is reduced to key turning nodes (so the figure marks them).

@@ -128,9 +128,15 @@ pub fn evaluate(claim: &Claim, rows: &[Row]) -> Vec<Finding> {
                 };
                 match (ra.mean(*metric), rb.mean(*metric)) {
                     (Some(va), Some(vb)) => {
+                        let tol = metric.tolerance();
                         let holds = match relation {
-                            Relation::Lower => va < vb,
-                            Relation::Higher => va > vb,
+                            Relation::Lower => va < vb - tol,
+                            Relation::Higher => va > vb + tol,
+                        };
+                        let equal = if (va - vb).abs() <= tol && tol > 0.0 {
+                            format!(", equal within {tol}{}", metric.unit())
+                        } else {
+                            String::new()
                         };
                         let change = if vb.abs() > 1e-12 {
                             format!(" ({:+.1}%)", 100.0 * (va - vb) / vb)
@@ -149,7 +155,7 @@ pub fn evaluate(claim: &Claim, rows: &[Row]) -> Vec<Finding> {
                                 Verdict::NotReproduced
                             },
                             format!(
-                                "{} {} vs {} {}{change}{clock}",
+                                "{} {} vs {} {}{change}{equal}{clock}",
                                 a.label(),
                                 value(va, *metric),
                                 b.label(),

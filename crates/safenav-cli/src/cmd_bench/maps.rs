@@ -76,6 +76,7 @@ fn algorithms() -> Vec<Algorithm> {
         Rrt,
         AntColony,
         AstarDwa,
+        AcApf,
         Fusion,
     ]
 }
@@ -102,7 +103,7 @@ fn map_claims() -> Vec<Claim> {
         ),
         Claim::all_succeed(
             "Every fused algorithm reaches the goal (Tables 3-4).",
-            &[AstarDwa, Fusion],
+            &[AstarDwa, AcApf, Fusion],
         ),
         Claim::compare(
             "The fusion's path is farther from obstacles than A*-DWA's (Tables 3-4).",
@@ -110,6 +111,13 @@ fn map_claims() -> Vec<Claim> {
             Fusion,
             Higher,
             AstarDwa,
+        ),
+        Claim::compare(
+            "The fusion's path is farther from obstacles than AC-APF's (Tables 3-4).",
+            Dno,
+            Fusion,
+            Higher,
+            AcApf,
         ),
     ]
 }

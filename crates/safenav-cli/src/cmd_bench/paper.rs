@@ -246,12 +246,12 @@ fn experiments() -> Vec<Experiment> {
                 ("paper-30c", "fig11"),
                 ("paper-40", "fig12"),
             ],
-            algorithms: vec![AstarDwa, Fusion],
+            algorithms: vec![AstarDwa, AcApf, Fusion],
             moving_obstacles: true,
             claims: vec![
                 Claim::all_succeed(
                     "Every fused algorithm reaches the goal and avoids the moving obstacle.",
-                    &[AstarDwa, Fusion],
+                    &[AstarDwa, AcApf, Fusion],
                 ),
                 Claim::compare(
                     "The fusion's path is shorter than A*-DWA's (4.95 vs 5.26, 9.46 vs 10.35, 12.13 vs 15.37 m).",
@@ -273,6 +273,27 @@ fn experiments() -> Vec<Experiment> {
                     Fusion,
                     Lower,
                     AstarDwa,
+                ),
+                Claim::compare(
+                    "The fusion's path is shorter than AC-APF's (4.95 vs 6.53, 9.46 vs 9.97, 12.13 vs 14.69 m).",
+                    PathLength,
+                    Fusion,
+                    Lower,
+                    AcApf,
+                ),
+                Claim::compare(
+                    "The fusion's path is farther from obstacles than AC-APF's (DNO 0.07 vs 0.05, 0.08 vs 0.01, 0.09 vs 0 m).",
+                    Dno,
+                    Fusion,
+                    Higher,
+                    AcApf,
+                ),
+                Claim::compare(
+                    "The fusion plans faster than AC-APF (3.05 vs 3.49, 4.57 vs 5.26, 6.25 vs 6.81 s).",
+                    PlanningTime,
+                    Fusion,
+                    Lower,
+                    AcApf,
                 ),
             ],
         },

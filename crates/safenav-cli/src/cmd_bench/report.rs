@@ -21,12 +21,13 @@ pub struct Row {
     pub successes: usize,
     /// How the runs ended, e.g. `7 reached, 3 stuck`, in first-seen order.
     pub outcomes: String,
-    /// Path metrics: over the successful runs only.
+    /// Path metrics: over the successful runs only (like every metric of a row).
     pub length_m: Option<Summary>,
     pub dno_m: Option<Summary>,
     pub turns: Option<Summary>,
     pub travel_time_s: Option<Summary>,
-    /// Wall-clock planning time: over every run (a failed run also spent it).
+    /// Wall-clock planning time, also over the successful runs: a run that collides early
+    /// spends less, which says nothing about the planner's speed.
     pub planning_ms: Option<Summary>,
 }
 
@@ -52,6 +53,17 @@ impl Metric {
         match self {
             Metric::PathLength | Metric::Dno | Metric::PlanningTime => 3,
             Metric::Turns => 1,
+        }
+    }
+
+    /// Differences up to this much count as equal in claims: a millimetre for lengths (DNO
+    /// values of different paths often agree to float noise, e.g. both r/4 from a wall), a
+    /// tenth of a turn; none for times.
+    pub fn tolerance(self) -> f64 {
+        match self {
+            Metric::PathLength | Metric::Dno => 1e-3,
+            Metric::Turns => 0.1,
+            Metric::PlanningTime => 0.0,
         }
     }
 
@@ -133,12 +145,7 @@ pub fn rows(records: &[RunRecord], algorithms: &[Algorithm]) -> Vec<Row> {
                     dno_m: over_ok(&|r| r.dno_m),
                     turns: over_ok(&|r| r.turns.map(|t| t as f64)),
                     travel_time_s: over_ok(&|r| r.travel_time_s),
-                    planning_ms: Summary::of(
-                        &runs
-                            .iter()
-                            .map(|r| r.timing.planning_ms)
-                            .collect::<Vec<_>>(),
-                    ),
+                    planning_ms: over_ok(&|r| Some(r.timing.planning_ms)),
                 });
             }
         }
@@ -179,9 +186,10 @@ pub fn table(rows: &[Row]) -> String {
 }
 
 /// The note under every table: what the columns mean.
-pub const COLUMNS_NOTE: &str = "Mean ± standard deviation over runs (a single value: one run). Path length, DNO, turns and \
-travel time are over the successful runs only (a path found / the goal reached); planning time \
-(wall clock: global planning, plus every local planning cycle for navigators) is over all runs. \
+pub const COLUMNS_NOTE: &str = "Mean ± standard deviation over runs (a single value: one run). Every metric is over the \
+successful runs only (a path found / the goal reached; `-` when none succeeded): a run that \
+ends early in a collision is shorter and cheaper, which says nothing of the algorithm. Planning \
+time is wall clock: global planning, plus every local planning cycle for navigators. \
 DNO is the exact distance from the planned or driven centre path to the nearest static obstacle. \
 Turns: of the planned path (key turning nodes for improved A*), and for navigators of the global \
 path they followed.";
