@@ -26,7 +26,7 @@ use crate::global::turning::KeyNodeRule;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::local::LocalError;
 use crate::local::adaptive::{AdaptiveWeights, WeightMode};
-use crate::local::dwa::{Dwa, DwaParams, SampleEvaluation};
+use crate::local::dwa::{Dwa, DwaOutcome, DwaParams, SampleEvaluation};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::patrol::PatrolTracker;
 use crate::local::robot::{RobotLimits, RobotState};
@@ -415,12 +415,12 @@ impl Navigator {
                 let (h_in, h_out) = ((k.y - a.y).atan2(k.x - a.x), (b.y - k.y).atan2(b.x - k.x));
                 let turn = wrap_angle(h_out - h_in).abs();
                 let excess = 1.0 / (0.5 * turn).cos() - 1.0;
-                if !(excess > 1e-9) || !excess.is_finite() {
-                    return if excess.is_finite() {
-                        f64::INFINITY
-                    } else {
-                        0.0
-                    };
+                // A straight pass needs no slowing; a degenerate turn (NaN) stops.
+                if excess.is_nan() {
+                    return 0.0;
+                }
+                if excess <= 1e-9 {
+                    return f64::INFINITY;
                 }
                 let cut = (self.clearance.point_clearance_m(k) - radius).max(min_cut);
                 w_max * cut / excess
@@ -541,6 +541,7 @@ impl Navigator {
                 shape: o.shape,
                 position: o.position,
                 velocity_m_s: o.velocity_m_s,
+                appears_at_s: 0.0,
             }));
 
         // Progress bookkeeping for replanning.
@@ -623,14 +624,15 @@ impl Navigator {
             global,
             final_distance,
         )?;
-        let (v, w, predicted, admissible) = (
-            d.v_m_s,
-            d.omega_rad_s,
-            d.trajectory.to_vec(),
-            d.admissible_count,
-        );
-        if admissible == 0 && note.is_none() {
-            note = Some("no admissible command: stop and turn".into());
+        let (v, w, predicted, outcome) = (d.v_m_s, d.omega_rad_s, d.trajectory.to_vec(), d.outcome);
+        if note.is_none() {
+            note = match outcome {
+                DwaOutcome::Selected => None,
+                DwaOutcome::NoAdmissible => Some("no admissible command: stop and turn".into()),
+                DwaOutcome::Evading => {
+                    Some("every command meets a moving obstacle: evading (latest contact)".into())
+                }
+            };
         }
         Ok(ControlCommand {
             v_m_s: v,

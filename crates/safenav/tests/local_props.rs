@@ -129,6 +129,7 @@ fn random_case() -> impl Strategy<Value = Case> {
                         },
                         position: at(p),
                         velocity_m_s: Point2::new(v.0, v.1),
+                        appears_at_s: 0.0,
                     })
                     .collect();
                 let params = DwaParams {
@@ -254,7 +255,10 @@ proptest! {
         let outcome = d.outcome;
         let counts = (d.admissible_count, d.sample_count);
         let scores = d.scores;
-        prop_assert_eq!(outcome == DwaOutcome::NoAdmissible, counts.0 == 0);
+        prop_assert_eq!(outcome != DwaOutcome::Selected, counts.0 == 0);
+        if outcome == DwaOutcome::Evading {
+            prop_assert!(case.params.dynamic_contact_inadmissible);
+        }
         for x in dwa.last_samples() {
             prop_assert!(x.scores.total.is_finite() && x.scores.raw.obstacle.is_finite());
             prop_assert!(x.scores.raw.obstacle >= 0.0
@@ -313,13 +317,21 @@ proptest! {
                 None => prop_assert!(clear.iter().all(|&c| c >= thr - 1e-9),
                     "{:?} vs {thr}", clear),
             }
+            prop_assert!(!x.dynamic_contact || x.first_contact_step.is_some());
+            prop_assert!(!x.admissible || x.static_admissible);
             match (case.params.admissibility, x.first_contact_step) {
                 (Admissibility::Literal, c) => prop_assert_eq!(x.admissible, c.is_none()),
                 (Admissibility::BrakingArc, None) => prop_assert!(x.admissible),
                 (Admissibility::BrakingArc, Some(k)) => {
+                    // Held for one control period (and one step of slack), then braking; a contact with a moving
+                    // obstacle is never admissible when the switch says so.
                     let d = k as f64 * v.abs() * dt;
-                    let ok = v * v <= 2.0 * d * l.linear_decel_m_s2
+                    let brakes = v.abs() * (case.params.control_period_s + dt)
+                        + v * v / (2.0 * l.linear_decel_m_s2)
+                        <= d
                         && w * w <= 2.0 * d * l.angular_accel_rad_s2;
+                    let ok = brakes
+                        && !(x.dynamic_contact && case.params.dynamic_contact_inadmissible);
                     prop_assert_eq!(x.admissible, ok);
                 }
             }
