@@ -186,6 +186,8 @@ impl AcApfNavigator {
                 shape: o.shape,
                 position: o.position,
                 velocity_m_s: o.velocity_m_s,
+                // A sensed obstacle is there now (main's predicted-future obstacles appear later).
+                appears_at_s: 0.0,
             }));
         let position = state.pose.position();
         while self.goal_index + 1 < self.waypoints.len()

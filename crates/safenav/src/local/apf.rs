@@ -382,6 +382,7 @@ mod tests {
             shape: ObstacleShape::cell_square(0.2),
             position: Point2::new(2.0, 2.3),
             velocity_m_s: Point2::new(0.1, 0.0),
+            appears_at_s: 0.0,
         }];
         let view = ObstacleView::new(&grid, &cm, &o).unwrap();
         let f = apf().forces(Point2::new(2.0, 2.0), Point2::new(2.0, 3.5), &view);
@@ -422,6 +423,7 @@ mod tests {
             shape: ObstacleShape::Disc { radius_m: 0.1 },
             position: Point2::new(1.0, 1.0),
             velocity_m_s: Point2::new(0.0, 0.0),
+            appears_at_s: 0.0,
         }];
         let view = ObstacleView::new(&grid, &cm, &o).unwrap();
         for i in 0..400 {
@@ -476,6 +478,7 @@ mod tests {
             shape: ObstacleShape::Disc { radius_m: 0.1 },
             position: Point2::new(1.0, 1.0),
             velocity_m_s: Point2::new(0.0, 0.0),
+            appears_at_s: 0.0,
         }];
         let view2 = ObstacleView::new(&grid, &cm, &o).unwrap();
         let c = planner
