@@ -430,7 +430,9 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     page += "Both profiles: `paper` (the paper read literally) and `safenav` (our reading, the \
              default); see docs/paper-notes.md. Run i of every algorithm uses the seed derived \
              from (base seed, i), so all algorithms of a run meet the same random moving \
-             obstacle. The CSVs `eN-*.csv` are byte-identical for a given `--runs` and `--seed`, \
+             obstacle; a simulated row's `seed` replays it alone with `safenav simulate \
+             --scenario builtin:NAME --algorithm ALG --profile P --seed SEED` (add \
+             `--static-only` for E3). The CSVs `eN-*.csv` are byte-identical for a given `--runs` and `--seed`, \
              whatever `--jobs`; only the `*-timing.csv` files, the planning-time column and the \
              verdicts of claims about time change between invocations.\n\n";
     let _ = writeln!(
