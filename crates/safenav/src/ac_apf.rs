@@ -186,6 +186,7 @@ impl AcApfNavigator {
                 shape: o.shape,
                 position: o.position,
                 velocity_m_s: o.velocity_m_s,
+                // A sensed obstacle is there now (predicted futures appear later).
                 appears_at_s: 0.0,
             }));
         let position = state.pose.position();
