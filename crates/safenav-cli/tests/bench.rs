@@ -102,7 +102,7 @@ fn paper_experiments() -> Vec<(&'static str, usize, Vec<&'static str>)> {
             ],
         ),
         ("e2-table2", 12, vec!["rrt", "ant-colony", "improved-astar"]),
-        ("e3-fig8", 4, vec!["dwa", "improved-dwa"]),
+        ("e3-fig8", 8, vec!["dwa", "improved-dwa"]),
         ("e4-tables3-4", 18, vec!["astar-dwa", "ac-apf", "fusion"]),
     ]
 }
@@ -148,6 +148,7 @@ fn bench_paper_writes_every_table_and_is_identical_whatever_jobs() {
         "e2-fig6-paper-30a-safenav",
         "e2-fig7-paper-30b-safenav",
         "e3-fig8-paper-20-safenav",
+        "e3-fig8-paper-20-open-safenav",
         "e4-fig10-paper-20-safenav",
         "e4-fig11-paper-30c-safenav",
         "e4-fig12-paper-40-paper",

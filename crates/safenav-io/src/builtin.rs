@@ -30,6 +30,7 @@ macro_rules! builtin {
 
 const BUILTINS: &[Builtin] = &[
     builtin!("paper-20"),
+    builtin!("paper-20-open"),
     builtin!("paper-30a"),
     builtin!("paper-30b"),
     builtin!("paper-30c"),

@@ -3,7 +3,7 @@
 //!
 //! Issue 3 asks that the fusion reach the goal without collision on every built-in scenario,
 //! with and without moving obstacles, for seeds 1..10. In the safenav profile it does on every
-//! scenario without moving obstacles and in 43 of the 50 runs with one: the seven failures are
+//! scenario without moving obstacles and in 50 of the 60 runs with one: the ten failures are
 //! listed in `KNOWN_FAILURES` and docs/paper-notes.md, so that a regression and an improvement
 //! both make this test fail until the list is updated.
 
@@ -42,9 +42,12 @@ fn outcome(
 }
 
 /// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish.
-const KNOWN_FAILURES: [(&str, u64, &str); 7] = [
+const KNOWN_FAILURES: [(&str, u64, &str); 10] = [
     ("paper-20", 8, "stuck"),
     ("paper-20", 10, "collision"),
+    ("paper-20-open", 4, "stuck"),
+    ("paper-20-open", 7, "collision"),
+    ("paper-20-open", 8, "collision"),
     ("paper-30a", 2, "collision"),
     ("paper-30a", 7, "collision"),
     ("paper-30b", 6, "collision"),
@@ -96,7 +99,8 @@ fn safenav_fusion_reaches_every_builtin_goal_for_seeds_1_to_10() {
             }
         }
     }
-    assert_eq!(failures, KNOWN_FAILURES, "reached {reached} of 55");
+    let runs = 11 * builtin_scenario_names().len();
+    assert_eq!(failures, KNOWN_FAILURES, "reached {reached} of {runs}");
 }
 
 #[test]

@@ -212,8 +212,11 @@ fn experiments() -> Vec<Experiment> {
             title: "E3 — Fig. 8: traditional DWA vs improved DWA",
             paper: "Paper (20 x 20 grid of 0.2 m, DWA straight at the goal, no moving obstacle): \
                     traditional DWA 6.25 m, improved DWA 5.37 m (0.88 m or 14.1% shorter); both reach \
-                    the goal. Deterministic: one run each.",
-            scenarios: &[("paper-20", "fig8")],
+                    the goal. Deterministic: one run each. Here on paper-20 (walls) and \
+                    paper-20-open (blocks only).",
+            // paper-20's walls leave a local planner alone in front of a wall; paper-20-open
+            // has only blocks beside the direct line, as the paper's Fig. 8 needs.
+            scenarios: &[("paper-20", "fig8"), ("paper-20-open", "fig8")],
             algorithms: vec![Dwa, ImprovedDwa],
             moving_obstacles: false,
             claims: vec![
