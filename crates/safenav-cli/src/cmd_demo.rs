@@ -94,16 +94,16 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         &drawn,
     )?;
     if args.json {
-        println!("{}", serde_json::to_string(&reports)?);
+        outln!("{}", serde_json::to_string(&reports)?)?;
         return Ok(());
     }
-    println!("safenav demo: {} ({})", scenario.name, scenario.description);
-    println!();
-    println!("Table 1 (paper: traditional A* 3.91 m, DNO 0 m; improved A* 5.18 m, DNO 0.20 m)");
-    print!("{}", table(&reports));
-    println!();
-    println!("figures: {} and {}", files[0].display(), files[1].display());
-    println!();
+    outln!("safenav demo: {} ({})", scenario.name, scenario.description)?;
+    outln!()?;
+    outln!("Table 1 (paper: traditional A* 3.91 m, DNO 0 m; improved A* 5.18 m, DNO 0.20 m)")?;
+    out!("{}", table(&reports))?;
+    outln!()?;
+    outln!("figures: {} and {}", files[0].display(), files[1].display())?;
+    outln!()?;
     table_three(&scenario, &args.out)
 }
 
@@ -120,16 +120,22 @@ fn table_three(scenario: &safenav_io::Scenario, out: &std::path::Path) -> Result
         };
         runs.push((algorithm, run_scenario(scenario, &options)?));
     }
-    println!(
+    outln!(
         "Table 3 (paper: A*-DWA 5.26 m, DNO 0.02 m; fusion 4.95 m, DNO 0.07 m), one moving obstacle, seed 1"
-    );
-    println!(
+    )?;
+    outln!(
         "{:<20} {:>10} {:>11} {:>8} {:>13} {:>10} {:>13}",
-        "algorithm", "outcome", "driven (m)", "DNO (m)", "moving (m)", "time (s)", "compute (ms)"
-    );
+        "algorithm",
+        "outcome",
+        "driven (m)",
+        "DNO (m)",
+        "moving (m)",
+        "time (s)",
+        "compute (ms)"
+    )?;
     for (algorithm, run) in &runs {
         let r = &run.result;
-        println!(
+        outln!(
             "{:<20} {:>10} {:>11.3} {:>8.3} {:>13} {:>10.1} {:>13.2}",
             format!("{} (safenav)", algorithm.name()),
             r.outcome.name(),
@@ -139,7 +145,7 @@ fn table_three(scenario: &safenav_io::Scenario, out: &std::path::Path) -> Result
                 .map_or_else(|| "-".to_string(), |d| format!("{d:.3}")),
             r.travel_time_s,
             run.global_planning_ms + r.compute.total.as_secs_f64() * 1e3,
-        );
+        )?;
     }
     let (_, fusion) = &runs[0];
     let mut figure = RunFigure::new(&scenario.map.grid, scenario.start, scenario.goal);
@@ -164,11 +170,11 @@ fn table_three(scenario: &safenav_io::Scenario, out: &std::path::Path) -> Result
     let gif = out.join("run.gif");
     std::fs::write(&gif, render_run_gif(&figure, 0, &animation)?)
         .with_context(|| format!("cannot write {}", gif.display()))?;
-    println!();
-    println!(
+    outln!()?;
+    outln!(
         "figures: {} (both runs) and {} (the fusion)",
         svg.display(),
         gif.display()
-    );
+    )?;
     Ok(())
 }

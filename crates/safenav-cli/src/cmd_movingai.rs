@@ -138,22 +138,22 @@ pub fn run(args: &MovingaiArgs) -> Result<()> {
     report.mean_search_us = total_us / n;
     report.mean_expansions = total_expansions as f64 / n;
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        println!("map            {}", report.map);
-        println!(
+        outln!("map            {}", report.map)?;
+        outln!(
             "planner        {} ({})",
             report.planner,
             args.planner.profile()
-        );
-        println!("problems       {}", report.problems);
-        println!("solved         {}", report.solved);
-        println!("mismatches     {}", report.mismatches);
-        println!("max abs error  {:.3e}", report.max_abs_error);
-        println!("mean search    {:.1} us", report.mean_search_us);
-        println!("mean expanded  {:.1}", report.mean_expansions);
+        )?;
+        outln!("problems       {}", report.problems)?;
+        outln!("solved         {}", report.solved)?;
+        outln!("mismatches     {}", report.mismatches)?;
+        outln!("max abs error  {:.3e}", report.max_abs_error)?;
+        outln!("mean search    {:.1} us", report.mean_search_us)?;
+        outln!("mean expanded  {:.1}", report.mean_expansions)?;
         for m in &report.first_mismatches {
-            println!("  mismatch: {m}");
+            outln!("  mismatch: {m}")?;
         }
     }
     Ok(())

@@ -111,13 +111,13 @@ pub fn run(args: &PlanArgs) -> Result<()> {
             }],
         )?;
         if !args.json {
-            println!("wrote {} and {}", files[0].display(), files[1].display());
+            outln!("wrote {} and {}", files[0].display(), files[1].display())?;
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        print!("{}", table(std::slice::from_ref(&report)));
+        out!("{}", table(std::slice::from_ref(&report)))?;
     }
     Ok(())
 }

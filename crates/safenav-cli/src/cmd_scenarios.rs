@@ -6,7 +6,7 @@ pub fn run() -> anyhow::Result<()> {
     for (name, scenario) in builtin_scenarios() {
         let s = scenario?;
         let g = &s.map.grid;
-        println!(
+        outln!(
             "builtin:{name:<10} {}x{} cells of {} m, start ({:.2}, {:.2}) m, goal ({:.2}, {:.2}) m",
             g.width(),
             g.height(),
@@ -15,8 +15,8 @@ pub fn run() -> anyhow::Result<()> {
             s.start.y,
             s.goal.x,
             s.goal.y
-        );
-        println!("    {}", s.description);
+        )?;
+        outln!("    {}", s.description)?;
     }
     Ok(())
 }

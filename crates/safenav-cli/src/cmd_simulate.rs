@@ -140,14 +140,14 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         paths.extend(write_run_pictures(dir, &scenario, &out, &label)?);
         if !args.json {
             for p in &paths {
-                println!("wrote {}", p.display());
+                outln!("wrote {}", p.display())?;
             }
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        println!(
+        outln!(
             "{} ({}) on {}, seed {}: {} at {:.1} s",
             report.algorithm,
             report.profile,
@@ -155,8 +155,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             report.seed,
             report.outcome,
             report.outcome_time_s
-        );
-        println!(
+        )?;
+        outln!(
             "  driven {:.2} m, DNO {:.3} m, nearest moving obstacle {}, replans {}",
             report.path_length_m,
             report.dno_m,
@@ -164,15 +164,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
                 .min_dynamic_distance_m
                 .map_or_else(|| "-".to_string(), |d| format!("{d:.3} m")),
             report.replans
-        );
-        println!(
+        )?;
+        outln!(
             "  compute: global {:.2} ms, local {:.1} ms total, cycle p50 {:.3} / p99 {:.3} / max {:.3} ms",
             report.global_planning_ms,
             report.local_planning_ms_total,
             report.cycle_ms_p50,
             report.cycle_ms_p99,
             report.cycle_ms_max
-        );
+        )?;
     }
     Ok(())
 }

@@ -1,5 +1,23 @@
 //! The `safenav` command-line tool.
 
+/// `println!` that returns the write's `io::Result` instead of panicking when stdout is closed
+/// (`safenav ... | head -1`); `main` turns a broken pipe into a clean exit.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+    }};
+}
+
+/// `print!` that returns the write's `io::Result`, like [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*)
+    }};
+}
+
+mod cmd_bench;
 mod cmd_demo;
 mod cmd_movingai;
 mod cmd_plan;
@@ -35,22 +53,91 @@ enum Command {
     Simulate(cmd_simulate::SimulateArgs),
     /// List the built-in scenarios.
     Scenarios,
+    /// Benchmarks and long runs (soak: many random scenarios through the fusion).
+    #[command(subcommand)]
+    Bench(cmd_bench::BenchCommand),
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&e),
+    };
     let result = match cli.command {
         Command::Plan(args) => cmd_plan::run(&args),
         Command::Movingai(args) => cmd_movingai::run(&args),
         Command::Demo(args) => cmd_demo::run(&args),
         Command::Simulate(args) => cmd_simulate::run(&args),
         Command::Scenarios => cmd_scenarios::run(),
+        Command::Bench(command) => cmd_bench::run(&command),
     };
+    let result = result.and_then(|()| {
+        use std::io::Write as _;
+        std::io::stdout().flush().map_err(anyhow::Error::from)
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader went away (`| head`): what it wanted it has; not an error.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             // One line: the error and its causes.
-            eprintln!("safenav: error: {}", format!("{e:#}").replace('\n', " "));
+            eprintln!("safenav: error: {}", error_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|cause| {
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// The error and its causes on one line. A cause whose text its parent's message already
+/// contains (library errors that print their source, like `"{scenario}: {source}"`) is not
+/// repeated.
+fn error_line(e: &anyhow::Error) -> String {
+    let mut line = e.to_string();
+    for cause in e.chain().skip(1) {
+        let text = cause.to_string();
+        if !line.contains(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+    }
+    one_line(&line)
+}
+
+fn one_line(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// `--help` and `--version` print as usual; any other command-line error is one line on stderr
+/// and exit code 1, like every other error (clap's own would be several lines and code 2).
+fn usage_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            let _ = e.print();
+            ExitCode::SUCCESS
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            eprintln!("safenav: error: a subcommand is required (try --help)");
+            ExitCode::FAILURE
+        }
+        _ => {
+            // clap's message up to its usage hint, e.g. "the following required arguments
+            // were not provided: --map <MAP>".
+            let rendered = e.render().to_string();
+            let message: Vec<&str> = rendered
+                .lines()
+                .take_while(|l| !(l.starts_with("Usage:") || l.starts_with("For more information")))
+                .collect();
+            let message = one_line(&message.join(" "));
+            let reason = message.strip_prefix("error: ").unwrap_or(&message);
+            eprintln!("safenav: error: {reason} (try --help)");
             ExitCode::FAILURE
         }
     }

@@ -190,7 +190,11 @@ impl PlannerArgs {
             if !(ms.is_finite() && ms > 0.0) {
                 bail!("--deadline-ms must be a finite number > 0, got {ms}");
             }
-            p.budget.deadline = Some(Duration::from_secs_f64(ms / 1e3));
+            // `from_secs_f64` would panic past ~1.8e19 s: refuse instead.
+            let deadline = Duration::try_from_secs_f64(ms / 1e3).map_err(|_| {
+                anyhow::anyhow!("--deadline-ms {ms} is too large (at most about 1.8e22 ms)")
+            })?;
+            p.budget.deadline = Some(deadline);
         }
         Ok(p)
     }

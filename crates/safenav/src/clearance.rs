@@ -188,24 +188,31 @@ impl ClearanceMap {
         let pieces = ((len / self.resolution_m).ceil() as usize).max(1);
         let at = |t: f64| Point2::new(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t);
         // Upper bound from every piece's midpoint cell, then exact search only where a piece's
-        // lower bound (Lipschitz) can still beat it.
-        let mut lower = Vec::with_capacity(pieces);
-        for i in 0..pieces {
+        // lower bound (Lipschitz) can still beat it. Two passes that recompute each piece instead
+        // of storing them: the query allocates nothing (planners call it on their hot path).
+        let piece = |i: usize| {
             let (p0, p1) = (
                 at(i as f64 / pieces as f64),
                 at((i + 1) as f64 / pieces as f64),
             );
             let mid = at((i as f64 + 0.5) / pieces as f64);
-            let Some((x, y)) = self.cell_of(mid) else {
-                return 0.0;
-            };
+            let (x, y) = self.cell_of(mid)?;
             let c = self.centre(x, y);
             let centre_clear = self.clearance_m[y * self.width + x];
-            best = best.min(centre_clear + point_segment_distance(c, p0, p1));
+            let upper = centre_clear + point_segment_distance(c, p0, p1);
             let far = c.distance(p0).max(c.distance(p1));
-            lower.push((p0, p1, centre_clear - far));
+            Some((p0, p1, centre_clear - far, upper))
+        };
+        for i in 0..pieces {
+            let Some((_, _, _, upper)) = piece(i) else {
+                return 0.0;
+            };
+            best = best.min(upper);
         }
-        for (p0, p1, lb) in lower {
+        for i in 0..pieces {
+            let Some((p0, p1, lb, _)) = piece(i) else {
+                return 0.0;
+            };
             if lb >= best {
                 continue;
             }

@@ -63,7 +63,8 @@ pub use profile::Profile;
 pub use shape::ObstacleShape;
 pub use sim::{
     CollisionWith, ComputeStats, ControlCommand, ControlNote, Controller, MAX_NOTES, MAX_SIM_STEPS,
-    MAX_VIOLATIONS, MovingObstacle, PredictedTrajectory, RandomObstacleParams, Sensed,
-    SensedObstacle, Sensor, SimConfig, SimError, SimOutcome, SimResult, StepInfo, TraceRow, World,
-    random_moving_obstacles, simulate, sweep_is_free, with_unmapped_obstacles,
+    MAX_VIOLATIONS, MapLayout, MovingObstacle, PredictedTrajectory, RandomObstacleParams,
+    RandomScenario, RandomScenarioParams, Sensed, SensedObstacle, Sensor, SimConfig, SimError,
+    SimOutcome, SimResult, StepInfo, TraceRow, World, audit_result, random_moving_obstacles,
+    random_scenario, run_seed, simulate, sweep_is_free, with_unmapped_obstacles,
 };

@@ -15,6 +15,7 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::global::open_list::{OpenEntry, OpenList};
+use crate::grid::Cell;
 
 /// The heuristic `H(n)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -32,7 +33,9 @@ pub enum Heuristic {
 pub struct SearchBudget {
     /// Stop after this many expansions.
     pub max_expansions: Option<usize>,
-    /// Stop once this much wall-clock time has passed (checked every 256 expansions).
+    /// Stop once this much wall-clock time has passed since the query began (checked before the
+    /// first expansion and then every 64 expansions, so a query returns within the deadline plus
+    /// the time of 64 expansions and the path-independent setup).
     pub deadline: Option<Duration>,
 }
 
@@ -153,12 +156,10 @@ pub enum SearchStatus {
     BudgetExhausted,
 }
 
-/// The raw result of one search.
-#[derive(Debug, Clone)]
+/// The raw result of one search (the path itself goes into a caller's buffer).
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct SearchResult {
     pub status: SearchStatus,
-    /// Map cells `(x, y)` from start to goal (empty unless found).
-    pub path: Vec<(usize, usize)>,
     /// `G` at the goal (cells, including accumulated penalties).
     pub cost: f64,
     pub expansions: usize,
@@ -237,18 +238,27 @@ fn heuristic(h: Heuristic, dx: f64, dy: f64) -> f64 {
     }
 }
 
-/// Runs A* from `start` to `goal` (map cells, both passable: the caller checks).
+/// Expansions between two reads of the clock: small enough that a deadline is overrun by a few
+/// microseconds, large enough that the clock costs nothing measurable.
+const DEADLINE_POLL_EXPANSIONS: usize = 64;
+
+/// Runs A* from `start` to `goal` (map cells, both passable: the caller checks). The path, start
+/// to goal, replaces the contents of `path` (left empty unless found); `started` is when the
+/// query began, the origin of the budget's deadline.
 pub(crate) fn search(
     graph: &SearchGraph,
     ws: &mut SearchWorkspace,
     start: (usize, usize),
     goal: (usize, usize),
     budget: SearchBudget,
+    started: Instant,
+    path: &mut Vec<Cell>,
 ) -> SearchResult {
+    path.clear();
     match graph.mode {
-        PenaltyMode::None => search_mode::<0>(graph, ws, start, goal, budget),
-        PenaltyMode::Priority => search_mode::<1>(graph, ws, start, goal, budget),
-        PenaltyMode::Accumulated => search_mode::<2>(graph, ws, start, goal, budget),
+        PenaltyMode::None => search_mode::<0>(graph, ws, start, goal, budget, started, path),
+        PenaltyMode::Priority => search_mode::<1>(graph, ws, start, goal, budget, started, path),
+        PenaltyMode::Accumulated => search_mode::<2>(graph, ws, start, goal, budget, started, path),
     }
 }
 
@@ -258,6 +268,8 @@ fn search_mode<const MODE: u8>(
     start: (usize, usize),
     goal: (usize, usize),
     budget: SearchBudget,
+    started: Instant,
+    path: &mut Vec<Cell>,
 ) -> SearchResult {
     let pw = graph.padded_width;
     let penalty = &graph.penalty[..];
@@ -266,7 +278,6 @@ fn search_mode<const MODE: u8>(
     let closed_stamp = open_stamp + 1;
     let nodes = &mut ws.nodes[..];
     let open = &mut ws.open;
-    let started = Instant::now();
     let max_expansions = budget.max_expansions.unwrap_or(usize::MAX);
 
     let s = graph.padded_index(start.0, start.1);
@@ -319,7 +330,8 @@ fn search_mode<const MODE: u8>(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        if expansions & 255 == 255
+        // Polled at 0 too: the workspace's first sizing (O(cells)) may already have used it up.
+        if expansions.is_multiple_of(DEADLINE_POLL_EXPANSIONS)
             && let Some(d) = budget.deadline
             && started.elapsed() >= d
         {
@@ -374,15 +386,13 @@ fn search_mode<const MODE: u8>(
     if status != SearchStatus::Found {
         return SearchResult {
             status,
-            path: Vec::new(),
             cost: f64::INFINITY,
             expansions,
         };
     }
-    let mut path = Vec::new();
     let mut i = t;
     loop {
-        path.push((i % pw - 1, i / pw - 1));
+        path.push(Cell::new(i % pw - 1, i / pw - 1));
         let p = nodes[i].parent;
         if p == u32::MAX {
             break;
@@ -392,7 +402,6 @@ fn search_mode<const MODE: u8>(
     path.reverse();
     SearchResult {
         status,
-        path,
         cost: nodes[t].g,
         expansions,
     }

@@ -5,7 +5,7 @@
 //! the robot disc off obstacles. Each part is an option, so the paper's ablation (Fig. 5) is a
 //! matter of switching them.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +17,7 @@ use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_map,
 };
-use crate::global::turning::{KeyNodeRule, key_turning_nodes};
+use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::profile::Profile;
 
@@ -148,6 +148,9 @@ pub struct GridPlanner {
     graph: SearchGraph,
     safety: Option<ResolvedSafety>,
     workspace: SearchWorkspace,
+    /// Scratch of the key node extraction and its kept indices, reused across queries.
+    turning: TurningBuffers,
+    keep: Vec<usize>,
 }
 
 impl GridPlanner {
@@ -223,6 +226,8 @@ impl GridPlanner {
             graph,
             safety,
             workspace: SearchWorkspace::new(),
+            turning: TurningBuffers::default(),
+            keep: Vec::new(),
         })
     }
 
@@ -291,50 +296,75 @@ impl GridPlanner {
     }
 }
 
-impl GlobalPlanner for GridPlanner {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn plan(&mut self, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+impl GridPlanner {
+    /// [`GlobalPlanner::plan`] into a caller's `plan`, reusing its vectors: once the planner's
+    /// buffers and `plan`'s have grown to the queries at hand (after a warm-up query of at least
+    /// that size), a query makes no heap allocation, for real-time loops. `plan` is overwritten
+    /// entirely (on an error it is left as an empty not-found plan); the result is the one
+    /// [`GlobalPlanner::plan`] returns.
+    pub fn plan_into(&mut self, start: Cell, goal: Cell, plan: &mut Plan) -> Result<(), PlanError> {
+        let t0 = Instant::now();
+        plan.status = SearchStatus::NoPath;
+        plan.cells.clear();
+        plan.waypoints.clear();
+        plan.waypoint_cells.clear();
+        plan.cost = f64::INFINITY;
+        plan.expansions = 0;
+        plan.search_time = Duration::ZERO;
+        plan.simplify_time = Duration::ZERO;
         self.check_endpoint(start, true)?;
         self.check_endpoint(goal, false)?;
-        let t0 = Instant::now();
         let result = search(
             &self.graph,
             &mut self.workspace,
             (start.x, start.y),
             (goal.x, goal.y),
             self.params.budget,
+            t0,
+            &mut plan.cells,
         );
         let search_time = t0.elapsed();
         let t1 = Instant::now();
-        let cells: Vec<Cell> = result.path.iter().map(|&(x, y)| Cell::new(x, y)).collect();
-        let keep: Vec<usize> = match (result.status, self.params.key_nodes) {
-            (SearchStatus::Found, Some(rule)) => key_turning_nodes(
-                &cells,
+        let cells = &plan.cells;
+        match (result.status, self.params.key_nodes) {
+            (SearchStatus::Found, Some(rule)) => key_turning_nodes_into(
+                cells,
                 &self.grid,
                 &self.clearance,
                 rule,
                 self.params.safety_distance_m,
+                &mut self.turning,
+                &mut self.keep,
             ),
-            _ => (0..cells.len()).collect(),
-        };
-        let waypoint_cells: Vec<Cell> = keep.iter().map(|&i| cells[i]).collect();
-        let waypoints = waypoint_cells
-            .iter()
-            .map(|&c| self.grid.world_from_cell(c))
-            .collect();
-        let simplify_time = t1.elapsed();
-        Ok(Plan {
-            status: result.status,
-            cells,
-            waypoints,
-            waypoint_cells,
-            cost: result.cost,
-            expansions: result.expansions,
-            search_time,
-            simplify_time,
-        })
+            _ => {
+                self.keep.clear();
+                self.keep.extend(0..cells.len());
+            }
+        }
+        plan.waypoint_cells
+            .extend(self.keep.iter().filter_map(|&i| cells.get(i).copied()));
+        plan.waypoints.extend(
+            plan.waypoint_cells
+                .iter()
+                .map(|&c| self.grid.world_from_cell(c)),
+        );
+        plan.status = result.status;
+        plan.cost = result.cost;
+        plan.expansions = result.expansions;
+        plan.search_time = search_time;
+        plan.simplify_time = t1.elapsed();
+        Ok(())
+    }
+}
+
+impl GlobalPlanner for GridPlanner {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn plan(&mut self, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        let mut plan = Plan::empty();
+        self.plan_into(start, goal, &mut plan)?;
+        Ok(plan)
     }
 }

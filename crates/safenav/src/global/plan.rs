@@ -32,6 +32,21 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// A not-found plan with empty vectors: the buffer to hand to
+    /// [`GridPlanner::plan_into`](crate::GridPlanner::plan_into).
+    pub fn empty() -> Self {
+        Self {
+            status: SearchStatus::NoPath,
+            cells: Vec::new(),
+            waypoints: Vec::new(),
+            waypoint_cells: Vec::new(),
+            cost: f64::INFINITY,
+            expansions: 0,
+            search_time: Duration::ZERO,
+            simplify_time: Duration::ZERO,
+        }
+    }
+
     /// True when a path was found.
     pub fn found(&self) -> bool {
         self.status == SearchStatus::Found

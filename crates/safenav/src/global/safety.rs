@@ -51,8 +51,13 @@ pub fn derived_weight_a(grid: &OccupancyGrid, safety_distance_m: f64) -> f64 {
 
 /// Eq 7, read with `b` as cells per metre: `d = 2·ceil(L / r) + 1`, at least 3.
 pub fn derived_window_d(resolution_m: f64, safety_distance_m: f64) -> usize {
-    let half = (safety_distance_m / resolution_m - 1e-9).ceil().max(1.0);
-    2 * half as usize + 1
+    // Capped so that `2 half + 1` cannot overflow for an absurd L / r (a window that large
+    // already reaches off any map, so the cap changes no result); NaN gives the minimum, 3.
+    let half = (safety_distance_m / resolution_m - 1e-9)
+        .ceil()
+        .max(1.0)
+        .min((usize::MAX / 4) as f64);
+    2 * (half as usize) + 1
 }
 
 /// `S(n)` for every cell, row-major: 1.0 where risky, else 0.0.
@@ -64,7 +69,11 @@ pub(crate) fn risk_map(
     safety_distance_m: f64,
 ) -> Vec<f64> {
     let (w, h) = (grid.width() as i64, grid.height() as i64);
-    let half = (window_d / 2) as i64;
+    // A half-window beyond the map's larger side puts every corner off the map already: the
+    // cap keeps `x + half` from overflowing for an absurd `window_d` without changing S(n).
+    let half = i64::try_from(window_d / 2)
+        .unwrap_or(i64::MAX)
+        .min(w.max(h) + 1);
     let mut out = vec![0.0; grid.len()];
     for y in 0..h {
         for x in 0..w {
@@ -91,6 +100,17 @@ mod tests {
     use super::*;
     use crate::geometry::Point2;
     use crate::grid::{Cell, CellState};
+
+    #[test]
+    fn absurd_window_and_safety_distance_do_not_overflow() {
+        // Regression: `2 * half + 1` and `x + half` overflowed (a panic with overflow checks).
+        assert_eq!(derived_window_d(0.2, 1e308) % 2, 1);
+        assert_eq!(derived_window_d(0.2, f64::NAN), 3);
+        let grid = OccupancyGrid::new(4, 3, 1.0, Point2::default()).unwrap();
+        let c = ClearanceMap::new(&grid);
+        let s = risk_map(&grid, &c, SafetyCheck::Corners, usize::MAX, 0.2);
+        assert!(s.iter().all(|&v| v == 1.0), "every corner is off the map");
+    }
 
     #[test]
     fn derived_parameters() {

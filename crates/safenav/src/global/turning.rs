@@ -21,6 +21,13 @@ pub enum KeyNodeRule {
 /// cross product, eq 3's area test), keeping start and goal. Also drops repeated cells.
 pub fn remove_collinear(path: &[Cell]) -> Vec<usize> {
     let mut keep: Vec<usize> = Vec::with_capacity(path.len());
+    remove_collinear_into(path, &mut keep);
+    keep
+}
+
+/// [`remove_collinear`] into `keep` (cleared first), reusing its capacity.
+fn remove_collinear_into(path: &[Cell], keep: &mut Vec<usize>) {
+    keep.clear();
     for (i, &c) in path.iter().enumerate() {
         if let Some(&last) = keep.last()
             && path[last] == c
@@ -41,7 +48,6 @@ pub fn remove_collinear(path: &[Cell]) -> Vec<usize> {
         }
         keep.push(i);
     }
-    keep
 }
 
 /// Key turning nodes of the grid path `path` (start to goal, consecutive cells adjacent):
@@ -58,22 +64,59 @@ pub fn key_turning_nodes(
     rule: KeyNodeRule,
     safety_distance_m: f64,
 ) -> Vec<usize> {
-    let turning = remove_collinear(path);
+    let mut buffers = TurningBuffers::default();
+    let mut keep = Vec::new();
+    key_turning_nodes_into(
+        path,
+        grid,
+        clearance,
+        rule,
+        safety_distance_m,
+        &mut buffers,
+        &mut keep,
+    );
+    keep
+}
+
+/// Scratch space of [`key_turning_nodes_into`], kept between queries so that a warm planner
+/// does not allocate.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct TurningBuffers {
+    turning: Vec<usize>,
+    leg_clearance: Vec<f64>,
+}
+
+/// [`key_turning_nodes`] into `keep` (cleared first), with reused scratch `buffers`.
+pub(crate) fn key_turning_nodes_into(
+    path: &[Cell],
+    grid: &OccupancyGrid,
+    clearance: &ClearanceMap,
+    rule: KeyNodeRule,
+    safety_distance_m: f64,
+    buffers: &mut TurningBuffers,
+    keep: &mut Vec<usize>,
+) {
+    keep.clear();
+    let turning = &mut buffers.turning;
+    remove_collinear_into(path, turning);
     if turning.len() <= 2 {
-        return turning;
+        keep.extend_from_slice(turning);
+        return;
     }
     let blocked = |x: i64, y: i64| !grid.is_free_signed(x, y);
     let centre = |i: usize| grid.world_from_cell(path[i]);
     // Exact clearance of each straight leg between consecutive turning nodes.
-    let leg_clearance: Vec<f64> = match rule {
-        KeyNodeRule::Plain => Vec::new(),
-        KeyNodeRule::ClearancePreserving => turning
-            .windows(2)
-            .map(|w| clearance.segment_clearance_m(centre(w[0]), centre(w[1])))
-            .collect(),
-    };
+    let leg_clearance = &mut buffers.leg_clearance;
+    leg_clearance.clear();
+    if rule == KeyNodeRule::ClearancePreserving {
+        leg_clearance.extend(
+            turning
+                .windows(2)
+                .map(|w| clearance.segment_clearance_m(centre(w[0]), centre(w[1]))),
+        );
+    }
 
-    let mut keep = vec![turning[0]];
+    keep.push(turning[0]);
     let mut anchor = 0usize; // position in `turning`
     let mut replaced_min = f64::INFINITY; // clearance of the sub-path anchor -> k
     for k in 1..turning.len() - 1 {
@@ -96,7 +139,6 @@ pub fn key_turning_nodes(
         }
     }
     keep.push(turning[turning.len() - 1]);
-    keep
 }
 
 #[cfg(test)]

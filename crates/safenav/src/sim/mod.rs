@@ -2,6 +2,7 @@
 //! the simulation loop with swept collision checks, outcomes and recorded results, and random
 //! moving obstacles placed across the global path (DESIGN.md, "Simulation").
 
+pub(crate) mod audit;
 pub(crate) mod collision;
 pub(crate) mod config;
 pub(crate) mod controller;
@@ -10,9 +11,11 @@ pub(crate) mod outcome;
 pub(crate) mod random_obstacles;
 pub(crate) mod result;
 pub(crate) mod run;
+pub(crate) mod scenario_gen;
 pub(crate) mod sensing;
 pub(crate) mod world;
 
+pub use audit::audit_result;
 pub use config::{MAX_SIM_STEPS, SimConfig};
 pub use controller::{ControlCommand, Controller, Sensed, StepInfo};
 pub use error::SimError;
@@ -22,5 +25,8 @@ pub use result::{
     ComputeStats, ControlNote, MAX_NOTES, MAX_VIOLATIONS, PredictedTrajectory, SimResult, TraceRow,
 };
 pub use run::simulate;
+pub use scenario_gen::{
+    MapLayout, RandomScenario, RandomScenarioParams, random_scenario, run_seed,
+};
 pub use sensing::{SensedObstacle, Sensor};
 pub use world::{MovingObstacle, World, with_unmapped_obstacles};

@@ -1,0 +1,318 @@
+//! `safenav bench soak`: N random scenarios (seeded maps, start / goal, moving obstacles)
+//! through the fusion in both profiles, counting outcomes and auditing every run's invariants.
+//!
+//! Run `i` uses the seed `run_seed(base seed, i)`; runs are spread over threads with rayon and
+//! collected in index order, so the counts do not depend on the thread count.
+
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use rayon::prelude::*;
+use safenav::{
+    NavAlgorithm, Navigator, NavigatorParams, Profile, RandomScenario, RandomScenarioParams,
+    SimConfig, World, audit_result, random_scenario, run_seed, simulate,
+};
+use serde::Serialize;
+
+/// Largest `--runs`: a bound on the work one command line can ask for.
+const MAX_RUNS: usize = 1_000_000;
+
+/// How many violation and error messages the report keeps.
+const FIRST_MESSAGES: usize = 5;
+
+#[derive(Debug, Args)]
+#[command(after_help = "Examples:\n  \
+    safenav bench soak --runs 10 --json\n  \
+    safenav bench soak --runs 1000 --seed 7")]
+pub struct SoakArgs {
+    /// How many random scenarios (each run in both profiles).
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub runs: usize,
+    /// Base seed; run i uses a seed derived from (seed, i).
+    #[arg(long, default_value_t = 1, value_name = "S")]
+    pub seed: u64,
+    /// Worker threads [default: all cores]. The results do not depend on it.
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What one profile did over all runs.
+#[derive(Debug, Default, Clone, Serialize)]
+pub struct ProfileCounts {
+    pub reached: usize,
+    pub collision: usize,
+    pub stuck: usize,
+    pub timeout: usize,
+    pub aborted: usize,
+    /// Runs whose navigator or simulation could not be set up (see `first_errors`).
+    pub error: usize,
+    /// Median over runs of the per-run median control cycle (ms).
+    pub cycle_ms_p50_median: f64,
+    /// Largest per-run 99th percentile control cycle (ms).
+    pub cycle_ms_p99_max: f64,
+    /// Largest control cycle of all runs (ms).
+    pub cycle_ms_max: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct Violations {
+    /// Broken invariants over all runs and profiles.
+    pub count: usize,
+    /// The first few, each naming its run, seed and profile.
+    pub first: Vec<String>,
+}
+
+/// What `bench soak --json` prints.
+#[derive(Debug, Serialize)]
+pub struct SoakReport {
+    pub runs: usize,
+    pub seed: u64,
+    pub algorithm: &'static str,
+    pub safenav: ProfileCounts,
+    pub paper: ProfileCounts,
+    pub invariant_violations: Violations,
+    pub first_errors: Vec<String>,
+    /// Maps per layout (rooms, walls, blocks), and runs with moving obstacles.
+    pub layouts: [usize; 3],
+    pub with_moving_obstacles: usize,
+    pub elapsed_s: f64,
+}
+
+/// One profile's run of one scenario.
+struct ProfileRun {
+    outcome: Result<&'static str, String>,
+    violations: Vec<String>,
+    cycle_p50: Duration,
+    cycle_p99: Duration,
+    cycle_max: Duration,
+}
+
+struct RunRecord {
+    index: usize,
+    seed: u64,
+    scenario: Result<RandomScenario, String>,
+    /// `Profile::ALL` order.
+    profiles: Vec<ProfileRun>,
+}
+
+pub fn run(args: &SoakArgs) -> Result<()> {
+    if args.runs == 0 || args.runs > MAX_RUNS {
+        bail!("--runs must be in 1..={MAX_RUNS}, got {}", args.runs);
+    }
+    let t0 = Instant::now();
+    let work = || -> Vec<RunRecord> {
+        (0..args.runs)
+            .into_par_iter()
+            .map(|i| one_run(i, run_seed(args.seed, i as u64)))
+            .collect()
+    };
+    let records = match args.threads {
+        None => work(),
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .context("cannot start the worker threads")?
+            .install(work),
+    };
+    let report = summarise(args, &records, t0.elapsed());
+    if args.json {
+        outln!("{}", serde_json::to_string(&report)?)?;
+    } else {
+        print_table(&report)?;
+    }
+    Ok(())
+}
+
+fn one_run(index: usize, seed: u64) -> RunRecord {
+    let scenario =
+        random_scenario(seed, &RandomScenarioParams::default()).map_err(|e| e.to_string());
+    let profiles = match &scenario {
+        Ok(s) => Profile::ALL.iter().map(|&p| run_profile(s, p)).collect(),
+        Err(_) => Vec::new(),
+    };
+    RunRecord {
+        index,
+        seed,
+        scenario,
+        profiles,
+    }
+}
+
+fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
+    let failed = |e: String| ProfileRun {
+        outcome: Err(e),
+        violations: Vec::new(),
+        cycle_p50: Duration::ZERO,
+        cycle_p99: Duration::ZERO,
+        cycle_max: Duration::ZERO,
+    };
+    let params = NavigatorParams::paper_simulation(NavAlgorithm::Fusion, profile);
+    let config = SimConfig {
+        robot_radius_m: params.limits.radius_m,
+        max_speed_m_s: params.limits.max_speed_m_s,
+        max_omega_rad_s: params.limits.max_angular_speed_rad_s,
+        control_period_s: params.dwa.control_period_s,
+        // The soak only needs outcomes and checks: no animation data.
+        max_recorded_predicted_poses: 0,
+        ..SimConfig::default()
+    };
+    let world = match World::new(s.grid.clone(), s.moving.clone()) {
+        Ok(w) => w,
+        Err(e) => return failed(format!("world: {e}")),
+    };
+    let mut nav = match Navigator::new(&s.grid, s.start, s.goal, params) {
+        Ok(n) => n,
+        Err(e) => return failed(format!("navigator: {e}")),
+    };
+    match simulate(&world, &s.grid, s.start, s.goal, &config, &mut nav) {
+        Ok(r) => ProfileRun {
+            outcome: Ok(r.outcome.name()),
+            violations: audit_result(&r, &config, s.goal),
+            cycle_p50: r.compute.p50,
+            cycle_p99: r.compute.p99,
+            cycle_max: r.compute.max,
+        },
+        Err(e) => failed(format!("simulate: {e}")),
+    }
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakReport {
+    let mut counts = [ProfileCounts::default(), ProfileCounts::default()];
+    let mut p50s: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
+    let mut violations = Violations {
+        count: 0,
+        first: Vec::new(),
+    };
+    let mut first_errors = Vec::new();
+    let mut layouts = [0usize; 3];
+    let mut with_moving = 0;
+    for rec in records {
+        let s = match &rec.scenario {
+            Ok(s) => s,
+            Err(e) => {
+                for c in &mut counts {
+                    c.error += 1;
+                }
+                if first_errors.len() < FIRST_MESSAGES {
+                    first_errors.push(format!("run {} (seed {}): {e}", rec.index, rec.seed));
+                }
+                continue;
+            }
+        };
+        if let Some(k) = safenav::MapLayout::ALL.iter().position(|&l| l == s.layout) {
+            layouts[k] += 1;
+        }
+        with_moving += usize::from(!s.moving.is_empty());
+        for (k, (profile, pr)) in Profile::ALL.iter().zip(&rec.profiles).enumerate() {
+            let c = &mut counts[k];
+            let label = format!("run {} (seed {}, {profile})", rec.index, rec.seed);
+            match &pr.outcome {
+                Ok("reached") => c.reached += 1,
+                Ok("collision") => c.collision += 1,
+                Ok("stuck") => c.stuck += 1,
+                Ok("timeout") => c.timeout += 1,
+                Ok(_) => c.aborted += 1,
+                Err(e) => {
+                    c.error += 1;
+                    if first_errors.len() < FIRST_MESSAGES {
+                        first_errors.push(format!("{label}: {e}"));
+                    }
+                }
+            }
+            violations.count += pr.violations.len();
+            for v in &pr.violations {
+                if violations.first.len() < FIRST_MESSAGES {
+                    violations.first.push(format!("{label}: {v}"));
+                }
+            }
+            if pr.outcome.is_ok() {
+                p50s[k].push(pr.cycle_p50);
+                c.cycle_ms_p99_max = c.cycle_ms_p99_max.max(ms(pr.cycle_p99));
+                c.cycle_ms_max = c.cycle_ms_max.max(ms(pr.cycle_max));
+            }
+        }
+    }
+    for (c, p) in counts.iter_mut().zip(&mut p50s) {
+        p.sort_unstable();
+        c.cycle_ms_p50_median = p.get(p.len() / 2).map_or(0.0, |&d| ms(d));
+    }
+    let [first, second] = counts;
+    let (safenav, paper) = if Profile::ALL[0] == Profile::Safenav {
+        (first, second)
+    } else {
+        (second, first)
+    };
+    SoakReport {
+        runs: args.runs,
+        seed: args.seed,
+        algorithm: NavAlgorithm::Fusion.name(),
+        safenav,
+        paper,
+        invariant_violations: violations,
+        first_errors,
+        layouts,
+        with_moving_obstacles: with_moving,
+        elapsed_s: elapsed.as_secs_f64(),
+    }
+}
+
+fn print_table(r: &SoakReport) -> Result<()> {
+    outln!(
+        "soak: {} random scenarios (seed {}), fusion in both profiles, {:.1} s",
+        r.runs,
+        r.seed,
+        r.elapsed_s
+    )?;
+    outln!(
+        "maps: {} rooms, {} walls, {} blocks; {} with moving obstacles",
+        r.layouts[0],
+        r.layouts[1],
+        r.layouts[2],
+        r.with_moving_obstacles
+    )?;
+    outln!(
+        "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10} {:>10} {:>10}",
+        "profile",
+        "reached",
+        "collision",
+        "stuck",
+        "timeout",
+        "aborted",
+        "error",
+        "p50 ms",
+        "p99 max",
+        "max ms"
+    )?;
+    for (name, c) in [("safenav", &r.safenav), ("paper", &r.paper)] {
+        outln!(
+            "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10.3} {:>10.3} {:>10.3}",
+            name,
+            c.reached,
+            c.collision,
+            c.stuck,
+            c.timeout,
+            c.aborted,
+            c.error,
+            c.cycle_ms_p50_median,
+            c.cycle_ms_p99_max,
+            c.cycle_ms_max
+        )?;
+    }
+    outln!("invariant violations: {}", r.invariant_violations.count)?;
+    for v in &r.invariant_violations.first {
+        outln!("  {v}")?;
+    }
+    for e in &r.first_errors {
+        outln!("  error: {e}")?;
+    }
+    Ok(())
+}
