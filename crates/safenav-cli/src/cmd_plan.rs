@@ -31,10 +31,10 @@ pub struct PlanArgs {
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub goal: Option<String>,
     /// Start cell C,R in the map file's own convention (row 0 = top line / top pixel row).
-    #[arg(long, value_name = "C,R")]
+    #[arg(long, value_name = "C,R", allow_hyphen_values = true)]
     pub start_cell: Option<String>,
     /// Goal cell C,R in the map file's own convention.
-    #[arg(long, value_name = "C,R")]
+    #[arg(long, value_name = "C,R", allow_hyphen_values = true)]
     pub goal_cell: Option<String>,
     /// Cell size in metres for formats without their own (ASCII, Moving AI, PNG, PGM) [default: 1].
     #[arg(long, value_name = "M")]

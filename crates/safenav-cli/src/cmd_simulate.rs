@@ -40,6 +40,7 @@ impl From<AlgorithmArg> for NavAlgorithm {
 
 #[derive(Debug, Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example:\n  safenav simulate --scenario builtin:paper-20 --algorithm fusion --seed 3 --json"
 )]
 pub struct SimulateArgs {

@@ -192,7 +192,7 @@ impl PlannerArgs {
             }
             // `from_secs_f64` would panic past ~1.8e19 s: refuse instead.
             let deadline = Duration::try_from_secs_f64(ms / 1e3).map_err(|_| {
-                anyhow::anyhow!("--deadline-ms {ms} is too large (at most about 1.8e22 ms)")
+                anyhow::anyhow!("--deadline-ms {ms:e} is too large (at most about 1.8e22 ms)")
             })?;
             p.budget.deadline = Some(deadline);
         }

@@ -22,9 +22,12 @@ const MAX_RUNS: usize = 1_000_000;
 const FIRST_MESSAGES: usize = 5;
 
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  \
+#[command(
+    allow_negative_numbers = true,
+    after_help = "Examples:\n  \
     safenav bench soak --runs 10 --json\n  \
-    safenav bench soak --runs 1000 --seed 7")]
+    safenav bench soak --runs 1000 --seed 7"
+)]
 pub struct SoakArgs {
     /// How many random scenarios (each run in both profiles).
     #[arg(long, default_value_t = 100, value_name = "N")]
