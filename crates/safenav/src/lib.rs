@@ -41,7 +41,7 @@ pub use clearance::ClearanceMap;
 pub use fusion::{NavAlgorithm, NavError, Navigator, NavigatorParams};
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
-pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};
+pub use global::grid_planner::{GridPlanner, GridPlannerParams, MAX_WEIGHT_A, ResolvedSafety};
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
 pub use global::safety::{

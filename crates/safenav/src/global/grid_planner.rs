@@ -21,6 +21,9 @@ use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into
 use crate::grid::{Cell, OccupancyGrid};
 use crate::profile::Profile;
 
+/// The largest safety weight `a` (cells of cost) a planner accepts, given or derived.
+pub const MAX_WEIGHT_A: f64 = 1e12;
+
 /// Everything that configures a grid planner.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GridPlannerParams {
@@ -192,6 +195,23 @@ impl GridPlanner {
             params.allow_corner_cutting,
             params.heuristic,
         );
+        if let Some(sm) = params.safety_matrix {
+            let weight_a = sm
+                .weight_a
+                .unwrap_or_else(|| derived_weight_a(grid, params.safety_distance_m));
+            // Costs are sums of up to `cells` penalties: past this bound they could overflow to
+            // infinity (a degenerate search that reports an infinite cost). Eq 6 gives a few
+            // hundred on real maps; only an absurd `a` or a vanishing L gets here.
+            if !(weight_a.is_finite() && weight_a <= MAX_WEIGHT_A) {
+                return Err(PlanError::InvalidParameter {
+                    name: "weight_a",
+                    reason: format!(
+                        "{weight_a:e} exceeds {MAX_WEIGHT_A:e} (given, or derived by eq 6 from safety_distance_m = {:e} m)",
+                        params.safety_distance_m
+                    ),
+                });
+            }
+        }
         let safety = params.safety_matrix.map(|sm| {
             let resolved = ResolvedSafety {
                 weight_a: sm
