@@ -11,9 +11,12 @@ use serde::Serialize;
 use crate::planner_args::{PlannerArgs, PlannerKind};
 
 #[derive(Debug, Args)]
-#[command(after_help = "Example:\n  \
+#[command(
+    allow_negative_numbers = true,
+    after_help = "Example:\n  \
     safenav movingai --map ../shared/data/movingai/dao/arena.map \
-    --scen ../shared/data/movingai/dao/arena.map.scen --planner astar --json")]
+    --scen ../shared/data/movingai/dao/arena.map.scen --planner astar --json"
+)]
 pub struct MovingaiArgs {
     /// The Moving AI .map file.
     #[arg(long)]

@@ -835,6 +835,64 @@ fn cases() -> Vec<Case> {
         "plan --map builtin:paper-20 --out taken",
         Error("taken"),
     ));
+    for (what, name, args) in [
+        (
+            "simulate --out is an existing file",
+            "taken",
+            "simulate --scenario builtin:paper-20 --static-only --out taken",
+        ),
+        (
+            "demo --out is an existing file",
+            "taken",
+            "demo --out taken",
+        ),
+    ] {
+        v.push(with_file(what, name, "x", args, Error("taken")));
+    }
+    for (what, args, needle) in [
+        (
+            "--heuristic unknown",
+            "plan --map builtin:paper-20 --heuristic manhattan",
+            "--heuristic",
+        ),
+        (
+            "--radius-limit not a boolean",
+            "plan --map builtin:paper-20 --radius-limit maybe",
+            "--radius-limit",
+        ),
+        (
+            "--key-nodes unknown",
+            "plan --map builtin:paper-20 --key-nodes some",
+            "--key-nodes",
+        ),
+        (
+            "--planner unknown",
+            "plan --map builtin:paper-20 --planner dijkstra",
+            "--planner",
+        ),
+        (
+            "movingai map missing",
+            "movingai --map nope.map --scen nope.scen",
+            "nope.map: cannot read file",
+        ),
+        (
+            "movingai --limit negative",
+            "movingai --map m.map --scen m.scen --limit -1",
+            "--limit",
+        ),
+        (
+            "--weight-a 1e300 (regression: infinite path costs)",
+            "plan --map builtin:paper-20 --profile paper --weight-a 1e300",
+            "weight_a",
+        ),
+        (
+            "--safety-distance 1e-300 with the corner check (regression: infinite path costs)",
+            "plan --map builtin:paper-20 --profile paper --safety-distance 1e-300",
+            "weight_a",
+        ),
+    ] {
+        v.push(case(what, args, Error(needle)));
+    }
     // Needs a non-UTF-8 argument, which `split_whitespace` cannot build.
     #[cfg(unix)]
     {
@@ -1099,6 +1157,63 @@ proptest! {
         let mut args: Vec<std::ffi::OsString> = vec!["plan".into(), "--map".into(), map.into(), "--json".into()];
         for (f, v) in &flags {
             args.push(format!("{f}={v}").into());
+        }
+        let out = run_in(dir.path(), &args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        prop_assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        match out.status.code() {
+            Some(0) => {}
+            Some(1) => {
+                prop_assert_eq!(stderr.trim_end().lines().count(), 1, "{:?}: {}", args, stderr);
+                prop_assert!(stderr.starts_with("safenav: error: "), "{:?}: {}", args, stderr);
+            }
+            other => prop_assert!(false, "{:?}: exit {:?}: {}", args, other, stderr),
+        }
+    }
+}
+
+fn subcommand_flag() -> impl Strategy<Value = (&'static str, &'static str)> {
+    prop::sample::select(vec![
+        ("simulate", "--seed"),
+        ("simulate", "--algorithm"),
+        ("simulate", "--profile"),
+        ("simulate", "--scenario"),
+        ("movingai", "--tolerance"),
+        ("movingai", "--limit"),
+        ("movingai", "--deadline-ms"),
+        ("movingai", "--max-expansions"),
+        ("soak", "--seed"),
+        ("soak", "--threads"),
+    ])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: fuzz_cases(16),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// Random hostile values for `simulate`, `movingai` and `bench soak`: exit 0 or 1 with one
+    /// error line, never a panic.
+    #[test]
+    fn hostile_subcommand_arguments(
+        command in prop::sample::select(vec!["simulate", "movingai", "soak"]),
+        flags in prop::collection::vec((subcommand_flag(), hostile_number()), 0..4),
+    ) {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("m.map"), read_data("movingai/dao/arena.map")).unwrap();
+        std::fs::write(dir.path().join("m.scen"), read_data("movingai/dao/arena.map.scen")).unwrap();
+        let mut args: Vec<std::ffi::OsString> = match command {
+            "simulate" => vec!["simulate".into(), "--scenario=builtin:paper-20".into(), "--static-only".into()],
+            "movingai" => vec!["movingai".into(), "--map=m.map".into(), "--scen=m.scen".into(), "--limit=20".into()],
+            _ => vec!["bench".into(), "soak".into(), "--runs=2".into()],
+        };
+        args.push("--json".into());
+        for ((cmd, f), v) in &flags {
+            if *cmd == command {
+                args.push(format!("{f}={v}").into());
+            }
         }
         let out = run_in(dir.path(), &args);
         let stderr = String::from_utf8_lossy(&out.stderr);
