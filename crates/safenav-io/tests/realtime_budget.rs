@@ -1,12 +1,12 @@
 //! Real-time budgets of the global planner on the largest real map (the nav2 warehouse,
 //! 1006 x 1674 cells): a query with a deadline returns within the deadline plus a small bound,
 //! with status `budget_exhausted`, for traditional and improved A* in both profiles, cold (the
-//! first query, which sizes the search buffers) and warm.
+//! first query) and warm.
 //!
 //! The bound is a correctness bound, not a speed target: the deadline is polled before the first
-//! expansion and every 64 expansions (a few microseconds), so the overrun is the setup the search
-//! cannot interrupt (sizing the buffers of a cold planner: O(cells)) plus scheduling noise on a
-//! shared machine. The generous 50 ms is there for that noise.
+//! expansion and every 64 expansions (a few microseconds), and the search buffers are sized when
+//! the planner is built, so the overrun is the growth of the open list plus scheduling noise on
+//! a shared machine. The generous 50 ms is there for that noise.
 
 mod common;
 

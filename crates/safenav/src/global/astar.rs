@@ -190,16 +190,29 @@ impl SearchWorkspace {
         Self::default()
     }
 
+    /// Sizes the buffers for a graph of `cells` (padded) cells ahead of the first query, so that
+    /// no query pays the O(cells) allocation (which a deadline cannot interrupt).
+    pub(crate) fn size_for(&mut self, cells: usize) {
+        if self.nodes.len() != cells {
+            self.nodes = vec![
+                NodeState {
+                    g: f64::INFINITY,
+                    parent: u32::MAX,
+                    stamp: 0,
+                };
+                cells
+            ];
+            self.generation = 0;
+        }
+    }
+
     fn prepare(&mut self, cells: usize) {
         let fresh = NodeState {
             g: f64::INFINITY,
             parent: u32::MAX,
             stamp: 0,
         };
-        if self.nodes.len() != cells {
-            self.nodes = vec![fresh; cells];
-            self.generation = 0;
-        }
+        self.size_for(cells);
         // Two stamps per query (open, closed); on wrap-around, clear once.
         self.generation = self.generation.wrapping_add(2);
         if self.generation < 2 {

@@ -140,8 +140,9 @@ pub struct ResolvedSafety {
 
 /// A grid planner bound to one map: traditional or improved A* depending on its parameters.
 ///
-/// Construction precomputes, once per map, the clearance, the risk map `S(n)` and the passability
-/// (O(cells)); each query then costs one A* search plus the key node extraction.
+/// Construction precomputes, once per map, the clearance, the risk map `S(n)`, the passability
+/// and the search buffers (O(cells)); each query then costs one A* search plus the key node
+/// extraction, and [`GridPlanner::plan_into`] makes it allocation-free once warm.
 #[derive(Debug, Clone)]
 pub struct GridPlanner {
     name: String,
@@ -238,6 +239,10 @@ impl GridPlanner {
             graph.set_penalty(mode, &penalty);
             resolved
         });
+        // Sized now, with the rest of the O(cells) set-up: the first query is then as bounded by
+        // a deadline as every other.
+        let mut workspace = SearchWorkspace::new();
+        workspace.size_for(graph.passable.len());
         Ok(Self {
             name: name.into(),
             params,
@@ -245,7 +250,7 @@ impl GridPlanner {
             clearance,
             graph,
             safety,
-            workspace: SearchWorkspace::new(),
+            workspace,
             turning: TurningBuffers::default(),
             keep: Vec::new(),
         })
