@@ -164,7 +164,9 @@ proptest! {
         nav.dwa = dwa;
         // The simulator enforces the robot's own limits (as `prepare_run` sets them).
         sim.robot_radius_m = limits.radius_m;
-        sim.max_speed_m_s = limits.max_speed_m_s;
+        // The simulator's bound is symmetric (|v| <= max): a robot that may reverse faster than
+        // it drives forward needs the larger of the two.
+        sim.max_speed_m_s = limits.max_speed_m_s.max(-limits.min_speed_m_s);
         sim.max_omega_rad_s = limits.max_angular_speed_rad_s;
         let start = Pose2::new(0.5, 0.5, 0.3);
         let goal = Point2::new(3.5, 0.5);
