@@ -24,13 +24,45 @@ fn read_data(rel: &str) -> Vec<u8> {
     std::fs::read(data(rel)).unwrap()
 }
 
+/// Longest a single run may take: a hostile argument that makes the binary hang fails the test
+/// instead of blocking it.
+const RUN_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(60);
+
 fn run_in(dir: &Path, args: &[std::ffi::OsString]) -> Output {
-    Command::new(bin())
+    use std::io::Seek as _;
+    let mut stdout = tempfile::tempfile().unwrap();
+    let mut stderr = tempfile::tempfile().unwrap();
+    let mut child = Command::new(bin())
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
-        .output()
-        .expect("run safenav")
+        .stdout(stdout.try_clone().unwrap())
+        .stderr(stderr.try_clone().unwrap())
+        .spawn()
+        .expect("run safenav");
+    let started = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > RUN_TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("safenav {args:?} did not return within {RUN_TIMEOUT:?}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    };
+    let mut read = |f: &mut std::fs::File| {
+        let mut v = Vec::new();
+        f.rewind().unwrap();
+        f.read_to_end(&mut v).unwrap();
+        v
+    };
+    Output {
+        status,
+        stdout: read(&mut stdout),
+        stderr: read(&mut stderr),
+    }
 }
 
 /// What a case must give.
@@ -398,6 +430,11 @@ fn cases() -> Vec<Case> {
         case(
             "bench soak --threads 0",
             "bench soak --runs 1 --threads 0",
+            Error("--threads"),
+        ),
+        case(
+            "bench soak --threads absurd (regression: never returned)",
+            "bench soak --runs 1 --threads 2147483647",
             Error("--threads"),
         ),
         case(

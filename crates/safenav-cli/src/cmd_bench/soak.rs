@@ -18,6 +18,10 @@ use serde::Serialize;
 /// Largest `--runs`: a bound on the work one command line can ask for.
 const MAX_RUNS: usize = 1_000_000;
 
+/// Largest `--threads`: thread pools of thousands of spinning workers take minutes to start and
+/// stop (found by the argument fuzz: `--threads 2147483647` never returned).
+const MAX_THREADS: usize = 256;
+
 /// How many violation and error messages the report keeps.
 const FIRST_MESSAGES: usize = 5;
 
@@ -35,7 +39,7 @@ pub struct SoakArgs {
     /// Base seed; run i uses a seed derived from (seed, i).
     #[arg(long, default_value_t = 1, value_name = "S")]
     pub seed: u64,
-    /// Worker threads [default: all cores]. The results do not depend on it.
+    /// Worker threads, at most 256 [default: all cores]. The results do not depend on it.
     #[arg(long, value_name = "T")]
     pub threads: Option<usize>,
     /// Print one JSON object instead of the table.
@@ -115,7 +119,9 @@ pub fn run(args: &SoakArgs) -> Result<()> {
     };
     let records = match args.threads {
         None => work(),
-        Some(0) => bail!("--threads must be at least 1"),
+        Some(t) if t == 0 || t > MAX_THREADS => {
+            bail!("--threads must be in 1..={MAX_THREADS}, got {t}")
+        }
         Some(t) => rayon::ThreadPoolBuilder::new()
             .num_threads(t)
             .build()
