@@ -52,7 +52,7 @@ fn run_in(dir: &Path, args: &[std::ffi::OsString]) -> Output {
         }
         std::thread::sleep(std::time::Duration::from_millis(5));
     };
-    let mut read = |f: &mut std::fs::File| {
+    let read = |f: &mut std::fs::File| {
         let mut v = Vec::new();
         f.rewind().unwrap();
         f.read_to_end(&mut v).unwrap();
