@@ -33,10 +33,10 @@ pub struct PlanArgs {
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub goal: Option<String>,
     /// Start cell C,R in the map file's own convention (row 0 = top line / top pixel row).
-    #[arg(long, value_name = "C,R")]
+    #[arg(long, value_name = "C,R", allow_hyphen_values = true)]
     pub start_cell: Option<String>,
     /// Goal cell C,R in the map file's own convention.
-    #[arg(long, value_name = "C,R")]
+    #[arg(long, value_name = "C,R", allow_hyphen_values = true)]
     pub goal_cell: Option<String>,
     /// Cell size in metres for formats without their own (ASCII, Moving AI, PNG, PGM) [default: 1].
     #[arg(long, value_name = "M")]
@@ -132,13 +132,13 @@ pub fn run(args: &PlanArgs) -> Result<()> {
             }],
         )?;
         if !args.json {
-            println!("wrote {} and {}", files[0].display(), files[1].display());
+            outln!("wrote {} and {}", files[0].display(), files[1].display())?;
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        print!("{}", table(std::slice::from_ref(&report)));
+        out!("{}", table(std::slice::from_ref(&report)))?;
     }
     Ok(())
 }

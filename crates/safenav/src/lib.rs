@@ -50,7 +50,7 @@ pub use fusion::{NavAlgorithm, NavError, Navigator, NavigatorParams};
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
-pub use global::grid_planner::{GridPlanner, GridPlannerParams, ResolvedSafety};
+pub use global::grid_planner::{GridPlanner, GridPlannerParams, MAX_WEIGHT_A, ResolvedSafety};
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
 pub use global::rrt::{Rrt, RrtParams};
@@ -75,7 +75,8 @@ pub use profile::Profile;
 pub use shape::ObstacleShape;
 pub use sim::{
     CollisionWith, ComputeStats, ControlCommand, ControlNote, Controller, MAX_NOTES, MAX_SIM_STEPS,
-    MAX_VIOLATIONS, MovingObstacle, PredictedTrajectory, RandomObstacleParams, Sensed,
-    SensedObstacle, Sensor, SimConfig, SimError, SimOutcome, SimResult, StepInfo, TraceRow, World,
-    random_moving_obstacles, simulate, sweep_is_free, with_unmapped_obstacles,
+    MAX_VIOLATIONS, MapLayout, MovingObstacle, PredictedTrajectory, RandomObstacleParams,
+    RandomScenario, RandomScenarioParams, Sensed, SensedObstacle, Sensor, SimConfig, SimError,
+    SimOutcome, SimResult, StepInfo, TraceRow, World, audit_result, random_moving_obstacles,
+    random_scenario, run_seed, simulate, sweep_is_free, with_unmapped_obstacles,
 };

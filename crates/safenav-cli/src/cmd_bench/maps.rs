@@ -374,13 +374,13 @@ pub fn run(args: &MapsArgs) -> Result<()> {
     let report_path = args.out.join("report.md");
     std::fs::write(&report_path, page)
         .with_context(|| format!("cannot write {}", report_path.display()))?;
-    println!(
+    outln!(
         "bench maps: {} runs on {} map(s) in {elapsed_s:.1} s on {jobs} thread(s)",
         records.len(),
         maps.len()
-    );
-    println!("report: {}", report_path.display());
-    println!("runs: {}", csvs[0].display());
+    )?;
+    outln!("report: {}", report_path.display())?;
+    outln!("runs: {}", csvs[0].display())?;
     Ok(())
 }
 

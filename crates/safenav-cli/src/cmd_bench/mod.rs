@@ -1,6 +1,7 @@
 //! `safenav bench`: the benchmark suite. `bench paper` runs every experiment of the paper on the
 //! built-in scenarios (`paper.rs`); `bench maps` runs every planner on random start/goal pairs of
-//! real maps (`maps.rs`). Both write `report.md`, one CSV per experiment and figures.
+//! real maps (`maps.rs`). Both write `report.md`, one CSV per experiment and figures. `bench soak`
+//! runs many random scenarios through the fusion with invariant checks (`soak.rs`).
 //!
 //! Determinism: every run is a pure function of (scenario, profile, algorithm, run index, base
 //! seed); runs go through a local rayon pool whose `collect` keeps task order, and rows are then
@@ -20,6 +21,7 @@ mod paper;
 mod record;
 mod report;
 mod seed;
+mod soak;
 mod stats;
 
 use anyhow::Result;
@@ -31,11 +33,15 @@ pub enum BenchCommand {
     Paper(paper::PaperArgs),
     /// Every planner on random start/goal pairs of real maps (ROS, Moving AI).
     Maps(maps::MapsArgs),
+    /// Many random scenarios through the fusion in both profiles: outcome counts and invariant
+    /// checks at every step.
+    Soak(soak::SoakArgs),
 }
 
 pub fn run(command: &BenchCommand) -> Result<()> {
     match command {
         BenchCommand::Paper(args) => paper::run(args),
         BenchCommand::Maps(args) => maps::run(args),
+        BenchCommand::Soak(args) => soak::run(args),
     }
 }

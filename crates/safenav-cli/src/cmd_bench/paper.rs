@@ -447,14 +447,14 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let report_path = args.out.join("report.md");
     std::fs::write(&report_path, page)
         .with_context(|| format!("cannot write {}", report_path.display()))?;
-    println!(
+    outln!(
         "bench paper: {} runs in {elapsed_s:.1} s on {jobs} thread(s); claims: {} reproduced, {} not reproduced, {} not measurable",
         records.len(),
         verdicts.0,
         verdicts.1,
         verdicts.2
-    );
-    println!("report: {}", report_path.display());
+    )?;
+    outln!("report: {}", report_path.display())?;
     Ok(())
 }
 

@@ -5,7 +5,7 @@
 //! the robot disc off obstacles. Each part is an option, so the paper's ablation (Fig. 5) is a
 //! matter of switching them.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
@@ -17,9 +17,12 @@ use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_map,
 };
-use crate::global::turning::{KeyNodeRule, key_turning_nodes};
+use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::profile::Profile;
+
+/// The largest safety weight `a` (cells of cost) a planner accepts, given or derived.
+pub const MAX_WEIGHT_A: f64 = 1e12;
 
 /// Everything that configures a grid planner.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -137,8 +140,9 @@ pub struct ResolvedSafety {
 
 /// A grid planner bound to one map: traditional or improved A* depending on its parameters.
 ///
-/// Construction precomputes, once per map, the clearance, the risk map `S(n)` and the passability
-/// (O(cells)); each query then costs one A* search plus the key node extraction.
+/// Construction precomputes, once per map, the clearance, the risk map `S(n)`, the passability
+/// and the search buffers (O(cells)); each query then costs one A* search plus the key node
+/// extraction, and [`GridPlanner::plan_into`] makes it allocation-free once warm.
 #[derive(Debug, Clone)]
 pub struct GridPlanner {
     name: String,
@@ -148,6 +152,9 @@ pub struct GridPlanner {
     graph: SearchGraph,
     safety: Option<ResolvedSafety>,
     workspace: SearchWorkspace,
+    /// Scratch of the key node extraction and its kept indices, reused across queries.
+    turning: TurningBuffers,
+    keep: Vec<usize>,
 }
 
 impl GridPlanner {
@@ -189,6 +196,23 @@ impl GridPlanner {
             params.allow_corner_cutting,
             params.heuristic,
         );
+        if let Some(sm) = params.safety_matrix {
+            let weight_a = sm
+                .weight_a
+                .unwrap_or_else(|| derived_weight_a(grid, params.safety_distance_m));
+            // Costs are sums of up to `cells` penalties: past this bound they could overflow to
+            // infinity (a degenerate search that reports an infinite cost). Eq 6 gives a few
+            // hundred on real maps; only an absurd `a` or a vanishing L gets here.
+            if !(weight_a.is_finite() && weight_a <= MAX_WEIGHT_A) {
+                return Err(PlanError::InvalidParameter {
+                    name: "weight_a",
+                    reason: format!(
+                        "{weight_a:e} exceeds {MAX_WEIGHT_A:e} (given, or derived by eq 6 from safety_distance_m = {:e} m)",
+                        params.safety_distance_m
+                    ),
+                });
+            }
+        }
         let safety = params.safety_matrix.map(|sm| {
             let resolved = ResolvedSafety {
                 weight_a: sm
@@ -215,6 +239,10 @@ impl GridPlanner {
             graph.set_penalty(mode, &penalty);
             resolved
         });
+        // Sized now, with the rest of the O(cells) set-up: the first query is then as bounded by
+        // a deadline as every other.
+        let mut workspace = SearchWorkspace::new();
+        workspace.size_for(graph.passable.len());
         Ok(Self {
             name: name.into(),
             params,
@@ -222,7 +250,9 @@ impl GridPlanner {
             clearance,
             graph,
             safety,
-            workspace: SearchWorkspace::new(),
+            workspace,
+            turning: TurningBuffers::default(),
+            keep: Vec::new(),
         })
     }
 
@@ -291,50 +321,75 @@ impl GridPlanner {
     }
 }
 
-impl GlobalPlanner for GridPlanner {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn plan(&mut self, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+impl GridPlanner {
+    /// [`GlobalPlanner::plan`] into a caller's `plan`, reusing its vectors: once the planner's
+    /// buffers and `plan`'s have grown to the queries at hand (after a warm-up query of at least
+    /// that size), a query makes no heap allocation, for real-time loops. `plan` is overwritten
+    /// entirely (on an error it is left as an empty not-found plan); the result is the one
+    /// [`GlobalPlanner::plan`] returns.
+    pub fn plan_into(&mut self, start: Cell, goal: Cell, plan: &mut Plan) -> Result<(), PlanError> {
+        let t0 = Instant::now();
+        plan.status = SearchStatus::NoPath;
+        plan.cells.clear();
+        plan.waypoints.clear();
+        plan.waypoint_cells.clear();
+        plan.cost = f64::INFINITY;
+        plan.expansions = 0;
+        plan.search_time = Duration::ZERO;
+        plan.simplify_time = Duration::ZERO;
         self.check_endpoint(start, true)?;
         self.check_endpoint(goal, false)?;
-        let t0 = Instant::now();
         let result = search(
             &self.graph,
             &mut self.workspace,
             (start.x, start.y),
             (goal.x, goal.y),
             self.params.budget,
+            t0,
+            &mut plan.cells,
         );
         let search_time = t0.elapsed();
         let t1 = Instant::now();
-        let cells: Vec<Cell> = result.path.iter().map(|&(x, y)| Cell::new(x, y)).collect();
-        let keep: Vec<usize> = match (result.status, self.params.key_nodes) {
-            (SearchStatus::Found, Some(rule)) => key_turning_nodes(
-                &cells,
+        let cells = &plan.cells;
+        match (result.status, self.params.key_nodes) {
+            (SearchStatus::Found, Some(rule)) => key_turning_nodes_into(
+                cells,
                 &self.grid,
                 &self.clearance,
                 rule,
                 self.params.safety_distance_m,
+                &mut self.turning,
+                &mut self.keep,
             ),
-            _ => (0..cells.len()).collect(),
-        };
-        let waypoint_cells: Vec<Cell> = keep.iter().map(|&i| cells[i]).collect();
-        let waypoints = waypoint_cells
-            .iter()
-            .map(|&c| self.grid.world_from_cell(c))
-            .collect();
-        let simplify_time = t1.elapsed();
-        Ok(Plan {
-            status: result.status,
-            cells,
-            waypoints,
-            waypoint_cells,
-            cost: result.cost,
-            expansions: result.expansions,
-            search_time,
-            simplify_time,
-        })
+            _ => {
+                self.keep.clear();
+                self.keep.extend(0..cells.len());
+            }
+        }
+        plan.waypoint_cells
+            .extend(self.keep.iter().filter_map(|&i| cells.get(i).copied()));
+        plan.waypoints.extend(
+            plan.waypoint_cells
+                .iter()
+                .map(|&c| self.grid.world_from_cell(c)),
+        );
+        plan.status = result.status;
+        plan.cost = result.cost;
+        plan.expansions = result.expansions;
+        plan.search_time = search_time;
+        plan.simplify_time = t1.elapsed();
+        Ok(())
+    }
+}
+
+impl GlobalPlanner for GridPlanner {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn plan(&mut self, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        let mut plan = Plan::empty();
+        self.plan_into(start, goal, &mut plan)?;
+        Ok(plan)
     }
 }
