@@ -3,10 +3,10 @@
 //! overrides. No I/O: this is the glue between the file format and the library.
 
 use safenav::{
-    AcApfNavigator, AcApfParams, Cell, DwaParams, GlobalPlanner, GridPlanner, GridPlannerParams,
-    MovingObstacle, NavAlgorithm, NavError, Navigator, NavigatorParams, Point2, Pose2, Profile,
-    RandomObstacleParams, RobotLimits, Sampling, SimConfig, SimError, SimResult, World,
-    random_moving_obstacles, simulate, with_unmapped_obstacles,
+    AcApfNavigator, AcApfParams, Cell, Controller, DwaParams, GlobalPlanner, GridPlanner,
+    GridPlannerParams, MovingObstacle, NavAlgorithm, NavError, Navigator, NavigatorParams, Point2,
+    Pose2, Profile, RandomObstacleParams, RobotLimits, Sampling, SimConfig, SimError, SimResult,
+    World, random_moving_obstacles, simulate, with_unmapped_obstacles,
 };
 
 use crate::scenario::{RobotPreset, Scenario};
@@ -234,42 +234,69 @@ pub fn run_scenario(s: &Scenario, options: &RunOptions) -> Result<RunOutput, Run
         scenario: s.name.clone(),
         source,
     };
-    if options.algorithm == NavAlgorithm::AcApf {
+    let (result, driven) = if options.algorithm == NavAlgorithm::AcApf {
         let ac_apf = AcApfParams::for_run(&prepared.params, options.seed);
-        let mut nav = AcApfNavigator::new(&s.map.grid, start, s.goal, prepared.params, ac_apf)
+        let nav = AcApfNavigator::new(&s.map.grid, start, s.goal, prepared.params, ac_apf)
             .map_err(nav_err)?;
-        let result = simulate(
-            &prepared.world,
-            &s.map.grid,
-            start,
-            s.goal,
-            &prepared.config,
-            &mut nav,
-        )
-        .map_err(sim_err)?;
-        return Ok(RunOutput {
-            result,
-            waypoints: nav.waypoints().to_vec(),
-            global_planning_ms: nav.global_planning_time().as_secs_f64() * 1e3,
-            replans: nav.replans(),
-            prepared,
-        });
+        drive(s, &prepared, nav).map_err(sim_err)?
+    } else {
+        let nav = Navigator::new(&s.map.grid, start, s.goal, prepared.params).map_err(nav_err)?;
+        drive(s, &prepared, nav).map_err(sim_err)?
+    };
+    Ok(RunOutput {
+        result,
+        waypoints: driven.waypoints,
+        global_planning_ms: driven.global_planning_ms,
+        replans: driven.replans,
+        prepared,
+    })
+}
+
+/// What a finished run reports of the navigator that drove it.
+struct Driven {
+    waypoints: Vec<Point2>,
+    global_planning_ms: f64,
+    replans: usize,
+}
+
+/// The navigators `run_scenario` drives, with what it reports of them.
+trait Driver: Controller {
+    fn driven(&self) -> Driven;
+}
+
+impl Driver for Navigator {
+    fn driven(&self) -> Driven {
+        Driven {
+            waypoints: self.waypoints().to_vec(),
+            global_planning_ms: self.global_planning_time().as_secs_f64() * 1e3,
+            replans: self.replans(),
+        }
     }
-    let mut nav = Navigator::new(&s.map.grid, start, s.goal, prepared.params).map_err(nav_err)?;
+}
+
+impl Driver for AcApfNavigator {
+    fn driven(&self) -> Driven {
+        Driven {
+            waypoints: self.waypoints().to_vec(),
+            global_planning_ms: self.global_planning_time().as_secs_f64() * 1e3,
+            replans: self.replans(),
+        }
+    }
+}
+
+/// Simulates `s` with the prepared world and `nav`.
+fn drive<N: Driver>(
+    s: &Scenario,
+    prepared: &PreparedRun,
+    mut nav: N,
+) -> Result<(SimResult, Driven), SimError> {
     let result = simulate(
         &prepared.world,
         &s.map.grid,
-        start,
+        s.start,
         s.goal,
         &prepared.config,
         &mut nav,
-    )
-    .map_err(sim_err)?;
-    Ok(RunOutput {
-        result,
-        waypoints: nav.waypoints().to_vec(),
-        global_planning_ms: nav.global_planning_time().as_secs_f64() * 1e3,
-        replans: nav.replans(),
-        prepared,
-    })
+    )?;
+    Ok((result, nav.driven()))
 }

@@ -34,7 +34,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::clearance::ClearanceMap;
 use crate::global::astar::{Heuristic, MOVE_COST, MOVES, SearchGraph, SearchStatus};
-use crate::global::endpoint::check_endpoint;
+use crate::global::endpoint::{check_clearance_size, check_endpoint};
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::rrt::check_radius;
 use crate::global::turning::{KeyNodeRule, key_turning_nodes};
@@ -178,12 +178,7 @@ impl AntColony {
     ) -> Result<Self, PlanError> {
         params.validate()?;
         check_radius(robot_radius_m)?;
-        if clearance.width() != grid.width() || clearance.height() != grid.height() {
-            return Err(PlanError::InvalidParameter {
-                name: "clearance",
-                reason: "computed for a grid of another size".into(),
-            });
-        }
+        check_clearance_size(grid, &clearance)?;
         let values = clearance.values_m();
         let blocked = clearance.blocked();
         let graph = SearchGraph::new(

@@ -1,4 +1,4 @@
-//! The checks every global planner makes on a query's start and goal cells.
+//! The checks every global planner makes on its map and on a query's start and goal cells.
 
 use crate::clearance::ClearanceMap;
 use crate::global::plan::PlanError;
@@ -52,6 +52,20 @@ pub(crate) fn check_endpoint(
                 clearance_m,
                 robot_radius_m,
             }
+        });
+    }
+    Ok(())
+}
+
+/// Refuses a clearance map computed for a grid of another size than `grid`.
+pub(crate) fn check_clearance_size(
+    grid: &OccupancyGrid,
+    clearance: &ClearanceMap,
+) -> Result<(), PlanError> {
+    if clearance.width() != grid.width() || clearance.height() != grid.height() {
+        return Err(PlanError::InvalidParameter {
+            name: "clearance",
+            reason: "computed for a grid of another size".into(),
         });
     }
     Ok(())

@@ -13,6 +13,7 @@ use crate::clearance::ClearanceMap;
 use crate::global::astar::{
     Heuristic, PenaltyMode, SearchBudget, SearchGraph, SearchStatus, SearchWorkspace, search,
 };
+use crate::global::endpoint::check_endpoint;
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_map,
@@ -277,47 +278,11 @@ impl GridPlanner {
     }
 
     fn check_endpoint(&self, cell: Cell, is_start: bool) -> Result<(), PlanError> {
-        let (w, h) = (self.grid.width(), self.grid.height());
-        if !self.grid.contains(cell) {
-            return Err(if is_start {
-                PlanError::StartOutside {
-                    cell,
-                    width: w,
-                    height: h,
-                }
-            } else {
-                PlanError::GoalOutside {
-                    cell,
-                    width: w,
-                    height: h,
-                }
-            });
-        }
-        if self.grid.is_blocked(cell) {
-            return Err(if is_start {
-                PlanError::StartBlocked { cell }
-            } else {
-                PlanError::GoalBlocked { cell }
-            });
-        }
-        let clearance_m = self.clearance.at(cell);
-        if self.params.radius_limit && clearance_m < self.params.robot_radius_m {
-            let robot_radius_m = self.params.robot_radius_m;
-            return Err(if is_start {
-                PlanError::StartInCollision {
-                    cell,
-                    clearance_m,
-                    robot_radius_m,
-                }
-            } else {
-                PlanError::GoalInCollision {
-                    cell,
-                    clearance_m,
-                    robot_radius_m,
-                }
-            });
-        }
-        Ok(())
+        let radius = self
+            .params
+            .radius_limit
+            .then_some(self.params.robot_radius_m);
+        check_endpoint(&self.grid, &self.clearance, radius, cell, is_start)
     }
 }
 

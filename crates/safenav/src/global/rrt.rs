@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use crate::clearance::ClearanceMap;
 use crate::geometry::Point2;
 use crate::global::astar::SearchStatus;
-use crate::global::endpoint::check_endpoint;
+use crate::global::endpoint::{check_clearance_size, check_endpoint};
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::metrics::path_length_m;
@@ -142,12 +142,7 @@ impl Rrt {
     ) -> Result<Self, PlanError> {
         params.validate()?;
         check_radius(robot_radius_m)?;
-        if clearance.width() != grid.width() || clearance.height() != grid.height() {
-            return Err(PlanError::InvalidParameter {
-                name: "clearance",
-                reason: "computed for a grid of another size".into(),
-            });
-        }
+        check_clearance_size(grid, &clearance)?;
         Ok(Self {
             params,
             grid: grid.clone(),
