@@ -17,6 +17,10 @@ use crate::profile::Profile;
 pub const MAX_SAMPLES: usize = 100_000;
 /// The most prediction steps a horizon may need.
 pub const MAX_STEPS: usize = 10_000;
+/// The most trajectory steps (samples x prediction steps) one cycle may trace: about 10-20 ms
+/// at the measured 5-10 ns per step, already beyond a 0.1 s control period's comfort; the paper's
+/// parameters trace 1 650, a 20 x 20 grid over 3 s 12 000.
+pub const MAX_TRAJECTORY_STEPS: usize = 2_000_000;
 
 /// How the velocity window is sampled (see [`Dwa`], step 2, for the exact lattice).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -523,6 +527,15 @@ impl Dwa {
             return Err(LocalError::TooManySamples {
                 count,
                 max: MAX_SAMPLES,
+            });
+        }
+        let work = count.saturating_mul(steps);
+        if work > MAX_TRAJECTORY_STEPS {
+            return Err(LocalError::TooMuchWork {
+                samples: count,
+                steps,
+                work,
+                max: MAX_TRAJECTORY_STEPS,
             });
         }
         Ok(Self {
@@ -1731,6 +1744,20 @@ mod tests {
         assert!(matches!(
             Dwa::new(RobotLimits::paper_simulation(), params),
             Err(LocalError::TooManySamples { .. })
+        ));
+        // Each alone in range, together far beyond a control period (regression: 1e-5 m/s
+        // samples over a 999 s horizon took 140-310 ms per cycle).
+        let params = DwaParams {
+            sampling: Sampling::Resolution {
+                v_res_m_s: 1e-5,
+                omega_res_rad_s: 1f64.to_radians(),
+            },
+            horizon_s: 999.0,
+            ..DwaParams::paper_simulation()
+        };
+        assert!(matches!(
+            Dwa::new(RobotLimits::paper_simulation(), params),
+            Err(LocalError::TooMuchWork { .. })
         ));
         // Outside the map: everything touches at once, still a finite answer.
         let s = RobotState::new(Pose2::new(-3.0, 2.0, 0.0), 0.0, 0.0);

@@ -70,6 +70,21 @@ pub enum LocalError {
         /// The limit ([`crate::MAX_SAMPLES`]).
         max: usize,
     },
+    /// Samples times prediction steps exceed what one cycle may trace: each parameter alone is
+    /// in range, but together they would take far beyond any control period.
+    #[error(
+        "{samples} velocity samples x {steps} prediction steps = {work} trajectory steps per cycle exceed the limit of {max} (coarsen the sampling or shorten the horizon)"
+    )]
+    TooMuchWork {
+        /// Samples the parameters ask for (worst case).
+        samples: usize,
+        /// Prediction steps per sample.
+        steps: usize,
+        /// Their product.
+        work: usize,
+        /// The limit ([`crate::MAX_TRAJECTORY_STEPS`]).
+        max: usize,
+    },
     /// The prediction horizon needs more steps than the planner accepts.
     #[error("{steps} prediction steps exceed the limit of {max}")]
     TooManySteps {
