@@ -712,6 +712,12 @@ fn cases() -> Vec<Case> {
             "prediction steps",
         ),
         (
+            "scenario dwa samples x horizon too much work (regression: 140-310 ms cycles)",
+            "[dwa]\nv_resolution_m_s = 1e-5\npredict_s = 999",
+            sim,
+            "trajectory steps per cycle",
+        ),
+        (
             "scenario simulation.dt_s NaN",
             "[simulation]\ndt_s = nan",
             sim,
