@@ -3,10 +3,10 @@
 //! overrides. No I/O: this is the glue between the file format and the library.
 
 use safenav::{
-    AcApfNavigator, AcApfParams, Cell, Controller, DwaParams, GlobalPlanner, GridPlanner,
-    GridPlannerParams, MovingObstacle, NavAlgorithm, NavError, Navigator, NavigatorParams, Point2,
-    Pose2, Profile, RandomObstacleParams, RobotLimits, Sampling, SimConfig, SimError, SimResult,
-    World, random_moving_obstacles, simulate, with_unmapped_obstacles,
+    Cell, DwaParams, GlobalChoice, GlobalPlanner, GridPlanner, GridPlannerParams, MovingObstacle,
+    NavAlgorithm, NavError, Navigator, NavigatorParams, Point2, Pose2, Profile,
+    RandomObstacleParams, RobotLimits, Sampling, SimConfig, SimError, SimResult, World,
+    random_moving_obstacles, simulate, with_unmapped_obstacles,
 };
 
 use crate::scenario::{RobotPreset, Scenario};
@@ -146,8 +146,12 @@ pub fn prepare_run(s: &Scenario, options: &RunOptions) -> Result<PreparedRun, Ru
         source,
     };
     let (limits, dwa) = robot_and_dwa(s, options.profile);
-    let mut params = NavigatorParams::paper_simulation(options.algorithm, options.profile);
+    let mut params = NavigatorParams::preset(options.algorithm, options.profile);
     params.limits = limits;
+    // A stochastic global planner is seeded with the run's seed: a run is deterministic per seed.
+    if let GlobalChoice::AntColony(colony) = &mut params.global {
+        colony.seed = options.seed;
+    }
     params.dwa = dwa;
     params.safety_distance_m = s.safety_distance_m;
     if let Some(r) = s.simulation.waypoint_radius_m {
@@ -175,6 +179,8 @@ pub fn prepare_run(s: &Scenario, options: &RunOptions) -> Result<PreparedRun, Ru
     if let Some(v) = s.simulation.goal_tolerance_m {
         config.goal_tolerance_m = v;
     }
+    // The navigator stops where the simulator counts the goal as reached.
+    params.goal_tolerance_m = config.goal_tolerance_m;
     if let Some(v) = s.simulation.stuck_after_s {
         config.stuck_after_s = v;
     }
@@ -220,76 +226,17 @@ pub struct RunOutput {
     pub prepared: PreparedRun,
 }
 
-/// Runs `scenario` with `options`. AC-APF ([`NavAlgorithm::AcApf`]) runs on
-/// [`AcApfNavigator`] with [`AcApfParams::for_run`]: its ant colony is seeded with
-/// `options.seed`, so a run is deterministic per seed; every other algorithm on [`Navigator`].
+/// Runs `scenario` with `options` on one [`Navigator`] (every algorithm is a preset of it; a
+/// stochastic global planner is seeded with `options.seed`, so a run is deterministic per seed).
 pub fn run_scenario(s: &Scenario, options: &RunOptions) -> Result<RunOutput, RunError> {
     let prepared = prepare_run(s, options)?;
-    let start: Pose2 = s.start;
-    let nav_err = |source| RunError::Nav {
-        scenario: s.name.clone(),
-        source,
-    };
-    let sim_err = |source| RunError::Sim {
-        scenario: s.name.clone(),
-        source,
-    };
-    let (result, driven) = if options.algorithm == NavAlgorithm::AcApf {
-        let ac_apf = AcApfParams::for_run(&prepared.params, options.seed);
-        let nav = AcApfNavigator::new(&s.map.grid, start, s.goal, prepared.params, ac_apf)
-            .map_err(nav_err)?;
-        drive(s, &prepared, nav).map_err(sim_err)?
-    } else {
-        let nav = Navigator::new(&s.map.grid, start, s.goal, prepared.params).map_err(nav_err)?;
-        drive(s, &prepared, nav).map_err(sim_err)?
-    };
-    Ok(RunOutput {
-        result,
-        waypoints: driven.waypoints,
-        global_planning_ms: driven.global_planning_ms,
-        replans: driven.replans,
-        prepared,
-    })
-}
-
-/// What a finished run reports of the navigator that drove it.
-struct Driven {
-    waypoints: Vec<Point2>,
-    global_planning_ms: f64,
-    replans: usize,
-}
-
-/// The navigators `run_scenario` drives, with what it reports of them.
-trait Driver: Controller {
-    fn driven(&self) -> Driven;
-}
-
-impl Driver for Navigator {
-    fn driven(&self) -> Driven {
-        Driven {
-            waypoints: self.waypoints().to_vec(),
-            global_planning_ms: self.global_planning_time().as_secs_f64() * 1e3,
-            replans: self.replans(),
-        }
-    }
-}
-
-impl Driver for AcApfNavigator {
-    fn driven(&self) -> Driven {
-        Driven {
-            waypoints: self.waypoints().to_vec(),
-            global_planning_ms: self.global_planning_time().as_secs_f64() * 1e3,
-            replans: self.replans(),
-        }
-    }
-}
-
-/// Simulates `s` with the prepared world and `nav`.
-fn drive<N: Driver>(
-    s: &Scenario,
-    prepared: &PreparedRun,
-    mut nav: N,
-) -> Result<(SimResult, Driven), SimError> {
+    let mut nav =
+        Navigator::new(&s.map.grid, s.start, s.goal, prepared.params).map_err(|source| {
+            RunError::Nav {
+                scenario: s.name.clone(),
+                source,
+            }
+        })?;
     let result = simulate(
         &prepared.world,
         &s.map.grid,
@@ -297,6 +244,16 @@ fn drive<N: Driver>(
         s.goal,
         &prepared.config,
         &mut nav,
-    )?;
-    Ok((result, nav.driven()))
+    )
+    .map_err(|source| RunError::Sim {
+        scenario: s.name.clone(),
+        source,
+    })?;
+    Ok(RunOutput {
+        result,
+        waypoints: nav.waypoints().to_vec(),
+        global_planning_ms: nav.global_planning_time().as_secs_f64() * 1e3,
+        replans: nav.replans(),
+        prepared,
+    })
 }

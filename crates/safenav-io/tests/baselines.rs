@@ -2,7 +2,7 @@
 //! AC-APF runs (Tables 3-4).
 
 use safenav::{
-    AcApfNavigator, AcApfParams, AntColony, AntColonyParams, GlobalPlanner, NavAlgorithm,
+    AntColony, AntColonyParams, GlobalPlanner, NavAlgorithm, Navigator,
     PathMetrics, Profile, Rrt, RrtParams, SimOutcome, simulate,
 };
 use safenav_io::{
@@ -205,7 +205,7 @@ fn experiment_ac_apf_gains() {
         ] {
             let options = ac_apf(seed, st);
             let prepared = prepare_run(&s, &options).unwrap();
-            let mut p = AcApfParams::for_run(&prepared.params, seed);
+            let mut p = prepared.params;
             let a = &mut p.apf;
             a.attractive_gain = env("KATT", a.attractive_gain);
             a.attractive_saturation_m = env("SAT", a.attractive_saturation_m);
@@ -213,7 +213,7 @@ fn experiment_ac_apf_gains() {
             a.influence_distance_m = env("D0", a.influence_distance_m);
             a.heading_gain = env("KW", a.heading_gain);
             a.brake_to_clearance = env("BRAKE", 1.0) > 0.0;
-            let o = match AcApfNavigator::new(&s.map.grid, s.start, s.goal, prepared.params, p) {
+            let o = match Navigator::new(&s.map.grid, s.start, s.goal, p) {
                 Ok(mut nav) => {
                     let r = simulate(
                         &prepared.world,

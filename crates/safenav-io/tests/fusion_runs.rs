@@ -198,11 +198,12 @@ fn probe() {
     impl Controller for Probe {
         fn control(
             &mut self,
-            t_s: f64,
             state: &RobotState,
             sensed: &Sensed<'_>,
+            dt_s: f64,
         ) -> safenav::ControlCommand {
-            let c = self.nav.control(t_s, state, sensed);
+            let t_s = sensed.t_s;
+            let c = self.nav.control(state, sensed, dt_s);
             if self.at.iter().any(|&a| (a - t_s).abs() < 0.05) {
                 println!(
                     "t {t_s:.1} pose ({:.3},{:.3},{:.1}deg) v {:.3} w {:.3} lg {:?} -> ({:.3},{:.3}) mode {:?}",
@@ -216,7 +217,7 @@ fn probe() {
                     c.omega_rad_s,
                     c.info.weight_mode
                 );
-                let all = self.nav.last_dwa_samples();
+                let all = self.nav.last_samples();
                 let any_admissible = all.iter().any(|s| s.admissible);
                 let mut samples: Vec<_> = all
                     .iter()

@@ -32,7 +32,7 @@ struct Follower {
 }
 
 impl Controller for Follower {
-    fn control(&mut self, _: f64, state: &RobotState, sensed: &Sensed<'_>) -> ControlCommand {
+    fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
         let pose = state.pose;
         while self.next + 1 < self.waypoints.len()
             && self.waypoints[self.next].distance(pose.position()) < 0.15
@@ -82,7 +82,7 @@ impl Controller for Follower {
 struct Straight;
 
 impl Controller for Straight {
-    fn control(&mut self, _: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
+    fn control(&mut self, _: &RobotState, _: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
         ControlCommand::new(0.5, 0.0)
     }
 }

@@ -4,11 +4,8 @@
 
 use std::collections::HashSet;
 
-use safenav::{
-    Cell, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, MapLayout, NavAlgorithm,
-    Navigator, NavigatorParams, Profile, RandomScenarioParams, SimConfig, World, audit_result,
-    random_scenario, run_seed, simulate,
-};
+use safenav::{Cell, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig, World, simulate};
+use safenav::testing::{MapLayout, RandomScenarioParams, audit_result, random_scenario, run_seed};
 
 #[test]
 fn scenarios_are_in_range_clear_and_connected() {

@@ -33,7 +33,7 @@ struct Constant {
 }
 
 impl Controller for Constant {
-    fn control(&mut self, _: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
+    fn control(&mut self, _: &RobotState, _: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
         ControlCommand::new(self.v, self.w)
     }
 }
@@ -59,7 +59,7 @@ impl GoToGoal {
 }
 
 impl Controller for GoToGoal {
-    fn control(&mut self, _: f64, state: &RobotState, sensed: &Sensed<'_>) -> ControlCommand {
+    fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
         let started = Instant::now();
         self.calls += 1;
         let p = state.pose;
@@ -673,7 +673,8 @@ struct Counting {
 }
 
 impl Controller for Counting {
-    fn control(&mut self, t_s: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
+    fn control(&mut self, _: &RobotState, sensed: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
+        let t_s = sensed.t_s;
         self.calls.push(t_s);
         let mut c = ControlCommand::new(0.1 * (self.calls.len() % 3) as f64, 0.0);
         c.info.predicted = vec![Pose2::default(); self.pose_len];

@@ -1,11 +1,8 @@
 //! Sensing: unmapped obstacles are reported once, when within range, and remembered; moving
 //! obstacles are snapshots of those within range.
 
-use safenav::{
-    Cell, CellState, ControlCommand, Controller, MovingObstacle, ObstacleShape, OccupancyGrid,
-    Point2, Pose2, RobotState, Sensed, Sensor, SimConfig, SimError, SimOutcome, World, simulate,
-    with_unmapped_obstacles,
-};
+use safenav::{Cell, CellState, ControlCommand, Controller, MovingObstacle, ObstacleShape, OccupancyGrid, Point2, Pose2, RobotState, Sensed, SimConfig, SimError, SimOutcome, World, simulate, with_unmapped_obstacles};
+use safenav::testing::{Sensor};
 
 const RES: f64 = 0.2;
 
@@ -118,14 +115,17 @@ struct Entry {
 /// Drives straight and logs what it is told at each call.
 struct Logger {
     log: Vec<Entry>,
+    /// Every cell it was told of so far: its own knowledge of the static world.
+    seen: Vec<Cell>,
 }
 
 impl Controller for Logger {
-    fn control(&mut self, _: f64, state: &RobotState, sensed: &Sensed<'_>) -> ControlCommand {
+    fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
+        self.seen.extend_from_slice(sensed.new_static_cells);
         self.log.push(Entry {
             x: state.pose.x,
             new_cells: sensed.new_static_cells.to_vec(),
-            knows_hidden: sensed.known_map.is_blocked(HIDDEN),
+            knows_hidden: self.seen.contains(&HIDDEN),
         });
         ControlCommand::new(0.5, 0.0)
     }
@@ -144,7 +144,7 @@ fn the_controller_is_told_each_new_cell_once_and_the_knowledge_persists() {
         stuck_after_s: f64::INFINITY,
         ..SimConfig::default()
     };
-    let mut c = Logger { log: vec![] };
+    let mut c = Logger { log: vec![], seen: vec![] };
     let r = simulate(
         &world,
         &map,
@@ -200,7 +200,7 @@ fn moving_obstacles_are_snapshots_of_those_within_range() {
     let robot = Point2::new(1.0, 1.0);
     let seen = s.sense_moving(&world, robot, 1.0);
     assert_eq!(seen.len(), 1);
-    assert_eq!(seen[0].index, 0);
+    assert_eq!(seen[0].id, 0);
     assert_eq!(seen[0].shape, near.shape);
     assert_eq!(seen[0].position, near.position_at(1.0));
     assert_eq!(seen[0].velocity_m_s, near.velocity_at(1.0));
@@ -209,5 +209,5 @@ fn moving_obstacles_are_snapshots_of_those_within_range() {
     assert!(seen.is_empty(), "{seen:?}");
     // From far away only the disc is in range.
     let seen = s.sense_moving(&world, Point2::new(4.5, 2.0), 0.0);
-    assert_eq!(seen.iter().map(|o| o.index).collect::<Vec<_>>(), vec![1]);
+    assert_eq!(seen.iter().map(|o| o.id).collect::<Vec<_>>(), vec![1]);
 }

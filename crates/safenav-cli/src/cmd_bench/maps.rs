@@ -24,7 +24,7 @@ use super::jobs::{default_jobs, run_parallel};
 use super::pairs::{PairBounds, draw_pair};
 use super::record::sort_records;
 use super::report::{self, Metric};
-use super::seed::run_seed;
+use safenav::testing::run_seed;
 
 #[derive(Debug, Args)]
 #[command(

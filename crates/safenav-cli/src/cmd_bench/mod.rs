@@ -20,7 +20,6 @@ mod pairs;
 mod paper;
 mod record;
 mod report;
-mod seed;
 mod soak;
 mod stats;
 

@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 
 use safenav::{Cell, ClearanceMap, OccupancyGrid};
 
-use super::seed::run_seed;
+use safenav::testing::run_seed;
 
 /// A seeded stream of uniform indices from SplitMix64-mixed counters: portable and independent
 /// of any library's sampling algorithm, so pairs never change with a dependency update.

@@ -20,7 +20,7 @@ use super::figures::{plan_panels, run_panels};
 use super::jobs::{default_jobs, run_parallel};
 use super::record::{RunRecord, sort_records};
 use super::report::{self, Metric};
-use super::seed::run_seed;
+use safenav::testing::run_seed;
 
 #[derive(Debug, Args)]
 #[command(after_help = "Example:\n  safenav bench paper --runs 10 --seed 1 --out out/bench-paper")]

@@ -9,10 +9,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use rayon::prelude::*;
-use safenav::{
-    NavAlgorithm, Navigator, NavigatorParams, Profile, RandomScenario, RandomScenarioParams,
-    SimConfig, World, audit_result, random_scenario, run_seed, simulate,
-};
+use safenav::{NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig, World, simulate};
+use safenav::testing::{RandomScenario, RandomScenarioParams, audit_result, random_scenario, run_seed};
 use serde::Serialize;
 
 /// Largest `--runs`: a bound on the work one command line can ask for.

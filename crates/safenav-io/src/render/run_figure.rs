@@ -70,7 +70,7 @@ impl<'a> RunTrack<'a> {
 /// /// Drives straight ahead at 0.5 m/s.
 /// struct Straight;
 /// impl Controller for Straight {
-///     fn control(&mut self, _t_s: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
+///     fn control(&mut self, _: &RobotState, _: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
 ///         ControlCommand::new(0.5, 0.0)
 ///     }
 /// }

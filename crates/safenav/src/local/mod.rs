@@ -14,6 +14,7 @@ pub(crate) mod dwa;
 pub(crate) mod obstacles;
 pub(crate) mod patrol;
 pub(crate) mod robot;
+pub(crate) mod tracked;
 
 use dwa::Weights;
 use obstacles::ObstacleView;

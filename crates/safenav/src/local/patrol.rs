@@ -20,12 +20,12 @@ use crate::geometry::Point2;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::local::obstacles::DynamicObstacle;
 use crate::shape::ObstacleShape;
-use crate::sim::SensedObstacle;
+use crate::local::tracked::TrackedObstacle;
 
 /// What is remembered of one obstacle.
 #[derive(Debug, Clone, Copy)]
 struct Track {
-    index: usize,
+    id: usize,
     last_velocity_m_s: Point2,
     /// The last two places where its velocity reversed.
     turns: [Option<Point2>; 2],
@@ -45,10 +45,10 @@ impl PatrolTracker {
 
     /// Records this cycle's observations: a velocity opposite to the last one seen marks a turn
     /// at the current position.
-    pub fn observe(&mut self, sensed: &[SensedObstacle]) {
+    pub fn observe(&mut self, sensed: &[TrackedObstacle]) {
         for o in sensed {
             let u = o.velocity_m_s;
-            match self.tracks.iter_mut().find(|t| t.index == o.index) {
+            match self.tracks.iter_mut().find(|t| t.id == o.id) {
                 Some(t) => {
                     let w = t.last_velocity_m_s;
                     if u.x * w.x + u.y * w.y < 0.0 {
@@ -59,7 +59,7 @@ impl PatrolTracker {
                     }
                 }
                 None => self.tracks.push(Track {
-                    index: o.index,
+                    id: o.id,
                     last_velocity_m_s: u,
                     turns: [None, None],
                 }),
@@ -71,7 +71,7 @@ impl PatrolTracker {
     /// `horizon_s` (see the module docs), using `known` for the walls.
     pub fn mirrors(
         &self,
-        sensed: &[SensedObstacle],
+        sensed: &[TrackedObstacle],
         known: &OccupancyGrid,
         horizon_s: f64,
         out: &mut Vec<DynamicObstacle>,
@@ -87,7 +87,7 @@ impl PatrolTracker {
             let turns = self
                 .tracks
                 .iter()
-                .find(|t| t.index == o.index)
+                .find(|t| t.id == o.id)
                 .map_or([None, None], |t| t.turns);
             let Some(ahead_m) = end_along(o, dir, reach_m, &turns, known) else {
                 continue;
@@ -127,7 +127,7 @@ impl PatrolTracker {
 /// Distance (m) from the obstacle's centre to where it turns along `dir`, if within `reach_m`:
 /// the nearest observed turn ahead, else the first wall contact of its shape.
 fn end_along(
-    o: &SensedObstacle,
+    o: &TrackedObstacle,
     dir: Point2,
     reach_m: f64,
     turns: &[Option<Point2>; 2],
@@ -177,9 +177,9 @@ mod tests {
     use super::*;
     use crate::grid::CellState;
 
-    fn sensed(position: Point2, velocity: Point2) -> SensedObstacle {
-        SensedObstacle {
-            index: 0,
+    fn sensed(position: Point2, velocity: Point2) -> TrackedObstacle {
+        TrackedObstacle {
+            id: 0,
             shape: ObstacleShape::cell_square(0.2),
             position,
             velocity_m_s: velocity,

@@ -1,11 +1,11 @@
-//! Simulation: the true world (grid + moving obstacles), the robot's sensor, the controller seam,
-//! the simulation loop with swept collision checks, outcomes and recorded results, and random
-//! moving obstacles placed across the global path (DESIGN.md, "Simulation").
+//! Simulation: the true world (grid + moving obstacles), the robot's sensor, the simulation
+//! loop with swept collision checks, outcomes and recorded results, and random moving obstacles
+//! placed across the global path. The loop drives a [`crate::Controller`] exactly as a robot
+//! driver would.
 
 pub(crate) mod audit;
 pub(crate) mod collision;
 pub(crate) mod config;
-pub(crate) mod controller;
 pub(crate) mod error;
 pub(crate) mod outcome;
 pub(crate) mod random_obstacles;
@@ -17,7 +17,6 @@ pub(crate) mod world;
 
 pub use audit::audit_result;
 pub use config::{MAX_SIM_STEPS, SimConfig};
-pub use controller::{ControlCommand, Controller, Sensed, StepInfo};
 pub use error::SimError;
 pub use outcome::{CollisionWith, SimOutcome};
 pub use random_obstacles::{RandomObstacleParams, random_moving_obstacles, sweep_is_free};
@@ -26,7 +25,7 @@ pub use result::{
 };
 pub use run::simulate;
 pub use scenario_gen::{
-    MapLayout, RandomScenario, RandomScenarioParams, random_scenario, run_seed,
+    MapLayout, RandomScenario, RandomScenarioParams, random_scenario,
 };
-pub use sensing::{SensedObstacle, Sensor};
+pub use sensing::Sensor;
 pub use world::{MovingObstacle, World, with_unmapped_obstacles};

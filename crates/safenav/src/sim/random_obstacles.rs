@@ -26,6 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Rect};
 use crate::grid::OccupancyGrid;
+use crate::rng::{stream_seed, unit_f64};
 use crate::shape::ObstacleShape;
 use crate::sim::collision::for_blocked_cells_near;
 use crate::sim::error::{SimError, invalid};
@@ -265,35 +266,14 @@ fn point_at(path: &[Point2], cumulative: &[f64], s: f64) -> Option<(Point2, Poin
     None
 }
 
-/// SplitMix64's output function.
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// The seed of stream `index` under `seed`.
-pub(crate) fn stream_seed(seed: u64, index: u64) -> u64 {
-    splitmix64(splitmix64(seed) ^ splitmix64(index.wrapping_add(0x5EED)))
-}
-
 /// Uniform in `[lo, hi)` (exactly `lo` when they are equal) from one raw 64-bit output.
 fn uniform(rng: &mut Xoshiro256PlusPlus, lo: f64, hi: f64) -> f64 {
-    let unit = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-    lo + (hi - lo) * unit
+    lo + (hi - lo) * unit_f64(rng)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn streams_differ_by_index_and_seed() {
-        assert_ne!(stream_seed(1, 0), stream_seed(1, 1));
-        assert_ne!(stream_seed(1, 0), stream_seed(2, 0));
-        assert_eq!(stream_seed(7, 3), stream_seed(7, 3));
-    }
 
     #[test]
     fn point_at_arc_length() {

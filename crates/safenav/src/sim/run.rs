@@ -10,7 +10,7 @@ use crate::sim::collision::{
     static_sweep,
 };
 use crate::sim::config::SimConfig;
-use crate::sim::controller::{Controller, Sensed};
+use crate::nav::{Controller, Sensed};
 use crate::sim::error::{SimError, invalid};
 use crate::sim::outcome::{CollisionWith, SimOutcome};
 use crate::sim::result::{
@@ -60,7 +60,7 @@ use crate::sim::world::World;
 /// /// Drives straight ahead at 0.5 m/s.
 /// struct Straight;
 /// impl Controller for Straight {
-///     fn control(&mut self, _t_s: f64, _: &RobotState, _: &Sensed<'_>) -> ControlCommand {
+///     fn control(&mut self, _: &RobotState, _: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
 ///         ControlCommand::new(0.5, 0.0)
 ///     }
 /// }
@@ -161,17 +161,16 @@ pub fn simulate<C: Controller + ?Sized>(
         if k % plan.control_every == 0 {
             let moving = sensor.sense_moving(world, a, t0);
             let sensed = Sensed {
+                t_s: t0,
                 new_static_cells: &pending_cells,
                 moving: &moving,
-                sensor_range_m: sensor.range_m(),
-                known_map: sensor.known_map(),
             };
             let state = RobotState {
                 pose,
                 v_m_s: v,
                 omega_rad_s: w,
             };
-            let cmd = controller.control(t0, &state, &sensed);
+            let cmd = controller.control(&state, &sensed, config.control_period_s);
             pending_cells.clear();
             v = rec.sanitise(t0, "v_m_s", cmd.v_m_s, config.max_speed_m_s);
             w = rec.sanitise(t0, "omega_rad_s", cmd.omega_rad_s, config.max_omega_rad_s);
@@ -340,7 +339,7 @@ impl Recorder {
         value.clamp(-max, max)
     }
 
-    fn control_info(&mut self, control_index: usize, t_s: f64, info: crate::sim::StepInfo) {
+    fn control_info(&mut self, control_index: usize, t_s: f64, info: crate::nav::StepInfo) {
         self.local_goal_index = info.local_goal_index;
         self.weight_mode = info.weight_mode;
         self.compute_times.push(info.compute_time);

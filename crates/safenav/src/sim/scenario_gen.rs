@@ -17,7 +17,8 @@ use crate::global::plan::GlobalPlanner;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::profile::Profile;
 use crate::sim::error::SimError;
-use crate::sim::random_obstacles::{RandomObstacleParams, random_moving_obstacles, stream_seed};
+use crate::rng::stream_seed;
+use crate::sim::random_obstacles::{RandomObstacleParams, random_moving_obstacles};
 use crate::sim::world::MovingObstacle;
 
 /// The shape of a random map.
@@ -125,12 +126,6 @@ impl RandomScenarioParams {
         }
         Ok(())
     }
-}
-
-/// The seed of run `run_index` of a sweep with `base_seed`: a SplitMix64 mix of both, so runs
-/// are independent of each other and of how a parallel sweep schedules them.
-pub fn run_seed(base_seed: u64, run_index: u64) -> u64 {
-    stream_seed(base_seed, run_index)
 }
 
 /// A generated scenario.

@@ -12,27 +12,11 @@
 //! - Moving obstacles are reported with their exact current position and velocity (a perfect
 //!   tracker); they are never written into the known grid.
 
-use serde::{Deserialize, Serialize};
-
 use crate::geometry::Point2;
 use crate::grid::{Cell, CellState, OccupancyGrid};
-use crate::shape::ObstacleShape;
+use crate::local::tracked::TrackedObstacle;
 use crate::sim::error::{SimError, invalid};
 use crate::sim::world::World;
-
-/// A moving obstacle as the sensor reports it at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SensedObstacle {
-    /// Index of the obstacle in [`World::moving`] (a perfect track identity).
-    pub index: usize,
-    /// Its footprint.
-    pub shape: ObstacleShape,
-    /// Its centre now (world m).
-    pub position: Point2,
-    /// Its velocity now, as a vector `(vx, vy)` in m/s: the exact current velocity (right after a
-    /// bounce when sensed at the bounce instant).
-    pub velocity_m_s: Point2,
-}
 
 /// The sensor and the robot's accumulated knowledge of the static world.
 #[derive(Debug, Clone)]
@@ -150,8 +134,10 @@ impl Sensor {
     }
 
     /// Snapshots of the moving obstacles of `world` whose shape comes within range of `robot`
-    /// at time `t_s`, in index order.
-    pub fn sense_moving(&self, world: &World, robot: Point2, t_s: f64) -> Vec<SensedObstacle> {
+    /// at time `t_s`, in index order: a perfect tracker, whose track id is the obstacle's index
+    /// in [`World::moving`] and whose velocity is the exact current one (right after a bounce
+    /// when sensed at the bounce instant).
+    pub fn sense_moving(&self, world: &World, robot: Point2, t_s: f64) -> Vec<TrackedObstacle> {
         world
             .moving()
             .iter()
@@ -159,8 +145,8 @@ impl Sensor {
             .filter_map(|(index, o)| {
                 let position = o.position_at(t_s);
                 (o.shape.distance_to_point_m(position, robot) <= self.range_m).then(|| {
-                    SensedObstacle {
-                        index,
+                    TrackedObstacle {
+                        id: index,
                         shape: o.shape,
                         position,
                         velocity_m_s: o.velocity_at(t_s),

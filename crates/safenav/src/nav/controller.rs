@@ -1,0 +1,147 @@
+//! The robot-facing seam: what a robot (or the simulator) hands the navigator each control
+//! cycle, and what it gets back. Nothing here knows about the simulator: `sim/` drives a
+//! [`Controller`] exactly as a robot driver would.
+
+use std::borrow::Cow;
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{Point2, Pose2};
+use crate::grid::Cell;
+use crate::local::robot::RobotState;
+use crate::local::tracked::TrackedObstacle;
+
+/// What the robot senses, handed to the controller once per control cycle.
+#[derive(Debug, Clone, Copy)]
+pub struct Sensed<'a> {
+    /// Time of these readings (s, any monotonic clock; the simulator's time in simulation).
+    /// Used for the navigator's progress bookkeeping (when to replan), never for kinematics:
+    /// the period the command is held for is the `dt_s` argument of [`Controller::control`].
+    pub t_s: f64,
+    /// Static cells seen occupied that the navigator's map did not show, since the previous call.
+    /// Duplicates and cells already known occupied are allowed (they cost nothing).
+    pub new_static_cells: &'a [Cell],
+    /// Every tracked moving obstacle within sensor range now.
+    pub moving: &'a [TrackedObstacle],
+}
+
+/// How the navigator stands after a cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NavStatus {
+    /// Following the plan: the local planner chose an admissible command.
+    Driving,
+    /// Within the goal tolerance: the command is a stop.
+    Arrived,
+    /// The global path was blocked by obstacles the map did not show and was replanned this
+    /// cycle from the robot's position.
+    Replanned,
+    /// The path is blocked and replanning found no way (the robot keeps trying its old path
+    /// and says so every cycle it retries).
+    Blocked,
+    /// No admissible command: the local planner's fallback (stop, turn toward the local goal).
+    NoAdmissibleCommand,
+    /// Every command meets a moving obstacle: the one whose contact comes latest.
+    Evading,
+    /// The navigator refused this cycle's input ([`crate::nav::NavError`]) and commands a stop;
+    /// only reported through [`Controller::control`], whose note says why.
+    Stopped,
+}
+
+impl NavStatus {
+    /// The kebab-case name used in traces and status topics.
+    pub fn name(self) -> &'static str {
+        match self {
+            NavStatus::Driving => "driving",
+            NavStatus::Arrived => "arrived",
+            NavStatus::Replanned => "replanned",
+            NavStatus::Blocked => "blocked",
+            NavStatus::NoAdmissibleCommand => "no-admissible-command",
+            NavStatus::Evading => "evading",
+            NavStatus::Stopped => "stopped",
+        }
+    }
+}
+
+/// What a controller reports along with its command, for traces, recordings and status topics.
+/// Nothing in it influences the simulation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepInfo {
+    /// How the navigator stands.
+    pub status: NavStatus,
+    /// Index of the local goal the navigator is heading for (into its waypoints).
+    pub local_goal_index: Option<usize>,
+    /// The local goal itself (world m).
+    pub local_goal: Option<Point2>,
+    /// Which weight set is in force (`heading-first`, `obstacle-first`, `fixed`, `apf`); `Cow`
+    /// so a static label costs no allocation.
+    pub weight_mode: Option<Cow<'static, str>>,
+    /// Global replans so far.
+    pub replans: usize,
+    /// Wall-clock time the controller spent computing this command.
+    pub compute_time: Duration,
+    /// The chosen predicted trajectory (world poses), may be empty.
+    pub predicted: Vec<Pose2>,
+    /// A remark for the log ("replanned (4 waypoints)").
+    pub note: Option<String>,
+}
+
+impl Default for StepInfo {
+    fn default() -> Self {
+        Self {
+            status: NavStatus::Driving,
+            local_goal_index: None,
+            local_goal: None,
+            weight_mode: None,
+            replans: 0,
+            compute_time: Duration::ZERO,
+            predicted: Vec::new(),
+            note: None,
+        }
+    }
+}
+
+/// A controller's answer for one control cycle.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControlCommand {
+    /// Commanded linear velocity (m/s).
+    pub v_m_s: f64,
+    /// Commanded angular velocity (rad/s), counter-clockwise positive.
+    pub omega_rad_s: f64,
+    /// What to record.
+    pub info: StepInfo,
+}
+
+impl ControlCommand {
+    /// A command with no extra information.
+    pub fn new(v_m_s: f64, omega_rad_s: f64) -> Self {
+        Self {
+            v_m_s,
+            omega_rad_s,
+            info: StepInfo::default(),
+        }
+    }
+}
+
+/// Anything that turns what a robot senses into a velocity command, once per control cycle:
+/// the [`crate::Navigator`], or a test's own controller.
+pub trait Controller {
+    /// The command to hold for the next `dt_s` seconds (the caller's control period): its
+    /// changes of v and ω from `state`'s respect the robot's acceleration limits over `dt_s`.
+    /// Never fails: a controller that cannot compute a command returns a stop and says why in
+    /// its [`StepInfo`].
+    fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand;
+}
+
+impl<C: Controller + ?Sized> Controller for &mut C {
+    fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand {
+        (**self).control(state, sensed, dt_s)
+    }
+}
+
+impl<C: Controller + ?Sized> Controller for Box<C> {
+    fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand {
+        (**self).control(state, sensed, dt_s)
+    }
+}

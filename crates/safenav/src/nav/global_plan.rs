@@ -1,0 +1,88 @@
+//! One global plan on the navigator's known map, whatever the global planner: the waypoints
+//! with the exact start and goal, and how eq 21's risk term is computed for it.
+
+use crate::clearance::ClearanceMap;
+use crate::geometry::Point2;
+use crate::global::aco::AntColony;
+use crate::global::astar::SearchStatus;
+use crate::global::grid_planner::GridPlanner;
+use crate::global::plan::{GlobalPlanner, Plan};
+use crate::global::safety::SafetyCheck;
+use crate::grid::{Cell, OccupancyGrid};
+use crate::nav::error::NavError;
+use crate::nav::params::{GlobalChoice, NavigatorParams};
+use crate::nav::path_term::RiskSpec;
+use crate::nav::route::with_exact_endpoints;
+
+/// A global plan, ready to follow.
+pub(crate) struct GlobalPath {
+    /// `from` first, the exact goal last.
+    pub(crate) waypoints: Vec<Point2>,
+    /// The planner's waypoints as cells (for the path term's accepted cells).
+    pub(crate) waypoint_cells: Vec<Cell>,
+    /// The risk term the planner resolved (`None` without a safety matrix).
+    pub(crate) risk: Option<RiskSpec>,
+}
+
+/// Plans from `from` to `goal` on `known` with the global planner of `params` (`None` for
+/// [`GlobalChoice::None`]).
+pub(crate) fn plan(
+    params: &NavigatorParams,
+    known: &OccupancyGrid,
+    clearance: &ClearanceMap,
+    from: Point2,
+    goal: Point2,
+) -> Result<Option<GlobalPath>, NavError> {
+    if matches!(params.global, GlobalChoice::None) {
+        return Ok(None);
+    }
+    let start_cell = known.cell_from_world(from).ok_or(NavError::OutsideMap {
+        what: "start",
+        at: from,
+    })?;
+    let goal_cell = known.cell_from_world(goal).ok_or(NavError::OutsideMap {
+        what: "goal",
+        at: goal,
+    })?;
+    let (plan, risk) = match params.global {
+        GlobalChoice::None => return Ok(None),
+        GlobalChoice::Grid(base) => {
+            let p = params.grid_params(base);
+            let mut planner = GridPlanner::with_clearance("global", known, clearance.clone(), p)?;
+            let plan = planner.plan(start_cell, goal_cell)?;
+            let risk = planner.safety().map(|s| RiskSpec {
+                weight_a: s.weight_a,
+                window_d: s.window_d,
+                check: p
+                    .safety_matrix
+                    .map_or(SafetyCheck::Clearance, |m| m.check),
+                safety_distance_m: p.safety_distance_m,
+            });
+            (plan, risk)
+        }
+        GlobalChoice::AntColony(p) => {
+            let mut colony =
+                AntColony::with_clearance(known, clearance.clone(), p, params.limits.radius_m)?;
+            (colony.plan(start_cell, goal_cell)?, None)
+        }
+    };
+    found(&plan)?;
+    Ok(Some(GlobalPath {
+        waypoints: with_exact_endpoints(&plan.waypoints, from, goal),
+        waypoint_cells: plan.waypoint_cells,
+        risk,
+    }))
+}
+
+/// "No path" and "budget exhausted" as errors: a navigator needs a path.
+fn found(plan: &Plan) -> Result<(), NavError> {
+    if plan.found() {
+        return Ok(());
+    }
+    Err(NavError::NoGlobalPath {
+        status: match plan.status {
+            SearchStatus::NoPath => "no path",
+            _ => "budget exhausted",
+        },
+    })
+}

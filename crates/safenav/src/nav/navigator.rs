@@ -1,0 +1,478 @@
+//! The navigator: one shell around a global planner and a local planner. It keeps the known
+//! map (the map plus what the robot sensed), the route of local goals, the path term of eq 21
+//! and the moving obstacles' patrol turns, and produces one velocity command per cycle.
+
+use std::time::{Duration, Instant};
+
+use crate::clearance::ClearanceMap;
+use crate::geometry::{Point2, Pose2};
+use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::local::adaptive::{AdaptiveWeights, WeightMode};
+use crate::local::apf::Apf;
+use crate::local::dwa::{Dwa, SampleEvaluation};
+use crate::local::obstacles::{DynamicObstacle, ObstacleView};
+use crate::local::patrol::PatrolTracker;
+use crate::local::robot::RobotState;
+use crate::local::{LocalOutcome, LocalPlanner, LocalRequest};
+use crate::nav::controller::{ControlCommand, Controller, NavStatus, Sensed, StepInfo};
+use crate::nav::error::NavError;
+use crate::nav::global_plan;
+use crate::nav::params::{GlobalChoice, LocalChoice, NavigatorParams};
+use crate::nav::path_term::PathTerm;
+use crate::nav::route::{Route, corner_speeds};
+
+/// The navigator (section 4): a global plan on the known map, its waypoints as successive local
+/// goals, a local planner that scores eq 21's path term, obstacles sensed on the way.
+///
+/// Drive it with [`Navigator::step`] once per control cycle (or through [`Controller`]):
+///
+/// ```
+/// use safenav::prelude::*;
+///
+/// // 4 m x 4 m of 0.2 m cells with a wall and a gap; the fusion in the safenav profile.
+/// let mut map = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+/// for y in 0..14 {
+///     map.set(Cell::new(10, y), CellState::Occupied).unwrap();
+/// }
+/// let mut params = NavigatorParams::default();
+/// params.limits.radius_m = 0.1;
+/// let start = Pose2::new(0.5, 0.5, 0.0);
+/// let goal = Point2::new(3.5, 0.5);
+/// let mut nav = Navigator::new(&map, start, goal, params).unwrap();
+///
+/// // Our own 10 Hz loop with a perfect robot (the command is followed exactly) and one walker.
+/// let dt = 0.1;
+/// let mut state = RobotState { pose: start, v_m_s: 0.0, omega_rad_s: 0.0 };
+/// let mut arrived = false;
+/// for k in 0..600 {
+///     let t = k as f64 * dt;
+///     let walker = TrackedObstacle {
+///         id: 7,
+///         shape: ObstacleShape::Circle { radius_m: 0.1 },
+///         position: Point2::new(3.0, 2.0 + 0.3 * (0.5 * t).sin()),
+///         velocity_m_s: Point2::new(0.0, 0.15 * (0.5 * t).cos()),
+///     };
+///     let sensed = Sensed { t_s: t, new_static_cells: &[], moving: &[walker] };
+///     let command = nav.step(&state, &sensed, dt).unwrap();
+///     if command.info.status == NavStatus::Arrived {
+///         arrived = true;
+///         break;
+///     }
+///     state = safenav::step(&state, command.v_m_s, command.omega_rad_s, dt);
+/// }
+/// assert!(arrived);
+/// ```
+pub struct Navigator {
+    params: NavigatorParams,
+    known: OccupancyGrid,
+    clearance: ClearanceMap,
+    route: Route,
+    path_term: PathTerm,
+    goal: Point2,
+    local: Box<dyn LocalPlanner + Send>,
+    adaptive: Option<AdaptiveWeights>,
+    /// This cycle's moving obstacles, and the same plus their predicted mirror images.
+    dynamic: Vec<DynamicObstacle>,
+    dynamic_with_turns: Vec<DynamicObstacle>,
+    patrol: PatrolTracker,
+    global_planning_time: Duration,
+    replans: usize,
+    /// Obstacles the map did not show were learned since the last global plan.
+    learned_since_plan: bool,
+    best_goal_distance_m: f64,
+    last_progress_t_s: f64,
+}
+
+impl Navigator {
+    /// A navigator on `map` from `start` to `goal`: plans globally (for the presets that do).
+    ///
+    /// Errors: invalid parameters, a start or goal outside the map or refused by the global
+    /// planner (blocked, too close to an obstacle), no global path.
+    pub fn new(
+        map: &OccupancyGrid,
+        start: Pose2,
+        goal: Point2,
+        params: NavigatorParams,
+    ) -> Result<Self, NavError> {
+        params.validate()?;
+        let local: Box<dyn LocalPlanner + Send> = match params.local {
+            LocalChoice::Dwa => Box::new(Dwa::new(params.limits, params.dwa)?),
+            LocalChoice::Apf => Box::new(Apf::new(params.limits, params.apf)?),
+        };
+        let adaptive = if params.adaptive_weights {
+            Some(AdaptiveWeights::new(params.safety_distance_m)?)
+        } else {
+            None
+        };
+        let mut nav = Self {
+            params,
+            known: map.clone(),
+            clearance: ClearanceMap::new(map),
+            route: Route::straight(start.position(), goal),
+            path_term: PathTerm::new(params.charge_accepted_risk),
+            goal,
+            local,
+            adaptive,
+            dynamic: Vec::new(),
+            dynamic_with_turns: Vec::new(),
+            patrol: PatrolTracker::new(),
+            global_planning_time: Duration::ZERO,
+            replans: 0,
+            learned_since_plan: false,
+            best_goal_distance_m: f64::INFINITY,
+            last_progress_t_s: 0.0,
+        };
+        nav.set_goal(start, goal)?;
+        Ok(nav)
+    }
+
+    /// A new goal: replans from `from` (the global plan, for the presets that have one) and
+    /// restarts the progress bookkeeping. The known map and the moving obstacles' tracks are
+    /// kept. On an error the previous route stays in force.
+    pub fn set_goal(&mut self, from: Pose2, goal: Point2) -> Result<(), NavError> {
+        check_point("goal", goal)?;
+        check_point("start", from.position())?;
+        let previous = self.goal;
+        self.goal = goal;
+        if let Err(e) = self.plan_global(from.position()) {
+            self.goal = previous;
+            return Err(e);
+        }
+        self.best_goal_distance_m = f64::INFINITY;
+        Ok(())
+    }
+
+    /// Replaces the known map (e.g. a new `/map` from a mapping node) and replans from `from`.
+    /// The new map may have another size, resolution or origin.
+    pub fn update_map(&mut self, map: &OccupancyGrid, from: Pose2) -> Result<(), NavError> {
+        self.known = map.clone();
+        self.clearance = ClearanceMap::new(map);
+        self.plan_global(from.position())
+    }
+
+    /// Marks `cells` occupied in the known map (obstacles the map did not show, seen by the
+    /// robot) and updates the clearance and the path term. Cells outside the map and cells
+    /// already occupied are ignored. The route is kept: it is replanned when it turns out
+    /// blocked and the robot stops making progress ([`NavigatorParams::replan_after_s`]).
+    pub fn add_obstacle_cells(&mut self, cells: &[Cell]) {
+        let mut changed = false;
+        for &c in cells {
+            if matches!(self.known.state(c), Some(CellState::Free | CellState::Unknown)) {
+                let _ = self.known.set(c, CellState::Occupied);
+                changed = true;
+            }
+        }
+        if cells.is_empty() {
+            return;
+        }
+        // Any report of cells counts as learning (the replanning rule asks for it), even when
+        // they were known already.
+        self.learned_since_plan = true;
+        if changed {
+            self.clearance = ClearanceMap::new(&self.known);
+            self.path_term.rebuild(&self.known, &self.clearance);
+        }
+    }
+
+    /// (Re)plans from `from` on the known map and sets the route.
+    fn plan_global(&mut self, from: Point2) -> Result<(), NavError> {
+        let t0 = Instant::now();
+        let planned = global_plan::plan(&self.params, &self.known, &self.clearance, from, self.goal)?;
+        let Some(path) = planned else {
+            self.route = Route::straight(from, self.goal);
+            return Ok(());
+        };
+        self.path_term
+            .set_plan(path.risk, &path.waypoint_cells, &self.known, &self.clearance);
+        let speeds = if self.params.corner_speed_cap {
+            corner_speeds(
+                &path.waypoints,
+                &self.clearance,
+                &self.params.limits,
+                self.params.safety_distance_m,
+            )
+        } else {
+            vec![f64::INFINITY; path.waypoints.len()]
+        };
+        self.route = Route::along(path.waypoints, speeds);
+        self.learned_since_plan = false;
+        self.global_planning_time += t0.elapsed();
+        Ok(())
+    }
+
+    /// The current local goals (world metres), the start first, the goal last.
+    pub fn waypoints(&self) -> &[Point2] {
+        self.route.waypoints()
+    }
+
+    /// The goal (world metres).
+    pub fn goal(&self) -> Point2 {
+        self.goal
+    }
+
+    /// Total wall-clock time spent in global planning (initial plan and replans).
+    pub fn global_planning_time(&self) -> Duration {
+        self.global_planning_time
+    }
+
+    /// How many times the navigator replanned (a new goal does not count).
+    pub fn replans(&self) -> usize {
+        self.replans
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &NavigatorParams {
+        &self.params
+    }
+
+    /// What the navigator knows of the static world: the map plus every obstacle cell learned.
+    pub fn known_map(&self) -> &OccupancyGrid {
+        &self.known
+    }
+
+    /// The exact clearance of the known map.
+    pub fn clearance(&self) -> &ClearanceMap {
+        &self.clearance
+    }
+
+    /// Every sample of the local planner's last cycle with its scores (the DWA's; empty for
+    /// planners that do not sample).
+    pub fn last_samples(&self) -> &[SampleEvaluation] {
+        self.local.last_samples()
+    }
+
+    /// One control cycle: the command to hold for the next `dt_s` seconds, from the robot's
+    /// `state` and what it `sensed`. The command's changes from `state`'s velocities respect the
+    /// acceleration limits over `dt_s`. At the goal (within
+    /// [`NavigatorParams::goal_tolerance_m`]) the command is a stop with
+    /// [`NavStatus::Arrived`].
+    ///
+    /// Errors (typed, the robot must stop): a non-finite state, time, `dt_s` or tracked
+    /// obstacle; a pose outside the map or inside a known obstacle; a local planner refusal.
+    pub fn step(
+        &mut self,
+        state: &RobotState,
+        sensed: &Sensed<'_>,
+        dt_s: f64,
+    ) -> Result<ControlCommand, NavError> {
+        check_inputs(state, sensed, dt_s)?;
+        let position = state.pose.position();
+        let Some(cell) = self.known.cell_from_world(position) else {
+            return Err(NavError::OutsideMap {
+                what: "pose",
+                at: position,
+            });
+        };
+        self.add_obstacle_cells(sensed.new_static_cells);
+        if self.known.state(cell) == Some(CellState::Occupied) {
+            return Err(NavError::InsideObstacle {
+                what: "pose",
+                at: position,
+            });
+        }
+        self.dynamic.clear();
+        self.dynamic.extend(sensed.moving.iter().map(|o| DynamicObstacle {
+            shape: o.shape,
+            position: o.position,
+            velocity_m_s: o.velocity_m_s,
+            // A tracked obstacle is there now (predicted futures appear later).
+            appears_at_s: 0.0,
+        }));
+
+        let goal_distance = position.distance(self.goal);
+        if goal_distance <= self.params.goal_tolerance_m {
+            return Ok(self.arrived());
+        }
+        let (mut status, mut note) = self.replan_if_blocked(sensed.t_s, position, goal_distance);
+        self.route.advance(position, self.params.waypoint_radius_m);
+        let local_goal = self.route.local_goal();
+
+        let view = ObstacleView::new(&self.known, &self.clearance, &self.dynamic)?;
+        let base = self.params.dwa.weights;
+        let (weights, mode) = match (&self.adaptive, self.params.local) {
+            (Some(a), _) => {
+                let d = a.decide(base, position, local_goal, &view)?;
+                let mode = match d.mode {
+                    WeightMode::HeadingFirst => "heading-first",
+                    WeightMode::ObstacleFirst => "obstacle-first",
+                };
+                (d.weights, mode)
+            }
+            (None, LocalChoice::Apf) => (base, "apf"),
+            (None, LocalChoice::Dwa) => (base, "fixed"),
+        };
+        let (prev, next) = self.route.leg();
+        let known = &self.known;
+        let path_term = &self.path_term;
+        let global_term = |p: Point2| path_term.cost(known, prev, next, p);
+        let has_global = !matches!(self.params.global, GlobalChoice::None);
+        let braking_room_m = self.route.braking_room_m(
+            position,
+            self.params.limits.linear_decel_m_s2,
+            self.params.waypoint_radius_m,
+        );
+        self.dynamic_with_turns.clear();
+        self.dynamic_with_turns.extend_from_slice(&self.dynamic);
+        if self.params.predict_turns {
+            self.patrol.observe(sensed.moving);
+            self.patrol.mirrors(
+                sensed.moving,
+                known,
+                self.params.dwa.horizon_s,
+                &mut self.dynamic_with_turns,
+            );
+        }
+        let request = LocalRequest {
+            state: *state,
+            local_goal,
+            view: ObstacleView::new(known, &self.clearance, &self.dynamic_with_turns)?,
+            weights: Some(weights),
+            global_cost: if has_global { Some(&global_term) } else { None },
+            braking_room_m: Some(braking_room_m),
+            dt_s,
+        };
+        let command = self.local.command(&request)?;
+        match command.outcome {
+            LocalOutcome::Selected => {}
+            LocalOutcome::NoAdmissible => {
+                status = NavStatus::NoAdmissibleCommand;
+                note.get_or_insert_with(|| "no admissible command: stop and turn".into());
+            }
+            LocalOutcome::Evading => {
+                status = NavStatus::Evading;
+                note.get_or_insert_with(|| {
+                    "every command meets a moving obstacle: evading (latest contact)".into()
+                });
+            }
+        }
+        Ok(ControlCommand {
+            v_m_s: command.v_m_s,
+            omega_rad_s: command.omega_rad_s,
+            info: StepInfo {
+                status,
+                local_goal_index: Some(self.route.goal_index()),
+                local_goal: Some(local_goal),
+                weight_mode: Some(mode.into()),
+                replans: self.replans,
+                compute_time: Duration::ZERO,
+                predicted: self.local.predicted_trajectory().to_vec(),
+                note,
+            },
+        })
+    }
+
+    /// A stop at the goal.
+    fn arrived(&self) -> ControlCommand {
+        let mut c = ControlCommand::new(0.0, 0.0);
+        c.info.status = NavStatus::Arrived;
+        c.info.local_goal_index = Some(self.route.goal_index());
+        c.info.local_goal = Some(self.goal);
+        c.info.replans = self.replans;
+        c
+    }
+
+    /// Progress bookkeeping, and a replan from `position` when obstacles the map did not show
+    /// block the route and the robot made no progress for [`NavigatorParams::replan_after_s`].
+    fn replan_if_blocked(
+        &mut self,
+        t_s: f64,
+        position: Point2,
+        goal_distance_m: f64,
+    ) -> (NavStatus, Option<String>) {
+        if goal_distance_m < self.best_goal_distance_m - 0.05 {
+            self.best_goal_distance_m = goal_distance_m;
+            self.last_progress_t_s = t_s;
+        }
+        let Some(after) = self.params.replan_after_s else {
+            return (NavStatus::Driving, None);
+        };
+        if matches!(self.params.global, GlobalChoice::None)
+            || !self.learned_since_plan
+            || t_s - self.last_progress_t_s < after
+            || !self
+                .route
+                .blocked(&self.clearance, position, self.params.limits.radius_m)
+        {
+            return (NavStatus::Driving, None);
+        }
+        self.last_progress_t_s = t_s;
+        match self.plan_global(position) {
+            Ok(()) => {
+                self.replans += 1;
+                let n = self.route.waypoints().len();
+                (NavStatus::Replanned, Some(format!("replanned ({n} waypoints)")))
+            }
+            Err(e) => (NavStatus::Blocked, Some(format!("replanning failed: {e}"))),
+        }
+    }
+}
+
+impl Controller for Navigator {
+    fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand {
+        let t0 = Instant::now();
+        let mut command = match self.step(state, sensed, dt_s) {
+            Ok(c) => c,
+            // Never drive on an error: stop, and say why.
+            Err(e) => {
+                let mut c = ControlCommand::new(0.0, 0.0);
+                c.info.status = NavStatus::Stopped;
+                c.info.replans = self.replans;
+                c.info.note = Some(format!("navigator error: {e}"));
+                c
+            }
+        };
+        command.info.compute_time = t0.elapsed();
+        command
+    }
+}
+
+/// A finite point, or [`NavError::InvalidInput`] naming it.
+fn check_point(name: &'static str, p: Point2) -> Result<(), NavError> {
+    for (axis, v) in [("x", p.x), ("y", p.y)] {
+        if !v.is_finite() {
+            return Err(NavError::InvalidInput {
+                name: format!("{name}.{axis}"),
+                value: v,
+                reason: "must be a finite number",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Every per-cycle number finite, `dt_s` positive.
+fn check_inputs(state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> Result<(), NavError> {
+    let invalid = |name: String, value: f64, reason| NavError::InvalidInput {
+        name,
+        value,
+        reason,
+    };
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(invalid("dt_s".into(), dt_s, "must be a finite number > 0"));
+    }
+    for (name, v) in [
+        ("t_s", sensed.t_s),
+        ("state.pose.x", state.pose.x),
+        ("state.pose.y", state.pose.y),
+        ("state.pose.yaw", state.pose.yaw),
+        ("state.v_m_s", state.v_m_s),
+        ("state.omega_rad_s", state.omega_rad_s),
+    ] {
+        if !v.is_finite() {
+            return Err(invalid(name.into(), v, "must be a finite number"));
+        }
+    }
+    for (i, o) in sensed.moving.iter().enumerate() {
+        for (field, v) in [
+            ("position_m.x", o.position.x),
+            ("position_m.y", o.position.y),
+            ("velocity_m_s.x", o.velocity_m_s.x),
+            ("velocity_m_s.y", o.velocity_m_s.y),
+        ] {
+            if !v.is_finite() {
+                return Err(invalid(format!("moving[{i}].{field}"), v, "must be a finite number"));
+            }
+        }
+    }
+    Ok(())
+}

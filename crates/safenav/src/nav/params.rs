@@ -1,0 +1,127 @@
+//! What configures a navigator: which global and local planner, the robot, and the named
+//! switches that the profiles expand into (see [`crate::NavAlgorithm`] for the presets).
+
+use serde::{Deserialize, Serialize};
+
+use crate::global::aco::AntColonyParams;
+use crate::global::grid_planner::GridPlannerParams;
+use crate::local::apf::ApfParams;
+use crate::local::dwa::DwaParams;
+use crate::local::robot::RobotLimits;
+use crate::nav::error::NavError;
+use crate::nav::presets::NavAlgorithm;
+use crate::profile::Profile;
+
+/// The global planner of a navigator. Its key turning nodes (or every cell centre) after the
+/// start are the local planner's successive local goals.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GlobalChoice {
+    /// No global planner: the local planner heads straight for the goal (the paper's Fig. 8).
+    None,
+    /// Traditional or improved A* ([`crate::GridPlanner`]); its `safety_distance_m` and
+    /// `robot_radius_m` are taken from [`NavigatorParams`] (one source of truth).
+    Grid(GridPlannerParams),
+    /// The ant colony ([`crate::AntColony`]); its `seed` seeds every plan.
+    AntColony(AntColonyParams),
+}
+
+/// The local planner of a navigator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LocalChoice {
+    /// The Dynamic Window Approach ([`crate::Dwa`], with [`NavigatorParams::dwa`]).
+    Dwa,
+    /// The artificial potential field ([`crate::Apf`], with [`NavigatorParams::apf`]).
+    Apf,
+}
+
+/// Everything that configures a navigator. Build it from a preset
+/// ([`NavigatorParams::preset`], or [`Default`]: the fusion in the safenav profile) and change
+/// what you need; every difference between the paper and safenav is one of the switches below.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NavigatorParams {
+    /// The global planner.
+    pub global: GlobalChoice,
+    /// The local planner.
+    pub local: LocalChoice,
+    /// The adaptive weight strategy (section 3.2) sets the DWA's weights each cycle; otherwise
+    /// they are fixed.
+    pub adaptive_weights: bool,
+    /// Robot limits. Its `radius_m` is the footprint: the disc that must never touch an obstacle.
+    pub limits: RobotLimits,
+    /// DWA parameters (weights α β γ η among them), used when `local` is [`LocalChoice::Dwa`].
+    pub dwa: DwaParams,
+    /// APF parameters, used when `local` is [`LocalChoice::Apf`].
+    pub apf: ApfParams,
+    /// Safety distance `L` (m): how far the global plan keeps from obstacles where it can (eqs
+    /// 4-7) and the scale of the adaptive conditions (eqs 17-20). Not the footprint: that is
+    /// `limits.radius_m`.
+    pub safety_distance_m: f64,
+    /// A local goal counts as passed within this distance (m). Default 0.2.
+    pub waypoint_radius_m: f64,
+    /// The goal is reached within this distance of the robot's centre (m): the navigator then
+    /// commands a stop and reports [`crate::NavStatus::Arrived`]. Default 0.1.
+    pub goal_tolerance_m: f64,
+    /// Replan when the path is blocked and no progress was made for this long (s); `None`
+    /// never replans (the paper). Default: 2 s in the safenav profile.
+    pub replan_after_s: Option<f64>,
+    /// Slow down before each turn of the global path to the speed at which the robot can make
+    /// it (safenav). The paper's robot turns at most 20°/s, a 0.86 m radius at 0.3 m/s, too wide
+    /// for the 0.6-0.8 m openings of its own maps.
+    pub corner_speed_cap: bool,
+    /// Charge `a S(p)` of eq 21 also on the cells the global path passes through (the paper,
+    /// literally). safenav charges it only off the path: the planner accepted that risk.
+    pub charge_accepted_risk: bool,
+    /// Predict that moving obstacles turn back at walls and where they were seen turning
+    /// ([`crate::PatrolTracker`]; safenav): the DWA then also avoids their mirror images.
+    pub predict_turns: bool,
+}
+
+impl Default for NavigatorParams {
+    /// The fusion in the safenav profile with the paper's simulated robot.
+    fn default() -> Self {
+        Self::preset(NavAlgorithm::Fusion, Profile::Safenav)
+    }
+}
+
+impl NavigatorParams {
+    /// The paper's simulation parameters (section 5.1) for `algorithm` in `profile`; the same
+    /// as [`NavigatorParams::preset`].
+    pub fn paper_simulation(algorithm: NavAlgorithm, profile: Profile) -> Self {
+        Self::preset(algorithm, profile)
+    }
+
+    /// Checks every parameter the navigator itself reads (the planners check theirs).
+    pub(crate) fn validate(&self) -> Result<(), NavError> {
+        let bad = |name, value: f64| {
+            Err(NavError::InvalidParameter {
+                name,
+                reason: format!("must be a finite number > 0, got {value}"),
+            })
+        };
+        for (name, value) in [
+            ("safety_distance_m", self.safety_distance_m),
+            ("waypoint_radius_m", self.waypoint_radius_m),
+            ("goal_tolerance_m", self.goal_tolerance_m),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return bad(name, value);
+            }
+        }
+        if let Some(r) = self.replan_after_s
+            && !(r.is_finite() && r > 0.0)
+        {
+            return bad("replan_after_s", r);
+        }
+        Ok(())
+    }
+
+    /// The grid planner's parameters with the navigator's safety distance and footprint.
+    pub(crate) fn grid_params(&self, base: GridPlannerParams) -> GridPlannerParams {
+        let mut p = base;
+        p.safety_distance_m = self.safety_distance_m;
+        p.robot_radius_m = self.limits.radius_m;
+        p
+    }
+}

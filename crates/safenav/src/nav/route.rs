@@ -1,0 +1,160 @@
+//! The route the navigator follows: the global path's waypoints as successive local goals,
+//! which one is current, the speed at which each corner can be taken, and the room the robot
+//! needs to brake for the next corner or the goal.
+
+use crate::clearance::ClearanceMap;
+use crate::geometry::{Point2, wrap_angle};
+use crate::local::robot::RobotLimits;
+
+/// The local goals and the current one.
+#[derive(Debug, Clone)]
+pub(crate) struct Route {
+    /// The waypoints, world metres: the robot's position when planned first, the exact goal last.
+    waypoints: Vec<Point2>,
+    /// Index into `waypoints` of the current local goal (at least 1).
+    goal_index: usize,
+    /// Per waypoint, the speed (m/s) at which the robot can turn onto the next leg there
+    /// (infinite where the path does not turn or corner speeds are off; 0 at the goal).
+    corner_speed_m_s: Vec<f64>,
+}
+
+impl Route {
+    /// Straight from `from` to `goal`.
+    pub(crate) fn straight(from: Point2, goal: Point2) -> Self {
+        Self {
+            waypoints: vec![from, goal],
+            goal_index: 1,
+            corner_speed_m_s: vec![f64::INFINITY, 0.0],
+        }
+    }
+
+    /// Along `waypoints` (at least two: the start and the goal), the first leg current.
+    pub(crate) fn along(waypoints: Vec<Point2>, corner_speed_m_s: Vec<f64>) -> Self {
+        Self {
+            waypoints,
+            goal_index: 1,
+            corner_speed_m_s,
+        }
+    }
+
+    /// The waypoints, the start first.
+    pub(crate) fn waypoints(&self) -> &[Point2] {
+        &self.waypoints
+    }
+
+    /// Index of the current local goal.
+    pub(crate) fn goal_index(&self) -> usize {
+        self.goal_index
+    }
+
+    /// The current local goal.
+    pub(crate) fn local_goal(&self) -> Point2 {
+        self.waypoints[self.goal_index]
+    }
+
+    /// The current leg `(P_prev, P_next)` for eq 21's path term.
+    pub(crate) fn leg(&self) -> (Point2, Point2) {
+        let i = self.goal_index;
+        (self.waypoints[i - 1], self.waypoints[i])
+    }
+
+    /// Passes every local goal within `radius_m` of `position` (never the final goal).
+    pub(crate) fn advance(&mut self, position: Point2, radius_m: f64) {
+        while self.goal_index + 1 < self.waypoints.len()
+            && position.distance(self.waypoints[self.goal_index]) < radius_m
+        {
+            self.goal_index += 1;
+        }
+    }
+
+    /// True when a remaining leg, from `from` on, passes closer than `radius_m` to a known
+    /// obstacle.
+    pub(crate) fn blocked(&self, clearance: &ClearanceMap, from: Point2, radius_m: f64) -> bool {
+        let mut a = from;
+        for &b in &self.waypoints[self.goal_index..] {
+            if clearance.segment_clearance_m(a, b) < radius_m {
+                return true;
+            }
+            a = b;
+        }
+        false
+    }
+
+    /// The room (m) within which the robot must be able to brake to its next corner speed:
+    /// the smallest, over the waypoints ahead, of the path distance to where that waypoint is
+    /// passed (`pass_m` before it) plus the distance needed to brake from the corner speed to
+    /// rest at `decel_m_s2`. Equal to the distance to the goal on the last leg, and always when
+    /// there are no corner speeds. The local planner's stop-at-goal cap then keeps
+    /// `v <= sqrt(2 decel room)`.
+    pub(crate) fn braking_room_m(&self, position: Point2, decel_m_s2: f64, pass_m: f64) -> f64 {
+        let goal = self.waypoints[self.waypoints.len() - 1];
+        let mut room = position.distance(goal);
+        let mut along = position.distance(self.waypoints[self.goal_index]);
+        // The goal itself is already in `room`; the interior waypoints ahead follow.
+        for i in self.goal_index..self.waypoints.len().saturating_sub(1) {
+            if along - pass_m > room {
+                break;
+            }
+            let v = self.corner_speed_m_s.get(i).copied().unwrap_or(0.0);
+            if v.is_finite() {
+                room = room.min((along - pass_m).max(0.0) + v * v / (2.0 * decel_m_s2));
+            }
+            if let Some(next) = self.waypoints.get(i + 1) {
+                along += self.waypoints[i].distance(*next);
+            }
+        }
+        room
+    }
+}
+
+/// The speed at which the robot, turning at its largest rate, can turn from the incoming leg
+/// onto the outgoing one at each waypoint while its arc cuts the corner by no more than the
+/// waypoint's clearance beyond the robot radius (at least a tenth of `safety_distance_m`). A
+/// circular arc tangent to two legs that meet at angle `Δ` passes the corner at
+/// `R (1 / cos(Δ/2) - 1)`, so `R <= e / (1 / cos(Δ/2) - 1)` and `v = ω_max R`. Infinite at the
+/// start and where the path runs straight, 0 at the goal.
+pub(crate) fn corner_speeds(
+    waypoints: &[Point2],
+    clearance: &ClearanceMap,
+    limits: &RobotLimits,
+    safety_distance_m: f64,
+) -> Vec<f64> {
+    let n = waypoints.len();
+    let min_cut = 0.1 * safety_distance_m;
+    (0..n)
+        .map(|i| {
+            if i + 1 == n {
+                return 0.0;
+            }
+            if i == 0 {
+                return f64::INFINITY;
+            }
+            let (a, k, b) = (waypoints[i - 1], waypoints[i], waypoints[i + 1]);
+            let (h_in, h_out) = ((k.y - a.y).atan2(k.x - a.x), (b.y - k.y).atan2(b.x - k.x));
+            let turn = wrap_angle(h_out - h_in).abs();
+            let excess = 1.0 / (0.5 * turn).cos() - 1.0;
+            // A straight pass needs no slowing; a degenerate turn (NaN) stops.
+            if excess.is_nan() {
+                return 0.0;
+            }
+            if excess <= 1e-9 {
+                return f64::INFINITY;
+            }
+            let cut = (clearance.point_clearance_m(k) - limits.radius_m).max(min_cut);
+            limits.max_angular_speed_rad_s * cut / excess
+        })
+        .collect()
+}
+
+/// The plan's waypoints with the exact `from` and `goal` in place of their cells' centres: a
+/// one-cell plan gives `[from, goal]`.
+pub(crate) fn with_exact_endpoints(planned: &[Point2], from: Point2, goal: Point2) -> Vec<Point2> {
+    if planned.len() < 2 {
+        return vec![from, goal];
+    }
+    let mut waypoints = planned.to_vec();
+    waypoints[0] = from;
+    let last = waypoints.len() - 1;
+    waypoints[last] = goal;
+    waypoints
+}
