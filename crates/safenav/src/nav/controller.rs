@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Pose2};
 use crate::grid::Cell;
+use crate::local::dwa::Weights;
 use crate::local::robot::RobotState;
 use crate::local::tracked::TrackedObstacle;
 
@@ -77,6 +78,11 @@ pub struct StepInfo {
     /// Which weight set is in force (`heading-first`, `obstacle-first`, `fixed`, `apf`); `Cow`
     /// so a static label costs no allocation.
     pub weight_mode: Option<Cow<'static, str>>,
+    /// The local planner's weights α β γ η this cycle (after the adaptive strategy), for planners
+    /// that weigh terms.
+    pub weights: Option<Weights>,
+    /// The adaptive strategy's conditions 1-3 (eqs 17-20) this cycle, when it is in force.
+    pub adaptive_conditions: Option<[bool; 3]>,
     /// Global replans so far.
     pub replans: usize,
     /// Wall-clock time the controller spent computing this command.
@@ -94,6 +100,8 @@ impl Default for StepInfo {
             local_goal_index: None,
             local_goal: None,
             weight_mode: None,
+            weights: None,
+            adaptive_conditions: None,
             replans: 0,
             compute_time: Duration::ZERO,
             predicted: Vec::new(),

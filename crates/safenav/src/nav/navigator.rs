@@ -289,17 +289,17 @@ impl Navigator {
 
         let view = ObstacleView::new(&self.known, &self.clearance, &self.dynamic)?;
         let base = self.params.dwa.weights;
-        let (weights, mode) = match (&self.adaptive, self.params.local) {
+        let (weights, mode, conditions) = match (&self.adaptive, self.params.local) {
             (Some(a), _) => {
                 let d = a.decide(base, position, local_goal, &view)?;
                 let mode = match d.mode {
                     WeightMode::HeadingFirst => "heading-first",
                     WeightMode::ObstacleFirst => "obstacle-first",
                 };
-                (d.weights, mode)
+                (d.weights, mode, Some(d.conditions))
             }
-            (None, LocalChoice::Apf) => (base, "apf"),
-            (None, LocalChoice::Dwa) => (base, "fixed"),
+            (None, LocalChoice::Apf) => (base, "apf", None),
+            (None, LocalChoice::Dwa) => (base, "fixed", None),
         };
         let (prev, next) = self.route.leg();
         let known = &self.known;
@@ -353,6 +353,8 @@ impl Navigator {
                 local_goal_index: Some(self.route.goal_index()),
                 local_goal: Some(local_goal),
                 weight_mode: Some(mode.into()),
+                weights: (self.params.local == LocalChoice::Dwa).then_some(weights),
+                adaptive_conditions: conditions,
                 replans: self.replans,
                 compute_time: Duration::ZERO,
                 predicted: self.local.predicted_trajectory().to_vec(),
