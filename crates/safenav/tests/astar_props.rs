@@ -175,8 +175,8 @@ proptest! {
         let clearance = ClearanceMap::new(&grid);
         let simplified = clearance.polyline_clearance_m(&plan.waypoints);
         if !paper {
-            // "No less clear" in the sense of DESIGN.md's rule: clearance beyond the safety
-            // distance L is not worth extra turns, so the bound is min(L, grid path clearance).
+            // The guarantee the docs give, exactly: clearance(simplified) >= min(L, clearance(grid
+            // path)). Clearance beyond the safety distance L is not worth extra turns.
             let raw: Vec<Point2> = plan.cells.iter().map(|&c| grid.world_from_cell(c)).collect();
             let raw_clear = clearance.polyline_clearance_m(&raw);
             let l = params.safety_distance_m;

@@ -13,7 +13,9 @@ pub enum KeyNodeRule {
     /// The paper: the shortcut's segment crosses no obstacle cell (exact supercover).
     Plain,
     /// safenav: additionally its exact clearance is at least `min(L, clearance of the sub-path it
-    /// replaces)`, so simplification never makes the path less safe.
+    /// replaces)`. The guarantee is exactly `clearance(simplified) >= min(L, clearance(grid
+    /// path))`: where the grid path keeps more than `L` from obstacles, the simplified one may
+    /// come closer, down to `L` (clearance beyond the safety distance is not worth extra turns).
     ClearancePreserving,
 }
 
