@@ -10,8 +10,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use safenav::{
-    Cell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle, ObstacleShape, ObstacleView,
-    OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState, Sampling, Weights,
+    Cell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle, LocalPlanner, LocalRequest,
+    ObstacleShape, ObstacleView, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState,
+    Sampling, Weights,
 };
 
 fn scene() -> (OccupancyGrid, ClearanceMap, Vec<DynamicObstacle>) {
@@ -74,17 +75,17 @@ fn bench(c: &mut Criterion) {
             for (state_name, state) in states {
                 c.bench_function(&format!("dwa_cycle/{name}/{profile}/{state_name}"), |b| {
                     b.iter(|| {
-                        let d = dwa
-                            .command(
-                                black_box(&state),
-                                goal,
-                                &view,
-                                Weights::paper(),
-                                Some(&global),
-                                Some(3.0),
-                            )
-                            .unwrap();
-                        black_box((d.v_m_s, d.omega_rad_s, d.admissible_count))
+                        let request = LocalRequest {
+                            state: *black_box(&state),
+                            local_goal: goal,
+                            view,
+                            weights: Some(Weights::paper()),
+                            global_cost: Some(&global),
+                            braking_room_m: Some(3.0),
+                            dt_s: params.control_period_s,
+                        };
+                        let d = dwa.command(&request).unwrap();
+                        black_box((d.v_m_s, d.omega_rad_s, dwa.last_cycle().admissible_count))
                     })
                 });
             }

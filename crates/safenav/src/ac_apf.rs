@@ -29,7 +29,7 @@ use crate::grid::{CellState, OccupancyGrid};
 use crate::local::apf::{Apf, ApfParams};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::RobotState;
-use crate::local::{LocalPlanner, LocalRequest};
+use crate::local::{LocalOutcome, LocalPlanner, LocalRequest};
 use crate::profile::Profile;
 use crate::sim::{ControlCommand, Controller, Sensed, StepInfo};
 
@@ -204,8 +204,9 @@ impl AcApfNavigator {
             view,
             weights: None,
             global_cost: None,
-            final_goal_distance_m: (self.params.profile == Profile::Safenav)
+            braking_room_m: (self.params.profile == Profile::Safenav)
                 .then(|| position.distance(self.goal)),
+            dt_s: self.ac_apf.apf.control_period_s,
         };
         let c = self.apf.command(&request)?;
         Ok(ControlCommand {
@@ -216,8 +217,7 @@ impl AcApfNavigator {
                 weight_mode: Some("apf".into()),
                 compute_time: Duration::ZERO,
                 predicted: Vec::new(),
-                note: c
-                    .fallback
+                note: (c.outcome != LocalOutcome::Selected)
                     .then(|| "zero force (local minimum): stop and turn".to_string()),
             },
         })

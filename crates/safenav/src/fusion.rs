@@ -24,12 +24,12 @@ use crate::global::plan::{GlobalPlanner, PlanError};
 use crate::global::safety::{SafetyCheck, risk_map};
 use crate::global::turning::KeyNodeRule;
 use crate::grid::{Cell, CellState, OccupancyGrid};
-use crate::local::LocalError;
 use crate::local::adaptive::{AdaptiveWeights, WeightMode};
-use crate::local::dwa::{Dwa, DwaOutcome, DwaParams, SampleEvaluation};
+use crate::local::dwa::{Dwa, DwaParams, SampleEvaluation};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::patrol::PatrolTracker;
 use crate::local::robot::{RobotLimits, RobotState};
+use crate::local::{LocalError, LocalOutcome, LocalPlanner, LocalRequest};
 use crate::profile::Profile;
 use crate::sim::{ControlCommand, Controller, Sensed, StepInfo};
 
@@ -616,20 +616,22 @@ impl Navigator {
             );
         }
         let dwa_view = ObstacleView::new(&self.known, &self.clearance, &self.dynamic_with_turns)?;
-        let d = self.dwa.command(
-            state,
+        let d = self.dwa.command(&LocalRequest {
+            state: *state,
             local_goal,
-            &dwa_view,
-            weights,
-            global,
-            final_distance,
-        )?;
-        let (v, w, predicted, outcome) = (d.v_m_s, d.omega_rad_s, d.trajectory.to_vec(), d.outcome);
+            view: dwa_view,
+            weights: Some(weights),
+            global_cost: global,
+            braking_room_m: final_distance,
+            dt_s: self.dwa.params().control_period_s,
+        })?;
+        let (v, w, outcome) = (d.v_m_s, d.omega_rad_s, d.outcome);
+        let predicted = self.dwa.predicted_trajectory().to_vec();
         if note.is_none() {
             note = match outcome {
-                DwaOutcome::Selected => None,
-                DwaOutcome::NoAdmissible => Some("no admissible command: stop and turn".into()),
-                DwaOutcome::Evading => {
+                LocalOutcome::Selected => None,
+                LocalOutcome::NoAdmissible => Some("no admissible command: stop and turn".into()),
+                LocalOutcome::Evading => {
                     Some("every command meets a moving obstacle: evading (latest contact)".into())
                 }
             };

@@ -62,14 +62,14 @@ pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
 pub use local::apf::{APF_MIN_DISTANCE_M, Apf, ApfForces, ApfParams};
 pub use local::dwa::{
-    Admissibility, Dwa, DwaDecision, DwaOutcome, DwaParams, MAX_SAMPLES, MAX_STEPS,
-    MAX_TRAJECTORY_STEPS, ObstacleTerm, SampleEvaluation, SampleScores, Sampling, ScoreTerms,
-    Weights, normalise_method_i, normalise_method_ii,
+    Admissibility, Dwa, DwaCycle, DwaParams, MAX_SAMPLES, MAX_STEPS, MAX_TRAJECTORY_STEPS,
+    ObstacleTerm, SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights,
+    normalise_method_i, normalise_method_ii,
 };
 pub use local::obstacles::{DynamicObstacle, ObstacleView};
 pub use local::patrol::PatrolTracker;
 pub use local::robot::{RobotLimits, RobotState, VelocityWindow, step};
-pub use local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
+pub use local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalRequest};
 pub use metrics::{PathMetrics, path_length_m, turns};
 pub use profile::Profile;
 pub use shape::ObstacleShape;

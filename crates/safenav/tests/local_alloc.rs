@@ -6,9 +6,31 @@ use std::cell::Cell;
 
 use safenav::{
     AdaptiveWeights, Cell as GridCell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle,
-    ObstacleShape, ObstacleView, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState,
-    Sampling, Weights, step,
+    LocalCommand, LocalError, LocalPlanner, LocalRequest, ObstacleShape, ObstacleView,
+    OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState, Sampling, Weights, step,
 };
+
+/// One DWA cycle through the [`LocalPlanner`] trait at the configured control period.
+fn ask(
+    dwa: &mut Dwa,
+    state: &RobotState,
+    local_goal: Point2,
+    view: &ObstacleView<'_>,
+    weights: Weights,
+    global_cost: Option<&dyn Fn(Point2) -> f64>,
+    braking_room_m: Option<f64>,
+) -> Result<LocalCommand, LocalError> {
+    let dt_s = dwa.params().control_period_s;
+    dwa.command(&LocalRequest {
+        state: *state,
+        local_goal,
+        view: *view,
+        weights: Some(weights),
+        global_cost,
+        braking_room_m,
+        dt_s,
+    })
+}
 
 struct Counting;
 
@@ -72,7 +94,8 @@ fn dwa_cycles_do_not_allocate_after_warm_up() {
             assert!(allocations() > counted);
             let mut state = RobotState::new(Pose2::new(0.5, 0.5, 0.3), 0.0, 0.0);
             // Warm-up cycle (sizes the index for this map).
-            dwa.command(
+            ask(
+                &mut dwa,
                 &state,
                 goal,
                 &view,
@@ -87,9 +110,16 @@ fn dwa_cycles_do_not_allocate_after_warm_up() {
                     .decide(Weights::paper(), state.pose.position(), goal, &view)
                     .unwrap();
                 let dist = state.pose.position().distance(goal);
-                let d = dwa
-                    .command(&state, goal, &view, a.weights, Some(&global), Some(dist))
-                    .unwrap();
+                let d = ask(
+                    &mut dwa,
+                    &state,
+                    goal,
+                    &view,
+                    a.weights,
+                    Some(&global),
+                    Some(dist),
+                )
+                .unwrap();
                 state = step(&state, d.v_m_s, d.omega_rad_s, params.control_period_s);
             }
             let after = allocations();

@@ -4,10 +4,33 @@
 
 use proptest::prelude::*;
 use safenav::{
-    Admissibility, Cell, CellState, ClearanceMap, Dwa, DwaOutcome, DwaParams, DynamicObstacle,
-    LocalPlanner, LocalRequest, ObstacleShape, ObstacleTerm, ObstacleView, OccupancyGrid, Point2,
-    Pose2, Profile, RobotLimits, RobotState, Sampling, Weights, step, wrap_angle,
+    Admissibility, Cell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle, LocalCommand,
+    LocalError, LocalOutcome, LocalPlanner, LocalRequest, ObstacleShape, ObstacleTerm,
+    ObstacleView, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState, Sampling,
+    Weights, step, wrap_angle,
 };
+
+/// One DWA cycle through [`LocalPlanner`] at the configured control period.
+fn ask(
+    dwa: &mut Dwa,
+    state: &RobotState,
+    local_goal: Point2,
+    view: &ObstacleView<'_>,
+    weights: Weights,
+    global_cost: Option<&dyn Fn(Point2) -> f64>,
+    braking_room_m: Option<f64>,
+) -> Result<LocalCommand, LocalError> {
+    let dt_s = dwa.params().control_period_s;
+    dwa.command(&LocalRequest {
+        state: *state,
+        local_goal,
+        view: *view,
+        weights: Some(weights),
+        global_cost,
+        braking_room_m,
+        dt_s,
+    })
+}
 
 fn random_grid() -> impl Strategy<Value = OccupancyGrid> {
     (4usize..16, 4usize..16, 0.1f64..0.4, 0u32..30).prop_flat_map(|(w, h, r, density)| {
@@ -215,8 +238,7 @@ proptest! {
         let steps = dwa.steps();
         let global = |p: Point2| p.distance(s.goal) + 0.5 * p.x.abs();
         let global: Option<&dyn Fn(Point2) -> f64> = if case.global { Some(&global) } else { None };
-        let d = dwa
-            .command(&s.state, s.goal, &view, Weights::paper(), global, case.final_goal)
+        let d = ask(&mut dwa, &s.state, s.goal, &view, Weights::paper(), global, case.final_goal)
             .unwrap();
         let (v, w) = (d.v_m_s, d.omega_rad_s);
         let window = case.limits.reachable_window(&s.state, case.params.control_period_s);
@@ -232,7 +254,7 @@ proptest! {
         }
 
         // Eq 8, step by step.
-        let traj: Vec<Pose2> = d.trajectory.to_vec();
+        let traj: Vec<Pose2> = dwa.predicted_trajectory().to_vec();
         prop_assert_eq!(traj.len(), steps + 1);
         prop_assert_eq!(traj[0], Pose2::new(s.state.pose.x, s.state.pose.y, wrap_angle(s.state.pose.yaw)));
         for k in 0..traj.len() - 1 {
@@ -245,7 +267,7 @@ proptest! {
         // No NaN anywhere.
         prop_assert!(v.is_finite() && w.is_finite());
         prop_assert!(traj.iter().all(|p| p.x.is_finite() && p.y.is_finite() && p.yaw.is_finite()));
-        if let Some(sc) = d.scores {
+        if let Some(sc) = dwa.last_cycle().scores {
             for t in [sc.raw, sc.normalised] {
                 prop_assert!(t.heading.is_finite() && t.velocity.is_finite());
                 prop_assert!(t.obstacle.is_finite() && t.global.is_finite());
@@ -253,10 +275,10 @@ proptest! {
             prop_assert!(sc.total.is_finite());
         }
         let outcome = d.outcome;
-        let counts = (d.admissible_count, d.sample_count);
-        let scores = d.scores;
-        prop_assert_eq!(outcome != DwaOutcome::Selected, counts.0 == 0);
-        if outcome == DwaOutcome::Evading {
+        let counts = (dwa.last_cycle().admissible_count, dwa.last_samples().len());
+        let scores = dwa.last_cycle().scores;
+        prop_assert_eq!(outcome != LocalOutcome::Selected, counts.0 == 0);
+        if outcome == LocalOutcome::Evading {
             prop_assert!(case.params.dynamic_contact_inadmissible);
         }
         for x in dwa.last_samples() {
@@ -269,14 +291,13 @@ proptest! {
         let first = dwa.last_samples().to_vec();
         for mut planner in [None, Some(Dwa::new(case.limits, case.params).unwrap())] {
             let p = planner.as_mut().unwrap_or(&mut dwa);
-            let again = p
-                .command(&s.state, s.goal, &view, Weights::paper(), global, case.final_goal)
+            let again = ask(p, &s.state, s.goal, &view, Weights::paper(), global, case.final_goal)
                 .unwrap();
             prop_assert_eq!((again.v_m_s, again.omega_rad_s), (v, w));
             prop_assert_eq!(again.outcome, outcome);
-            prop_assert_eq!((again.admissible_count, again.sample_count), counts);
-            prop_assert_eq!(again.scores, scores);
-            prop_assert_eq!(again.trajectory, &traj[..]);
+            prop_assert_eq!((p.last_cycle().admissible_count, p.last_samples().len()), counts);
+            prop_assert_eq!(p.last_cycle().scores, scores);
+            prop_assert_eq!(p.predicted_trajectory(), &traj[..]);
             prop_assert_eq!(p.last_samples(), &first[..]);
         }
     }
@@ -286,7 +307,7 @@ proptest! {
         let s = setup(&case);
         let view = ObstacleView::new(&case.grid, &s.clearance, &case.dynamic).unwrap();
         let mut dwa = Dwa::new(case.limits, case.params).unwrap();
-        dwa.command(&s.state, s.goal, &view, Weights::paper(), None, None).unwrap();
+        ask(&mut dwa, &s.state, s.goal, &view, Weights::paper(), None, None).unwrap();
         let l = &case.limits;
         let dt = case.params.dt_s;
         let predict = case.params.predict_dynamic_obstacles;
@@ -422,7 +443,8 @@ fn drive(profile: Profile, wall: bool, start: Pose2, goal: Point2, seconds: f64)
             view,
             weights: None,
             global_cost: None,
-            final_goal_distance_m: Some(dist),
+            braking_room_m: Some(dist),
+            dt_s: params.control_period_s,
         };
         let cmd = LocalPlanner::command(&mut dwa, &request).unwrap();
         assert!(cmd.v_m_s.is_finite() && cmd.omega_rad_s.is_finite());

@@ -18,13 +18,13 @@
 //! The total force `F` becomes a command: heading error `e = wrap(atan2 F - θ)`,
 //! `ω = k_ω e` and `v = min(|F|, v_max) · max(cos e, 0)`; `v` is further capped so the circle
 //! the robot drives at `ω_max` can still pass through the local goal
-//! (`v <= ω_max · |g - p| / (2 |sin e|)`, no orbiting), and, when the caller gives the final
-//! goal distance `D`, so the robot can stop there (`v <= sqrt(2 v̇_b D)`), and (option
+//! (`v <= ω_max · |g - p| / (2 |sin e|)`, no orbiting), and, when the caller gives the braking
+//! room `D`, so the robot can stop within it (`v <= sqrt(2 v̇_b D)`), and (option
 //! [`ApfParams::brake_to_clearance`], on by default) so it can stop within its clearance. The
 //! command is then clipped
-//! to the robot's reachable window `V_m ∩ V_d` over one control period (eqs 9-10). A zero force
-//! away from the goal (a local minimum: the APF's known weakness) stops the robot and turns it
-//! toward the goal, reported as a fallback. Every output is finite.
+//! to the robot's reachable window `V_m ∩ V_d` over the caller's control period `dt_s`
+//! (eqs 9-10). A zero force away from the goal (a local minimum: the APF's known weakness) stops
+//! the robot and turns it toward the goal, reported as [`crate::LocalOutcome::NoAdmissible`]. Every output is finite.
 //!
 //! Complexity: O(1) exact clearance queries (five) plus O(dynamic obstacles) per command.
 
@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{Point2, wrap_angle};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, RobotState, non_negative, positive};
-use crate::local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
+use crate::local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalRequest};
 use crate::shape::ObstacleShape;
 
 /// The surface distance below which the repulsion stops growing (m): the robot is then already
@@ -62,8 +62,9 @@ pub struct ApfParams {
     pub influence_distance_m: f64,
     /// Heading gain `k_ω` (1/s, finite, > 0): `ω = k_ω e` before the limits. Default 2.0.
     pub heading_gain: f64,
-    /// Control period (s, finite, > 0): the window of reachable velocities (eq 10). Default 0.1
-    /// (the paper's simulation).
+    /// Configured control period (s, finite, > 0), the default a caller passes as the request's
+    /// `dt_s` (over which the window of reachable velocities, eq 10, is taken). Default 0.1 (the
+    /// paper's simulation).
     pub control_period_s: f64,
     /// Cap the speed so the robot can brake to a stop within its current clearance after
     /// holding the command for one period, `v T + v² / (2 v̇_b) <= c - r` with `c` the exact
@@ -220,44 +221,13 @@ fn away_from(o: &DynamicObstacle, p: Point2) -> Option<(Point2, f64)> {
     Some((Point2::new(d.x / n, d.y / n), distance))
 }
 
-fn check_inputs(request: &LocalRequest<'_>) -> Result<(), LocalError> {
-    let s = &request.state;
-    for (name, value) in [
-        ("state.pose.x", s.pose.x),
-        ("state.pose.y", s.pose.y),
-        ("state.pose.yaw", s.pose.yaw),
-        ("state.v_m_s", s.v_m_s),
-        ("state.omega_rad_s", s.omega_rad_s),
-        ("local_goal.x", request.local_goal.x),
-        ("local_goal.y", request.local_goal.y),
-    ] {
-        if !value.is_finite() {
-            return Err(LocalError::InvalidInput {
-                name,
-                value,
-                reason: "must be finite",
-            });
-        }
-    }
-    if let Some(g) = request.final_goal_distance_m
-        && !(g.is_finite() && g >= 0.0)
-    {
-        return Err(LocalError::InvalidInput {
-            name: "final_goal_distance_m",
-            value: g,
-            reason: "must be finite and >= 0",
-        });
-    }
-    Ok(())
-}
-
 impl LocalPlanner for Apf {
     fn name(&self) -> &str {
         "apf"
     }
 
     fn command(&mut self, request: &LocalRequest<'_>) -> Result<LocalCommand, LocalError> {
-        check_inputs(request)?;
+        request.validate()?;
         let state: &RobotState = &request.state;
         let p = state.pose.position();
         let goal = request.local_goal;
@@ -265,7 +235,7 @@ impl LocalPlanner for Apf {
         let force = f.x.hypot(f.y);
         let goal_distance = p.distance(goal);
         let limits = &self.limits;
-        let mut fallback = false;
+        let mut outcome = LocalOutcome::Selected;
         let (v_des, w_des) = if force > 1e-9 && force.is_finite() {
             let e = wrap_angle(f.y.atan2(f.x) - state.pose.yaw);
             let mut v = force.min(limits.max_speed_m_s) * e.cos().max(0.0);
@@ -276,21 +246,21 @@ impl LocalPlanner for Apf {
             (v, self.params.heading_gain * e)
         } else if goal_distance > 1e-9 {
             // A local minimum: stop and face the goal.
-            fallback = true;
+            outcome = LocalOutcome::NoAdmissible;
             let e = wrap_angle((goal.y - p.y).atan2(goal.x - p.x) - state.pose.yaw);
             (0.0, self.params.heading_gain * e)
         } else {
             (0.0, 0.0)
         };
         let mut v_des = v_des;
-        if let Some(d) = request.final_goal_distance_m {
+        if let Some(d) = request.braking_room_m {
             v_des = v_des.min((2.0 * limits.linear_decel_m_s2 * d).sqrt());
         }
         if self.params.brake_to_clearance {
             // The largest v that can still stop within the free distance when the command is
-            // held for one period first: v T + v² / (2 v̇_b) <= free.
+            // held for one period (the caller's dt) first: v T + v² / (2 v̇_b) <= free.
             let free = (request.view.clearance_m(p, 0.0) - limits.radius_m).max(0.0);
-            let at = limits.linear_decel_m_s2 * self.params.control_period_s;
+            let at = limits.linear_decel_m_s2 * request.dt_s;
             let a = limits.linear_decel_m_s2;
             v_des = v_des.min((at * at + 2.0 * a * free).sqrt() - at);
         }
@@ -298,7 +268,7 @@ impl LocalPlanner for Apf {
             -limits.max_angular_speed_rad_s,
             limits.max_angular_speed_rad_s,
         );
-        let window = limits.reachable_window(state, self.params.control_period_s);
+        let window = limits.reachable_window(state, request.dt_s);
         let v = v_des.clamp(window.v_min_m_s, window.v_max_m_s);
         let w = w_des.clamp(window.omega_min_rad_s, window.omega_max_rad_s);
         // Everything above is finite for finite inputs; never hand out NaN regardless.
@@ -313,7 +283,7 @@ impl LocalPlanner for Apf {
         Ok(LocalCommand {
             v_m_s: v,
             omega_rad_s: w,
-            fallback,
+            outcome,
         })
     }
 }
@@ -341,7 +311,8 @@ mod tests {
             view,
             weights: None,
             global_cost: None,
-            final_goal_distance_m: None,
+            braking_room_m: None,
+            dt_s: ApfParams::default().control_period_s,
         }
     }
 
@@ -436,7 +407,7 @@ mod tests {
             );
             let goal = Point2::new((t * 0.53) % 4.0, (t * 0.29) % 4.0);
             let mut r = request(state, goal, view);
-            r.final_goal_distance_m = (i % 2 == 0).then_some(p.distance(goal));
+            r.braking_room_m = (i % 2 == 0).then_some(p.distance(goal));
             let c = planner.command(&r).unwrap();
             assert!(c.v_m_s.is_finite() && c.omega_rad_s.is_finite());
             let window = limits.reachable_window(&state, 0.1);
@@ -497,7 +468,10 @@ mod tests {
         let c = balanced
             .command(&request(at(1.85, 2.0), Point2::new(5.0, 2.0), view))
             .unwrap();
-        assert!(c.fallback && c.v_m_s == 0.0, "{c:?}");
+        assert!(
+            c.outcome == LocalOutcome::NoAdmissible && c.v_m_s == 0.0,
+            "{c:?}"
+        );
         // Non-finite input is refused, naming it.
         let bad = RobotState::new(Pose2::new(f64::NAN, 1.0, 0.0), 0.0, 0.0);
         assert!(matches!(
@@ -508,14 +482,22 @@ mod tests {
             })
         ));
         let mut r = request(at(1.0, 1.0), Point2::new(1.0, 1.0), view);
-        r.final_goal_distance_m = Some(-1.0);
+        r.braking_room_m = Some(-1.0);
         assert!(matches!(
             planner.command(&r),
             Err(LocalError::InvalidInput {
-                name: "final_goal_distance_m",
+                name: "braking_room_m",
                 ..
             })
         ));
+        let mut r = request(at(1.0, 1.0), Point2::new(1.5, 1.0), view);
+        for dt in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+            r.dt_s = dt;
+            assert!(matches!(
+                planner.command(&r),
+                Err(LocalError::InvalidInput { name: "dt_s", .. })
+            ));
+        }
     }
 
     #[test]

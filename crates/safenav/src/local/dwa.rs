@@ -6,11 +6,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Pose2, wrap_angle};
-use crate::local::obstacles::{
-    DynamicObstacle, ObstacleView, StaticIndex, StaticQuery, fmax, fmin, norm,
-};
+use crate::local::obstacles::{DynamicObstacle, StaticIndex, StaticQuery, fmax, fmin, norm};
 use crate::local::robot::{RobotLimits, RobotState, VelocityWindow, non_negative, positive};
-use crate::local::{LocalCommand, LocalError, LocalPlanner, LocalRequest};
+use crate::local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalRequest};
 use crate::profile::Profile;
 
 /// The most velocity samples one cycle may evaluate.
@@ -133,7 +131,7 @@ pub struct DwaParams {
     /// before a wall keeps the robot safe; braking before an obstacle that comes on does not.
     /// When this leaves no admissible sample and some sample touches a moving obstacle, the
     /// robot evades: the sample whose first contact comes latest is chosen
-    /// ([`DwaOutcome::Evading`]).
+    /// ([`LocalOutcome::Evading`]).
     pub dynamic_contact_inadmissible: bool,
     /// Cap `|v| <= sqrt(2 v̇_b g)` when the caller passes the final goal distance `g`, so the robot
     /// can stop on the goal (safenav); ignored otherwise (paper).
@@ -316,48 +314,17 @@ pub struct SampleEvaluation {
     pub scores: SampleScores,
 }
 
-/// How a cycle ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum DwaOutcome {
-    /// The best admissible sample was chosen.
-    Selected,
-    /// No sample was admissible: stop (as far as the window allows) and turn toward the goal.
-    NoAdmissible,
-    /// No sample was admissible because every one touches a moving obstacle within the horizon
-    /// ([`DwaParams::dynamic_contact_inadmissible`]): the one whose contact comes latest.
-    Evading,
-}
-
-/// The result of one DWA cycle. Borrows the planner's trajectory buffer.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DwaDecision<'a> {
-    /// Commanded linear velocity (m/s), inside `V_m ∩ V_d`.
-    pub v_m_s: f64,
-    /// Commanded angular velocity (rad/s), inside `V_m ∩ V_d`.
-    pub omega_rad_s: f64,
-    /// Selected or fallback.
-    pub outcome: DwaOutcome,
+/// What the last cycle sampled and found, beside its command ([`Dwa::last_cycle`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DwaCycle {
+    /// The window that was sampled (`V_m ∩ V_d` over the request's `dt_s`, with the
+    /// stop-at-goal cap when it applied).
+    pub window: VelocityWindow,
     /// Admissible samples.
     pub admissible_count: usize,
-    /// Samples evaluated.
-    pub sample_count: usize,
-    /// The window that was sampled (`V_m ∩ V_d`, with the stop-at-goal cap when it applied).
-    pub window: VelocityWindow,
-    /// The predicted trajectory of the command: `steps + 1` poses from the current one.
-    pub trajectory: &'a [Pose2],
-    /// Scores of the chosen sample (`None` for [`DwaOutcome::NoAdmissible`]).
+    /// Scores of the chosen sample (`None` unless the outcome is
+    /// [`LocalOutcome::Selected`]).
     pub scores: Option<SampleScores>,
-}
-
-impl DwaDecision<'_> {
-    /// The command alone.
-    pub fn command(&self) -> LocalCommand {
-        LocalCommand {
-            v_m_s: self.v_m_s,
-            omega_rad_s: self.omega_rad_s,
-            fallback: self.outcome != DwaOutcome::Selected,
-        }
-    }
 }
 
 /// Per-trajectory scratch, sized `steps + 1`.
@@ -465,7 +432,7 @@ struct Evaluated {
 ///    the smaller `|ω|`, then the larger `v`, then the larger `ω`.
 /// 6. **No admissible sample:** `v` = the window's speed nearest to 0 (0 when the window allows
 ///    it) and `ω` = the window's edge toward the local goal (the window's `ω` nearest to 0 when
-///    the goal is straight ahead or at the robot), reported as [`DwaOutcome::NoAdmissible`];
+///    the goal is straight ahead or at the robot), reported as [`LocalOutcome::NoAdmissible`];
 ///    while the window does not allow `v = 0` yet, `ω` keeps the current curvature instead
 ///    (braking along the arc the previous cycle checked).
 ///
@@ -486,37 +453,52 @@ struct Evaluated {
 /// the planner's own buffer.
 ///
 /// ```
-/// use safenav::{ClearanceMap, Dwa, DwaOutcome, DwaParams, ObstacleView, OccupancyGrid, Point2,
-///     Pose2, RobotLimits, RobotState, Weights};
+/// use safenav::{ClearanceMap, Dwa, DwaParams, LocalOutcome, LocalPlanner, LocalRequest,
+///     ObstacleView, OccupancyGrid, Point2, Pose2, RobotLimits, RobotState};
 ///
 /// // An empty 4 m x 4 m room of 0.2 m cells; the robot at rest, goal 2 m ahead.
 /// let grid = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
 /// let clearance = ClearanceMap::new(&grid);
 /// let view = ObstacleView::new(&grid, &clearance, &[]).unwrap();
 /// let mut dwa = Dwa::new(RobotLimits::paper_simulation(), DwaParams::paper_simulation()).unwrap();
-/// let state = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.0, 0.0);
-/// let goal = Point2::new(3.0, 2.0);
-/// let d = dwa.command(&state, goal, &view, Weights::paper(), None, Some(2.0)).unwrap();
-/// assert_eq!(d.outcome, DwaOutcome::Selected);
-/// assert!(d.v_m_s > 0.0 && d.v_m_s <= 0.02 + 1e-12); // one period of 0.2 m/s² from rest
-/// assert_eq!(d.trajectory.len(), dwa.steps() + 1);
+/// let request = LocalRequest {
+///     state: RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.0, 0.0),
+///     local_goal: Point2::new(3.0, 2.0),
+///     view,
+///     weights: None,
+///     global_cost: None,
+///     braking_room_m: Some(2.0),
+///     dt_s: 0.1,
+/// };
+/// let c = dwa.command(&request).unwrap();
+/// assert_eq!(c.outcome, LocalOutcome::Selected);
+/// assert!(c.v_m_s > 0.0 && c.v_m_s <= 0.02 + 1e-12); // one period of 0.2 m/s² from rest
+/// assert_eq!(dwa.predicted_trajectory().len(), dwa.steps() + 1);
 /// ```
 #[derive(Debug, Clone)]
 pub struct Dwa {
     limits: RobotLimits,
     params: DwaParams,
     steps: usize,
+    /// Most samples per axis (v, ω) any cycle may take: the buffers' size, computed once for
+    /// `params.control_period_s`; a longer `dt_s` coarsens the resolution lattice to stay
+    /// within it.
+    max_axis: (usize, usize),
     v_samples: Vec<f64>,
     w_samples: Vec<f64>,
     records: Vec<SampleEvaluation>,
     scratch: Scratch,
     index: StaticIndex,
     trajectory: Vec<Pose2>,
+    cycle: DwaCycle,
 }
 
 impl Dwa {
     /// A planner for a robot with `limits`, after validating both and sizing every buffer for
-    /// the worst-case window.
+    /// the worst-case window over `params.control_period_s`. A request with a longer `dt_s`
+    /// (a wider window) never takes more samples than that: the resolution sampler coarsens
+    /// its steps by the smallest whole factor that fits (count sampling does not depend on the
+    /// period), so [`MAX_SAMPLES`] and [`MAX_TRAJECTORY_STEPS`] bound every cycle.
     pub fn new(limits: RobotLimits, params: DwaParams) -> Result<Self, LocalError> {
         limits.validate()?;
         params.validate()?;
@@ -542,6 +524,7 @@ impl Dwa {
             limits,
             params,
             steps,
+            max_axis: (nv, nw),
             v_samples: Vec::with_capacity(nv),
             w_samples: Vec::with_capacity(nw),
             records: Vec::with_capacity(count),
@@ -552,6 +535,7 @@ impl Dwa {
             },
             index: StaticIndex::default(),
             trajectory: Vec::with_capacity(steps + 1),
+            cycle: DwaCycle::default(),
         })
     }
 
@@ -570,18 +554,21 @@ impl Dwa {
         self.steps
     }
 
-    /// Every sample of the last cycle, `v` ascending within `ω` ascending.
-    pub fn last_samples(&self) -> &[SampleEvaluation] {
-        &self.records
+    /// The window, admissible count and chosen scores of the last cycle.
+    pub fn last_cycle(&self) -> &DwaCycle {
+        &self.cycle
     }
 
-    /// The window one cycle samples: `V_m ∩ V_d` for `state` over one control period, with the
-    /// stop-at-goal cap when it is switched on and `final_goal_distance_m` is given.
-    pub fn window(&self, state: &RobotState, final_goal_distance_m: Option<f64>) -> VelocityWindow {
-        let mut w = self
-            .limits
-            .reachable_window(state, self.params.control_period_s);
-        if let (true, Some(g)) = (self.params.stop_at_goal, final_goal_distance_m) {
+    /// The window one cycle samples: `V_m ∩ V_d` for `state` over `dt_s`, with the
+    /// stop-at-goal cap when it is switched on and `braking_room_m` is given.
+    pub fn window(
+        &self,
+        state: &RobotState,
+        dt_s: f64,
+        braking_room_m: Option<f64>,
+    ) -> VelocityWindow {
+        let mut w = self.limits.reachable_window(state, dt_s);
+        if let (true, Some(g)) = (self.params.stop_at_goal, braking_room_m) {
             let cap = (2.0 * self.limits.linear_decel_m_s2 * g.max(0.0)).sqrt();
             let lo = w.v_min_m_s.max(-cap);
             let hi = w.v_max_m_s.min(cap);
@@ -601,36 +588,42 @@ impl Dwa {
         }
         w
     }
+}
 
-    /// One DWA cycle (see [`Dwa`]): the command for the next control period from
-    /// `state`, toward `local_goal`, among the obstacles of `view`, weighted by `weights`, with
-    /// the optional global term `global_cost` (`F(p)`, smaller is better, must be finite and
-    /// >= 0) and the distance to the final goal for the stop-at-goal cap.
+impl LocalPlanner for Dwa {
+    fn name(&self) -> &str {
+        "dwa"
+    }
+
+    /// One DWA cycle (see [`Dwa`]): the command for the next `request.dt_s`, toward the local
+    /// goal, among the obstacles of the view, weighted by the request's weights (else the
+    /// configured ones), with the optional global term (`F(p)`, smaller is better, must be
+    /// finite and >= 0) and the braking room for the stop-at-goal cap.
     ///
-    /// Errors: non-finite state, goal or distance, negative distance, invalid weights, or a global
-    /// cost that returns NaN, an infinity or a negative value.
-    pub fn command(
-        &mut self,
-        state: &RobotState,
-        local_goal: Point2,
-        view: &ObstacleView<'_>,
-        weights: Weights,
-        global_cost: Option<&dyn Fn(Point2) -> f64>,
-        final_goal_distance_m: Option<f64>,
-    ) -> Result<DwaDecision<'_>, LocalError> {
-        check_inputs(state, local_goal, final_goal_distance_m)?;
+    /// Errors: non-finite state or goal, a negative or non-finite braking room, a `dt_s` that is
+    /// not finite and > 0, invalid weights, or a global cost that returns NaN, an infinity or a
+    /// negative value.
+    fn command(&mut self, request: &LocalRequest<'_>) -> Result<LocalCommand, LocalError> {
+        request.validate()?;
+        let weights = request.weights.unwrap_or(self.params.weights);
         weights.validate()?;
-        let window = self.window(state, final_goal_distance_m);
+        let state = &request.state;
+        let local_goal = request.local_goal;
+        let view = &request.view;
+        let global_cost = request.global_cost;
+        let window = self.window(state, request.dt_s, request.braking_room_m);
         let Dwa {
             limits,
             params,
             steps,
+            max_axis,
             v_samples,
             w_samples,
             records,
             scratch,
             index,
             trajectory,
+            cycle,
         } = self;
         let steps = *steps;
         let (v_axis, w_axis) = axis_specs(params);
@@ -639,6 +632,7 @@ impl Dwa {
             window.v_max_m_s,
             state.v_m_s,
             v_axis,
+            max_axis.0,
             v_samples,
         );
         sample_axis(
@@ -646,6 +640,7 @@ impl Dwa {
             window.omega_max_rad_s,
             state.omega_rad_s,
             w_axis,
+            max_axis.1,
             w_samples,
         );
         let p0 = state.pose.position();
@@ -658,7 +653,7 @@ impl Dwa {
             obstacle_term: params.obstacle_term,
             predict_dynamic: params.predict_dynamic_obstacles,
             strict_dynamic: params.dynamic_contact_inadmissible,
-            period: params.control_period_s,
+            period: request.dt_s,
             dt: params.dt_s,
             steps,
             start: p0,
@@ -796,15 +791,20 @@ impl Dwa {
         let (v, w, outcome, scores) = match (best, evading) {
             (Some(i), _) => {
                 let s = records[i];
-                (s.v_m_s, s.omega_rad_s, DwaOutcome::Selected, Some(s.scores))
+                (
+                    s.v_m_s,
+                    s.omega_rad_s,
+                    LocalOutcome::Selected,
+                    Some(s.scores),
+                )
             }
             (None, Some(i)) => {
                 let s = records[i];
-                (s.v_m_s, s.omega_rad_s, DwaOutcome::Evading, None)
+                (s.v_m_s, s.omega_rad_s, LocalOutcome::Evading, None)
             }
             (None, None) => {
                 let (v, w) = fallback(state, local_goal, &window);
-                (v, w, DwaOutcome::NoAdmissible, None)
+                (v, w, LocalOutcome::NoAdmissible, None)
             }
         };
         unit_path(state.pose.yaw, w, cfg.dt, &mut scratch.unit);
@@ -817,72 +817,25 @@ impl Dwa {
                 yaw += w * cfg.dt;
             }
         }
-        Ok(DwaDecision {
+        *cycle = DwaCycle {
+            window,
+            admissible_count,
+            scores,
+        };
+        Ok(LocalCommand {
             v_m_s: v,
             omega_rad_s: w,
             outcome,
-            admissible_count,
-            sample_count: records.len(),
-            window,
-            trajectory: trajectory.as_slice(),
-            scores,
         })
     }
-}
 
-impl LocalPlanner for Dwa {
-    fn name(&self) -> &str {
-        "dwa"
+    fn predicted_trajectory(&self) -> &[Pose2] {
+        &self.trajectory
     }
 
-    fn command(&mut self, request: &LocalRequest<'_>) -> Result<LocalCommand, LocalError> {
-        let weights = request.weights.unwrap_or(self.params.weights);
-        Dwa::command(
-            self,
-            &request.state,
-            request.local_goal,
-            &request.view,
-            weights,
-            request.global_cost,
-            request.final_goal_distance_m,
-        )
-        .map(|d| d.command())
+    fn last_samples(&self) -> &[SampleEvaluation] {
+        &self.records
     }
-}
-
-fn check_inputs(
-    state: &RobotState,
-    goal: Point2,
-    final_goal_distance_m: Option<f64>,
-) -> Result<(), LocalError> {
-    let finite = |name: &'static str, value: f64| {
-        if value.is_finite() {
-            Ok(())
-        } else {
-            Err(LocalError::InvalidInput {
-                name,
-                value,
-                reason: "must be finite",
-            })
-        }
-    };
-    finite("state.pose.x", state.pose.x)?;
-    finite("state.pose.y", state.pose.y)?;
-    finite("state.pose.yaw", state.pose.yaw)?;
-    finite("state.v_m_s", state.v_m_s)?;
-    finite("state.omega_rad_s", state.omega_rad_s)?;
-    finite("local_goal.x", goal.x)?;
-    finite("local_goal.y", goal.y)?;
-    if let Some(g) = final_goal_distance_m
-        && !(g.is_finite() && g >= 0.0)
-    {
-        return Err(LocalError::InvalidInput {
-            name: "final_goal_distance_m",
-            value: g,
-            reason: "must be finite and >= 0",
-        });
-    }
-    Ok(())
 }
 
 /// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
@@ -951,8 +904,16 @@ fn max_axis_samples(limits: &RobotLimits, params: &DwaParams) -> (usize, usize) 
     }
 }
 
-/// Fills `out` with the samples of `[lo, hi]` ([`Dwa`], step 2), ascending.
-fn sample_axis(lo: f64, hi: f64, current: f64, spec: AxisSpec, out: &mut Vec<f64>) {
+/// Fills `out` with the samples of `[lo, hi]` ([`Dwa`], step 2), ascending, at most `max_count`
+/// of them.
+fn sample_axis(
+    lo: f64,
+    hi: f64,
+    current: f64,
+    spec: AxisSpec,
+    max_count: usize,
+    out: &mut Vec<f64>,
+) {
     out.clear();
     if hi <= lo {
         out.push(lo);
@@ -974,9 +935,10 @@ fn sample_axis(lo: f64, hi: f64, current: f64, spec: AxisSpec, out: &mut Vec<f64
             }
         }
         AxisSpec::Resolution(res) => {
-            let eps = res * 1e-6;
             // Room for the edges plus the lattice; never more than the buffer was sized for.
-            let room = out.capacity().max(2) - 2;
+            let room = max_count.max(3) - 2;
+            let res = coarsened(res, hi - lo, room);
+            let eps = res * 1e-6;
             out.push(lo);
             let k0 = ((lo - current) / res).ceil();
             let k1 = ((hi - current) / res).floor();
@@ -996,6 +958,18 @@ fn sample_axis(lo: f64, hi: f64, current: f64, spec: AxisSpec, out: &mut Vec<f64
             }
             out.push(hi);
         }
+    }
+}
+
+/// `res`, or the smallest whole multiple of it whose lattice over a window `width` wide fits in
+/// `room` points: a caller's period longer than the one the buffers were sized for widens the
+/// window, and the sampling coarsens rather than exceed the planner's bound on work.
+fn coarsened(res: f64, width: f64, room: usize) -> f64 {
+    let need = (width / res).floor() + 1.0;
+    if need.is_finite() && need > room as f64 {
+        res * (need / room as f64).ceil()
+    } else {
+        res
     }
 }
 
@@ -1334,6 +1308,7 @@ mod tests {
     use super::*;
     use crate::clearance::ClearanceMap;
     use crate::grid::OccupancyGrid;
+    use crate::local::obstacles::ObstacleView;
     use crate::profile::Profile;
 
     #[test]
@@ -1360,26 +1335,26 @@ mod tests {
     #[test]
     fn resolution_sampling_includes_edges_and_current() {
         let mut out = Vec::with_capacity(16);
-        sample_axis(0.48, 0.52, 0.5, AxisSpec::Resolution(0.01), &mut out);
+        sample_axis(0.48, 0.52, 0.5, AxisSpec::Resolution(0.01), 16, &mut out);
         assert_eq!(out.len(), 5);
         for (got, want) in out.iter().zip([0.48, 0.49, 0.5, 0.51, 0.52]) {
             assert!((got - want).abs() < 1e-12, "{out:?}");
         }
         assert!(out.contains(&0.5));
         // Off-lattice edge: both edges and the lattice around the current value.
-        sample_axis(0.0, 0.033, 0.013, AxisSpec::Resolution(0.01), &mut out);
+        sample_axis(0.0, 0.033, 0.013, AxisSpec::Resolution(0.01), 16, &mut out);
         let want = [0.0, 0.003, 0.013, 0.023, 0.033];
         assert_eq!(out.len(), want.len(), "{out:?}");
         for (got, want) in out.iter().zip(want) {
             assert!((got - want).abs() < 1e-12, "{out:?}");
         }
-        sample_axis(0.0, 0.6, 0.3, AxisSpec::Count(4), &mut out);
+        sample_axis(0.0, 0.6, 0.3, AxisSpec::Count(4), 16, &mut out);
         assert_eq!(out.len(), 4);
         for (got, want) in out.iter().zip([0.0, 0.2, 0.4, 0.6]) {
             assert!((got - want).abs() < 1e-12, "{out:?}");
         }
         assert_eq!((out[0], out[3]), (0.0, 0.6));
-        sample_axis(0.2, 0.2, 0.3, AxisSpec::Count(4), &mut out);
+        sample_axis(0.2, 0.2, 0.3, AxisSpec::Count(4), 16, &mut out);
         assert_eq!(out, vec![0.2]);
     }
 
@@ -1399,6 +1374,28 @@ mod tests {
         (g, c)
     }
 
+    /// One cycle through the trait, at the configured control period.
+    fn ask(
+        dwa: &mut Dwa,
+        state: &RobotState,
+        local_goal: Point2,
+        view: &ObstacleView<'_>,
+        weights: Weights,
+        global_cost: Option<&dyn Fn(Point2) -> f64>,
+        braking_room_m: Option<f64>,
+    ) -> Result<LocalCommand, LocalError> {
+        let dt_s = dwa.params().control_period_s;
+        dwa.command(&LocalRequest {
+            state: *state,
+            local_goal,
+            view: *view,
+            weights: Some(weights),
+            global_cost,
+            braking_room_m,
+            dt_s,
+        })
+    }
+
     fn sample(dwa: &Dwa, v: f64, w: f64) -> SampleEvaluation {
         *dwa.last_samples()
             .iter()
@@ -1415,28 +1412,29 @@ mod tests {
         let params = DwaParams::paper_simulation().with_profile(Profile::Paper);
         let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
         let s = RobotState::new(Pose2::new(1.45, 2.0, 0.0), 0.5, 0.0);
-        let d = dwa
-            .command(
-                &s,
-                Point2::new(3.5, 2.0),
-                &view,
-                Weights::paper(),
-                None,
-                None,
-            )
-            .unwrap();
-        let (count, outcome) = (d.admissible_count, d.outcome);
+        let d = ask(
+            &mut dwa,
+            &s,
+            Point2::new(3.5, 2.0),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
+        let (count, outcome) = (dwa.last_cycle().admissible_count, d.outcome);
         let straight = sample(&dwa, 0.5, 0.0);
         assert!(!straight.admissible);
         assert!(straight.first_contact_step.is_some());
         // Nothing at this speed can satisfy eq 11 this close to the wall, whatever it turns.
         assert_eq!(count, 0);
-        assert_eq!(outcome, DwaOutcome::NoAdmissible);
+        assert_eq!(outcome, LocalOutcome::NoAdmissible);
         // Far from the wall (surface 1.45 m away, but the trajectory still ends 0.5 m from it):
         // the straight sample is still refused by the literal reading, since the trajectory's
         // clearance, not the start's, enters eq 11.
         let s = RobotState::new(Pose2::new(0.5, 2.0, 0.0), 0.5, 0.0);
-        dwa.command(
+        ask(
+            &mut dwa,
             &s,
             Point2::new(3.5, 2.0),
             &view,
@@ -1450,7 +1448,8 @@ mod tests {
         let (g, c) = room(None);
         let view = ObstacleView::new(&g, &c, &[]).unwrap();
         let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.3, 0.0);
-        dwa.command(
+        ask(
+            &mut dwa,
             &s,
             Point2::new(3.5, 2.0),
             &view,
@@ -1474,7 +1473,8 @@ mod tests {
         )
         .unwrap();
         let s = RobotState::new(Pose2::new(1.02, 2.0, 0.0), 0.5, 0.0);
-        dwa.command(
+        ask(
+            &mut dwa,
             &s,
             Point2::new(3.5, 2.0),
             &view,
@@ -1492,20 +1492,21 @@ mod tests {
         let mut clearance_params = DwaParams::paper_simulation().with_profile(Profile::Safenav);
         clearance_params.obstacle_term = ObstacleTerm::Clearance;
         let mut by_clearance = Dwa::new(RobotLimits::paper_simulation(), clearance_params).unwrap();
-        by_clearance
-            .command(
-                &s,
-                Point2::new(3.5, 2.0),
-                &view,
-                Weights::paper(),
-                None,
-                None,
-            )
-            .unwrap();
+        ask(
+            &mut by_clearance,
+            &s,
+            Point2::new(3.5, 2.0),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
         assert_eq!(sample(&by_clearance, 0.5, 0.0).scores.raw.obstacle, 0.0);
         // Closer in, the same speed cannot stop in time: 0.5 m of arc allows only 0.447 m/s.
         let s = RobotState::new(Pose2::new(1.45, 2.0, 0.0), 0.5, 0.0);
-        dwa.command(
+        ask(
+            &mut dwa,
             &s,
             Point2::new(3.5, 2.0),
             &view,
@@ -1527,35 +1528,35 @@ mod tests {
         let s = RobotState::new(Pose2::new(1.97, 2.0, 0.0), 0.01, 0.0);
         let steps = dwa.steps();
         // Goal to the left (+90°): turn counter-clockwise at the window's largest ω.
-        let d = dwa
-            .command(
-                &s,
-                Point2::new(1.97, 3.5),
-                &view,
-                Weights::paper(),
-                None,
-                None,
-            )
-            .unwrap();
-        assert_eq!(d.outcome, DwaOutcome::NoAdmissible);
-        assert_eq!(d.admissible_count, 0);
+        let d = ask(
+            &mut dwa,
+            &s,
+            Point2::new(1.97, 3.5),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
+        assert_eq!(d.outcome, LocalOutcome::NoAdmissible);
+        assert_eq!(dwa.last_cycle().admissible_count, 0);
         assert_eq!(d.v_m_s, 0.0);
         assert!((d.omega_rad_s - 5f64.to_radians()).abs() < 1e-12);
-        assert!(d.scores.is_none());
-        assert_eq!(d.trajectory.len(), steps + 1);
+        assert!(dwa.last_cycle().scores.is_none());
+        assert_eq!(dwa.predicted_trajectory().len(), steps + 1);
         // Goal to the right: the other edge.
-        let d = dwa
-            .command(
-                &s,
-                Point2::new(1.97, 0.5),
-                &view,
-                Weights::paper(),
-                None,
-                None,
-            )
-            .unwrap();
+        let d = ask(
+            &mut dwa,
+            &s,
+            Point2::new(1.97, 0.5),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
         assert!((d.omega_rad_s + 5f64.to_radians()).abs() < 1e-12);
-        assert!(d.command().fallback);
+        assert_ne!(d.outcome, LocalOutcome::Selected);
     }
 
     #[test]
@@ -1567,17 +1568,17 @@ mod tests {
         let params = DwaParams::paper_simulation().with_profile(Profile::Paper);
         let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
         let s = RobotState::new(Pose2::new(1.97, 2.0, 0.0), 0.3, 0.1);
-        let d = dwa
-            .command(
-                &s,
-                Point2::new(1.97, 3.5),
-                &view,
-                Weights::paper(),
-                None,
-                None,
-            )
-            .unwrap();
-        assert_eq!(d.outcome, DwaOutcome::NoAdmissible);
+        let d = ask(
+            &mut dwa,
+            &s,
+            Point2::new(1.97, 3.5),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
+        assert_eq!(d.outcome, LocalOutcome::NoAdmissible);
         assert!((d.v_m_s - 0.28).abs() < 1e-12, "{}", d.v_m_s);
         assert!(
             (d.omega_rad_s - 0.1 * 0.28 / 0.3).abs() < 1e-12,
@@ -1603,8 +1604,8 @@ mod tests {
         let goal = Point2::new(3.0, 3.0);
         let cost = |p: Point2| p.x;
         let w = Weights::paper();
-        let d = dwa.command(&s, goal, &view, w, Some(&cost), None).unwrap();
-        let (chosen_v, chosen_scores) = (d.v_m_s, d.scores);
+        let d = ask(&mut dwa, &s, goal, &view, w, Some(&cost), None).unwrap();
+        let (chosen_v, chosen_scores) = (d.v_m_s, dwa.last_cycle().scores);
         let xs = dwa.last_samples();
         assert_eq!(xs.len(), 3);
         assert!(xs.iter().all(|x| x.admissible));
@@ -1649,16 +1650,16 @@ mod tests {
         let s = RobotState::new(Pose2::new(2.0, 2.0, 0.0), 0.0, 0.0);
         let zero = |_: Point2| 0.0;
         // Goal at the robot: every heading is π; the global cost is 0 everywhere (Σ = 0).
-        let d = dwa
-            .command(
-                &s,
-                Point2::new(2.0, 2.0),
-                &view,
-                Weights::paper(),
-                Some(&zero),
-                Some(0.0),
-            )
-            .unwrap();
+        let d = ask(
+            &mut dwa,
+            &s,
+            Point2::new(2.0, 2.0),
+            &view,
+            Weights::paper(),
+            Some(&zero),
+            Some(0.0),
+        )
+        .unwrap();
         let (v, w) = (d.v_m_s, d.omega_rad_s);
         for x in dwa.last_samples() {
             assert_eq!(x.scores.normalised.global, 0.0);
@@ -1681,7 +1682,8 @@ mod tests {
         .unwrap();
         let s = RobotState::new(Pose2::new(f64::NAN, 2.0, 0.0), 0.0, 0.0);
         assert!(matches!(
-            dwa.command(
+            ask(
+                &mut dwa,
                 &s,
                 Point2::new(1.0, 1.0),
                 &view,
@@ -1697,7 +1699,8 @@ mod tests {
         let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.0, 0.0);
         let nan = |_: Point2| f64::NAN;
         assert!(matches!(
-            dwa.command(
+            ask(
+                &mut dwa,
                 &s,
                 Point2::new(3.0, 2.0),
                 &view,
@@ -1708,7 +1711,8 @@ mod tests {
             Err(LocalError::InvalidGlobalCost { .. })
         ));
         assert!(
-            dwa.command(
+            ask(
+                &mut dwa,
                 &s,
                 Point2::new(3.0, 2.0),
                 &view,
@@ -1722,10 +1726,7 @@ mod tests {
             heading: -1.0,
             ..Weights::paper()
         };
-        assert!(
-            dwa.command(&s, Point2::new(3.0, 2.0), &view, bad, None, None)
-                .is_err()
-        );
+        assert!(ask(&mut dwa, &s, Point2::new(3.0, 2.0), &view, bad, None, None).is_err());
         let params = DwaParams {
             dt_s: 0.0,
             ..DwaParams::paper_simulation()
@@ -1761,17 +1762,78 @@ mod tests {
         ));
         // Outside the map: everything touches at once, still a finite answer.
         let s = RobotState::new(Pose2::new(-3.0, 2.0, 0.0), 0.0, 0.0);
-        let d = dwa
-            .command(
-                &s,
-                Point2::new(3.0, 2.0),
-                &view,
-                Weights::paper(),
-                None,
-                None,
-            )
-            .unwrap();
+        let d = ask(
+            &mut dwa,
+            &s,
+            Point2::new(3.0, 2.0),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
         assert!(d.v_m_s.is_finite() && d.omega_rad_s.is_finite());
+    }
+
+    #[test]
+    fn the_window_follows_the_callers_period_within_the_sized_bound() {
+        let (g, c) = room(None);
+        let view = ObstacleView::new(&g, &c, &[]).unwrap();
+        let limits = RobotLimits::paper_simulation();
+        let mut dwa = Dwa::new(limits, DwaParams::paper_simulation()).unwrap();
+        // Sized for 0.1 s: 7 v samples (0.04 m/s wide at 0.01) x 13 ω samples (10° at 1°).
+        let bound = dwa.max_axis.0 * dwa.max_axis.1;
+        assert_eq!(bound, 7 * 13);
+        let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.3, 0.0);
+        for dt_s in [0.02, 0.05, 0.1, 0.2, 0.5, 3.0] {
+            let request = LocalRequest {
+                state: s,
+                local_goal: Point2::new(3.5, 2.5),
+                view,
+                weights: None,
+                global_cost: None,
+                braking_room_m: None,
+                dt_s,
+            };
+            let cmd = dwa.command(&request).unwrap();
+            let window = limits.reachable_window(&s, dt_s);
+            assert_eq!(dwa.last_cycle().window, window);
+            assert!(
+                window.contains(cmd.v_m_s, cmd.omega_rad_s, 1e-12),
+                "{dt_s}: {cmd:?}"
+            );
+            // The accelerations stay within the limits for the caller's period.
+            assert!((cmd.v_m_s - s.v_m_s).abs() <= limits.linear_accel_m_s2 * dt_s + 1e-12);
+            assert!(cmd.omega_rad_s.abs() <= limits.angular_accel_rad_s2 * dt_s + 1e-12);
+            let n = dwa.last_samples().len();
+            assert!(n <= bound, "{dt_s}: {n} samples");
+            // A longer period coarsens the lattice but keeps the window's corners.
+            for (v, w) in [
+                (window.v_min_m_s, window.omega_min_rad_s),
+                (window.v_max_m_s, window.omega_max_rad_s),
+            ] {
+                assert!(
+                    dwa.last_samples()
+                        .iter()
+                        .any(|x| x.v_m_s == v && x.omega_rad_s == w)
+                );
+            }
+        }
+        for dt_s in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+            let request = LocalRequest {
+                state: s,
+                local_goal: Point2::new(3.5, 2.5),
+                view,
+                weights: None,
+                global_cost: None,
+                braking_room_m: None,
+                dt_s,
+            };
+            assert!(matches!(
+                dwa.command(&request),
+                Err(LocalError::InvalidInput { name: "dt_s", .. })
+            ));
+        }
     }
 
     #[test]
@@ -1785,18 +1847,18 @@ mod tests {
         )
         .unwrap();
         let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.5, 0.0);
-        let d = dwa
-            .command(
-                &s,
-                Point2::new(3.0, 2.0),
-                &view,
-                Weights::paper(),
-                None,
-                None,
-            )
-            .unwrap();
-        assert_eq!(d.sample_count, 55);
-        assert_eq!(d.trajectory.len(), 31);
-        assert_eq!(d.outcome, DwaOutcome::Selected);
+        let d = ask(
+            &mut dwa,
+            &s,
+            Point2::new(3.0, 2.0),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
+        assert_eq!(dwa.last_samples().len(), 55);
+        assert_eq!(dwa.predicted_trajectory().len(), 31);
+        assert_eq!(d.outcome, LocalOutcome::Selected);
     }
 }

@@ -6,7 +6,9 @@
 //! velocity command per control period. [`crate::Dwa`] is the paper's planner; [`crate::Apf`], the
 //! artificial potential field of the AC-APF baseline, sits behind the same trait.
 
-use crate::geometry::Point2;
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{Point2, Pose2};
 
 pub(crate) mod adaptive;
 pub(crate) mod apf;
@@ -15,7 +17,7 @@ pub(crate) mod obstacles;
 pub(crate) mod patrol;
 pub(crate) mod robot;
 
-use dwa::Weights;
+use dwa::{SampleEvaluation, Weights};
 use obstacles::ObstacleView;
 use robot::RobotState;
 
@@ -141,9 +143,57 @@ pub struct LocalRequest<'a> {
     /// The fusion's global path term `G' = F(p)` (eq 21), smaller is better; `None` leaves the
     /// term out.
     pub global_cost: Option<&'a dyn Fn(Point2) -> f64>,
-    /// Distance (m) from the robot to the final goal, for planners that cap their speed so they
-    /// can stop there; `None` disables the cap.
-    pub final_goal_distance_m: Option<f64>,
+    /// The distance (m, finite, >= 0) within which the robot must be able to come to rest, or
+    /// slow to the next corner speed: planners that honour it cap `|v| <= sqrt(2 v̇_b d)`.
+    /// `None` disables the stop-at-goal cap.
+    pub braking_room_m: Option<f64>,
+    /// The caller's control period (s, finite, > 0): the command is held this long. The dynamic
+    /// window (eq 10, `v ± v̇ dt`) is taken over it, so the commanded accelerations respect the
+    /// limits at any control rate. The planners' `control_period_s` parameter is only the
+    /// configured default a caller may pass here.
+    pub dt_s: f64,
+}
+
+impl LocalRequest<'_> {
+    /// Checks every per-call input, naming the first bad one: a finite state and goal, a finite
+    /// braking room >= 0, a finite period > 0.
+    pub fn validate(&self) -> Result<(), LocalError> {
+        let s = &self.state;
+        for (name, value) in [
+            ("state.pose.x", s.pose.x),
+            ("state.pose.y", s.pose.y),
+            ("state.pose.yaw", s.pose.yaw),
+            ("state.v_m_s", s.v_m_s),
+            ("state.omega_rad_s", s.omega_rad_s),
+            ("local_goal.x", self.local_goal.x),
+            ("local_goal.y", self.local_goal.y),
+        ] {
+            if !value.is_finite() {
+                return Err(LocalError::InvalidInput {
+                    name,
+                    value,
+                    reason: "must be finite",
+                });
+            }
+        }
+        if let Some(g) = self.braking_room_m
+            && !(g.is_finite() && g >= 0.0)
+        {
+            return Err(LocalError::InvalidInput {
+                name: "braking_room_m",
+                value: g,
+                reason: "must be finite and >= 0",
+            });
+        }
+        if !(self.dt_s.is_finite() && self.dt_s > 0.0) {
+            return Err(LocalError::InvalidInput {
+                name: "dt_s",
+                value: self.dt_s,
+                reason: "must be finite and > 0",
+            });
+        }
+        Ok(())
+    }
 }
 
 impl std::fmt::Debug for LocalRequest<'_> {
@@ -154,9 +204,24 @@ impl std::fmt::Debug for LocalRequest<'_> {
             .field("view", &self.view)
             .field("weights", &self.weights)
             .field("global_cost", &self.global_cost.map(|_| "<fn>"))
-            .field("final_goal_distance_m", &self.final_goal_distance_m)
+            .field("braking_room_m", &self.braking_room_m)
+            .field("dt_s", &self.dt_s)
             .finish()
     }
+}
+
+/// How a local planner arrived at its command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LocalOutcome {
+    /// An admissible sample won (for the APF: the field's force gave the command).
+    Selected,
+    /// No admissible command: the fallback stops (as far as the window allows) and turns toward
+    /// the goal. Also the APF's zero-force fallback (a local minimum).
+    NoAdmissible,
+    /// Every command meets a moving obstacle within the horizon: the one whose contact comes
+    /// latest was chosen.
+    Evading,
 }
 
 /// A local planner's answer: the velocity command for the next control period.
@@ -166,9 +231,8 @@ pub struct LocalCommand {
     pub v_m_s: f64,
     /// Commanded angular velocity (rad/s, counter-clockwise positive).
     pub omega_rad_s: f64,
-    /// True when the planner found no admissible command and fell back to stopping and turning
-    /// toward the local goal.
-    pub fallback: bool,
+    /// How the command was found.
+    pub outcome: LocalOutcome,
 }
 
 /// A local planner: one velocity command per control period. Implementations keep their own
@@ -177,6 +241,18 @@ pub trait LocalPlanner {
     /// A short name for reports (`"dwa"`).
     fn name(&self) -> &str;
 
-    /// The command for the next control period.
+    /// The command for the next control period (`request.dt_s` long).
     fn command(&mut self, request: &LocalRequest<'_>) -> Result<LocalCommand, LocalError>;
+
+    /// The predicted trajectory of the last command, starting at the robot's pose (the DWA's
+    /// chosen one); empty for planners that do not predict (the APF).
+    fn predicted_trajectory(&self) -> &[Pose2] {
+        &[]
+    }
+
+    /// Every sample the last cycle evaluated, with its scores (the DWA); empty for planners
+    /// that do not sample.
+    fn last_samples(&self) -> &[SampleEvaluation] {
+        &[]
+    }
 }

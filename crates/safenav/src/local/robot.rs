@@ -202,7 +202,7 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), LocalError>
 
 /// A rectangle of velocities `[v_min, v_max] x [ω_min, ω_max]` (`V_m`, `V_d` or their
 /// intersection).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct VelocityWindow {
     /// Lowest linear velocity (m/s).
     pub v_min_m_s: f64,
