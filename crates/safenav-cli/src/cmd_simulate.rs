@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use safenav::{NavAlgorithm, SimOutcome};
+use safenav::{GlobalChoice, NavAlgorithm, SimOutcome};
 use safenav_io::{
     AnimationOptions, FigurePath, RenderOptions, RunFigure, RunOptions, RunOutput, RunTrack,
     Scenario, load_builtin_scenario, load_scenario, render_run_gif, render_run_png, render_run_svg,
@@ -219,10 +219,7 @@ pub fn write_run_pictures(
     let mut figure = RunFigure::new(&scenario.map.grid, scenario.start, scenario.goal);
     figure.set_world(&out.prepared.world);
     figure.title = Some(format!("{}: {label}", scenario.name));
-    if matches!(
-        out.prepared.params.algorithm,
-        NavAlgorithm::Fusion | NavAlgorithm::AstarDwa | NavAlgorithm::AcApf
-    ) {
+    if !matches!(out.prepared.params.global, GlobalChoice::None) {
         let mut path = FigurePath::new("global path", out.waypoints.clone());
         path.key_nodes = out.waypoints.clone();
         path.dashed = true;

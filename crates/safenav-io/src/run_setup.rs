@@ -4,7 +4,7 @@
 
 use safenav::{
     Cell, DwaParams, GlobalChoice, GlobalPlanner, GridPlanner, GridPlannerParams, MovingObstacle,
-    NavAlgorithm, NavError, Navigator, NavigatorParams, Point2, Pose2, Profile,
+    NavAlgorithm, NavError, Navigator, NavigatorParams, Point2, Profile,
     RandomObstacleParams, RobotLimits, Sampling, SimConfig, SimError, SimResult, World,
     random_moving_obstacles, simulate, with_unmapped_obstacles,
 };

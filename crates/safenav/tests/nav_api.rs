@@ -170,7 +170,7 @@ fn bad_input_is_a_typed_error_and_a_stop_never_a_silent_zero() {
     assert!(matches!(err(inside, 0.1, &[]), NavError::InsideObstacle { what: "pose", .. }));
     let walker = TrackedObstacle {
         id: 3,
-        shape: ObstacleShape::Circle { radius_m: 0.1 },
+        shape: ObstacleShape::Disc { radius_m: 0.1 },
         position: Point2::new(2.0, 1.0),
         velocity_m_s: Point2::new(f64::NAN, 0.0),
     };

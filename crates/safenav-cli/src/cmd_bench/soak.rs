@@ -215,7 +215,7 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
                 continue;
             }
         };
-        if let Some(k) = safenav::MapLayout::ALL.iter().position(|&l| l == s.layout) {
+        if let Some(k) = safenav::testing::MapLayout::ALL.iter().position(|&l| l == s.layout) {
             layouts[k] += 1;
         }
         with_moving += usize::from(!s.moving.is_empty());

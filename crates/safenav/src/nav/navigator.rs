@@ -48,7 +48,7 @@ use crate::nav::route::{Route, corner_speeds};
 ///     let t = k as f64 * dt;
 ///     let walker = TrackedObstacle {
 ///         id: 7,
-///         shape: ObstacleShape::Circle { radius_m: 0.1 },
+///         shape: ObstacleShape::Disc { radius_m: 0.1 },
 ///         position: Point2::new(3.0, 2.0 + 0.3 * (0.5 * t).sin()),
 ///         velocity_m_s: Point2::new(0.0, 0.15 * (0.5 * t).cos()),
 ///     };

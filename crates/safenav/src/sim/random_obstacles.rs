@@ -21,7 +21,7 @@
 //! first `n` obstacles do not depend on how many are asked for.
 
 use rand::rngs::Xoshiro256PlusPlus;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Rect};
