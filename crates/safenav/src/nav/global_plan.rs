@@ -44,7 +44,7 @@ pub(crate) fn plan(
         what: "goal",
         at: goal,
     })?;
-    let (plan, risk) = match params.global {
+    let (plan, risk, required) = match params.global {
         GlobalChoice::None => return Ok(None),
         GlobalChoice::Grid(base) => {
             let p = params.grid_params(base);
@@ -58,20 +58,79 @@ pub(crate) fn plan(
                     .map_or(SafetyCheck::Clearance, |m| m.check),
                 safety_distance_m: p.safety_distance_m,
             });
-            (plan, risk)
+            // The standard every leg of this planner meets: the robot's disc where the planner
+            // keeps it clear of obstacles, a point otherwise (the paper's point robot).
+            let required = if p.radius_limit {
+                LegRule::Disc(p.robot_radius_m)
+            } else {
+                LegRule::Point
+            };
+            (plan, risk, required)
         }
         GlobalChoice::AntColony(p) => {
             let mut colony =
                 AntColony::with_clearance(known, clearance.clone(), p, params.limits.radius_m)?;
-            (colony.plan(start_cell, goal_cell)?, None)
+            let required = LegRule::Disc(params.limits.radius_m);
+            (colony.plan(start_cell, goal_cell)?, None, required)
         }
     };
     found(&plan)?;
+    let centres = (
+        known.world_from_cell(start_cell),
+        known.world_from_cell(goal_cell),
+    );
+    let waypoints = with_exact_endpoints(&plan.waypoints, from, goal);
     Ok(Some(GlobalPath {
-        waypoints: with_exact_endpoints(&plan.waypoints, from, goal),
+        waypoints: keep_end_legs_clear(waypoints, centres, clearance, required),
         waypoint_cells: plan.waypoint_cells,
         risk,
     }))
+}
+
+/// What a leg of a plan must keep clear.
+#[derive(Debug, Clone, Copy)]
+enum LegRule {
+    /// Cross no obstacle (exact clearance > 0).
+    Point,
+    /// Keep the disc of this radius off every obstacle (exact clearance >= radius).
+    Disc(f64),
+}
+
+impl LegRule {
+    fn holds(self, clearance: &ClearanceMap, a: Point2, b: Point2) -> bool {
+        let c = clearance.segment_clearance_m(a, b);
+        match self {
+            LegRule::Point => c > 0.0,
+            LegRule::Disc(r) => c >= r,
+        }
+    }
+}
+
+/// The planner checked its legs between cell centres; the exact start and goal moved the first
+/// and last waypoint by up to 0.7 of a cell, which can push those legs through a wall (issue
+/// 16). Where the first (last) leg from the exact point fails `rule`, the start (goal) cell's
+/// centre is kept as a waypoint: the leg from the exact point to its own cell's centre stays in
+/// that cell, and the leg from the centre is the planner's own, checked one.
+fn keep_end_legs_clear(
+    mut waypoints: Vec<Point2>,
+    (start_centre, goal_centre): (Point2, Point2),
+    clearance: &ClearanceMap,
+    rule: LegRule,
+) -> Vec<Point2> {
+    if waypoints.len() >= 2
+        && waypoints[0] != start_centre
+        && !rule.holds(clearance, waypoints[0], waypoints[1])
+    {
+        waypoints.insert(1, start_centre);
+    }
+    let n = waypoints.len();
+    if waypoints[n - 1] != goal_centre
+        && waypoints[n - 2] != goal_centre
+        && !rule.holds(clearance, waypoints[n - 2], waypoints[n - 1])
+    {
+        waypoints.insert(n - 1, goal_centre);
+    }
+    waypoints
 }
 
 /// "No path" and "budget exhausted" as errors: a navigator needs a path.

@@ -244,8 +244,8 @@ impl Navigator {
     /// One control cycle: the command to hold for the next `dt_s` seconds, from the robot's
     /// `state` and what it `sensed`. The command's changes from `state`'s velocities respect the
     /// acceleration limits over `dt_s`. At the goal (within
-    /// [`NavigatorParams::goal_tolerance_m`]) the command is a stop with
-    /// [`NavStatus::Arrived`].
+    /// [`NavigatorParams::goal_tolerance_m`]) the status is [`NavStatus::Arrived`] and the
+    /// command brakes to rest within the limits.
     ///
     /// Errors (typed, the robot must stop): a non-finite state, time, `dt_s` or tracked
     /// obstacle; a pose outside the map or inside a known obstacle; a local planner refusal.
@@ -281,7 +281,7 @@ impl Navigator {
 
         let goal_distance = position.distance(self.goal);
         if goal_distance <= self.params.goal_tolerance_m {
-            return Ok(self.arrived());
+            return Ok(self.arrived(state, dt_s));
         }
         let (mut status, mut note) = self.replan_if_blocked(sensed.t_s, position, goal_distance);
         self.route.advance(position, self.params.waypoint_radius_m);
@@ -363,9 +363,15 @@ impl Navigator {
         })
     }
 
-    /// A stop at the goal.
-    fn arrived(&self) -> ControlCommand {
-        let mut c = ControlCommand::new(0.0, 0.0);
+    /// At the goal: brake toward rest as fast as the limits allow over `dt_s` (a robot that
+    /// arrives moving is not stopped dead in one cycle).
+    fn arrived(&self, state: &RobotState, dt_s: f64) -> ControlCommand {
+        let l = &self.params.limits;
+        let toward_zero = |x: f64, step: f64| x.signum() * (x.abs() - step).max(0.0);
+        let mut c = ControlCommand::new(
+            toward_zero(state.v_m_s, l.linear_decel_m_s2 * dt_s),
+            toward_zero(state.omega_rad_s, l.angular_accel_rad_s2 * dt_s),
+        );
         c.info.status = NavStatus::Arrived;
         c.info.local_goal_index = Some(self.route.goal_index());
         c.info.local_goal = Some(self.goal);
