@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use safenav::{GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm, Profile};
 use safenav_io::{
@@ -161,15 +161,13 @@ fn table_three(scenario: &safenav_io::Scenario, out: &std::path::Path) -> Result
             .push(RunTrack::new(algorithm.name(), &run.result));
     }
     let svg = out.join("run.svg");
-    std::fs::write(&svg, render_run_svg(&figure, &RenderOptions::default()))
-        .with_context(|| format!("cannot write {}", svg.display()))?;
+    crate::output::write_output(&svg, render_run_svg(&figure, &RenderOptions::default()))?;
     let animation = AnimationOptions {
         robot_radius_m: scenario.robot_radius_m,
         ..AnimationOptions::default()
     };
     let gif = out.join("run.gif");
-    std::fs::write(&gif, render_run_gif(&figure, 0, &animation)?)
-        .with_context(|| format!("cannot write {}", gif.display()))?;
+    crate::output::write_output(&gif, render_run_gif(&figure, 0, &animation)?)?;
     outln!()?;
     outln!(
         "figures: {} (both runs) and {} (the fusion)",

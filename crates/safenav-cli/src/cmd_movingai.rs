@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use safenav::{GlobalPlanner, GridPlanner, SearchStatus};
-use safenav_io::{GridFrame, ScenProblem, load_movingai_map, load_movingai_scen};
+use safenav_io::{
+    GridFrame, ScenProblem, load_movingai_map_with_limits, load_movingai_scen_with_limits,
+};
 use serde::Serialize;
 
 use crate::planner_args::{PlannerArgs, PlannerKind};
@@ -57,11 +59,12 @@ pub fn run(args: &MovingaiArgs) -> Result<()> {
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
         bail!(
             "--tolerance must be a finite number >= 0, got {}",
-            args.tolerance
+            safenav_io::num(args.tolerance)
         );
     }
-    let grid = load_movingai_map(&args.map, &GridFrame::default())?;
-    let mut problems = load_movingai_scen(&args.scen)?;
+    let limits = crate::input::read_limits();
+    let grid = load_movingai_map_with_limits(&args.map, &GridFrame::default(), &limits)?;
+    let mut problems = load_movingai_scen_with_limits(&args.scen, &limits)?;
     if let Some(n) = args.limit {
         problems.truncate(n);
     }

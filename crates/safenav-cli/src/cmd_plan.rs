@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use clap::Args;
+use safenav_io::num;
 use safenav::{AntColony, ClearanceMap, GlobalPlanner, GridPlanner, Plan, Rrt};
 
 use crate::figures::{DrawnPath, write_plan_figure};
@@ -39,6 +40,7 @@ pub struct PlanArgs {
     #[arg(long, value_name = "C,R", allow_hyphen_values = true)]
     pub goal_cell: Option<String>,
     /// Cell size in metres for formats without their own (ASCII, Moving AI, PNG, PGM) [default: 1].
+    /// An error with a scenario or a ROS map YAML, which set their own.
     #[arg(long, value_name = "M")]
     pub resolution: Option<f64>,
     #[command(flatten)]
@@ -55,7 +57,7 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     if let Some(r) = args.resolution
         && !(r.is_finite() && r > 0.0)
     {
-        bail!("--resolution must be a finite number > 0, got {r}");
+        bail!("--resolution must be a finite number > 0, got {}", num(r));
     }
     let input = load_map_input(&args.map, args.resolution)?;
     let map = &input.map;

@@ -3,16 +3,17 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use safenav::{NavAlgorithm, SimOutcome};
 use safenav_io::{
     AnimationOptions, FigurePath, RenderOptions, RunFigure, RunOptions, RunOutput, RunTrack,
-    Scenario, load_builtin_scenario, load_scenario, render_run_gif, render_run_png, render_run_svg,
-    run_scenario,
+    Scenario, TimeLimit, apply_time_limit, load_builtin_scenario, load_scenario_with_limits,
+    remaining_along_route_m, render_run_gif, render_run_png, render_run_svg, run_scenario,
 };
 use serde::Serialize;
 
+use crate::output::{create_out_dir, write_output};
 use crate::planner_args::ProfileArg;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -95,6 +96,15 @@ pub struct SimReport {
     pub replans: usize,
     pub moving_obstacles: usize,
     pub invariant_violations: usize,
+    /// The time limit (s) and where it came from (the scenario, or derived from the route).
+    pub time_limit: TimeLimit,
+    /// The simulator's stuck window (s) and sensor range (m) of this run.
+    pub stuck_after_s: f64,
+    pub sensor_range_m: f64,
+    /// Straight-line distance from where the robot ended to the goal (m).
+    pub distance_to_goal_m: f64,
+    /// What was still to drive along the global path from where the robot ended (m).
+    pub remaining_route_m: f64,
 }
 
 fn ms(d: std::time::Duration) -> f64 {
@@ -102,9 +112,9 @@ fn ms(d: std::time::Duration) -> f64 {
 }
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let scenario = match args.scenario.strip_prefix("builtin:") {
+    let mut scenario = match args.scenario.strip_prefix("builtin:") {
         Some(name) => load_builtin_scenario(name)?,
-        None => load_scenario(&args.scenario)?,
+        None => load_scenario_with_limits(&args.scenario, &crate::input::read_limits())?,
     };
     let options = RunOptions {
         algorithm: args.algorithm.into(),
@@ -112,8 +122,19 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         seed: args.seed,
         static_only: args.static_only,
     };
+    // A long route on a big map must not be cut off by a fixed default time limit.
+    let time_limit = apply_time_limit(&mut scenario, options.profile);
     let out = run_scenario(&scenario, &options)?;
     let r = &out.result;
+    let end = r
+        .trace
+        .last()
+        .map_or(scenario.start.position(), |row| row.pose.position());
+    let route: Vec<_> = if out.waypoints.len() >= 2 {
+        out.waypoints.clone()
+    } else {
+        vec![scenario.start.position(), scenario.goal]
+    };
     let report = SimReport {
         scenario: args.scenario.clone(),
         algorithm: options.algorithm.name(),
@@ -138,6 +159,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         replans: out.replans,
         moving_obstacles: out.prepared.moving.len(),
         invariant_violations: r.invariant_violation_count,
+        time_limit,
+        stuck_after_s: out.prepared.config.stuck_after_s,
+        sensor_range_m: out.prepared.config.sensor_range_m,
+        distance_to_goal_m: end.distance(scenario.goal),
+        remaining_route_m: remaining_along_route_m(&route, end),
     };
     if let Some(dir) = &args.out {
         let label = format!("{} ({})", options.algorithm.name(), options.profile);
@@ -161,6 +187,18 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             report.outcome,
             report.outcome_time_s
         )?;
+        if !matches!(r.outcome, SimOutcome::Reached { .. }) {
+            outln!(
+                "  {:.2} m still to go along the global path ({:.2} m straight to the goal); time limit {:.1} s ({})",
+                report.remaining_route_m,
+                report.distance_to_goal_m,
+                time_limit.max_time_s,
+                match time_limit.route_length_m {
+                    Some(l) => format!("derived from the {l:.1} m route"),
+                    None => "from the scenario".into(),
+                }
+            )?;
+        }
         outln!(
             "  driven {:.2} m, DNO {:.3} m, nearest moving obstacle {}, replans {}",
             report.path_length_m,
@@ -184,7 +222,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
 
 /// trace.csv: t, x, y, yaw, v, ω, local goal index, clearance, weight mode.
 fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    create_out_dir(dir)?;
     let mut csv = String::from(
         "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode\n",
     );
@@ -205,7 +243,7 @@ fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
         );
     }
     let path = dir.join("trace.csv");
-    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    write_output(&path, csv)?;
     Ok(path)
 }
 
@@ -231,20 +269,17 @@ pub fn write_run_pictures(
     figure.runs.push(RunTrack::new(label, &out.result));
     let mut written = Vec::new();
     let svg = dir.join("run.svg");
-    std::fs::write(&svg, render_run_svg(&figure, &RenderOptions::default()))
-        .with_context(|| format!("cannot write {}", svg.display()))?;
+    write_output(&svg, render_run_svg(&figure, &RenderOptions::default()))?;
     written.push(svg);
     let png = dir.join("run.png");
-    std::fs::write(&png, render_run_png(&figure, &RenderOptions::default())?)
-        .with_context(|| format!("cannot write {}", png.display()))?;
+    write_output(&png, render_run_png(&figure, &RenderOptions::default())?)?;
     written.push(png);
     let animation = AnimationOptions {
         robot_radius_m: scenario.robot_radius_m,
         ..AnimationOptions::default()
     };
     let gif = dir.join("run.gif");
-    std::fs::write(&gif, render_run_gif(&figure, 0, &animation)?)
-        .with_context(|| format!("cannot write {}", gif.display()))?;
+    write_output(&gif, render_run_gif(&figure, 0, &animation)?)?;
     written.push(gif);
     Ok(written)
 }

@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use safenav::{OccupancyGrid, Point2};
 use safenav_io::{FigurePath, PlanFigure, RenderOptions, render_png, render_svg};
+
+use crate::output::{create_out_dir, write_output};
 
 /// One path to draw: label, polyline and key nodes (world metres).
 pub struct DrawnPath {
@@ -23,7 +25,7 @@ pub fn write_plan_figure(
     goal: Point2,
     paths: &[DrawnPath],
 ) -> Result<[std::path::PathBuf; 2]> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    create_out_dir(dir)?;
     let mut fig = PlanFigure::new(grid);
     fig.title = Some(title.to_string());
     fig.start = Some(start);
@@ -36,9 +38,7 @@ pub fn write_plan_figure(
     let options = RenderOptions::default();
     let svg = dir.join(format!("{stem}.svg"));
     let png = dir.join(format!("{stem}.png"));
-    std::fs::write(&svg, render_svg(&fig, &options))
-        .with_context(|| format!("cannot write {}", svg.display()))?;
-    let bytes = render_png(&fig, &options)?;
-    std::fs::write(&png, bytes).with_context(|| format!("cannot write {}", png.display()))?;
+    write_output(&svg, render_svg(&fig, &options))?;
+    write_output(&png, render_png(&fig, &options)?)?;
     Ok([svg, png])
 }

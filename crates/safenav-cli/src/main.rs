@@ -24,7 +24,9 @@ mod cmd_plan;
 mod cmd_scenarios;
 mod cmd_simulate;
 mod figures;
+mod input;
 mod map_arg;
+mod output;
 mod planner_args;
 mod report;
 
@@ -37,6 +39,10 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "safenav", version, about, long_about = None)]
 struct Cli {
+    /// Largest text file read (scenario TOML, map YAML, ASCII grid, Moving AI .map/.scen), in
+    /// MiB [default: 16]. Images are capped by the largest allowed grid instead.
+    #[arg(long, global = true, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=4096))]
+    max_text_mib: Option<u64>,
     #[command(subcommand)]
     command: Command,
 }
@@ -64,6 +70,7 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return usage_error(&e),
     };
+    input::set_max_text_mib(cli.max_text_mib);
     let result = match cli.command {
         Command::Plan(args) => cmd_plan::run(&args),
         Command::Movingai(args) => cmd_movingai::run(&args),

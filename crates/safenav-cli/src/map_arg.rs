@@ -5,8 +5,11 @@ use std::path::Path;
 use anyhow::{Context, Result, anyhow, bail};
 use safenav::{Cell, Point2};
 use safenav_io::{
-    LoadedMap, MapLoadOptions, Scenario, load_builtin_scenario, load_map, load_scenario,
+    LoadedMap, MapFormat, MapLoadOptions, Scenario, load_builtin_scenario, load_map,
+    load_scenario_with_limits, num,
 };
+
+use crate::input::read_limits;
 
 /// A map with the start, goal and robot parameters a scenario may carry.
 pub struct MapInput {
@@ -18,10 +21,23 @@ pub struct MapInput {
     pub label: String,
 }
 
-/// Loads `--map`: `builtin:NAME`, a scenario `.toml`, or a map file.
+/// Loads `--map`: `builtin:NAME`, a scenario `.toml`, or a map file. `--resolution` is for the
+/// map formats without a resolution of their own: given with a scenario (whose `[map]` section
+/// or map file sets the frame) or a ROS map YAML, it is an error rather than silently ignored or
+/// silently overriding the file.
 pub fn load_map_input(spec: &str, resolution_m: Option<f64>) -> Result<MapInput> {
+    let refuse_resolution = |what: &str| -> Result<()> {
+        match resolution_m {
+            Some(r) => bail!(
+                "--resolution {} cannot be used with {spec}: {what}; remove --resolution",
+                num(r)
+            ),
+            None => Ok(()),
+        }
+    };
     if let Some(name) = spec.strip_prefix("builtin:") {
         let s = load_builtin_scenario(name)?;
+        refuse_resolution("a scenario sets its map's resolution itself")?;
         return Ok(MapInput {
             map: s.map.clone(),
             scenario: Some(s),
@@ -30,15 +46,22 @@ pub fn load_map_input(spec: &str, resolution_m: Option<f64>) -> Result<MapInput>
     }
     let path = Path::new(spec);
     if path.extension().is_some_and(|e| e == "toml") {
-        let s = load_scenario(path)?;
+        refuse_resolution(
+            "a scenario sets its map's resolution itself (`[map] resolution_m`, or the map file's own)",
+        )?;
+        let s = load_scenario_with_limits(path, &read_limits())?;
         return Ok(MapInput {
             map: s.map.clone(),
             scenario: Some(s),
             label: spec.to_string(),
         });
     }
+    if MapFormat::from_path(path) == Some(MapFormat::Ros) {
+        refuse_resolution("a ROS map YAML has its own `resolution`")?;
+    }
     let options = MapLoadOptions {
         resolution_m,
+        read_limits: read_limits(),
         ..MapLoadOptions::default()
     };
     let map = load_map(path, &options)?;
@@ -76,15 +99,25 @@ pub fn resolve_endpoint(
         (Some(w), None) => {
             let (x, y): (f64, f64) = parse_pair(&format!("--{name}"), w)?;
             if !(x.is_finite() && y.is_finite()) {
-                bail!("--{name}: coordinates must be finite, got {w:?}");
+                let what = if x.is_nan() || y.is_nan() {
+                    "not a number"
+                } else {
+                    "not finite"
+                };
+                bail!("--{name}: {w:?} is {what}");
             }
             map.grid
                 .cell_from_world(Point2::new(x, y))
                 .with_context(|| {
                     let b = map.grid.bounds();
                     format!(
-                        "--{name} {x},{y} m is outside the map (x {}..{} m, y {}..{} m)",
-                        b.min.x, b.max.x, b.min.y, b.max.y
+                        "--{name} {},{} m is outside the map (x {}..{} m, y {}..{} m)",
+                        num(x),
+                        num(y),
+                        num(b.min.x),
+                        num(b.max.x),
+                        num(b.min.y),
+                        num(b.max.y)
                     )
                 })
         }

@@ -243,7 +243,10 @@ impl PlannerArgs {
         p.budget.max_expansions = self.max_expansions;
         if let Some(ms) = self.deadline_ms {
             if !(ms.is_finite() && ms > 0.0) {
-                bail!("--deadline-ms must be a finite number > 0, got {ms}");
+                bail!(
+                    "--deadline-ms must be a finite number > 0, got {}",
+                    safenav_io::num(ms)
+                );
             }
             // `from_secs_f64` would panic past ~1.8e19 s: refuse instead.
             let deadline = Duration::try_from_secs_f64(ms / 1e3).map_err(|_| {

@@ -9,6 +9,7 @@ use std::path::Path;
 
 use safenav::{Cell, CellState, OccupancyGrid};
 
+use crate::read::{FileKind, ReadLimits};
 use crate::text::{numbered_lines, read_file, utf8};
 use crate::{GridFrame, MapError};
 
@@ -32,8 +33,16 @@ impl AsciiMap {
 
 /// Loads an ASCII grid file in `frame` (resolution and origin are not part of the format).
 pub fn load_ascii_map(path: impl AsRef<Path>, frame: &GridFrame) -> Result<AsciiMap, MapError> {
-    let path = path.as_ref();
-    let bytes = read_file(path)?;
+    load_ascii_map_with_limits(path.as_ref(), frame, &ReadLimits::default())
+}
+
+/// [`load_ascii_map`] with the size caps `limits`.
+pub(crate) fn load_ascii_map_with_limits(
+    path: &Path,
+    frame: &GridFrame,
+    limits: &ReadLimits,
+) -> Result<AsciiMap, MapError> {
+    let bytes = read_file(path, FileKind::Text, limits)?;
     let text = utf8(&bytes, path)?;
     parse_ascii_str(text, path, frame)
 }

@@ -8,6 +8,8 @@ use std::path::PathBuf;
 
 use safenav::GridError;
 
+use crate::read::ReadError;
+
 /// Why a map could not be loaded.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -104,6 +106,20 @@ pub enum MapError {
         /// Why it is not supported, and what is.
         reason: String,
     },
+    /// The path is not a regular file, is too large, or loops (see [`ReadError`]).
+    #[error(transparent)]
+    Read(ReadError),
+}
+
+impl From<ReadError> for MapError {
+    /// A plain I/O failure stays [`MapError::Io`]; the bounded reader's own refusals are
+    /// [`MapError::Read`].
+    fn from(e: ReadError) -> Self {
+        match e {
+            ReadError::Io { path, source } => MapError::Io { path, source },
+            other => MapError::Read(other),
+        }
+    }
 }
 
 impl MapError {
@@ -120,6 +136,7 @@ impl MapError {
             | MapError::Png { path, .. }
             | MapError::Grid { path, .. }
             | MapError::UnsupportedFormat { path, .. } => path,
+            MapError::Read(e) => e.path(),
         }
     }
 }

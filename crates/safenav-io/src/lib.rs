@@ -39,13 +39,17 @@ mod frame;
 mod image_decode;
 mod load;
 mod movingai;
+mod num;
 mod pgm;
 mod png_map;
 mod render;
+mod read;
 mod ros;
 mod run_setup;
 mod scenario;
+mod sim_defaults;
 mod text;
+mod write;
 
 pub use ascii::{AsciiMap, load_ascii_map, parse_ascii_str, to_ascii};
 pub use builtin::{builtin_scenario_names, builtin_scenarios, load_builtin_scenario};
@@ -53,9 +57,20 @@ pub use error::MapError;
 pub use frame::GridFrame;
 pub use load::{LoadedMap, MapFormat, MapLoadOptions, load_map};
 pub use movingai::{
-    ScenProblem, load_movingai_map, load_movingai_scen, movingai_cell, parse_movingai_scen_str,
-    parse_movingai_str,
+    ScenProblem, load_movingai_map, load_movingai_map_with_limits, load_movingai_scen,
+    load_movingai_scen_with_limits,
+    movingai_cell, parse_movingai_scen_str, parse_movingai_str,
 };
+pub use num::{Num, num};
+pub use read::{
+    FileKind, MAX_IMAGE_FILE_BYTES, MAX_TEXT_FILE_BYTES, ReadError, ReadLimits, read_bounded,
+    read_capped,
+};
+pub use sim_defaults::{
+    ROUTE_TIME_FACTOR, ROUTE_TIME_SLACK_S, TimeLimit, TimeLimitSource, apply_time_limit,
+    remaining_along_route_m, scenario_time_limit, time_limit_for_route,
+};
+pub use write::{AtomicFile, WriteError, write_atomic, write_file_atomic};
 pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
 pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
 pub use render::{
@@ -77,5 +92,5 @@ pub use run_setup::{
 };
 pub use scenario::{
     DwaOverrides, RobotPreset, RobotSpec, Scenario, ScenarioError, SimulationSpec, load_scenario,
-    parse_scenario_str,
+    load_scenario_with_limits, parse_scenario_str,
 };

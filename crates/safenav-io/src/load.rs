@@ -5,10 +5,13 @@ use std::path::{Path, PathBuf};
 
 use safenav::{Cell, OccupancyGrid, Point2};
 
-use crate::{
-    GridFrame, MapError, PngOptions, RosMapMeta, RosThresholds, load_ascii_map, load_movingai_map,
-    load_pgm_map, load_png_map, load_ros_map,
-};
+use crate::ascii::load_ascii_map_with_limits;
+use crate::movingai::load_movingai_map_with_limits;
+use crate::pgm::load_pgm_map_with_limits;
+use crate::png_map::load_png_map_with_limits;
+use crate::read::ReadLimits;
+use crate::ros::load_ros_map_with_limits;
+use crate::{GridFrame, MapError, PngOptions, RosMapMeta, RosThresholds};
 
 /// Options of [`load_map`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +24,8 @@ pub struct MapLoadOptions {
     pub origin: Option<Point2>,
     /// PNG maps: a pixel with 8-bit luma below this is occupied. Default 128.
     pub png_threshold: u8,
+    /// Size caps of the files read (the map, and a ROS YAML's image).
+    pub read_limits: ReadLimits,
 }
 
 impl Default for MapLoadOptions {
@@ -29,6 +34,7 @@ impl Default for MapLoadOptions {
             resolution_m: None,
             origin: None,
             png_threshold: 128,
+            read_limits: ReadLimits::default(),
         }
     }
 }
@@ -131,7 +137,7 @@ pub fn load_map(path: impl AsRef<Path>, options: &MapLoadOptions) -> Result<Load
     );
     let (grid, start, goal, ros) = match format {
         MapFormat::Ros => {
-            let map = load_ros_map(path)?;
+            let map = load_ros_map_with_limits(path, &options.read_limits)?;
             let grid = if options.resolution_m.is_some() || options.origin.is_some() {
                 let g = &map.grid;
                 OccupancyGrid::from_cells(
@@ -150,20 +156,25 @@ pub fn load_map(path: impl AsRef<Path>, options: &MapLoadOptions) -> Result<Load
             };
             (grid, None, None, Some(map.meta))
         }
-        MapFormat::MovingAi => (load_movingai_map(path, &frame)?, None, None, None),
+        MapFormat::MovingAi => {
+            let grid = load_movingai_map_with_limits(path, &frame, &options.read_limits)?;
+            (grid, None, None, None)
+        }
         MapFormat::Png => {
             let png = PngOptions {
                 frame,
                 threshold: options.png_threshold,
             };
-            (load_png_map(path, &png)?, None, None, None)
+            let grid = load_png_map_with_limits(path, &png, &options.read_limits)?;
+            (grid, None, None, None)
         }
         MapFormat::Pgm => {
-            let grid = load_pgm_map(path, &frame, &RosThresholds::default())?;
+            let thresholds = RosThresholds::default();
+            let grid = load_pgm_map_with_limits(path, &frame, &thresholds, &options.read_limits)?;
             (grid, None, None, None)
         }
         MapFormat::Ascii => {
-            let map = load_ascii_map(path, &frame)?;
+            let map = load_ascii_map_with_limits(path, &frame, &options.read_limits)?;
             (map.grid, map.start, map.goal, None)
         }
     };

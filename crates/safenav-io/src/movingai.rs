@@ -12,6 +12,7 @@ use std::path::Path;
 
 use safenav::{Cell, CellState, OccupancyGrid};
 
+use crate::read::{FileKind, ReadLimits};
 use crate::text::{numbered_lines, plain_usize, positive_usize, quote, read_file, utf8};
 use crate::{GridFrame, MapError};
 
@@ -21,8 +22,17 @@ pub fn load_movingai_map(
     path: impl AsRef<Path>,
     frame: &GridFrame,
 ) -> Result<OccupancyGrid, MapError> {
+    load_movingai_map_with_limits(path.as_ref(), frame, &ReadLimits::default())
+}
+
+/// [`load_movingai_map`] with the size caps `limits`.
+pub fn load_movingai_map_with_limits(
+    path: impl AsRef<Path>,
+    frame: &GridFrame,
+    limits: &ReadLimits,
+) -> Result<OccupancyGrid, MapError> {
     let path = path.as_ref();
-    let bytes = read_file(path)?;
+    let bytes = read_file(path, FileKind::Text, limits)?;
     let text = utf8(&bytes, path)?;
     parse_movingai_str(text, path, frame)
 }
@@ -232,8 +242,16 @@ pub fn movingai_cell(grid: &OccupancyGrid, x: usize, y: usize) -> Option<Cell> {
 /// fields separated by tabs (or, when a line has no tab, by whitespace): `bucket map width height
 /// startx starty goalx goaly optimal_length`. Blank lines are skipped.
 pub fn load_movingai_scen(path: impl AsRef<Path>) -> Result<Vec<ScenProblem>, MapError> {
+    load_movingai_scen_with_limits(path, &ReadLimits::default())
+}
+
+/// [`load_movingai_scen`] with the size caps `limits` (a `.scen` is a text file).
+pub fn load_movingai_scen_with_limits(
+    path: impl AsRef<Path>,
+    limits: &ReadLimits,
+) -> Result<Vec<ScenProblem>, MapError> {
     let path = path.as_ref();
-    let bytes = read_file(path)?;
+    let bytes = read_file(path, FileKind::Text, limits)?;
     let text = utf8(&bytes, path)?;
     parse_movingai_scen_str(text, path)
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 use safenav::{OccupancyGrid, Point2};
 
 use crate::ros::{RosThresholds, grid_from_pgm};
+use crate::read::{FileKind, ReadLimits};
 use crate::text::{plain_usize, quote, read_file};
 use crate::{GridFrame, MapError};
 
@@ -103,8 +104,17 @@ pub fn load_pgm_map(
     frame: &GridFrame,
     thresholds: &RosThresholds,
 ) -> Result<OccupancyGrid, MapError> {
-    let path = path.as_ref();
-    let bytes = read_file(path)?;
+    load_pgm_map_with_limits(path.as_ref(), frame, thresholds, &ReadLimits::default())
+}
+
+/// [`load_pgm_map`] with the size caps `limits` (a PGM is an image, even in its ASCII form).
+pub(crate) fn load_pgm_map_with_limits(
+    path: &Path,
+    frame: &GridFrame,
+    thresholds: &RosThresholds,
+    limits: &ReadLimits,
+) -> Result<OccupancyGrid, MapError> {
+    let bytes = read_file(path, FileKind::Image, limits)?;
     parse_pgm_bytes(&bytes, path, frame, thresholds)
 }
 

@@ -6,6 +6,7 @@ use image::ImageFormat;
 use safenav::{CellState, OccupancyGrid};
 
 use crate::image_decode::decode;
+use crate::read::{FileKind, ReadLimits};
 use crate::text::read_file;
 use crate::{GridFrame, MapError};
 
@@ -36,8 +37,16 @@ pub fn load_png_map(
     path: impl AsRef<Path>,
     options: &PngOptions,
 ) -> Result<OccupancyGrid, MapError> {
-    let path = path.as_ref();
-    let bytes = read_file(path)?;
+    load_png_map_with_limits(path.as_ref(), options, &ReadLimits::default())
+}
+
+/// [`load_png_map`] with the size caps `limits`.
+pub(crate) fn load_png_map_with_limits(
+    path: &Path,
+    options: &PngOptions,
+    limits: &ReadLimits,
+) -> Result<OccupancyGrid, MapError> {
+    let bytes = read_file(path, FileKind::Image, limits)?;
     parse_png_bytes(&bytes, path, options)
 }
 

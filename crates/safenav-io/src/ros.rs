@@ -9,7 +9,6 @@
 //! the grid's top row (our row 0 is at the bottom).
 
 use std::fmt;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use image::DynamicImage;
@@ -20,11 +19,10 @@ use serde_saphyr::Spanned;
 
 use crate::image_decode::{decode, is_wide};
 use crate::pgm::{PgmImage, decode_pgm};
-use crate::text::{quote, utf8};
+use crate::num::num;
+use crate::read::{FileKind, ReadError, ReadLimits, read_bounded};
+use crate::text::{quote, read_file, utf8};
 use crate::{GridFrame, MapError};
-
-/// A ROS map YAML larger than this is refused unread (real ones are a few hundred bytes).
-const MAX_YAML_BYTES: u64 = 1 << 20;
 
 /// Tolerance below which a YAML yaw counts as zero (rad).
 const YAW_EPS_RAD: f64 = 1e-9;
@@ -179,13 +177,20 @@ pub struct RosMap {
 /// missing, mistyped or out-of-range field (including a non-zero yaw), [`MapError::Parse`] for
 /// malformed YAML, and the PGM / PNG errors (naming the image file) for a bad image.
 pub fn load_ros_map(yaml_path: impl AsRef<Path>) -> Result<RosMap, MapError> {
-    let yaml_path = yaml_path.as_ref();
-    let bytes = read_limited(yaml_path, MAX_YAML_BYTES)?;
+    load_ros_map_with_limits(yaml_path.as_ref(), &ReadLimits::default())
+}
+
+/// [`load_ros_map`] with the size caps `limits` (the YAML is a text file, its image an image).
+pub(crate) fn load_ros_map_with_limits(
+    yaml_path: &Path,
+    limits: &ReadLimits,
+) -> Result<RosMap, MapError> {
+    let bytes = read_file(yaml_path, FileKind::Text, limits)?;
     let text = utf8(&bytes, yaml_path)?;
     let meta = parse_ros_yaml(text, yaml_path)?;
-    let image_bytes = match std::fs::read(&meta.image_path) {
+    let image_bytes = match read_bounded(&meta.image_path, FileKind::Image, limits) {
         Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+        Err(ReadError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
             return Err(MapError::MissingImage {
                 path: yaml_path.to_path_buf(),
                 image: meta.image.clone(),
@@ -193,12 +198,7 @@ pub fn load_ros_map(yaml_path: impl AsRef<Path>) -> Result<RosMap, MapError> {
                     .unwrap_or_else(|_| meta.image_path.clone()),
             });
         }
-        Err(source) => {
-            return Err(MapError::Io {
-                path: meta.image_path.clone(),
-                source,
-            });
-        }
+        Err(e) => return Err(e.into()),
     };
     let grid = grid_from_image_bytes(&image_bytes, &meta, &meta.image_path)?;
     Ok(RosMap { grid, meta })
@@ -284,7 +284,7 @@ pub fn parse_ros_yaml(text: &str, yaml_path: impl AsRef<Path>) -> Result<RosMapM
         return Err(f.err(
             "resolution",
             line,
-            format!("must be a finite number > 0 (metres per cell), got {resolution_m}"),
+            format!("must be a finite number > 0 (metres per cell), got {}", num(resolution_m)),
         ));
     }
 
@@ -445,23 +445,6 @@ fn classify_rgba<T: Copy + Into<f64>>(
         .collect()
 }
 
-fn read_limited(path: &Path, max: u64) -> Result<Vec<u8>, MapError> {
-    let io_err = |source| MapError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let file = std::fs::File::open(path).map_err(io_err)?;
-    let mut bytes = Vec::new();
-    file.take(max + 1).read_to_end(&mut bytes).map_err(io_err)?;
-    if bytes.len() as u64 > max {
-        return Err(MapError::UnsupportedFormat {
-            path: path.to_path_buf(),
-            reason: format!("a ROS map YAML of more than {max} bytes is not a map YAML"),
-        });
-    }
-    Ok(bytes)
-}
-
 /// The fields map_server reads; anything else in the YAML is ignored.
 #[derive(Deserialize)]
 struct RawRosYaml {
@@ -519,7 +502,7 @@ impl FieldCheck<'_> {
         if (0.0..=1.0).contains(&x) {
             Ok(x)
         } else {
-            Err(self.err(field, line, format!("must be a number in [0, 1], got {x}")))
+            Err(self.err(field, line, format!("must be a number in [0, 1], got {}", num(x))))
         }
     }
 
@@ -555,7 +538,7 @@ impl FieldCheck<'_> {
                     return Err(self.err(
                         "origin",
                         line,
-                        format!("{name} must be a finite number, got {n}"),
+                        format!("{name} must be a finite number, got {}", num(n)),
                     ));
                 }
                 None => {
@@ -573,7 +556,8 @@ impl FieldCheck<'_> {
                 "origin",
                 line,
                 format!(
-                    "yaw is {yaw} rad, but only yaw 0 is supported (a rotated map cannot be an axis-aligned grid)"
+                    "yaw is {} rad, but only yaw 0 is supported (a rotated map cannot be an axis-aligned grid)",
+                    num(yaw)
                 ),
             ));
         }
@@ -608,7 +592,7 @@ impl Yv {
             Yv::Null => "null".into(),
             Yv::Bool(b) => format!("the boolean {b}"),
             Yv::Int(i) => format!("{i}"),
-            Yv::Float(x) => format!("{x}"),
+            Yv::Float(x) => num(*x).to_string(),
             Yv::Str(s) => format!("the string {}", quote(s)),
             Yv::Seq(items) => format!("a list of {} element(s)", items.len()),
             Yv::Map => "a mapping".into(),

@@ -51,6 +51,8 @@ use serde::Deserialize;
 
 use crate::error::MapError;
 use crate::load::{LoadedMap, MapLoadOptions, load_map};
+use crate::num::num;
+use crate::read::{FileKind, ReadError, ReadLimits, read_bounded};
 
 /// A loaded scenario.
 #[derive(Debug)]
@@ -187,9 +189,22 @@ pub enum ScenarioError {
         /// What is wrong.
         reason: String,
     },
+    /// The scenario file is not a regular file, is too large, or loops (see [`ReadError`]).
+    #[error(transparent)]
+    Read(ReadError),
     /// The scenario's map could not be loaded.
     #[error(transparent)]
     Map(#[from] MapError),
+}
+
+impl From<ReadError> for ScenarioError {
+    /// A plain I/O failure stays [`ScenarioError::Io`].
+    fn from(e: ReadError) -> Self {
+        match e {
+            ReadError::Io { path, source } => ScenarioError::Io { path, source },
+            other => ScenarioError::Read(other),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -294,7 +309,7 @@ fn check_positive(path: &Path, fields: &[(&str, Option<f64>)]) -> Result<(), Sce
             return Err(ScenarioError::Field {
                 path: path.to_path_buf(),
                 field: (*name).to_string(),
-                reason: format!("must be a finite number > 0, got {v}"),
+                reason: format!("must be a finite number > 0, got {}", num(*v)),
             });
         }
     }
@@ -310,7 +325,7 @@ fn check_non_negative(path: &Path, fields: &[(&str, Option<f64>)]) -> Result<(),
             return Err(ScenarioError::Field {
                 path: path.to_path_buf(),
                 field: (*name).to_string(),
-                reason: format!("must be a finite number >= 0, got {v}"),
+                reason: format!("must be a finite number >= 0, got {}", num(*v)),
             });
         }
     }
@@ -327,14 +342,24 @@ fn default_safety_distance() -> f64 {
 
 /// Loads a scenario file; its map path is relative to the file's directory.
 pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
+    load_scenario_with_limits(path, &ReadLimits::default())
+}
+
+/// [`load_scenario`] with the size caps `limits`, for the scenario file and its map.
+pub fn load_scenario_with_limits(
+    path: impl AsRef<Path>,
+    limits: &ReadLimits,
+) -> Result<Scenario, ScenarioError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = read_bounded(path, FileKind::Text, limits)?;
+    let text = crate::text::utf8(&bytes, path)?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    parse_scenario_str(&text, path, |file, options| {
-        load_map(dir.join(file), options)
+    parse_scenario_str(text, path, |file, options| {
+        let options = MapLoadOptions {
+            read_limits: *limits,
+            ..*options
+        };
+        load_map(dir.join(file), &options)
     })
 }
 
@@ -359,7 +384,7 @@ pub fn parse_scenario_str(
     {
         return Err(field(
             "map.resolution_m",
-            format!("must be a finite number > 0, got {r}"),
+            format!("must be a finite number > 0, got {}", num(r)),
         ));
     }
     if let Some([x, y]) = file.map.origin_m
@@ -367,14 +392,14 @@ pub fn parse_scenario_str(
     {
         return Err(field(
             "map.origin_m",
-            format!("must be finite, got [{x}, {y}]"),
+            format!("must be finite, got [{}, {}]", num(x), num(y)),
         ));
     }
     let robot = &file.robot;
     if !(robot.radius_m.is_finite() && robot.radius_m >= 0.0) {
         return Err(field(
             "robot.radius_m",
-            format!("must be a finite number >= 0, got {}", robot.radius_m),
+            format!("must be a finite number >= 0, got {}", num(robot.radius_m)),
         ));
     }
     if !(robot.safety_distance_m.is_finite() && robot.safety_distance_m > 0.0) {
@@ -382,7 +407,7 @@ pub fn parse_scenario_str(
             "robot.safety_distance_m",
             format!(
                 "must be a finite number > 0, got {}",
-                robot.safety_distance_m
+                num(robot.safety_distance_m)
             ),
         ));
     }
@@ -438,11 +463,38 @@ pub fn parse_scenario_str(
                         (cell, map.grid.world_from_cell(cell))
                     }
                     (None, Some([x, y])) => {
+                        let key = format!("{name}.position_m");
+                        if !(x.is_finite() && y.is_finite()) {
+                            // NaN compares false with every bound: without this check it
+                            // would be reported as "outside the map".
+                            return Err(field(
+                                &key,
+                                format!(
+                                    "[{}, {}]: {}",
+                                    num(x),
+                                    num(y),
+                                    if x.is_nan() || y.is_nan() {
+                                        "not a number"
+                                    } else {
+                                        "must be finite"
+                                    }
+                                ),
+                            ));
+                        }
                         let p = Point2::new(x, y);
                         let cell = map.grid.cell_from_world(p).ok_or_else(|| {
+                            let b = map.grid.bounds();
                             field(
-                                &format!("{name}.position_m"),
-                                format!("[{x}, {y}] is outside the map"),
+                                &key,
+                                format!(
+                                    "[{}, {}] is outside the map (x {}..{} m, y {}..{} m)",
+                                    num(x),
+                                    num(y),
+                                    num(b.min.x),
+                                    num(b.max.x),
+                                    num(b.min.y),
+                                    num(b.max.y)
+                                ),
                             )
                         })?;
                         (cell, p)
@@ -452,7 +504,7 @@ pub fn parse_scenario_str(
                 if !yaw.is_finite() {
                     return Err(field(
                         &format!("{name}.yaw_deg"),
-                        format!("must be finite, got {yaw}"),
+                        format!("must be finite, got {}", num(yaw)),
                     ));
                 }
                 (cell, position, yaw)
@@ -521,7 +573,7 @@ pub fn parse_scenario_str(
         if !(size.is_finite() && size > 0.0) {
             return Err(field(
                 &key("size_m"),
-                format!("must be a finite number > 0, got {size}"),
+                format!("must be a finite number > 0, got {}", num(size)),
             ));
         }
         let shape = match m.shape {

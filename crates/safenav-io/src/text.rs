@@ -3,13 +3,15 @@
 use std::path::Path;
 
 use crate::MapError;
+use crate::read::{FileKind, ReadLimits, read_bounded};
 
-/// Reads a whole file, mapping I/O failures to [`MapError::Io`].
-pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, MapError> {
-    std::fs::read(path).map_err(|source| MapError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+/// Reads a whole regular file of `kind`, bounded by `limits` (see [`read_bounded`]).
+pub(crate) fn read_file(
+    path: &Path,
+    kind: FileKind,
+    limits: &ReadLimits,
+) -> Result<Vec<u8>, MapError> {
+    read_bounded(path, kind, limits).map_err(MapError::from)
 }
 
 /// The bytes as UTF-8 text (a leading byte-order mark removed), or a [`MapError::Parse`] naming

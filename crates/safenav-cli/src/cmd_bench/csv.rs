@@ -6,9 +6,10 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use super::record::RunRecord;
+use crate::output::write_output;
 
 pub const COLUMNS: &[&str] = &[
     "experiment",
@@ -115,10 +116,8 @@ pub fn timing_csv(records: &[RunRecord]) -> String {
 pub fn write_csvs(dir: &Path, stem: &str, records: &[RunRecord]) -> Result<[PathBuf; 2]> {
     let main = dir.join(format!("{stem}.csv"));
     let timing = dir.join(format!("{stem}-timing.csv"));
-    std::fs::write(&main, results_csv(records))
-        .with_context(|| format!("cannot write {}", main.display()))?;
-    std::fs::write(&timing, timing_csv(records))
-        .with_context(|| format!("cannot write {}", timing.display()))?;
+    write_output(&main, results_csv(records))?;
+    write_output(&timing, timing_csv(records))?;
     Ok([main, timing])
 }
 

@@ -5,7 +5,7 @@
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use image::{GenericImage, ImageFormat, RgbImage};
 use safenav::Point2;
 use safenav_io::{
@@ -21,7 +21,7 @@ fn columns(panels: usize) -> usize {
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
-    std::fs::write(path, bytes).with_context(|| format!("cannot write {}", path.display()))
+    crate::output::write_output(path, bytes)
 }
 
 /// Writes `<stem>.svg` and `<stem>.png` in `dir`: one panel per planned path of `scenario`.

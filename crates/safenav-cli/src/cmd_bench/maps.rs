@@ -173,6 +173,7 @@ fn load(path: &Path, resolution_m: f64) -> Result<LoadedMap> {
     let own = MapFormat::from_path(path) == Some(MapFormat::Ros);
     let options = MapLoadOptions {
         resolution_m: (!own).then_some(resolution_m),
+        read_limits: crate::input::read_limits(),
         ..MapLoadOptions::default()
     };
     load_map(path, &options).with_context(|| format!("--map {}", path.display()))
@@ -286,8 +287,7 @@ pub fn run(args: &MapsArgs) -> Result<()> {
         records.push(f.record);
     }
     sort_records(&mut records);
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    crate::output::create_out_dir(&args.out)?;
     let csvs = write_csvs(&args.out, "maps", &records)?;
     let rows = report::rows(&records, &algorithms);
 
@@ -372,8 +372,7 @@ pub fn run(args: &MapsArgs) -> Result<()> {
     );
     page += &report::figure_links(&args.out, &figures);
     let report_path = args.out.join("report.md");
-    std::fs::write(&report_path, page)
-        .with_context(|| format!("cannot write {}", report_path.display()))?;
+    crate::output::write_output(&report_path, page)?;
     outln!(
         "bench maps: {} runs on {} map(s) in {elapsed_s:.1} s on {jobs} thread(s)",
         records.len(),

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Args;
 use safenav::{ClearanceMap, Point2, Profile};
 use safenav_io::{RunOutput, Scenario, load_builtin_scenario};
@@ -370,8 +370,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         records.push(f.record);
     }
     sort_records(&mut records);
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    crate::output::create_out_dir(&args.out)?;
 
     let mut body = String::new();
     let mut verdicts = (0usize, 0usize, 0usize);
@@ -445,8 +444,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     );
     page += &body;
     let report_path = args.out.join("report.md");
-    std::fs::write(&report_path, page)
-        .with_context(|| format!("cannot write {}", report_path.display()))?;
+    crate::output::write_output(&report_path, page)?;
     outln!(
         "bench paper: {} runs in {elapsed_s:.1} s on {jobs} thread(s); claims: {} reproduced, {} not reproduced, {} not measurable",
         records.len(),
