@@ -26,6 +26,7 @@ mod cmd_simulate;
 mod figures;
 mod input;
 mod map_arg;
+mod message;
 mod output;
 mod planner_args;
 mod report;
@@ -115,7 +116,7 @@ fn error_line(e: &anyhow::Error) -> String {
             line.push_str(&text);
         }
     }
-    one_line(&line)
+    message::shorten_long_numbers(&one_line(&line))
 }
 
 fn one_line(text: &str) -> String {

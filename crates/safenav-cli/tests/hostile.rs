@@ -10,6 +10,8 @@ use std::process::{Command, Output, Stdio};
 
 use proptest::prelude::*;
 
+mod hostile_io;
+
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_safenav")
 }
@@ -79,12 +81,15 @@ struct Case {
     what: &'static str,
     /// Files to write into the case's directory first (name, bytes).
     files: Vec<(&'static str, Vec<u8>)>,
+    /// Things that are not regular files to make there next (FIFOs, symlinks, folders, ...).
+    special: Vec<(&'static str, hostile_io::Special)>,
     args: Vec<std::ffi::OsString>,
     expect: Expect,
 }
 
 fn case(what: &'static str, args: &str, expect: Expect) -> Case {
     Case {
+        special: Vec::new(),
         what,
         files: Vec::new(),
         args: args.split_whitespace().map(Into::into).collect(),
@@ -135,6 +140,7 @@ fn paper_20_txt() -> Vec<u8> {
 
 fn scenario_case(what: &'static str, toml: Vec<u8>, cmd: &str, expect: Expect) -> Case {
     Case {
+        special: Vec::new(),
         what,
         files: vec![("s.toml", toml), ("paper-20.txt", paper_20_txt())],
         args: cmd.split_whitespace().map(Into::into).collect(),
@@ -461,6 +467,7 @@ fn cases() -> Vec<Case> {
             Error("e.yaml"),
         ),
         Case {
+            special: Vec::new(),
             what: "ROS YAML naming an image that does not exist (nav2's empty_room.yaml)",
             files: vec![("empty_room.yaml", read_data("ros/empty_room.yaml"))],
             args: vec!["plan".into(), "--map".into(), "empty_room.yaml".into()],
@@ -485,6 +492,7 @@ fn cases() -> Vec<Case> {
         ("ROS YAML image path empty", "image", "\"\""),
     ] {
         v.push(Case {
+            special: Vec::new(),
             what,
             files: vec![
                 ("m.yaml", ros_yaml(key, value)),
@@ -596,6 +604,7 @@ fn cases() -> Vec<Case> {
         ("Moving AI scen not UTF-8", b"version 1\n0\t\xff\n".to_vec()),
     ] {
         v.push(Case {
+            special: Vec::new(),
             what,
             files: vec![("m.map", arena.clone()), ("m.scen", scen)],
             args: "movingai --map m.map --scen m.scen"
@@ -831,6 +840,7 @@ fn cases() -> Vec<Case> {
         Error("unmapped_obstacles[0].cells"),
     ));
     v.push(Case {
+        special: Vec::new(),
         what: "scenario without a start, on a map without an S marker",
         files: vec![
             (
@@ -843,12 +853,14 @@ fn cases() -> Vec<Case> {
         expect: Error("start"),
     });
     v.push(Case {
+        special: Vec::new(),
         what: "scenario map file missing",
         files: vec![("s.toml", scenario(start_goal))],
         args: sim.split_whitespace().map(Into::into).collect(),
         expect: Error("paper-20.txt: cannot read file"),
     });
     v.push(Case {
+        special: Vec::new(),
         what: "scenario map resolution NaN",
         files: vec![
             (
@@ -945,6 +957,7 @@ fn cases() -> Vec<Case> {
             .push(std::ffi::OsString::from_vec(b"m\xff.map".to_vec()));
         v.push(c);
     }
+    v.extend(hostile_io::cases());
     v
 }
 
@@ -959,6 +972,7 @@ fn run_cases() -> Vec<[String; 4]> {
         for (name, bytes) in &c.files {
             std::fs::write(dir.join(name), bytes).unwrap();
         }
+        let _keep = hostile_io::make_special(&dir, &c.special);
         let out = run_in(&dir, &c.args);
         let code = out.status.code();
         // Messages that resolve paths print the case's directory: keep the table stable.
