@@ -56,6 +56,7 @@ fn options_set_the_frame_and_override_ros() {
         resolution_m: Some(0.2),
         origin: Some(Point2::new(3.0, 4.0)),
         png_threshold: 128,
+        ..MapLoadOptions::default()
     };
     let mai = load_map(data("movingai/dao/arena.map"), &opts).unwrap();
     assert_eq!(mai.grid.resolution_m(), 0.2);
