@@ -101,6 +101,9 @@ pub struct SimReport {
     /// The simulator's stuck window (s) and sensor range (m) of this run.
     pub stuck_after_s: f64,
     pub sensor_range_m: f64,
+    /// Distance the robot needs to stop from v_max (m): an unmapped obstacle first seen nearer
+    /// than this may be unavoidable, so a sensor range below it is flagged in the summary.
+    pub braking_distance_m: f64,
     /// Straight-line distance from where the robot ended to the goal (m).
     pub distance_to_goal_m: f64,
     /// What was still to drive along the global path from where the robot ended (m).
@@ -162,6 +165,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         time_limit,
         stuck_after_s: out.prepared.config.stuck_after_s,
         sensor_range_m: out.prepared.config.sensor_range_m,
+        braking_distance_m: braking_distance_m(&out.prepared.params.limits),
         distance_to_goal_m: end.distance(scenario.goal),
         remaining_route_m: remaining_along_route_m(&route, end),
     };
@@ -216,8 +220,22 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             report.cycle_ms_p99,
             report.cycle_ms_max
         )?;
+        if !scenario.unmapped_cells.is_empty() && report.sensor_range_m < report.braking_distance_m
+        {
+            outln!(
+                "  note: the sensor range {:.2} m is shorter than the robot's braking distance {:.2} m from v_max: an unmapped obstacle may be seen too late to stop (set simulation.sensor_range_m)",
+                report.sensor_range_m,
+                report.braking_distance_m
+            )?;
+        }
     }
     Ok(())
+}
+
+/// `v_max² / (2 a_decel)`, the stopping distance from full speed (m).
+fn braking_distance_m(limits: &safenav::RobotLimits) -> f64 {
+    let v = limits.max_speed_m_s.max(-limits.min_speed_m_s);
+    v * v / (2.0 * limits.linear_decel_m_s2)
 }
 
 /// trace.csv: t, x, y, yaw, v, ω, local goal index, clearance, weight mode.
