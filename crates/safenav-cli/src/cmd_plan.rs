@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use clap::Args;
-use safenav_io::num;
 use safenav::{AntColony, ClearanceMap, GlobalPlanner, GridPlanner, Plan, Rrt};
+use safenav_io::num;
 
 use crate::figures::{DrawnPath, write_plan_figure};
 use crate::map_arg::{load_map_input, resolve_endpoint};

@@ -92,7 +92,11 @@ fn unbounded_inputs_get_a_clean_error_quickly_under_a_memory_limit() {
     // reader's refusals, not the limit's.
     let control = run_limited(d, &["plan", "--map", "builtin:paper-20", "--json"]);
     assert_eq!(control.code, Some(0), "{}", control.stderr);
-    assert!(control.stdout.contains("\"found\":true"), "{}", control.stdout);
+    assert!(
+        control.stdout.contains("\"found\":true"),
+        "{}",
+        control.stdout
+    );
 
     mkfifo(&d.join("fifo.pgm"));
     mkfifo(&d.join("fifo.toml"));
@@ -121,15 +125,39 @@ fn unbounded_inputs_get_a_clean_error_quickly_under_a_memory_limit() {
 
     for (args, needle) in [
         (&["plan", "--map", "fifo.pgm"][..], "fifo.pgm: is a FIFO"),
-        (&["plan", "--map", "zero.pgm"], "zero.pgm: is a character device"),
-        (&["plan", "--map", "random.png"], "random.png: is a character device"),
-        (&["plan", "--map", "zero.txt"], "zero.txt: is a character device"),
-        (&["plan", "--map", "zero.yaml"], "/dev/zero: is a character device"),
+        (
+            &["plan", "--map", "zero.pgm"],
+            "zero.pgm: is a character device",
+        ),
+        (
+            &["plan", "--map", "random.png"],
+            "random.png: is a character device",
+        ),
+        (
+            &["plan", "--map", "zero.txt"],
+            "zero.txt: is a character device",
+        ),
+        (
+            &["plan", "--map", "zero.yaml"],
+            "/dev/zero: is a character device",
+        ),
         (&["plan", "--map", "fifo.yaml"], "fifo.pgm: is a FIFO"),
-        (&["simulate", "--scenario", "fifo.toml"], "fifo.toml: is a FIFO"),
-        (&["simulate", "--scenario", "zero-map.toml"], "zero.txt: is a character device"),
-        (&["plan", "--map", "big.txt"], "big.txt: file of 16777217 bytes"),
-        (&["plan", "--map", "huge.png"], "huge.png: file of 3221225472 bytes"),
+        (
+            &["simulate", "--scenario", "fifo.toml"],
+            "fifo.toml: is a FIFO",
+        ),
+        (
+            &["simulate", "--scenario", "zero-map.toml"],
+            "zero.txt: is a character device",
+        ),
+        (
+            &["plan", "--map", "big.txt"],
+            "big.txt: file of 16777217 bytes",
+        ),
+        (
+            &["plan", "--map", "huge.png"],
+            "huge.png: file of 3221225472 bytes",
+        ),
         (
             &["movingai", "--map", "arena.map", "--scen", "fifo.scen"],
             "fifo.scen: is a FIFO",
@@ -140,7 +168,10 @@ fn unbounded_inputs_get_a_clean_error_quickly_under_a_memory_limit() {
         assert_eq!(r.code, Some(1), "{args:?}: {line}");
         assert_eq!(line.lines().count(), 1, "{args:?}: {line}");
         assert!(line.starts_with("safenav: error: "), "{args:?}: {line}");
-        assert!(line.contains(needle), "{args:?}: {line:?} should say {needle:?}");
+        assert!(
+            line.contains(needle),
+            "{args:?}: {line:?} should say {needle:?}"
+        );
         assert!(
             r.elapsed < ANSWER_WITHIN,
             "{args:?} took {:?} (more than {ANSWER_WITHIN:?})",
@@ -155,7 +186,14 @@ fn outputs_are_complete_or_absent() {
     let out = dir.path().join("figs");
     let r = run_limited(
         dir.path(),
-        &["plan", "--map", "builtin:paper-20", "--out", "figs", "--json"],
+        &[
+            "plan",
+            "--map",
+            "builtin:paper-20",
+            "--out",
+            "figs",
+            "--json",
+        ],
     );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let mut names: Vec<String> = std::fs::read_dir(&out)
@@ -168,16 +206,30 @@ fn outputs_are_complete_or_absent() {
     let svg = std::fs::read_to_string(out.join("plan.svg")).unwrap();
     assert!(svg.trim_end().ends_with("</svg>"), "SVG is complete");
     let png = std::fs::read(out.join("plan.png")).unwrap();
-    assert!(png.ends_with(&[0xAE, 0x42, 0x60, 0x82]), "PNG ends with its IEND chunk");
+    assert!(
+        png.ends_with(&[0xAE, 0x42, 0x60, 0x82]),
+        "PNG ends with its IEND chunk"
+    );
     // An output that cannot be written names the path and leaves nothing under the final name.
     std::fs::remove_file(out.join("plan.png")).unwrap();
     std::fs::create_dir(out.join("plan.png")).unwrap();
     let r = run_limited(
         dir.path(),
-        &["plan", "--map", "builtin:paper-20", "--out", "figs", "--json"],
+        &[
+            "plan",
+            "--map",
+            "builtin:paper-20",
+            "--out",
+            "figs",
+            "--json",
+        ],
     );
     assert_eq!(r.code, Some(1));
-    assert!(r.stderr.contains("figs/plan.png: cannot write"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("figs/plan.png: cannot write"),
+        "{}",
+        r.stderr
+    );
     let leftovers: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -202,7 +254,13 @@ fn a_long_route_on_the_warehouse_map_is_not_cut_off() {
     )
     .unwrap();
     let out = Command::new(bin())
-        .args(["simulate", "--scenario", "warehouse.toml", "--static-only", "--json"])
+        .args([
+            "simulate",
+            "--scenario",
+            "warehouse.toml",
+            "--static-only",
+            "--json",
+        ])
         .current_dir(dir.path())
         .output()
         .unwrap();
@@ -218,7 +276,10 @@ fn a_long_route_on_the_warehouse_map_is_not_cut_off() {
     assert!((max_time - (3.0 * route + 60.0)).abs() < 1e-9, "{max_time}");
     assert_eq!(json["outcome"], "reached", "{json}");
     assert!(json["outcome_time_s"].as_f64().unwrap() < max_time);
-    assert!(json["distance_to_goal_m"].as_f64().unwrap() <= 0.1 + 1e-9, "{json}");
+    assert!(
+        json["distance_to_goal_m"].as_f64().unwrap() <= 0.1 + 1e-9,
+        "{json}"
+    );
 }
 
 /// A timeout reports what was still to go: the same map and route with the scenario's own short
@@ -236,11 +297,21 @@ fn a_timeout_reports_the_distance_still_to_go() {
     )
     .unwrap();
     let out = Command::new(bin())
-        .args(["simulate", "--scenario", "warehouse.toml", "--static-only", "--json"])
+        .args([
+            "simulate",
+            "--scenario",
+            "warehouse.toml",
+            "--static-only",
+            "--json",
+        ])
         .current_dir(dir.path())
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["outcome"], "timeout", "{json}");
     assert_eq!(json["time_limit"]["source"], "scenario");
@@ -251,6 +322,9 @@ fn a_timeout_reports_the_distance_still_to_go() {
     // About 67 m of route: what was driven plus what is left is roughly the route, and the
     // straight line is shorter than the rest of the route.
     assert!(driven > 5.0, "{json}");
-    assert!((55.0..80.0).contains(&(driven + remaining)), "{driven} + {remaining}");
+    assert!(
+        (55.0..80.0).contains(&(driven + remaining)),
+        "{driven} + {remaining}"
+    );
     assert!(straight <= remaining + 1e-9, "{straight} vs {remaining}");
 }

@@ -42,8 +42,8 @@ mod movingai;
 mod num;
 mod pgm;
 mod png_map;
-mod render;
 mod read;
+mod render;
 mod ros;
 mod run_setup;
 mod scenario;
@@ -58,21 +58,15 @@ pub use frame::GridFrame;
 pub use load::{LoadedMap, MapFormat, MapLoadOptions, load_map};
 pub use movingai::{
     ScenProblem, load_movingai_map, load_movingai_map_with_limits, load_movingai_scen,
-    load_movingai_scen_with_limits,
-    movingai_cell, parse_movingai_scen_str, parse_movingai_str,
+    load_movingai_scen_with_limits, movingai_cell, parse_movingai_scen_str, parse_movingai_str,
 };
 pub use num::{Num, num};
+pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
+pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
 pub use read::{
     FileKind, MAX_IMAGE_FILE_BYTES, MAX_TEXT_FILE_BYTES, ReadError, ReadLimits, read_bounded,
     read_capped,
 };
-pub use sim_defaults::{
-    ROUTE_TIME_FACTOR, ROUTE_TIME_SLACK_S, TimeLimit, TimeLimitSource, apply_time_limit,
-    remaining_along_route_m, scenario_time_limit, time_limit_for_route,
-};
-pub use write::{AtomicFile, WriteError, write_atomic, write_file_atomic};
-pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
-pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
 pub use render::{
     ANIMATION_FINAL_HOLD_S, ANIMATION_MAX_PIXELS_PER_CELL, ANIMATION_TARGET_WIDTH_PX,
     AUTO_GRID_LINES_MIN_PX, AUTO_MAX_PIXELS_PER_CELL, AUTO_MIN_PIXELS_PER_CELL,
@@ -94,3 +88,8 @@ pub use scenario::{
     DwaOverrides, RobotPreset, RobotSpec, Scenario, ScenarioError, SimulationSpec, load_scenario,
     load_scenario_with_limits, parse_scenario_str,
 };
+pub use sim_defaults::{
+    ROUTE_TIME_FACTOR, ROUTE_TIME_SLACK_S, TimeLimit, TimeLimitSource, apply_time_limit,
+    remaining_along_route_m, scenario_time_limit, time_limit_for_route,
+};
+pub use write::{AtomicFile, WriteError, write_atomic, write_file_atomic};

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use safenav::{OccupancyGrid, Point2};
 
-use crate::ros::{RosThresholds, grid_from_pgm};
 use crate::read::{FileKind, ReadLimits};
+use crate::ros::{RosThresholds, grid_from_pgm};
 use crate::text::{plain_usize, quote, read_file};
 use crate::{GridFrame, MapError};
 

@@ -170,7 +170,7 @@ impl ReadError {
 /// `16 MiB (16777216 bytes)`, or plain bytes below 1 MiB.
 fn bytes_text(bytes: u64) -> String {
     const MIB: u64 = 1 << 20;
-    if bytes >= MIB && bytes % MIB == 0 {
+    if bytes >= MIB && bytes.is_multiple_of(MIB) {
         format!("{} MiB ({bytes} bytes)", bytes / MIB)
     } else if bytes >= MIB {
         format!("{:.1} MiB ({bytes} bytes)", bytes as f64 / MIB as f64)
@@ -180,7 +180,11 @@ fn bytes_text(bytes: u64) -> String {
 }
 
 /// Reads the whole regular file at `path`, at most the cap of `kind` in `limits`.
-pub fn read_bounded(path: &Path, kind: FileKind, limits: &ReadLimits) -> Result<Vec<u8>, ReadError> {
+pub fn read_bounded(
+    path: &Path,
+    kind: FileKind,
+    limits: &ReadLimits,
+) -> Result<Vec<u8>, ReadError> {
     let io_err = |source: std::io::Error| classify_io(path, source);
     // Before opening: a FIFO without a writer would block a plain `open`.
     let meta = std::fs::metadata(path).map_err(io_err)?;

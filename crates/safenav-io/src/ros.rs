@@ -18,8 +18,8 @@ use serde::de::{self, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde_saphyr::Spanned;
 
 use crate::image_decode::{decode, is_wide};
-use crate::pgm::{PgmImage, decode_pgm};
 use crate::num::num;
+use crate::pgm::{PgmImage, decode_pgm};
 use crate::read::{FileKind, ReadError, ReadLimits, read_bounded};
 use crate::text::{quote, read_file, utf8};
 use crate::{GridFrame, MapError};
@@ -284,7 +284,10 @@ pub fn parse_ros_yaml(text: &str, yaml_path: impl AsRef<Path>) -> Result<RosMapM
         return Err(f.err(
             "resolution",
             line,
-            format!("must be a finite number > 0 (metres per cell), got {}", num(resolution_m)),
+            format!(
+                "must be a finite number > 0 (metres per cell), got {}",
+                num(resolution_m)
+            ),
         ));
     }
 
@@ -502,7 +505,11 @@ impl FieldCheck<'_> {
         if (0.0..=1.0).contains(&x) {
             Ok(x)
         } else {
-            Err(self.err(field, line, format!("must be a number in [0, 1], got {}", num(x))))
+            Err(self.err(
+                field,
+                line,
+                format!("must be a number in [0, 1], got {}", num(x)),
+            ))
         }
     }
 

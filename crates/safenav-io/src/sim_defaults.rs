@@ -172,7 +172,10 @@ mod tests {
         assert!((remaining_along_route_m(&route, Point2::new(0.0, 0.0)) - 20.0).abs() < 1e-12);
         assert!((remaining_along_route_m(&route, Point2::new(4.0, 0.5)) - 16.0).abs() < 1e-12);
         assert!((remaining_along_route_m(&route, Point2::new(10.5, 7.0)) - 3.0).abs() < 1e-12);
-        assert_eq!(remaining_along_route_m(&route[..1], Point2::new(3.0, 4.0)), 5.0);
+        assert_eq!(
+            remaining_along_route_m(&route[..1], Point2::new(3.0, 4.0)),
+            5.0
+        );
         assert_eq!(remaining_along_route_m(&[], Point2::new(3.0, 4.0)), 0.0);
     }
 }

@@ -175,6 +175,9 @@ where
 }
 
 /// Writes `bytes` to `path` atomically (see [`write_atomic`]).
-pub fn write_file_atomic(path: impl AsRef<Path>, bytes: impl AsRef<[u8]>) -> Result<(), WriteError> {
+pub fn write_file_atomic(
+    path: impl AsRef<Path>,
+    bytes: impl AsRef<[u8]>,
+) -> Result<(), WriteError> {
     write_atomic(path, |w| w.write_all(bytes.as_ref()))
 }

@@ -223,11 +223,17 @@ fn a_file_that_grows_while_read_stops_at_the_cap() {
     };
     // The metadata said 100 bytes; the reader never ends.
     let e = read_capped(reader, 100, Path::new("grows.txt"), FileKind::Text, &limits).unwrap_err();
-    assert!(matches!(e, ReadError::Grew { cap, .. } if cap == 1 << 20), "{e}");
+    assert!(
+        matches!(e, ReadError::Grew { cap, .. } if cap == 1 << 20),
+        "{e}"
+    );
     assert!(e.to_string().contains("grows.txt"), "{e}");
     assert!(e.to_string().contains("grew while being read"), "{e}");
     // At most cap + 1 bytes were ever taken from it (the reader hands out 4 KiB at a time).
-    assert!(pulled.load(Ordering::Relaxed) <= (1 << 20) + 4096, "{pulled:?}");
+    assert!(
+        pulled.load(Ordering::Relaxed) <= (1 << 20) + 4096,
+        "{pulled:?}"
+    );
     // A reader that ends at the cap exactly is fine.
     let ok = read_capped(
         std::io::repeat(b'x').take(1 << 20),
@@ -260,8 +266,16 @@ fn an_interrupted_write_leaves_no_partial_file() {
     })
     .unwrap_err();
     assert!(matches!(e, WriteError::Write { .. }), "{e}");
-    assert!(e.to_string().contains("run.svg: cannot write: renderer gave up"), "{e}");
-    assert!(dir_entries(dir.path()).is_empty(), "{:?}", dir_entries(dir.path()));
+    assert!(
+        e.to_string()
+            .contains("run.svg: cannot write: renderer gave up"),
+        "{e}"
+    );
+    assert!(
+        dir_entries(dir.path()).is_empty(),
+        "{:?}",
+        dir_entries(dir.path())
+    );
     // A panic in the writer (the process unwinding) cleans up too.
     let p = path.clone();
     let r = std::panic::catch_unwind(move || {
@@ -271,7 +285,11 @@ fn an_interrupted_write_leaves_no_partial_file() {
         });
     });
     assert!(r.is_err());
-    assert!(dir_entries(dir.path()).is_empty(), "{:?}", dir_entries(dir.path()));
+    assert!(
+        dir_entries(dir.path()).is_empty(),
+        "{:?}",
+        dir_entries(dir.path())
+    );
     // An existing file keeps its contents until a complete one replaces it.
     write_file_atomic(&path, b"old").unwrap();
     let _ = write_atomic(&path, |w| {
@@ -322,11 +340,17 @@ fn unwritable_or_vanished_folders_name_the_path() {
     let e = write_file_atomic(&gone, b"x").unwrap_err();
     assert!(matches!(e, WriteError::Create { .. }), "{e}");
     let msg = e.to_string();
-    assert!(msg.starts_with(&format!("{}: cannot write: ", gone.display())), "{msg}");
+    assert!(
+        msg.starts_with(&format!("{}: cannot write: ", gone.display())),
+        "{msg}"
+    );
     assert!(msg.contains("No such file or directory"), "{msg}");
     // A folder nobody can create files in (even root cannot in /proc).
     let e = write_file_atomic("/proc/plan.svg", b"x").unwrap_err();
-    assert!(e.to_string().starts_with("/proc/plan.svg: cannot write: "), "{e}");
+    assert!(
+        e.to_string().starts_with("/proc/plan.svg: cannot write: "),
+        "{e}"
+    );
     // The "folder" is a file.
     let file = dir.path().join("file");
     std::fs::write(&file, "x").unwrap();

@@ -65,13 +65,39 @@ fn the_simulator_bound_is_symmetric_and_covers_fast_reversing() {
     };
     let right = config(f64::max(forward_max, reverse_max));
     let r = simulate(&world, &grid, start, goal, &right, &mut Reverse(-1.2)).unwrap();
-    assert_eq!(r.invariant_violation_count, 0, "{:?}", r.invariant_violations);
-    assert!(r.trace.iter().skip(1).all(|row| (row.v_m_s + 1.2).abs() < 1e-12));
-    assert!((r.path_length_m - 1.2 * 3.0).abs() < 1e-6, "{}", r.path_length_m);
+    assert_eq!(
+        r.invariant_violation_count, 0,
+        "{:?}",
+        r.invariant_violations
+    );
+    assert!(
+        r.trace
+            .iter()
+            .skip(1)
+            .all(|row| (row.v_m_s + 1.2).abs() < 1e-12)
+    );
+    assert!(
+        (r.path_length_m - 1.2 * 3.0).abs() < 1e-6,
+        "{}",
+        r.path_length_m
+    );
     let forward_only = config(forward_max);
-    let r = simulate(&world, &grid, start, goal, &forward_only, &mut Reverse(-1.2)).unwrap();
+    let r = simulate(
+        &world,
+        &grid,
+        start,
+        goal,
+        &forward_only,
+        &mut Reverse(-1.2),
+    )
+    .unwrap();
     assert!(r.invariant_violation_count > 0);
-    assert!(r.trace.iter().skip(1).all(|row| (row.v_m_s + 0.5).abs() < 1e-12));
+    assert!(
+        r.trace
+            .iter()
+            .skip(1)
+            .all(|row| (row.v_m_s + 0.5).abs() < 1e-12)
+    );
 }
 
 /// The built-in scenarios are short: their derived limit is the fixed default, so `simulate`

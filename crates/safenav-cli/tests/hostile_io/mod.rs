@@ -23,7 +23,10 @@ pub enum Special {
 }
 
 /// Makes `special` in `dir`; returns what must stay alive during the run (socket listeners).
-pub fn make_special(dir: &Path, special: &[(&'static str, Special)]) -> Vec<Box<dyn std::any::Any>> {
+pub fn make_special(
+    dir: &Path,
+    special: &[(&'static str, Special)],
+) -> Vec<Box<dyn std::any::Any>> {
     let mut keep: Vec<Box<dyn std::any::Any>> = Vec::new();
     for &(name, s) in special {
         let p = dir.join(name);
@@ -32,12 +35,18 @@ pub fn make_special(dir: &Path, special: &[(&'static str, Special)]) -> Vec<Box<
                 use std::os::unix::ffi::OsStrExt as _;
                 let c = std::ffi::CString::new(p.as_os_str().as_bytes()).unwrap();
                 // SAFETY: `c` is a valid NUL-terminated path for the duration of the call.
-                assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0, "mkfifo {name}");
+                assert_eq!(
+                    unsafe { libc::mkfifo(c.as_ptr(), 0o644) },
+                    0,
+                    "mkfifo {name}"
+                );
             }
             Special::Symlink(target) => std::os::unix::fs::symlink(target, &p).unwrap(),
             Special::Dir => std::fs::create_dir(&p).unwrap(),
             Special::Socket => {
-                keep.push(Box::new(std::os::unix::net::UnixListener::bind(&p).unwrap()));
+                keep.push(Box::new(
+                    std::os::unix::net::UnixListener::bind(&p).unwrap(),
+                ));
             }
             Special::Sparse(len) => std::fs::File::create(&p).unwrap().set_len(len).unwrap(),
         }
