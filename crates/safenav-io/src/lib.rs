@@ -30,6 +30,20 @@
 //! assert_eq!(map.start, Some(Cell::new(0, 0)));
 //! assert_eq!(map.goal, Some(Cell::new(3, 1)));
 //! ```
+//!
+//! ## Reading and writing files
+//!
+//! Every loader reads through [`read_bounded`]: only regular files (a FIFO, device, directory or
+//! socket is a [`ReadError::NotRegularFile`], and a FIFO with no writer never blocks), symbolic
+//! links followed once (a loop is [`ReadError::SymlinkLoop`]), and a size cap per
+//! [`FileKind`] checked from the metadata and again while reading ([`ReadLimits`]: 16 MiB for
+//! text, [`MAX_IMAGE_FILE_BYTES`] for images). [`load_map`] takes the caps in
+//! [`MapLoadOptions::read_limits`]; the `*_with_limits` loaders take them directly.
+//!
+//! Every file this project writes goes through [`write_atomic`] (a closure writing to an
+//! `impl Write`) or the [`AtomicFile`] guard (`Write + Seek`, replaced on
+//! [`AtomicFile::commit`]): a temporary file in the same folder, synced and renamed over the
+//! final name when complete, removed on failure.
 #![deny(missing_docs)]
 
 mod ascii;
