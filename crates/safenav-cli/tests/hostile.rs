@@ -1197,6 +1197,7 @@ fn flag() -> impl Strategy<Value = &'static str> {
         "--profile",
         "--radius-limit",
         "--safety-cost",
+        "--max-text-mib",
     ])
 }
 
