@@ -24,7 +24,10 @@ mod cmd_plan;
 mod cmd_scenarios;
 mod cmd_simulate;
 mod figures;
+mod input;
 mod map_arg;
+mod message;
+mod output;
 mod planner_args;
 mod report;
 
@@ -37,6 +40,10 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "safenav", version, about, long_about = None)]
 struct Cli {
+    /// Largest text file read (scenario TOML, map YAML, ASCII grid, Moving AI .map/.scen), in
+    /// MiB [default: 16]. Images are capped by the largest allowed grid instead.
+    #[arg(long, global = true, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=4096))]
+    max_text_mib: Option<u64>,
     #[command(subcommand)]
     command: Command,
 }
@@ -64,6 +71,7 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return usage_error(&e),
     };
+    input::set_max_text_mib(cli.max_text_mib);
     let result = match cli.command {
         Command::Plan(args) => cmd_plan::run(&args),
         Command::Movingai(args) => cmd_movingai::run(&args),
@@ -108,7 +116,7 @@ fn error_line(e: &anyhow::Error) -> String {
             line.push_str(&text);
         }
     }
-    one_line(&line)
+    message::shorten_long_numbers(&one_line(&line))
 }
 
 fn one_line(text: &str) -> String {
