@@ -47,7 +47,7 @@ fn bench(c: &mut Criterion) {
     let (g, cl, dynamic) = scene();
     let view = ObstacleView::new(&g, &cl, &dynamic).unwrap();
     let goal = Point2::new(3.4, 3.2);
-    // The fusion's global term along the current leg (DESIGN.md, "Fusion").
+    // The fusion's global term along the current leg (eq 21).
     let global = |p: Point2| p.distance(Point2::new(0.6, 1.0)) + p.distance(goal);
     let limits = RobotLimits::paper_simulation();
     let states = [

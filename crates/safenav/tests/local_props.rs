@@ -365,7 +365,7 @@ proptest! {
                     prop_assert!((x.scores.raw.obstacle - want).abs() < 1e-9,
                         "D {} vs arc {want}", x.scores.raw.obstacle);
                 }
-            // D, DESIGN's reading: the exact smallest surface clearance at the predicted
+            // D, eq 16's reading: the exact smallest surface clearance at the predicted
             // positions, in [0, D_max].
             } else if x.admissible && x.first_contact_step.is_none() {
                 let min = poses

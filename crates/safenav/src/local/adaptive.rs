@@ -1,4 +1,4 @@
-//! The adaptive weight strategy (section 3.2, eqs 17-20), as DESIGN.md reads it.
+//! The adaptive weight strategy (section 3.2, eqs 17-20), as `docs/paper-notes.md` reads it.
 //!
 //! With `L` the safety distance, heading outweighs obstacle (`α > γ`) when at least one of these
 //! holds, and obstacle outweighs heading (`γ > α`) otherwise:

@@ -27,8 +27,8 @@ pub struct RobotLimits {
     pub linear_decel_m_s2: f64,
     /// Angular acceleration and deceleration `ω̇_a = ω̇_b` (rad/s², > 0). Paper simulation: 50°/s².
     pub angular_accel_rad_s2: f64,
-    /// Radius of the robot's disc footprint (m, > 0). The paper scenarios use 0.05 m (DESIGN.md,
-    /// "Safety distance matrix": the paper's robot is a point protected by L). Zero is refused:
+    /// Radius of the robot's disc footprint (m, > 0). The paper scenarios use 0.05 m (the paper's
+    /// robot is a point protected by the safety distance L). Zero is refused:
     /// contact is "clearance < radius", which a point would never meet even inside an obstacle.
     pub radius_m: f64,
 }
@@ -52,8 +52,8 @@ impl RobotLimits {
     ///
     /// The paper gives neither accelerations nor a footprint for it; these are our choices:
     /// 0.5 m/s² linear (accel and decel: full speed in 1.2 s, a 0.36 m stop from 0.6 m/s),
-    /// 1.0 rad/s² angular, and a 0.2 m radius (the paper's safety distance L, which DESIGN.md
-    /// takes as the radius of a round robot).
+    /// 1.0 rad/s² angular, and a 0.2 m radius (the paper's safety distance L, taken as the
+    /// radius of a round robot).
     pub fn paper_ros_experiment() -> Self {
         Self {
             max_speed_m_s: 0.6,
@@ -256,7 +256,7 @@ impl RobotState {
 }
 
 /// One step of the unicycle model, eq 8 read with `cos θ`, `sin θ` (the paper's `cos Δθ` is a
-/// typo, DESIGN.md): explicit Euler with the heading at the START of the step,
+/// typo): explicit Euler with the heading at the START of the step,
 ///
 /// `x += v dt cos θ`, `y += v dt sin θ`, `θ += ω dt` (then wrapped to `(-π, π]`),
 ///

@@ -1,0 +1,572 @@
+//! The DWA's prediction and admissibility (eqs 8, 11-12, 16): the unit path of each ω, the
+//! trajectory of each sample traced against the static index and the dynamic obstacles, with
+//! Lipschitz bounds deciding most steps and exact clearances the rest.
+
+use crate::geometry::{Point2, Pose2, wrap_angle};
+use crate::local::dwa::index::{StaticIndex, StaticQuery};
+use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
+use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
+use crate::local::obstacles::{DynamicObstacle, ObstacleView, fmax, fmin, norm};
+use crate::local::robot::{RobotLimits, VelocityWindow};
+use crate::local::{LocalError, LocalRequest};
+
+/// Per-trajectory scratch, sized `steps + 1`.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Scratch {
+    /// Per ω: the unit path `U_k = Σ_{j<k} (cos θ_j, sin θ_j)`, so that the pose k of a sample
+    /// is `p0 + v dt U_k` (eq 8 summed).
+    pub(super) unit: Vec<Point2>,
+    /// Time of each pose at which dynamic obstacles are placed: `k dt`, or 0 when they are not
+    /// predicted.
+    times: Vec<f64>,
+    /// Per pose of the sample being evaluated: its exact static clearance capped at the
+    /// sample's cap, or -1 while not computed.
+    exact: Vec<f64>,
+}
+
+impl Scratch {
+    /// Buffers for trajectories of `steps` steps.
+    pub(super) fn new(steps: usize) -> Self {
+        Self {
+            unit: vec![Point2::default(); steps + 1],
+            times: vec![0.0; steps + 1],
+            exact: vec![0.0; steps + 1],
+        }
+    }
+}
+
+/// Constants of one cycle's trajectory evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct EvalConfig {
+    radius: f64,
+    decel: f64,
+    angular_decel: f64,
+    obstacle_cap: f64,
+    admissibility: Admissibility,
+    obstacle_term: ObstacleTerm,
+    predict_dynamic: bool,
+    /// [`DwaParams::dynamic_contact_inadmissible`].
+    pub(super) strict_dynamic: bool,
+    /// The control period (s): a command is held this long before braking can start.
+    period: f64,
+    /// Prediction step (s).
+    pub(super) dt: f64,
+    steps: usize,
+    /// The robot's position: where every trajectory starts.
+    start: Point2,
+    /// Exact clearance of `start` (m), capped at the cycle's largest cap.
+    start_clearance: f64,
+}
+
+impl EvalConfig {
+    /// The constants of a cycle from `start` whose command is held for `period_s`; the start's
+    /// clearance is set by [`prepare_query`].
+    pub(super) fn new(
+        limits: &RobotLimits,
+        params: &DwaParams,
+        steps: usize,
+        period_s: f64,
+        start: Point2,
+    ) -> Self {
+        Self {
+            radius: limits.radius_m,
+            decel: limits.linear_decel_m_s2,
+            angular_decel: limits.angular_accel_rad_s2,
+            obstacle_cap: params.obstacle_cap_m,
+            admissibility: params.admissibility,
+            obstacle_term: params.obstacle_term,
+            predict_dynamic: params.predict_dynamic_obstacles,
+            strict_dynamic: params.dynamic_contact_inadmissible,
+            period: period_s,
+            dt: params.dt_s,
+            steps,
+            start,
+            start_clearance: 0.0,
+        }
+    }
+
+    /// Braking-arc admissibility for a first contact after arc length `d` (known to the start
+    /// of the step that touches): the command is held for one control period, then the robot
+    /// brakes, and the next cycle knows the contact only to its own step, so it must stop
+    /// within `d` after driving `|v| (T + Δt)`: `|v| (T + Δt) + v² / 2v̇_b <= d` (Fox et al.'s
+    /// `v <= sqrt(2 d v̇_b)` plus the period and step they leave out; without them a robot
+    /// creeping toward a wall reached a state from which no admissible command was left), and
+    /// eq 11's `ω² <= 2 d ω̇_b`.
+    fn brakes_within(&self, v: f64, w: f64, d: f64) -> bool {
+        v.abs() * (self.period + self.dt) + v * v / (2.0 * self.decel) <= d
+            && w * w <= 2.0 * d * self.angular_decel
+    }
+
+    /// Contact threshold on the centre path's clearance for `(v, ω)`.
+    fn threshold(&self, v: f64, w: f64) -> f64 {
+        match self.admissibility {
+            Admissibility::Literal => {
+                self.radius + (v * v / (2.0 * self.decel)).max(w * w / (2.0 * self.angular_decel))
+            }
+            Admissibility::BrakingArc => self.radius,
+        }
+    }
+}
+
+/// What the evaluation of one trajectory found.
+struct Evaluated {
+    admissible: bool,
+    /// The first contact is with a moving obstacle.
+    dynamic_contact: bool,
+    /// Admissible against the static obstacles alone.
+    static_admissible: bool,
+    first_contact_step: Option<usize>,
+    obstacle_m: f64,
+}
+
+/// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
+/// certify that many steps ahead (larger caps cost a wider search; 16 measured best).
+const CERTIFY_STEPS: f64 = 16.0;
+
+/// How far from the robot an exact query of a cycle can look: the farthest predicted position
+/// plus the largest cap of any query.
+fn query_reach(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
+    v_abs * cfg.dt * cfg.steps as f64 + largest_cap(cfg, v_abs, w_abs)
+}
+
+/// The largest cap of any exact query of a cycle whose samples stay within `|v| <= v_abs`,
+/// `|ω| <= w_abs`: the obstacle term's, or a contact threshold plus the certified steps.
+fn largest_cap(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
+    (cfg.obstacle_cap + cfg.radius)
+        .max(cfg.threshold(v_abs, w_abs) + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3))
+}
+
+/// The unit path of eq 8 for `ω`: `U_0 = 0`, `U_{k+1} = U_k + (cos θ_k, sin θ_k)` with
+/// `θ_k = yaw + k ω dt`, the directions by exact rotation (one `sin_cos` per ω).
+fn unit_path(yaw: f64, w: f64, dt: f64, unit: &mut [Point2]) {
+    let (sw, cw) = (w * dt).sin_cos();
+    let (mut s, mut c) = yaw.sin_cos();
+    let mut u = Point2::default();
+    let mut it = unit.iter_mut();
+    if let Some(first) = it.next() {
+        *first = u;
+    }
+    for out in it {
+        u = Point2::new(u.x + c, u.y + s);
+        *out = u;
+        let c2 = c * cw - s * sw;
+        s = s * cw + c * sw;
+        c = c2;
+    }
+}
+
+/// Position k of a sample: `p0 + (v dt) U_k`.
+#[inline]
+fn pose_point(p0: Point2, step_m: f64, u: Point2) -> Point2 {
+    Point2::new(p0.x + step_m * u.x, p0.y + step_m * u.y)
+}
+
+/// Whole steps of length `step` that fit in `free` (m), rounded down with a relative margin so
+/// that rounding never certifies one step too many; 0 when `step` is 0.
+#[inline]
+fn steps_within(free: f64, step: f64) -> usize {
+    if step > 0.0 && free > 0.0 {
+        // Positive, so truncation is floor (and avoids a libm call without SSE4.1).
+        let m = free / step * (1.0 - 1e-12);
+        if m < 1e9 {
+            m as i64 as usize
+        } else {
+            1_000_000_000
+        }
+    } else {
+        0
+    }
+}
+
+/// The first prediction step (segment k to k + 1) by whose end `o` exists, or `None` when it
+/// never does within the `n` steps (or dynamic obstacles are not predicted and it is a future
+/// one: `times` are then all 0).
+#[inline]
+fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<usize> {
+    if o.appears_at_s <= 0.0 {
+        return Some(0);
+    }
+    (0..n).find(|&k| times.get(k + 1).is_some_and(|&t| o.exists_at(t)))
+}
+
+/// Builds this cycle's static index around the robot, wide enough for every exact query the
+/// samples of `window` can make (and reserved once for the widest window the limits allow, so
+/// later cycles do not allocate), and sets the start's clearance in `cfg`.
+pub(super) fn prepare_query<'a>(
+    index: &'a mut StaticIndex,
+    view: &ObstacleView<'a>,
+    limits: &RobotLimits,
+    window: &VelocityWindow,
+    cfg: &mut EvalConfig,
+) -> StaticQuery<'a> {
+    let r = view.clearance_map().resolution_m();
+    let v_abs = window.v_min_m_s.abs().max(window.v_max_m_s.abs());
+    let w_abs = window
+        .omega_min_rad_s
+        .abs()
+        .max(window.omega_max_rad_s.abs());
+    let half = query_reach(cfg, v_abs, w_abs) + r;
+    let lim_half = query_reach(
+        cfg,
+        limits.min_speed_m_s.abs().max(limits.max_speed_m_s),
+        limits.max_angular_speed_rad_s,
+    ) + r;
+    let per_axis = |n: usize| {
+        ((2.0 * lim_half / r).ceil() as usize)
+            .saturating_add(3)
+            .min(n)
+    };
+    let (cw, ch) = (
+        per_axis(view.clearance_map().width()),
+        per_axis(view.clearance_map().height()),
+    );
+    index.reserve(cw.saturating_mul(ch), cw);
+    let query = index.prepare(view, cfg.start, half);
+    cfg.start_clearance = query.exact(cfg.start, largest_cap(cfg, v_abs, w_abs));
+    query
+}
+
+/// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):
+/// admissibility, first contact and the raw terms of eqs 13-16 and 21. Fails when the global
+/// cost returns NaN, an infinity or a negative number.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn evaluate_samples(
+    query: &StaticQuery<'_>,
+    request: &LocalRequest<'_>,
+    cfg: &EvalConfig,
+    v_samples: &[f64],
+    w_samples: &[f64],
+    scratch: &mut Scratch,
+    records: &mut Vec<SampleEvaluation>,
+) -> Result<(), LocalError> {
+    let yaw = request.state.pose.yaw;
+    let dynamic = request.view.dynamic();
+    for (k, t) in scratch.times.iter_mut().enumerate() {
+        *t = if cfg.predict_dynamic {
+            k as f64 * cfg.dt
+        } else {
+            0.0
+        };
+    }
+    records.clear();
+    for &w in w_samples {
+        unit_path(yaw, w, cfg.dt, &mut scratch.unit);
+        let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
+        for &v in v_samples {
+            let e = evaluate(query, dynamic, scratch, cfg, v, w);
+            let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
+            let mut raw = ScoreTerms {
+                heading: heading_score(end, yaw_end, request.local_goal),
+                velocity: v.abs(),
+                obstacle: e.obstacle_m,
+                global: 0.0,
+            };
+            if e.admissible
+                && let Some(f) = request.global_cost
+            {
+                let g = f(end);
+                if !(g.is_finite() && g >= 0.0) {
+                    return Err(LocalError::InvalidGlobalCost { at: end, value: g });
+                }
+                raw.global = g;
+            }
+            records.push(SampleEvaluation {
+                v_m_s: v,
+                omega_rad_s: w,
+                admissible: e.admissible,
+                first_contact_step: e.first_contact_step,
+                dynamic_contact: e.dynamic_contact,
+                static_admissible: e.static_admissible,
+                scores: SampleScores {
+                    raw,
+                    ..SampleScores::default()
+                },
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The predicted trajectory of the command `(v, ω)` from `pose`: `steps + 1` poses of eq 8,
+/// written into `out` (`unit` is overwritten with the command's unit path).
+pub(super) fn trace(
+    pose: Pose2,
+    v: f64,
+    w: f64,
+    cfg: &EvalConfig,
+    unit: &mut [Point2],
+    out: &mut Vec<Pose2>,
+) {
+    unit_path(pose.yaw, w, cfg.dt, unit);
+    out.clear();
+    let p0 = pose.position();
+    let mut yaw = pose.yaw;
+    for (k, u) in unit.iter().enumerate() {
+        let p = pose_point(p0, v * cfg.dt, *u);
+        out.push(Pose2::new(p.x, p.y, wrap_angle(yaw)));
+        if k < cfg.steps {
+            yaw += w * cfg.dt;
+        }
+    }
+}
+
+/// The constants of one sample's trajectory.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    /// `v dt` (m, signed): pose k is `start + step_m U_k`.
+    step_m: f64,
+    /// `|v| dt` (m): the arc length of one step.
+    len: f64,
+    /// Contact threshold on the centre path's clearance.
+    thr: f64,
+    /// Exact values are computed up to this cap (a cached value equal to it means "at least"):
+    /// enough to decide a step and to certify the next few, small enough to keep the search
+    /// short.
+    cap: f64,
+}
+
+impl Sample {
+    fn new(cfg: &EvalConfig, v: f64, w: f64) -> Self {
+        let len = v.abs() * cfg.dt;
+        let thr = cfg.threshold(v, w);
+        Self {
+            step_m: v * cfg.dt,
+            len,
+            thr,
+            cap: thr + (CERTIFY_STEPS * len).max(1e-3),
+        }
+    }
+
+    /// Pose k's position.
+    #[inline]
+    fn at(&self, cfg: &EvalConfig, unit: &[Point2], k: usize) -> Point2 {
+        pose_point(cfg.start, self.step_m, unit[k])
+    }
+}
+
+/// Admissibility and obstacle term of the trajectory of `(v, ω)` from the robot (unit path in
+/// `sc.unit`).
+///
+/// Bounds are traced along the path: a point whose clearance is at least `c` certifies every
+/// point within arc length `c - threshold` as clear (the path is 1-Lipschitz in arc length and
+/// clearance is 1-Lipschitz in space), so whole runs of steps are skipped on one bound, and exact
+/// values are computed only where a bound cannot decide.
+fn evaluate(
+    q: &StaticQuery<'_>,
+    dynamic: &[DynamicObstacle],
+    sc: &mut Scratch,
+    cfg: &EvalConfig,
+    v: f64,
+    w: f64,
+) -> Evaluated {
+    let s = Sample::new(cfg, v, w);
+    let n = cfg.steps;
+    sc.exact[..=n].fill(-1.0);
+    // Every trajectory starts at the robot: its clearance is computed once per cycle.
+    sc.exact[0] = fmin(cfg.start_clearance, s.cap);
+    let static_contact = first_static_contact(q, sc, cfg, &s);
+    let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
+    let static_admissible = match (cfg.admissibility, static_contact) {
+        (_, None) => true,
+        (Admissibility::Literal, Some(_)) => false,
+        (Admissibility::BrakingArc, Some(k)) => cfg.brakes_within(v, w, k as f64 * s.len),
+    };
+    let touched = |admissible: bool, obstacle_m: f64| Evaluated {
+        admissible,
+        dynamic_contact,
+        static_admissible,
+        first_contact_step: contact,
+        obstacle_m,
+    };
+    match (cfg.admissibility, contact) {
+        (Admissibility::Literal, Some(_)) => touched(false, 0.0),
+        (Admissibility::BrakingArc, Some(k)) => {
+            let d = k as f64 * s.len;
+            touched(
+                cfg.brakes_within(v, w, d) && !(dynamic_contact && cfg.strict_dynamic),
+                match cfg.obstacle_term {
+                    ObstacleTerm::Clearance => 0.0,
+                    ObstacleTerm::ArcToContact => d.min(cfg.obstacle_cap),
+                },
+            )
+        }
+        (_, None) => Evaluated {
+            admissible: true,
+            dynamic_contact: false,
+            static_admissible: true,
+            first_contact_step: None,
+            obstacle_m: match cfg.obstacle_term {
+                ObstacleTerm::ArcToContact => cfg.obstacle_cap,
+                ObstacleTerm::Clearance => clearance_term(q, dynamic, sc, cfg, &s),
+            },
+        },
+    }
+}
+
+/// The first step whose segment comes closer to a static obstacle than the threshold, caching
+/// the exact values it computes in `sc.exact`.
+fn first_static_contact(
+    q: &StaticQuery<'_>,
+    sc: &mut Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+) -> Option<usize> {
+    let n = cfg.steps;
+    let (len, thr, cap) = (s.len, s.thr, s.cap);
+    let unit = &sc.unit[..=n];
+    let exact = &mut sc.exact[..=n];
+    let pt = |k: usize| s.at(cfg, unit, k);
+    let exact_at = |k: usize, exact: &mut [f64]| {
+        if exact[k] < 0.0 {
+            exact[k] = q.exact(pt(k), cap);
+        }
+        exact[k]
+    };
+    let mut k = 0;
+    while k < n {
+        let bound = fmax(exact[k], q.lower_bound(pt(k)));
+        let skip = steps_within(bound - thr, len);
+        if skip > 0 {
+            k += skip;
+            continue;
+        }
+        if len == 0.0 && bound >= thr {
+            return None; // the robot turns on the spot: the footprint does not change
+        }
+        let e0 = exact_at(k, exact);
+        if e0 < thr {
+            return Some(k);
+        }
+        let skip = steps_within(e0 - thr, len);
+        if skip > 0 {
+            k += skip;
+            continue;
+        }
+        if len == 0.0 {
+            return None;
+        }
+        let e1 = exact_at(k + 1, exact);
+        if e1 < thr || (0.5 * (e0 + e1 - len) < thr && q.segment_exact(pt(k), pt(k + 1), thr) < thr)
+        {
+            return Some(k);
+        }
+        k += 1;
+    }
+    None
+}
+
+/// The first contact with a moving obstacle before `static_contact` (one obstacle at a time,
+/// each only on the steps before the contact found so far): the first contact overall and
+/// whether it is dynamic. The point relative to an obstacle moves at most `len + |u| dt` per
+/// step.
+fn first_dynamic_contact(
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+    static_contact: Option<usize>,
+) -> (Option<usize>, bool) {
+    let n = cfg.steps;
+    let (unit, times) = (&sc.unit[..=n], &sc.times);
+    let mut contact = static_contact;
+    let mut limit = contact.unwrap_or(n);
+    let mut dynamic_contact = false;
+    for o in dynamic {
+        let rel_step = relative_step(cfg, o, s.len);
+        let circ = o.shape.circumradius();
+        // A predicted future obstacle counts from the step during which it appears.
+        let Some(mut k) = first_step_existing(o, times, n) else {
+            continue;
+        };
+        while k < limit {
+            let ra = o.relative(s.at(cfg, unit, k), times[k]);
+            let bound = norm(ra.x, ra.y) - circ;
+            let skip = steps_within(bound - s.thr, rel_step);
+            if skip > 0 {
+                k += skip;
+                continue;
+            }
+            let rb = o.relative(s.at(cfg, unit, k + 1), times[k + 1]);
+            if o.shape.segment_within(ra, rb, s.thr) {
+                contact = Some(k);
+                limit = k;
+                dynamic_contact = true;
+                break;
+            }
+            k += 1;
+        }
+    }
+    (contact, dynamic_contact)
+}
+
+/// How far the robot's position relative to `o` can move in one step (m).
+#[inline]
+fn relative_step(cfg: &EvalConfig, o: &DynamicObstacle, len: f64) -> f64 {
+    len + if cfg.predict_dynamic {
+        norm(o.velocity_m_s.x, o.velocity_m_s.y) * cfg.dt
+    } else {
+        0.0
+    }
+}
+
+/// `D` of [`ObstacleTerm::Clearance`] for a trajectory without contact: the smallest clearance
+/// from the robot's surface over the predicted positions, capped at `D_max`, reusing the exact
+/// static values [`first_static_contact`] cached. The start is one of the positions, so its
+/// clearance bounds the minimum from the outset.
+fn clearance_term(
+    q: &StaticQuery<'_>,
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+) -> f64 {
+    let n = cfg.steps;
+    let (unit, times, exact) = (&sc.unit[..=n], &sc.times, &sc.exact);
+    let pt = |k: usize| s.at(cfg, unit, k);
+    let mut best = fmin(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
+    for o in dynamic {
+        let rel_step = relative_step(cfg, o, s.len);
+        let circ = o.shape.circumradius();
+        let mut k = match first_step_existing(o, times, n) {
+            Some(k) => k + usize::from(!o.exists_at(times[k])),
+            None => continue,
+        };
+        while k <= n {
+            let rel = o.relative(pt(k), times[k]);
+            let bound = norm(rel.x, rel.y) - circ;
+            if bound >= best {
+                if rel_step == 0.0 {
+                    break;
+                }
+                k += steps_within(bound - best, rel_step) + 1;
+                continue;
+            }
+            best = fmin(best, o.shape.distance_to_point(rel));
+            k += 1;
+        }
+    }
+    if s.len > 0.0 {
+        let mut k = 1;
+        while k <= n {
+            // A cached value is usable when exact (below its cap) or capped above best.
+            let cached = exact[k];
+            let usable = cached >= 0.0 && (cached < s.cap || s.cap >= best);
+            let bound = if usable {
+                cached
+            } else {
+                fmax(cached, q.lower_bound(pt(k)))
+            };
+            if bound >= best {
+                k += steps_within(bound - best, s.len) + 1;
+                continue;
+            }
+            best = if usable {
+                cached
+            } else {
+                fmin(best, q.exact(pt(k), best))
+            };
+            k += 1;
+        }
+    }
+    (best - cfg.radius).clamp(0.0, cfg.obstacle_cap)
+}

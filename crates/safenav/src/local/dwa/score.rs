@@ -1,0 +1,217 @@
+//! The DWA's evaluation (eqs 13-16, 21): raw terms of a sample, normalisation across the
+//! admissible set (section 3.1's methods I and II), the choice with its deterministic tie-break,
+//! evasion, and the no-admissible fallback.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{Point2, wrap_angle};
+use crate::local::dwa::params::Weights;
+use crate::local::robot::{RobotState, VelocityWindow};
+
+/// Normalisation method I (section 3.1, for "larger is better" terms): `x / Σx`, or 0 when
+/// `Σx = 0`.
+pub fn normalise_method_i(value: f64, sum: f64) -> f64 {
+    if sum > 0.0 { value / sum } else { 0.0 }
+}
+
+/// Normalisation method II (section 3.1, for "smaller is better" terms): `1 - x / Σx`, or 0 when
+/// `Σx = 0`.
+pub fn normalise_method_ii(value: f64, sum: f64) -> f64 {
+    if sum > 0.0 { 1.0 - value / sum } else { 0.0 }
+}
+
+/// The four evaluation terms of one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ScoreTerms {
+    /// Heading H (raw: rad in `[0, π]`).
+    pub heading: f64,
+    /// Velocity S (raw: `|v|`, m/s).
+    pub velocity: f64,
+    /// Obstacle D (raw: m in `[0, D_max]`).
+    pub obstacle: f64,
+    /// Global path G' (raw: the caller's `F(p_end)`; 0 without a global cost).
+    pub global: f64,
+}
+
+/// A sample's raw and normalised terms and its evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SampleScores {
+    /// The terms before normalisation.
+    pub raw: ScoreTerms,
+    /// The terms after normalisation across the admissible set (H, S, D method I, G' method II;
+    /// 0 for a term whose sum is 0, and for G' without a global cost).
+    pub normalised: ScoreTerms,
+    /// `α H + β S + γ D (+ η G')` of the normalised terms.
+    pub total: f64,
+}
+
+/// One evaluated velocity sample of the last cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SampleEvaluation {
+    /// Linear velocity (m/s).
+    pub v_m_s: f64,
+    /// Angular velocity (rad/s).
+    pub omega_rad_s: f64,
+    /// In `V_b` (eq 11-12, as the admissibility switch reads it).
+    pub admissible: bool,
+    /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
+    /// robot's disc touches an obstacle; with [`Admissibility::Literal`], on which the clearance
+    /// falls below `radius + eq 11's margin`. `None` when none does.
+    pub first_contact_step: Option<usize>,
+    /// That first contact is with a moving obstacle.
+    pub dynamic_contact: bool,
+    /// Admissible when moving obstacles are left out (only these samples may evade).
+    pub static_admissible: bool,
+    /// Scores (raw terms for every sample; normalised terms and total for admissible ones, else
+    /// 0).
+    pub scores: SampleScores,
+}
+
+/// Heading term `π - |wrap(φ - θ_end)|`; π when the end is on the goal.
+pub(super) fn heading_score(end: Point2, yaw_end: f64, goal: Point2) -> f64 {
+    let (dx, dy) = (goal.x - end.x, goal.y - end.y);
+    if dx * dx + dy * dy <= 1e-18 {
+        return std::f64::consts::PI;
+    }
+    std::f64::consts::PI - fast_wrap(dy.atan2(dx) - yaw_end).abs()
+}
+
+/// [`wrap_angle`] without `fmod` for the usual few turns; the same result up to rounding.
+#[inline]
+fn fast_wrap(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if a.abs() > 4.0 * TAU {
+        return wrap_angle(a);
+    }
+    let mut a = a;
+    while a > PI {
+        a -= TAU;
+    }
+    while a <= -PI {
+        a += TAU;
+    }
+    a
+}
+
+/// Normalises the raw terms across the admissible samples (H, S, D by method I, G' by method
+/// II when `with_global`) and sets each admissible sample's total `α H + β S + γ D (+ η G')`;
+/// returns how many samples are admissible.
+pub(super) fn normalise(
+    records: &mut [SampleEvaluation],
+    weights: &Weights,
+    with_global: bool,
+) -> usize {
+    let mut sums = ScoreTerms::default();
+    let mut admissible_count = 0;
+    for s in records.iter().filter(|s| s.admissible) {
+        admissible_count += 1;
+        sums.heading += s.scores.raw.heading;
+        sums.velocity += s.scores.raw.velocity;
+        sums.obstacle += s.scores.raw.obstacle;
+        sums.global += s.scores.raw.global;
+    }
+    for s in records.iter_mut().filter(|s| s.admissible) {
+        let raw = s.scores.raw;
+        let n = ScoreTerms {
+            heading: normalise_method_i(raw.heading, sums.heading),
+            velocity: normalise_method_i(raw.velocity, sums.velocity),
+            obstacle: normalise_method_i(raw.obstacle, sums.obstacle),
+            global: if with_global {
+                normalise_method_ii(raw.global, sums.global)
+            } else {
+                0.0
+            },
+        };
+        s.scores.normalised = n;
+        s.scores.total = weights.heading * n.heading
+            + weights.velocity * n.velocity
+            + weights.obstacle * n.obstacle
+            + weights.global * n.global;
+    }
+    admissible_count
+}
+
+/// Which sample a cycle commands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Choice {
+    /// The best admissible sample (index into the records).
+    Selected(usize),
+    /// No admissible sample, but some touch only a moving obstacle: the one whose first contact
+    /// comes latest.
+    Evading(usize),
+    /// Neither: the caller falls back to [`fallback`].
+    None,
+}
+
+/// The admissible sample with the largest total ([`better`]); failing that, with `evade`, the
+/// statically admissible sample touching a moving obstacle whose first contact comes latest
+/// (ties as [`better`]).
+pub(super) fn choose(records: &[SampleEvaluation], evade: bool) -> Choice {
+    let mut best: Option<usize> = None;
+    for (i, s) in records.iter().enumerate() {
+        if s.admissible && best.is_none_or(|b| better(s, &records[b])) {
+            best = Some(i);
+        }
+    }
+    if let Some(i) = best {
+        return Choice::Selected(i);
+    }
+    if !evade {
+        return Choice::None;
+    }
+    let later = |a: &SampleEvaluation, b: &SampleEvaluation| {
+        let (ka, kb) = (a.first_contact_step, b.first_contact_step);
+        if ka != kb { ka > kb } else { better(a, b) }
+    };
+    let mut pick: Option<usize> = None;
+    for (i, s) in records.iter().enumerate() {
+        if s.dynamic_contact && s.static_admissible && pick.is_none_or(|p| later(s, &records[p])) {
+            pick = Some(i);
+        }
+    }
+    pick.map_or(Choice::None, Choice::Evading)
+}
+
+/// Deterministic order: larger total, then smaller |ω|, then larger v, then larger ω.
+fn better(a: &SampleEvaluation, b: &SampleEvaluation) -> bool {
+    if a.scores.total != b.scores.total {
+        return a.scores.total > b.scores.total;
+    }
+    let (wa, wb) = (a.omega_rad_s.abs(), b.omega_rad_s.abs());
+    if wa != wb {
+        return wa < wb;
+    }
+    if a.v_m_s != b.v_m_s {
+        return a.v_m_s > b.v_m_s;
+    }
+    a.omega_rad_s > b.omega_rad_s
+}
+
+/// No admissible sample: the window's speed nearest to 0, and its edge toward the goal; while
+/// the window does not yet allow a stop, the turn rate that keeps the current arc's curvature
+/// (`ω v_new / v_now`), so the robot brakes along the path it was driving, the one the last
+/// cycle found clear, instead of turning into the unknown at speed.
+pub(super) fn fallback(state: &RobotState, goal: Point2, window: &VelocityWindow) -> (f64, f64) {
+    let v = 0.0f64.clamp(window.v_min_m_s, window.v_max_m_s);
+    if v != 0.0 && state.v_m_s != 0.0 {
+        let w = (state.omega_rad_s * v / state.v_m_s)
+            .clamp(window.omega_min_rad_s, window.omega_max_rad_s);
+        if w.is_finite() {
+            return (v, w);
+        }
+    }
+    let (dx, dy) = (goal.x - state.pose.x, goal.y - state.pose.y);
+    let err = if dx.hypot(dy) <= 1e-9 {
+        0.0
+    } else {
+        wrap_angle(dy.atan2(dx) - state.pose.yaw)
+    };
+    let w = if err > 0.0 {
+        window.omega_max_rad_s
+    } else if err < 0.0 {
+        window.omega_min_rad_s
+    } else {
+        0.0f64.clamp(window.omega_min_rad_s, window.omega_max_rad_s)
+    };
+    (v, w)
+}
