@@ -72,6 +72,13 @@ pub fn point_segment_distance(p: Point2, a: Point2, b: Point2) -> f64 {
     p.distance(Point2::new(a.x + t * dx, a.y + t * dy))
 }
 
+/// `sqrt(x² + y²)` without `hypot`'s overflow care (slow in libm; the planners' values are
+/// small): the local planner's hot path.
+#[inline]
+pub(crate) fn norm(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
+}
+
 /// An axis-aligned closed rectangle `[min.x, max.x] x [min.y, max.y]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {

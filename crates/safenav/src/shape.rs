@@ -1,9 +1,16 @@
 //! The shape of a moving obstacle: an axis-aligned square (the paper's red cell-sized squares,
 //! Fig. 10) or a disc, with exact distances to points, segments and grid squares.
+//!
+//! Every query has one home here, in two frames. The placed queries (`*_m(position, ..)`,
+//! public) are the simulator's ground truth, through [`Rect`] and `hypot`. The centred queries
+//! (`centred_*`, crate-private) take points already relative to the shape's centre and avoid
+//! `hypot` (slow in libm): they are the local planner's hot path, which traces thousands of
+//! trajectory steps per cycle. Both are exact; they agree to rounding, not bit for bit, so each
+//! caller keeps the frame whose results it has always had.
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Point2, Rect, point_segment_distance};
+use crate::geometry::{Point2, Rect, norm, point_segment_distance};
 
 /// The footprint of a moving obstacle, centred on its position. Squares stay axis-aligned
 /// (obstacles translate, never rotate). Every distance below is the exact Euclidean distance
@@ -91,6 +98,45 @@ impl ObstacleShape {
         }
     }
 
+    /// Distance (m) from the shape centred at the origin to the point `p` (0 inside).
+    #[inline]
+    pub(crate) fn centred_distance_to_point_m(self, p: Point2) -> f64 {
+        match self {
+            ObstacleShape::Square { half_side_m: h } => {
+                let dx = (p.x.abs() - h).max(0.0);
+                let dy = (p.y.abs() - h).max(0.0);
+                norm(dx, dy)
+            }
+            ObstacleShape::Disc { radius_m } => (norm(p.x, p.y) - radius_m).max(0.0),
+        }
+    }
+
+    /// Distance (m) from the shape centred at the origin to the closed segment `a`-`b`.
+    #[inline]
+    pub(crate) fn centred_distance_to_segment_m(self, a: Point2, b: Point2) -> f64 {
+        match self {
+            ObstacleShape::Square { half_side_m: h } => square_segment_distance(h, a, b),
+            ObstacleShape::Disc { radius_m } => (origin_segment_distance(a, b) - radius_m).max(0.0),
+        }
+    }
+
+    /// True when the closed segment `a`-`b` comes closer than `threshold_m` to the shape centred
+    /// at the origin (exact; a bounding-box gap test answers far segments first).
+    #[inline]
+    pub(crate) fn centred_segment_within(self, a: Point2, b: Point2, threshold_m: f64) -> bool {
+        let h = match self {
+            ObstacleShape::Square { half_side_m } => half_side_m,
+            ObstacleShape::Disc { radius_m } => radius_m,
+        };
+        // The segment's box versus the shape's box [-h, h]²: its gap bounds the distance below.
+        let gx = (a.x.min(b.x) - h).max(-h - a.x.max(b.x)).max(0.0);
+        let gy = (a.y.min(b.y) - h).max(-h - a.y.max(b.y)).max(0.0);
+        if gx * gx + gy * gy >= threshold_m * threshold_m {
+            return false;
+        }
+        self.centred_distance_to_segment_m(a, b) < threshold_m
+    }
+
     /// Checks the size: `(field, reason)` when it is not finite and > 0.
     pub(crate) fn check(&self) -> Result<(), (&'static str, String)> {
         let (field, v) = match *self {
@@ -103,6 +149,42 @@ impl ObstacleShape {
             Err((field, format!("must be a finite number > 0, got {v}")))
         }
     }
+}
+
+/// Distance from the origin to the closed segment `a`-`b`.
+#[inline]
+fn origin_segment_distance(a: Point2, b: Point2) -> f64 {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (-(a.x * dx + a.y * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    norm(a.x + t * dx, a.y + t * dy)
+}
+
+/// Distance from the square `[-h, h]²` to the closed segment `a`-`b` (0 when they meet).
+fn square_segment_distance(h: f64, a: Point2, b: Point2) -> f64 {
+    let sq = Rect {
+        min: Point2::new(-h, -h),
+        max: Point2::new(h, h),
+    };
+    if sq.intersects_segment(a, b) {
+        return 0.0;
+    }
+    // Disjoint convex sets: the minimum is between an endpoint and the square or between a
+    // corner and the segment.
+    let point = |p: Point2| norm((p.x.abs() - h).max(0.0), (p.y.abs() - h).max(0.0));
+    let mut best = point(a).min(point(b));
+    for (cx, cy) in [(-h, -h), (h, -h), (h, h), (-h, h)] {
+        let d = origin_segment_distance(
+            Point2::new(a.x - cx, a.y - cy),
+            Point2::new(b.x - cx, b.y - cy),
+        );
+        best = best.min(d);
+    }
+    best
 }
 
 fn square(c: Point2, h: f64) -> Rect {
@@ -136,6 +218,33 @@ mod tests {
         let d = disc.distance_to_segment_m(c, Point2::new(-5.0, 2.0), Point2::new(5.0, 2.0));
         assert!((d - 0.5).abs() < 1e-12);
         assert_eq!(disc.distance_to_point_m(c, c), 0.0);
+    }
+
+    #[test]
+    fn centred_queries_agree_with_placed_ones() {
+        let c = Point2::new(1.3, -0.4);
+        let rel = |p: Point2| Point2::new(p.x - c.x, p.y - c.y);
+        for shape in [
+            ObstacleShape::Square { half_side_m: 0.3 },
+            ObstacleShape::Disc { radius_m: 0.25 },
+        ] {
+            for (a, b) in [
+                (Point2::new(-2.0, 0.5), Point2::new(3.0, 0.6)),
+                (Point2::new(1.2, -0.3), Point2::new(1.4, -0.5)),
+                (Point2::new(2.0, 2.0), Point2::new(2.0, 2.0)),
+                (Point2::new(0.0, -3.0), Point2::new(0.5, -1.0)),
+            ] {
+                let placed = shape.distance_to_segment_m(c, a, b);
+                let centred = shape.centred_distance_to_segment_m(rel(a), rel(b));
+                assert!((placed - centred).abs() < 1e-12, "{shape:?} {a:?}-{b:?}");
+                let p = shape.distance_to_point_m(c, a);
+                assert!((p - shape.centred_distance_to_point_m(rel(a))).abs() < 1e-12);
+                for thr in [0.01, 0.5, 2.0] {
+                    let within = shape.centred_segment_within(rel(a), rel(b), thr);
+                    assert_eq!(within, centred < thr, "{shape:?} {a:?}-{b:?} {thr}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -18,60 +18,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::clearance::ClearanceMap;
-use crate::geometry::{Point2, Rect, point_segment_distance};
+use crate::geometry::{Point2, norm};
 use crate::grid::OccupancyGrid;
 use crate::local::LocalError;
 use crate::shape::ObstacleShape;
-
-impl ObstacleShape {
-    /// Distance (m) from the shape centred at the origin to the point `p` (0 inside).
-    #[inline]
-    pub(crate) fn distance_to_point(self, p: Point2) -> f64 {
-        match self {
-            ObstacleShape::Square { half_side_m: h } => {
-                let dx = (p.x.abs() - h).max(0.0);
-                let dy = (p.y.abs() - h).max(0.0);
-                norm(dx, dy)
-            }
-            ObstacleShape::Disc { radius_m } => (norm(p.x, p.y) - radius_m).max(0.0),
-        }
-    }
-
-    /// Radius of the smallest disc centred at the origin that contains the shape (m).
-    #[inline]
-    pub(crate) fn circumradius(self) -> f64 {
-        match self {
-            ObstacleShape::Square { half_side_m } => half_side_m * std::f64::consts::SQRT_2,
-            ObstacleShape::Disc { radius_m } => radius_m,
-        }
-    }
-
-    /// True when the closed segment `a`-`b` comes closer than `threshold_m` to the shape centred
-    /// at the origin (exact; a bounding-box gap test answers far segments first).
-    #[inline]
-    pub(crate) fn segment_within(self, a: Point2, b: Point2, threshold_m: f64) -> bool {
-        let h = match self {
-            ObstacleShape::Square { half_side_m } => half_side_m,
-            ObstacleShape::Disc { radius_m } => radius_m,
-        };
-        // The segment's box versus the shape's box [-h, h]²: its gap bounds the distance below.
-        let gx = fmax(fmax(fmin(a.x, b.x) - h, -h - fmax(a.x, b.x)), 0.0);
-        let gy = fmax(fmax(fmin(a.y, b.y) - h, -h - fmax(a.y, b.y)), 0.0);
-        if gx * gx + gy * gy >= threshold_m * threshold_m {
-            return false;
-        }
-        self.distance_to_segment(a, b) < threshold_m
-    }
-
-    /// Distance (m) from the shape centred at the origin to the closed segment `a`-`b`.
-    #[inline]
-    pub(crate) fn distance_to_segment(self, a: Point2, b: Point2) -> f64 {
-        match self {
-            ObstacleShape::Square { half_side_m: h } => square_segment_distance(h, a, b),
-            ObstacleShape::Disc { radius_m } => (origin_segment_distance(a, b) - radius_m).max(0.0),
-        }
-    }
-}
 
 /// An obstacle the map does not show, moving at a constant velocity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -122,7 +72,7 @@ impl DynamicObstacle {
         }
         let c = self.position_at(t_s);
         self.shape
-            .distance_to_point(Point2::new(p.x - c.x, p.y - c.y))
+            .centred_distance_to_point_m(Point2::new(p.x - c.x, p.y - c.y))
     }
 
     /// Smallest distance (m) between a point moving linearly from `a` (at `t0_s`) to `b` (at
@@ -135,7 +85,7 @@ impl DynamicObstacle {
         }
         let c0 = self.position_at(t0_s);
         let c1 = self.position_at(t1_s);
-        self.shape.distance_to_segment(
+        self.shape.centred_distance_to_segment_m(
             Point2::new(a.x - c0.x, a.y - c0.y),
             Point2::new(b.x - c1.x, b.y - c1.y),
         )
@@ -313,9 +263,9 @@ impl<'a> ObstacleView<'a> {
 
     /// Exact distance (m) from the closed segment `a`-`b` to the nearest known obstacle (static
     /// squares, the map's outside, dynamic obstacles where they are now), capped at `cap_m`:
-    /// the result is `min(exact, cap_m)`. Allocation-free (unlike
-    /// [`ClearanceMap::segment_clearance_m`], which it equals below the cap); the cost grows
-    /// with the segment's length and with `cap_m`. 0 for non-finite input.
+    /// the result is `min(exact, cap_m)`, the static part by
+    /// [`ClearanceMap::segment_clearance_m`]. Allocation-free; the cost grows with the
+    /// segment's length and its clearance. 0 for non-finite input.
     pub fn segment_clearance_m(&self, a: Point2, b: Point2, cap_m: f64) -> f64 {
         if !(a.is_finite() && b.is_finite()) || cap_m.is_nan() {
             return 0.0;
@@ -325,62 +275,11 @@ impl<'a> ObstacleView<'a> {
             .iter()
             .map(|o| o.distance_to_moving_point(a, 0.0, b, 0.0))
             .fold(f64::INFINITY, f64::min);
-        self.geometry().segment_exact(a, b, cap_m.min(dynamic))
+        self.clearance
+            .segment_clearance_m(a, b)
+            .min(cap_m)
+            .min(dynamic)
     }
-}
-
-/// `min` without NaN handling (one instruction; the hot path never sees NaN).
-#[inline(always)]
-pub(crate) fn fmin(a: f64, b: f64) -> f64 {
-    if a < b { a } else { b }
-}
-
-/// `max` without NaN handling (one instruction; the hot path never sees NaN).
-#[inline(always)]
-pub(crate) fn fmax(a: f64, b: f64) -> f64 {
-    if a > b { a } else { b }
-}
-
-/// `sqrt(x² + y²)` without `hypot`'s overflow care (slow in libm; our values are small).
-#[inline]
-pub(crate) fn norm(x: f64, y: f64) -> f64 {
-    (x * x + y * y).sqrt()
-}
-
-/// Distance from the origin to the closed segment `a`-`b`.
-#[inline]
-fn origin_segment_distance(a: Point2, b: Point2) -> f64 {
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (-(a.x * dx + a.y * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    norm(a.x + t * dx, a.y + t * dy)
-}
-
-/// Distance from the square `[-h, h]²` to the closed segment `a`-`b` (0 when they meet).
-fn square_segment_distance(h: f64, a: Point2, b: Point2) -> f64 {
-    let sq = Rect {
-        min: Point2::new(-h, -h),
-        max: Point2::new(h, h),
-    };
-    if sq.intersects_segment(a, b) {
-        return 0.0;
-    }
-    // Disjoint convex sets: the minimum is between an endpoint and the square or between a
-    // corner and the segment.
-    let point = |p: Point2| norm((p.x.abs() - h).max(0.0), (p.y.abs() - h).max(0.0));
-    let mut best = point(a).min(point(b));
-    for (cx, cy) in [(-h, -h), (h, -h), (h, h), (-h, h)] {
-        let d = origin_segment_distance(
-            Point2::new(a.x - cx, a.y - cy),
-            Point2::new(b.x - cx, b.y - cy),
-        );
-        best = best.min(d);
-    }
-    best
 }
 
 /// Borrowed geometry of a clearance map: exact and bounding queries without a window.
@@ -439,8 +338,11 @@ impl<'a> MapGeometry<'a> {
     /// Distance from the map-relative point to the map's outside (0 outside).
     #[inline]
     pub(crate) fn boundary(&self, px: f64, py: f64) -> f64 {
-        fmax(
-            fmin(fmin(px, self.width_m - px), fmin(py, self.height_m - py)),
+        f64::max(
+            f64::min(
+                f64::min(px, self.width_m - px),
+                f64::min(py, self.height_m - py),
+            ),
             0.0,
         )
     }
@@ -458,104 +360,6 @@ impl<'a> MapGeometry<'a> {
         let dx = px - (cx as f64 + 0.5) * self.r;
         let dy = py - (cy as f64 + 0.5) * self.r;
         (at - norm(dx, dy)).max(0.0)
-    }
-
-    /// `min(exact static clearance of the segment a-b, cap)`, allocation-free: the segment is cut
-    /// into pieces no longer than a cell; a piece is searched (blocked squares in its box grown by
-    /// the current best) only when its Lipschitz lower bound can beat the best so far.
-    pub(crate) fn segment_exact(&self, a: Point2, b: Point2, cap: f64) -> f64 {
-        let (ax, ay) = (a.x - self.origin.x, a.y - self.origin.y);
-        let (bx, by) = (b.x - self.origin.x, b.y - self.origin.y);
-        if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
-            return 0.0;
-        }
-        // The map rectangle is convex: the distance to its outside is concave along the segment.
-        let mut best = cap.min(self.boundary(ax, ay)).min(self.boundary(bx, by));
-        if best.is_nan() || best <= 0.0 {
-            return 0.0;
-        }
-        let len = (bx - ax).hypot(by - ay);
-        let pieces = ((len * self.inv_r).ceil()).clamp(1.0, 1e9) as usize;
-        let at = |t: f64| (ax + (bx - ax) * t, ay + (by - ay) * t);
-        let piece = |i: usize| {
-            let (x0, y0) = at(i as f64 / pieces as f64);
-            let (x1, y1) = at((i + 1) as f64 / pieces as f64);
-            let (mx, my) = at((i as f64 + 0.5) / pieces as f64);
-            (Point2::new(x0, y0), Point2::new(x1, y1), self.cell(mx, my))
-        };
-        // Upper bounds first (cheap), so the searches below start with a small radius.
-        for i in 0..pieces {
-            let (p0, p1, cell) = piece(i);
-            let Some((x, y)) = cell else {
-                return 0.0;
-            };
-            let c = self.centre(x, y);
-            let v = self.values[y * self.width + x];
-            best = best.min(v + point_segment_distance(c, p0, p1));
-        }
-        for i in 0..pieces {
-            let (p0, p1, cell) = piece(i);
-            let Some((x, y)) = cell else {
-                return 0.0;
-            };
-            let c = self.centre(x, y);
-            let v = self.values[y * self.width + x];
-            if v - c.distance(p0).max(c.distance(p1)) >= best {
-                continue;
-            }
-            best = self.min_over_box(p0, p1, best);
-            if best <= 0.0 {
-                return 0.0;
-            }
-        }
-        best
-    }
-
-    /// Centre of cell `(x, y)`, map-relative.
-    #[inline]
-    fn centre(&self, x: usize, y: usize) -> Point2 {
-        Point2::new((x as f64 + 0.5) * self.r, (y as f64 + 0.5) * self.r)
-    }
-
-    /// `min(best, distance from the map-relative segment p0-p1 to every blocked square in its
-    /// bounding box grown by best)`.
-    fn min_over_box(&self, p0: Point2, p1: Point2, mut best: f64) -> f64 {
-        let lo = Point2::new(p0.x.min(p1.x), p0.y.min(p1.y));
-        let hi = Point2::new(p0.x.max(p1.x), p0.y.max(p1.y));
-        let clampi =
-            |v: f64, n: usize| (v * self.inv_r).floor().clamp(0.0, n as f64 - 1.0) as usize;
-        let x0 = clampi(lo.x - best, self.width);
-        let x1 = clampi(hi.x + best, self.width);
-        let y0 = clampi(lo.y - best, self.height);
-        let y1 = clampi(hi.y + best, self.height);
-        for y in y0..=y1 {
-            let row = &self.blocked[y * self.width..(y + 1) * self.width];
-            let sy0 = y as f64 * self.r;
-            // Vertical gap between this row and the segment's box: skip rows already too far.
-            let gy = (sy0 - hi.y).max(lo.y - (sy0 + self.r)).max(0.0);
-            if gy >= best {
-                continue;
-            }
-            for (x, _) in row
-                .iter()
-                .enumerate()
-                .take(x1 + 1)
-                .skip(x0)
-                .filter(|(_, b)| **b)
-            {
-                let sx0 = x as f64 * self.r;
-                let gx = (sx0 - hi.x).max(lo.x - (sx0 + self.r)).max(0.0);
-                if gx * gx + gy * gy >= best * best {
-                    continue;
-                }
-                let sq = Rect {
-                    min: Point2::new(sx0, sy0),
-                    max: Point2::new(sx0 + self.r, sy0 + self.r),
-                };
-                best = best.min(sq.distance_to_segment(p0, p1));
-            }
-        }
-        best
     }
 }
 

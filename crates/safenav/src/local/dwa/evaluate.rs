@@ -2,11 +2,11 @@
 //! trajectory of each sample traced against the static index and the dynamic obstacles, with
 //! Lipschitz bounds deciding most steps and exact clearances the rest.
 
-use crate::geometry::{Point2, Pose2, wrap_angle};
+use crate::geometry::{Point2, Pose2, norm, wrap_angle};
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
 use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
-use crate::local::obstacles::{DynamicObstacle, ObstacleView, fmax, fmin, norm};
+use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
 
@@ -363,7 +363,7 @@ fn evaluate(
     let n = cfg.steps;
     sc.exact[..=n].fill(-1.0);
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
-    sc.exact[0] = fmin(cfg.start_clearance, s.cap);
+    sc.exact[0] = f64::min(cfg.start_clearance, s.cap);
     let static_contact = first_static_contact(q, sc, cfg, &s);
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
     let static_admissible = match (cfg.admissibility, static_contact) {
@@ -424,7 +424,7 @@ fn first_static_contact(
     };
     let mut k = 0;
     while k < n {
-        let bound = fmax(exact[k], q.lower_bound(pt(k)));
+        let bound = f64::max(exact[k], q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
         if skip > 0 {
             k += skip;
@@ -473,7 +473,7 @@ fn first_dynamic_contact(
     let mut dynamic_contact = false;
     for o in dynamic {
         let rel_step = relative_step(cfg, o, s.len);
-        let circ = o.shape.circumradius();
+        let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
         let Some(mut k) = first_step_existing(o, times, n) else {
             continue;
@@ -487,7 +487,7 @@ fn first_dynamic_contact(
                 continue;
             }
             let rb = o.relative(s.at(cfg, unit, k + 1), times[k + 1]);
-            if o.shape.segment_within(ra, rb, s.thr) {
+            if o.shape.centred_segment_within(ra, rb, s.thr) {
                 contact = Some(k);
                 limit = k;
                 dynamic_contact = true;
@@ -523,10 +523,10 @@ fn clearance_term(
     let n = cfg.steps;
     let (unit, times, exact) = (&sc.unit[..=n], &sc.times, &sc.exact);
     let pt = |k: usize| s.at(cfg, unit, k);
-    let mut best = fmin(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
+    let mut best = f64::min(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
     for o in dynamic {
         let rel_step = relative_step(cfg, o, s.len);
-        let circ = o.shape.circumradius();
+        let circ = o.shape.bounding_radius_m();
         let mut k = match first_step_existing(o, times, n) {
             Some(k) => k + usize::from(!o.exists_at(times[k])),
             None => continue,
@@ -541,7 +541,7 @@ fn clearance_term(
                 k += steps_within(bound - best, rel_step) + 1;
                 continue;
             }
-            best = fmin(best, o.shape.distance_to_point(rel));
+            best = f64::min(best, o.shape.centred_distance_to_point_m(rel));
             k += 1;
         }
     }
@@ -554,7 +554,7 @@ fn clearance_term(
             let bound = if usable {
                 cached
             } else {
-                fmax(cached, q.lower_bound(pt(k)))
+                f64::max(cached, q.lower_bound(pt(k)))
             };
             if bound >= best {
                 k += steps_within(bound - best, s.len) + 1;
@@ -563,7 +563,7 @@ fn clearance_term(
             best = if usable {
                 cached
             } else {
-                fmin(best, q.exact(pt(k), best))
+                f64::min(best, q.exact(pt(k), best))
             };
             k += 1;
         }

@@ -5,8 +5,8 @@
 //! [`crate::ClearanceMap::point_clearance_m`]. The DWA asks for the exact value only where a bound
 //! cannot decide, so its decisions are exact (see [`crate::Dwa`]).
 
-use crate::geometry::Point2;
-use crate::local::obstacles::{MapGeometry, ObstacleView, fmax, fmin, norm};
+use crate::geometry::{Point2, norm};
+use crate::local::obstacles::{MapGeometry, ObstacleView};
 
 /// The DWA's reusable static-obstacle index: a column profile of the cells the robot can reach
 /// in one cycle. For each cell of the window it stores the top edge of the nearest blocked square
@@ -132,7 +132,7 @@ impl StaticQuery<'_> {
         let at = g.values.get(cy * g.width + cx).copied().unwrap_or(0.0);
         let dx = px - ((cx as i64) as f64 + 0.5) * g.r;
         let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
-        fmax(at - norm(dx, dy), 0.0)
+        f64::max(at - norm(dx, dy), 0.0)
     }
 
     /// `min(exact static clearance of p, cap)`.
@@ -147,7 +147,7 @@ impl StaticQuery<'_> {
         if g.blocked[i] {
             return 0.0;
         }
-        let mut best = fmin(cap, g.boundary(px, py));
+        let mut best = f64::min(cap, g.boundary(px, py));
         // Left edge of the cell, through i64 (a cheap conversion, unlike usize's).
         let left = (cx as i64) as f64 * g.r;
         let dx = px - (left + 0.5 * g.r);
@@ -157,17 +157,17 @@ impl StaticQuery<'_> {
         if at - delta >= best {
             return best;
         }
-        best = fmin(best, at + delta);
+        best = f64::min(best, at + delta);
         if cx < self.wx0 || cx > self.wx1 || cy < self.wy0 || cy > self.wy1 {
             return g.map.point_clearance_m(p).min(cap);
         }
         let row = &self.profile[(cy - self.wy0) * self.ww..(cy - self.wy0 + 1) * self.ww];
         let vertical = |x: usize| {
             let [below_top, above_bottom] = row[x - self.wx0];
-            fmax(fmin(py - below_top, above_bottom - py), 0.0)
+            f64::max(f64::min(py - below_top, above_bottom - py), 0.0)
         };
         let v = vertical(cx);
-        let mut best2 = fmin(best * best, v * v);
+        let mut best2 = f64::min(best * best, v * v);
         // Columns to the left, nearest first, until the horizontal gap alone exceeds the best.
         let mut x = cx;
         let mut edge = left;
@@ -183,7 +183,7 @@ impl StaticQuery<'_> {
                 return g.map.point_clearance_m(p).min(cap);
             }
             let v = vertical(x);
-            best2 = fmin(best2, gx2 + v * v);
+            best2 = f64::min(best2, gx2 + v * v);
         }
         let mut x = cx;
         let mut edge = left + g.r;
@@ -199,7 +199,7 @@ impl StaticQuery<'_> {
                 return g.map.point_clearance_m(p).min(cap);
             }
             let v = vertical(x);
-            best2 = fmin(best2, gx2 + v * v);
+            best2 = f64::min(best2, gx2 + v * v);
         }
         let best = best2.sqrt();
         // A column without a blocked square inside the window reports the window's edge as if it
@@ -212,9 +212,10 @@ impl StaticQuery<'_> {
         best
     }
 
-    /// `min(exact static clearance of the segment a-b, cap)`.
+    /// `min(exact static clearance of the segment a-b, cap)`, by
+    /// [`crate::ClearanceMap::segment_clearance_m`].
     pub(crate) fn segment_exact(&self, a: Point2, b: Point2, cap: f64) -> f64 {
-        self.g.segment_exact(a, b, cap)
+        self.g.map.segment_clearance_m(a, b).min(cap)
     }
 }
 
