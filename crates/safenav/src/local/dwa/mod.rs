@@ -53,8 +53,10 @@ pub struct DwaCycle {
 ///    `current + k · res` strictly inside the window (so the current velocity and its neighbours
 ///    at the resolution are always sampled; lattice points within `res · 1e-6` of an edge are
 ///    merged into it). [`Sampling::Counts`]: `n` evenly spaced values from edge to edge (both
-///    included; `n = 1` samples the current velocity clamped into the window). Samples are the
-///    product `v × ω`, each axis ascending.
+///    included; `n = 1` samples the current velocity clamped into the window). Either way, an
+///    axis whose window contains 0 in its interior also samples exactly 0 (a sample within
+///    `1e-6` of a step of it is moved onto it): ω = 0 drives straight, v = 0 stops a robot that
+///    may reverse. Samples are the product `v × ω`, each axis ascending.
 /// 3. **Prediction.** Constant `(v, ω)` for `steps = ceil(horizon / dt)` steps of eq 8
 ///    ([`crate::step`]): a polyline of `steps + 1` poses starting at the current pose.
 /// 4. **Admissibility** (eqs 11-12), on the continuous polyline, robot = disc of `radius_m`,

@@ -55,6 +55,123 @@ fn resolution_sampling_includes_edges_and_current() {
     assert_eq!(out, vec![0.2]);
 }
 
+#[test]
+fn both_samplers_include_zero_when_the_window_contains_it() {
+    // Counts edge to edge over a symmetric window: 20 samples never hit 0 by themselves.
+    let mut out = Vec::with_capacity(32);
+    sample_axis(-0.2, 0.2, 0.0, AxisSpec::Count(20), 21, &mut out);
+    assert_eq!(out.len(), 21, "{out:?}");
+    assert!(out.contains(&0.0));
+    assert!(out.windows(2).all(|w| w[0] < w[1]), "{out:?}");
+    assert_eq!((out[0], out[20]), (-0.2, 0.2));
+    // An odd count already has 0 (up to rounding, merged onto it): nothing added.
+    sample_axis(-0.2, 0.2, 0.0, AxisSpec::Count(5), 6, &mut out);
+    assert_eq!(out.len(), 5, "{out:?}");
+    assert_eq!(out[2], 0.0);
+    // A lattice anchored on an off-lattice current value (after a turn) gets 0 added.
+    let res = 1f64.to_radians();
+    sample_axis(-0.08, 0.09, 0.0123, AxisSpec::Resolution(res), 16, &mut out);
+    assert!(out.contains(&0.0), "{out:?}");
+    assert!(out.contains(&0.0123), "{out:?}");
+    assert!(out.windows(2).all(|w| w[0] < w[1]), "{out:?}");
+    assert!(out.len() <= 16);
+    // Not inside the window: not added; an edge at 0 stays an edge.
+    sample_axis(0.01, 0.05, 0.02, AxisSpec::Resolution(0.01), 16, &mut out);
+    assert!(!out.contains(&0.0));
+    sample_axis(0.0, 0.04, 0.02, AxisSpec::Resolution(0.01), 16, &mut out);
+    assert_eq!(out.iter().filter(|&&x| x == 0.0).count(), 1);
+    assert_eq!(out[0], 0.0);
+}
+
+#[test]
+fn ros_preset_at_rest_with_the_goal_dead_ahead_drives_straight() {
+    // Section 5.2's sampling: 20 ω samples edge to edge over [-0.2, 0.2] rad/s at rest. Before
+    // ω = 0 was added, the best sample was ω = 0.2 / 19 = 0.0105 rad/s and the robot wobbled.
+    let mut g = OccupancyGrid::new(40, 40, 0.1, Point2::default()).unwrap();
+    g.set(crate::grid::Cell::new(0, 0), crate::grid::CellState::Free)
+        .unwrap();
+    let c = ClearanceMap::new(&g);
+    let view = ObstacleView::new(&g, &c, &[]).unwrap();
+    let limits = RobotLimits::paper_ros_experiment();
+    let mut dwa = Dwa::new(limits, DwaParams::paper_ros_experiment()).unwrap();
+    let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.0, 0.0);
+    let d = ask(
+        &mut dwa,
+        &s,
+        Point2::new(3.5, 2.0),
+        &view,
+        Weights::paper(),
+        None,
+        None,
+    )
+    .unwrap();
+    assert_eq!(d.outcome, LocalOutcome::Selected);
+    assert_eq!(d.omega_rad_s, 0.0);
+    assert!(d.v_m_s > 0.0);
+    // The same with resolution sampling, the robot turning off the lattice's zero.
+    let params = DwaParams {
+        sampling: Sampling::Resolution {
+            v_res_m_s: 0.01,
+            omega_res_rad_s: 0.03,
+        },
+        ..DwaParams::paper_ros_experiment()
+    };
+    let mut dwa = Dwa::new(limits, params).unwrap();
+    let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.3, 0.013);
+    ask(
+        &mut dwa,
+        &s,
+        Point2::new(3.5, 2.0),
+        &view,
+        Weights::paper(),
+        None,
+        None,
+    )
+    .unwrap();
+    assert!(dwa.last_samples().iter().any(|x| x.omega_rad_s == 0.0));
+}
+
+#[test]
+fn a_robot_that_may_reverse_samples_v_zero() {
+    let (g, c) = room(None);
+    let view = ObstacleView::new(&g, &c, &[]).unwrap();
+    let limits = RobotLimits {
+        min_speed_m_s: -0.5,
+        ..RobotLimits::paper_simulation()
+    };
+    for sampling in [
+        Sampling::Counts {
+            v_samples: 4,
+            omega_samples: 4,
+        },
+        Sampling::Resolution {
+            v_res_m_s: 0.03,
+            omega_res_rad_s: 0.03,
+        },
+    ] {
+        let params = DwaParams {
+            sampling,
+            ..DwaParams::paper_simulation()
+        };
+        let mut dwa = Dwa::new(limits, params).unwrap();
+        // Creeping forward at 0.013 m/s: the window [-0.007, 0.033] m/s holds 0 inside.
+        let s = RobotState::new(Pose2::new(2.0, 2.0, 0.0), 0.013, 0.0);
+        ask(
+            &mut dwa,
+            &s,
+            Point2::new(3.5, 2.0),
+            &view,
+            Weights::paper(),
+            None,
+            None,
+        )
+        .unwrap();
+        let xs = dwa.last_samples();
+        assert!(xs.iter().any(|x| x.v_m_s == 0.0), "{sampling:?}");
+        assert!(xs.iter().any(|x| x.omega_rad_s == 0.0), "{sampling:?}");
+    }
+}
+
 /// A 20 x 20 map of 0.2 m cells (4 m x 4 m) with column `wall_x` occupied on rows 5..15.
 fn room(wall_x: Option<usize>) -> (OccupancyGrid, ClearanceMap) {
     let mut g = OccupancyGrid::new(20, 20, 0.2, Point2::default()).unwrap();
@@ -478,9 +595,10 @@ fn the_window_follows_the_callers_period_within_the_sized_bound() {
     let view = ObstacleView::new(&g, &c, &[]).unwrap();
     let limits = RobotLimits::paper_simulation();
     let mut dwa = Dwa::new(limits, DwaParams::paper_simulation()).unwrap();
-    // Sized for 0.1 s: 7 v samples (0.04 m/s wide at 0.01) x 13 ω samples (10° at 1°).
+    // Sized for 0.1 s: 8 v samples (0.04 m/s wide at 0.01: 5 lattice points, 2 edges, the
+    // zero) x 14 ω samples (10° at 1°).
     let bound = dwa.max_axis.0 * dwa.max_axis.1;
-    assert_eq!(bound, 7 * 13);
+    assert_eq!(bound, 8 * 14);
     let s = RobotState::new(Pose2::new(1.0, 2.0, 0.0), 0.3, 0.0);
     for dt_s in [0.02, 0.05, 0.1, 0.2, 0.5, 3.0] {
         let request = LocalRequest {

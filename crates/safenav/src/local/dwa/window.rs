@@ -86,14 +86,15 @@ fn axis_specs(params: &DwaParams) -> (AxisSpec, AxisSpec) {
     }
 }
 
-/// Worst-case samples per axis for any state inside the limits (buffers are sized for it).
+/// Worst-case samples per axis for any state inside the limits (buffers are sized for it),
+/// including the zero [`sample_axis`] adds.
 pub(super) fn max_axis_samples(limits: &RobotLimits, params: &DwaParams) -> (usize, usize) {
     let t = params.control_period_s;
     let a = limits.linear_accel_m_s2.max(limits.linear_decel_m_s2);
     let v_width = (limits.max_speed_m_s - limits.min_speed_m_s).min(2.0 * a * t);
     let w_width = (2.0 * limits.max_angular_speed_rad_s).min(2.0 * limits.angular_accel_rad_s2 * t);
     let by_res = |width: f64, res: f64| {
-        let n = (width / res).floor() + 3.0;
+        let n = (width / res).floor() + 4.0;
         if n.is_finite() && n < usize::MAX as f64 {
             n as usize
         } else {
@@ -108,12 +109,12 @@ pub(super) fn max_axis_samples(limits: &RobotLimits, params: &DwaParams) -> (usi
         Sampling::Counts {
             v_samples,
             omega_samples,
-        } => (v_samples, omega_samples),
+        } => (v_samples.saturating_add(1), omega_samples.saturating_add(1)),
     }
 }
 
-/// Fills `out` with the samples of `[lo, hi]` ([`Dwa`], step 2), ascending, at most `max_count`
-/// of them.
+/// Fills `out` with the samples of `[lo, hi]` ([`super::Dwa`], step 2), ascending, at most
+/// `max_count` of them (the last place is kept for the zero).
 pub(super) fn sample_axis(
     lo: f64,
     hi: f64,
@@ -127,7 +128,7 @@ pub(super) fn sample_axis(
         out.push(lo);
         return;
     }
-    match spec {
+    let eps = match spec {
         AxisSpec::Count(n) => {
             if n <= 1 {
                 out.push(current.clamp(lo, hi));
@@ -141,10 +142,12 @@ pub(super) fn sample_axis(
                     out.push(x);
                 }
             }
+            (hi - lo) / n.max(2) as f64 * 1e-6
         }
         AxisSpec::Resolution(res) => {
-            // Room for the edges plus the lattice; never more than the buffer was sized for.
-            let room = max_count.max(3) - 2;
+            // Room for the edges, the lattice and the zero; never more than the buffers were
+            // sized for.
+            let room = max_count.max(4) - 3;
             let res = coarsened(res, hi - lo, room);
             let eps = res * 1e-6;
             out.push(lo);
@@ -165,7 +168,32 @@ pub(super) fn sample_axis(
                 }
             }
             out.push(hi);
+            eps
         }
+    };
+    include_zero(lo, hi, eps, out);
+}
+
+/// Adds 0 to the ascending samples `out` of `[lo, hi]` when the window contains it (merging a
+/// sample within `eps` of 0 into it): with ω = 0 the robot can drive straight (an edge-to-edge
+/// count over a symmetric window never contains it, and a lattice anchored on the current ω
+/// skips it after a turn), and with v = 0 a robot that may reverse can stop.
+fn include_zero(lo: f64, hi: f64, eps: f64, out: &mut Vec<f64>) {
+    if !(lo < 0.0 && 0.0 < hi) {
+        return;
+    }
+    let at = out.partition_point(|&x| x < 0.0);
+    if out.get(at) == Some(&0.0) {
+        return;
+    }
+    // Only interior samples merge: the window's edges stay.
+    let last = out.len() - 1;
+    if at < last && out[at] <= eps {
+        out[at] = 0.0;
+    } else if at > 1 && out[at - 1] >= -eps {
+        out[at - 1] = 0.0;
+    } else {
+        out.insert(at, 0.0);
     }
 }
 
