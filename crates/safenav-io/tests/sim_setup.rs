@@ -41,7 +41,7 @@ fn prepared_runs_bound_speed_by_the_larger_of_forward_and_reverse() {
 struct Reverse(f64);
 
 impl Controller for Reverse {
-    fn control(&mut self, _t_s: f64, _state: &RobotState, _sensed: &Sensed<'_>) -> ControlCommand {
+    fn control(&mut self, _state: &RobotState, _sensed: &Sensed<'_>, _dt_s: f64) -> ControlCommand {
         ControlCommand::new(self.0, 0.0)
     }
 }

@@ -19,7 +19,7 @@ pub use params::{
     Weights,
 };
 pub use score::{
-    SampleEvaluation, SampleScores, ScoreTerms, normalise_method_i, normalise_method_ii,
+    SampleEvaluation, SampleScores, ScoreTerms,
 };
 
 use crate::geometry::Pose2;

@@ -2,6 +2,7 @@
 
 use super::window::{AxisSpec, sample_axis};
 use super::*;
+use crate::local::dwa::score::{normalise_method_i, normalise_method_ii};
 use crate::clearance::ClearanceMap;
 use crate::geometry::Point2;
 use crate::grid::OccupancyGrid;
