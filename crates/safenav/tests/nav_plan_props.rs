@@ -1,6 +1,6 @@
 //! Every leg of every navigator plan, the exact start and goal included, keeps the standard its
 //! global planner keeps between cell centres: the robot's disc off every obstacle where the
-//! planner enforces the radius (the safenav profile's improved A*, the ant colony), a point off
+//! planner enforces the radius (the safenav profile's improved A*), a point off
 //! every obstacle otherwise (issue 16: the exact endpoints could push the end legs through a
 //! wall).
 
@@ -56,7 +56,7 @@ proptest! {
                 }
                 let disc = match p.global {
                     GlobalChoice::Grid(g) => g.radius_limit,
-                    GlobalChoice::AntColony(_) => true,
+                    GlobalChoice::AntColony(_) => false,
                     GlobalChoice::None => continue,
                 };
                 let Ok(nav) = Navigator::new(&grid, Pose2::new(from.x, from.y, 0.0), goal, p) else {

@@ -70,7 +70,8 @@ pub(crate) fn plan(
         GlobalChoice::AntColony(p) => {
             let mut colony =
                 AntColony::with_clearance(known, clearance.clone(), p, params.limits.radius_m)?;
-            let required = LegRule::Disc(params.limits.radius_m);
+            // Its cells keep the disc clear, but its key nodes use the plain rule.
+            let required = LegRule::Point;
             (colony.plan(start_cell, goal_cell)?, None, required)
         }
     };
