@@ -6,6 +6,7 @@ use crate::geometry::{Point2, Pose2, norm, wrap_angle};
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
 use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
+use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
@@ -165,6 +166,11 @@ fn pose_point(p0: Point2, step_m: f64, u: Point2) -> Point2 {
 /// that rounding never certifies one step too many; 0 when `step` is 0.
 #[inline]
 fn steps_within(free: f64, step: f64) -> usize {
+    // Less than one step free: 0 without the division (`free / step < 1` rounds to at most 1,
+    // which the margin below truncates to 0 anyway), the common case near obstacles.
+    if !(free >= step) {
+        return 0;
+    }
     if step > 0.0 && free > 0.0 {
         // Positive, so truncation is floor (and avoids a libm call without SSE4.1).
         let m = free / step * (1.0 - 1e-12);
@@ -363,7 +369,7 @@ fn evaluate(
     let n = cfg.steps;
     sc.exact[..=n].fill(-1.0);
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
-    sc.exact[0] = f64::min(cfg.start_clearance, s.cap);
+    sc.exact[0] = fmin(cfg.start_clearance, s.cap);
     let static_contact = first_static_contact(q, sc, cfg, &s);
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
     let static_admissible = match (cfg.admissibility, static_contact) {
@@ -424,7 +430,7 @@ fn first_static_contact(
     };
     let mut k = 0;
     while k < n {
-        let bound = f64::max(exact[k], q.lower_bound(pt(k)));
+        let bound = fmax(exact[k], q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
         if skip > 0 {
             k += skip;
@@ -523,7 +529,7 @@ fn clearance_term(
     let n = cfg.steps;
     let (unit, times, exact) = (&sc.unit[..=n], &sc.times, &sc.exact);
     let pt = |k: usize| s.at(cfg, unit, k);
-    let mut best = f64::min(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
+    let mut best = fmin(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
     for o in dynamic {
         let rel_step = relative_step(cfg, o, s.len);
         let circ = o.shape.bounding_radius_m();
@@ -541,7 +547,7 @@ fn clearance_term(
                 k += steps_within(bound - best, rel_step) + 1;
                 continue;
             }
-            best = f64::min(best, o.shape.centred_distance_to_point_m(rel));
+            best = fmin(best, o.shape.centred_distance_to_point_m(rel));
             k += 1;
         }
     }
@@ -554,7 +560,7 @@ fn clearance_term(
             let bound = if usable {
                 cached
             } else {
-                f64::max(cached, q.lower_bound(pt(k)))
+                fmax(cached, q.lower_bound(pt(k)))
             };
             if bound >= best {
                 k += steps_within(bound - best, s.len) + 1;
@@ -563,7 +569,7 @@ fn clearance_term(
             best = if usable {
                 cached
             } else {
-                f64::min(best, q.exact(pt(k), best))
+                fmin(best, q.exact(pt(k), best))
             };
             k += 1;
         }
