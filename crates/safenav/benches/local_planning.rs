@@ -1,4 +1,4 @@
-//! Speed of one DWA cycle (targets: paper parameters <= 20 µs, 20 x 20 samples <= 100 µs):
+//! Speed of one DWA cycle (targets: paper parameters <= 20 µs, 20 x 20 samples <= 50 µs, issue 13):
 //! - `paper_parameters`: section 5.1's robot and sampling (55 samples, 30 steps) on a 20 x 20
 //!   map of 0.2 m cells with a few obstacles and one moving cell-sized square;
 //! - `samples_20x20`: the same scene with 20 x 20 counted samples and a 3 s horizon;

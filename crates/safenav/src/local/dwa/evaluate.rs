@@ -168,7 +168,7 @@ fn pose_point(p0: Point2, step_m: f64, u: Point2) -> Point2 {
 fn steps_within(free: f64, step: f64) -> usize {
     // Less than one step free: 0 without the division (`free / step < 1` rounds to at most 1,
     // which the margin below truncates to 0 anyway), the common case near obstacles.
-    if !(free >= step) {
+    if free.is_nan() || free < step {
         return 0;
     }
     if step > 0.0 && free > 0.0 {
@@ -235,7 +235,6 @@ pub(super) fn prepare_query<'a>(
 /// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):
 /// admissibility, first contact and the raw terms of eqs 13-16 and 21. Fails when the global
 /// cost returns NaN, an infinity or a negative number.
-#[allow(clippy::too_many_arguments)]
 pub(super) fn evaluate_samples(
     query: &StaticQuery<'_>,
     request: &LocalRequest<'_>,
