@@ -38,7 +38,7 @@ fn point(grid: &OccupancyGrid, clearance: &ClearanceMap, (u, v): (f64, f64)) -> 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(ProptestConfig::with_cases(3000))]
 
     #[test]
     fn every_leg_meets_the_planners_own_standard((grid, uv) in random_case()) {
