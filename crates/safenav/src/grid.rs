@@ -34,6 +34,63 @@ impl std::fmt::Display for Cell {
     }
 }
 
+/// An axis-aligned box of cells, both corners inclusive: the region an incremental update
+/// touched (e.g. [`crate::ClearanceMap::add_obstacle_cells`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct CellRect {
+    /// Lower-left cell (smallest column and row).
+    pub min: Cell,
+    /// Upper-right cell (largest column and row), inclusive.
+    pub max: Cell,
+}
+
+impl CellRect {
+    /// The box holding one cell.
+    pub const fn of_cell(cell: Cell) -> Self {
+        Self {
+            min: cell,
+            max: cell,
+        }
+    }
+
+    /// The smallest box holding both.
+    pub fn union(self, other: Self) -> Self {
+        Self {
+            min: Cell::new(self.min.x.min(other.min.x), self.min.y.min(other.min.y)),
+            max: Cell::new(self.max.x.max(other.max.x), self.max.y.max(other.max.y)),
+        }
+    }
+
+    /// The smallest box holding `self` and `cell`.
+    pub fn including(self, cell: Cell) -> Self {
+        self.union(Self::of_cell(cell))
+    }
+
+    /// Grown by `cells` on every side, clipped to a `width` x `height` grid.
+    pub fn expanded(self, cells: usize, width: usize, height: usize) -> Self {
+        Self {
+            min: Cell::new(
+                self.min.x.saturating_sub(cells),
+                self.min.y.saturating_sub(cells),
+            ),
+            max: Cell::new(
+                self.max.x.saturating_add(cells).min(width.saturating_sub(1)),
+                self.max.y.saturating_add(cells).min(height.saturating_sub(1)),
+            ),
+        }
+    }
+
+    /// Whether `cell` lies in the box.
+    pub fn contains(&self, cell: Cell) -> bool {
+        (self.min.x..=self.max.x).contains(&cell.x) && (self.min.y..=self.max.y).contains(&cell.y)
+    }
+
+    /// Number of cells in the box.
+    pub fn area(&self) -> usize {
+        (self.max.x - self.min.x + 1) * (self.max.y - self.min.y + 1)
+    }
+}
+
 /// What is known about one cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[repr(u8)]

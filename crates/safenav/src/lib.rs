@@ -58,7 +58,7 @@ pub use global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
 };
 pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
-pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
+pub use grid::{Cell, CellRect, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
 pub use local::apf::{APF_MIN_DISTANCE_M, Apf, ApfForces, ApfParams};
 pub use local::dwa::{
