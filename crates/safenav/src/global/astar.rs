@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::global::open_list::{OpenEntry, OpenList};
-use crate::grid::Cell;
+use crate::grid::{Cell, CellRect};
 
 /// The heuristic `H(n)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -71,6 +71,8 @@ pub(crate) struct SearchGraph {
     pub mode: PenaltyMode,
     /// The heuristic.
     pub heuristic: Heuristic,
+    /// Whether a diagonal may pass a blocked orthogonal neighbour.
+    pub corner_cutting: bool,
 }
 
 impl SearchGraph {
@@ -89,38 +91,87 @@ impl SearchGraph {
                 padded[(y + 1) * pw + x + 1] = passable(y * width + x);
             }
         }
-        let mut moves = vec![0u8; padded.len()];
-        for y in 1..=height {
-            for x in 1..=width {
-                let i = y * pw + x;
-                if !padded[i] {
-                    continue;
-                }
-                let free =
-                    |dx: isize, dy: isize| padded[(i as isize + dx + dy * pw as isize) as usize];
-                let mut m = 0u8;
-                for (k, &(dx, dy)) in MOVES.iter().enumerate() {
-                    let legal = free(dx, dy)
-                        && (dx == 0 || dy == 0 || corner_cutting || (free(dx, 0) && free(0, dy)));
-                    if legal {
-                        m |= 1 << k;
-                    }
-                }
-                moves[i] = m;
-            }
-        }
-        Self {
+        let mut graph = Self {
             width,
             height,
             padded_width: pw,
             passable: padded,
-            moves,
+            moves: Vec::new(),
             penalty: Vec::new(),
             mode: PenaltyMode::None,
             heuristic,
+            corner_cutting,
+        };
+        let mut moves = vec![0u8; graph.passable.len()];
+        for y in 1..=height {
+            for x in 1..=width {
+                let i = y * pw + x;
+                moves[i] = graph.moves_at(i);
+            }
+        }
+        graph.moves = moves;
+        graph
+    }
+
+    /// The legal-move mask of padded cell `i` (not on the ring) from the passability around it.
+    #[inline]
+    fn moves_at(&self, i: usize) -> u8 {
+        let padded = &self.passable;
+        if !padded[i] {
+            return 0;
+        }
+        let pw = self.padded_width as isize;
+        let free = |dx: isize, dy: isize| padded[(i as isize + dx + dy * pw) as usize];
+        let mut m = 0u8;
+        for (k, &(dx, dy)) in MOVES.iter().enumerate() {
+            let legal = free(dx, dy)
+                && (dx == 0 || dy == 0 || self.corner_cutting || (free(dx, 0) && free(0, dy)));
+            if legal {
+                m |= 1 << k;
+            }
+        }
+        m
+    }
+
+    /// Re-reads the passability of the map cells in `region` (unpadded row-major index ->
+    /// passable) and recomputes the legal moves there and one cell around it, whose moves
+    /// depend on it. Cost O(area of `region`).
+    pub fn refresh_region(&mut self, region: CellRect, passable: impl Fn(usize) -> bool) {
+        let (w, h) = (self.width, self.height);
+        if w == 0 || h == 0 {
+            return;
+        }
+        let x1 = region.max.x.min(w - 1);
+        let y1 = region.max.y.min(h - 1);
+        for y in region.min.y..=y1 {
+            for x in region.min.x..=x1 {
+                let i = self.padded_index(x, y);
+                self.passable[i] = passable(y * w + x);
+            }
+        }
+        let grown = CellRect {
+            min: region.min,
+            max: Cell::new(x1, y1),
+        }
+        .expanded(1, w, h);
+        for y in grown.min.y..=grown.max.y {
+            for x in grown.min.x..=grown.max.x {
+                let i = self.padded_index(x, y);
+                self.moves[i] = self.moves_at(i);
+            }
         }
     }
 
+    /// Sets the penalty of map cell `cell` (no-op without a penalty or outside the map).
+    pub fn set_penalty_cell(&mut self, cell: Cell, penalty: f64) {
+        if self.mode != PenaltyMode::None && cell.x < self.width && cell.y < self.height {
+            let i = self.padded_index(cell.x, cell.y);
+            self.penalty[i] = penalty;
+        }
+    }
+}
+
+impl SearchGraph {
     /// Sets per-node penalties from an unpadded row-major vector.
     pub fn set_penalty(&mut self, mode: PenaltyMode, penalty: &[f64]) {
         self.mode = mode;

@@ -17,9 +17,10 @@ use crate::global::endpoint::check_endpoint;
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_map,
+    risk_region, update_risk_map,
 };
 use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into};
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, CellRect, CellState, OccupancyGrid};
 use crate::profile::Profile;
 
 /// The largest safety weight `a` (cells of cost) a planner accepts, given or derived.
@@ -277,6 +278,71 @@ impl GridPlanner {
         &self.grid
     }
 
+    /// Marks `cells` as occupied on the planner's map and updates, only where that changes
+    /// them, the clearance ([`ClearanceMap::add_obstacle_cells`]), the passability and legal
+    /// moves, and the safety penalties `a·S(n)`: afterwards the planner plans exactly as one
+    /// built from scratch on the new map would. Returns the box of cells whose clearance,
+    /// passability or penalty may have changed (`None` if every cell was already blocked).
+    ///
+    /// Cost: proportional to the regions touched (the clearance change of each new cell, and for
+    /// the `corners` check the window of each), not to the map.
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] (`cells`) naming the first cell outside the map; the
+    /// planner is then unchanged.
+    pub fn add_obstacle_cells(&mut self, cells: &[Cell]) -> Result<Option<CellRect>, PlanError> {
+        let fresh: Vec<Cell> = cells
+            .iter()
+            .copied()
+            .filter(|&c| !self.grid.contains(c) || !self.grid.is_blocked(c))
+            .collect();
+        let changed = self
+            .clearance
+            .add_obstacle_cells(&fresh)
+            .map_err(|e| PlanError::InvalidParameter {
+                name: "cells",
+                reason: e.to_string(),
+            })?;
+        for &c in &fresh {
+            // In the map: the clearance update above refused any cell outside it.
+            let _ = self.grid.set(c, CellState::Occupied);
+        }
+        let Some(changed) = changed else {
+            return Ok(None);
+        };
+        let limit = if self.params.radius_limit {
+            self.params.robot_radius_m
+        } else {
+            0.0
+        };
+        let (values, blocked) = (self.clearance.values_m(), self.clearance.blocked());
+        self.graph
+            .refresh_region(changed, |i| !blocked[i] && values[i] >= limit);
+        let mut touched = changed.expanded(1, self.grid.width(), self.grid.height());
+        if let (Some(sm), Some(resolved)) = (self.params.safety_matrix, self.safety) {
+            if let Some(region) = risk_region(
+                &self.grid,
+                sm.check,
+                resolved.window_d,
+                &fresh,
+                Some(changed),
+            ) {
+                let graph = &mut self.graph;
+                update_risk_map(
+                    &self.grid,
+                    &self.clearance,
+                    sm.check,
+                    resolved.window_d,
+                    self.params.safety_distance_m,
+                    region,
+                    |cell, s| graph.set_penalty_cell(cell, s * resolved.weight_a),
+                );
+                touched = touched.union(region);
+            }
+        }
+        Ok(Some(touched))
+    }
+
     fn check_endpoint(&self, cell: Cell, is_start: bool) -> Result<(), PlanError> {
         let radius = self
             .params
@@ -356,5 +422,72 @@ impl GlobalPlanner for GridPlanner {
         let mut plan = Plan::empty();
         self.plan_into(start, goal, &mut plan)?;
         Ok(plan)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::geometry::Point2;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(60))]
+        /// After `add_obstacle_cells` the planner's graph (passability, moves, penalties) and its
+        /// plans equal those of a planner built from scratch on the new map, in every preset.
+        #[test]
+        fn incremental_planner_equals_rebuild(
+            w in 2usize..36,
+            h in 2usize..36,
+            density in 0.0f64..0.3,
+            seed in any::<u64>(),
+            batch in prop::collection::vec((0usize..36, 0usize..36), 1..6),
+        ) {
+            let mut state = seed | 1;
+            let mut next = move || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let mut g = OccupancyGrid::new(w, h, 0.05, Point2::default()).unwrap();
+            for i in 0..w * h {
+                if next() < density {
+                    g.set(g.cell_at(i), CellState::Occupied).unwrap();
+                }
+            }
+            let cells: Vec<Cell> = batch.iter().map(|&(x, y)| Cell::new(x % w, y % h)).collect();
+            let mut after = g.clone();
+            for &c in &cells {
+                after.set(c, CellState::Occupied).unwrap();
+            }
+            for params in [
+                GridPlannerParams::traditional(Profile::Paper),
+                GridPlannerParams::improved(Profile::Paper),
+                GridPlannerParams::improved(Profile::Safenav),
+            ] {
+                let mut inc = GridPlanner::new("p", &g, params).unwrap();
+                inc.add_obstacle_cells(&cells).unwrap();
+                let mut full = GridPlanner::new("p", &after, params).unwrap();
+                prop_assert_eq!(inc.grid(), full.grid());
+                prop_assert_eq!(inc.clearance(), full.clearance());
+                prop_assert_eq!(&inc.graph.passable, &full.graph.passable);
+                prop_assert_eq!(&inc.graph.moves, &full.graph.moves);
+                prop_assert_eq!(&inc.graph.penalty, &full.graph.penalty);
+                let (s, t) = (Cell::new(0, 0), Cell::new(w - 1, h - 1));
+                let (a, b) = (inc.plan(s, t), full.plan(s, t));
+                prop_assert_eq!(a.map(|p| (p.cells, p.cost.to_bits())), b.map(|p| (p.cells, p.cost.to_bits())));
+            }
+        }
+    }
+
+    #[test]
+    fn cells_outside_the_map_are_refused() {
+        let g = OccupancyGrid::new(4, 4, 0.05, Point2::default()).unwrap();
+        let mut p = GridPlanner::new("p", &g, GridPlannerParams::improved(Profile::Safenav)).unwrap();
+        let err = p.add_obstacle_cells(&[Cell::new(4, 1)]).unwrap_err();
+        assert!(matches!(err, PlanError::InvalidParameter { name: "cells", .. }));
+        assert_eq!(p.grid(), &g);
     }
 }

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::clearance::ClearanceMap;
-use crate::grid::OccupancyGrid;
+use crate::grid::{Cell, CellRect, OccupancyGrid};
 
 /// How the safety term `a·S(n)` enters the search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -60,6 +60,38 @@ pub fn derived_window_d(resolution_m: f64, safety_distance_m: f64) -> usize {
     2 * (half as usize) + 1
 }
 
+/// The half-window of eq 7's `d`, capped: a half-window beyond the map's larger side puts every
+/// corner off the map already, so the cap keeps `x + half` from overflowing for an absurd
+/// `window_d` without changing S(n).
+fn half_window(grid: &OccupancyGrid, window_d: usize) -> i64 {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    i64::try_from(window_d / 2)
+        .unwrap_or(i64::MAX)
+        .min(w.max(h) + 1)
+}
+
+/// `S(n)` of the in-map cell `(x, y)`: 1.0 where risky, else 0.0.
+#[inline]
+fn risk_at(
+    grid: &OccupancyGrid,
+    clearance: &ClearanceMap,
+    check: SafetyCheck,
+    half: i64,
+    safety_distance_m: f64,
+    x: i64,
+    y: i64,
+) -> f64 {
+    let risky = match check {
+        SafetyCheck::Corners => [(-half, -half), (half, -half), (-half, half), (half, half)]
+            .iter()
+            .any(|&(dx, dy)| !grid.is_free_signed(x + dx, y + dy)),
+        SafetyCheck::Clearance => {
+            clearance.values_m()[(y * grid.width() as i64 + x) as usize] < safety_distance_m
+        }
+    };
+    if risky { 1.0 } else { 0.0 }
+}
+
 /// `S(n)` for every cell, row-major: 1.0 where risky, else 0.0.
 pub(crate) fn risk_map(
     grid: &OccupancyGrid,
@@ -69,37 +101,80 @@ pub(crate) fn risk_map(
     safety_distance_m: f64,
 ) -> Vec<f64> {
     let (w, h) = (grid.width() as i64, grid.height() as i64);
-    // A half-window beyond the map's larger side puts every corner off the map already: the
-    // cap keeps `x + half` from overflowing for an absurd `window_d` without changing S(n).
-    let half = i64::try_from(window_d / 2)
-        .unwrap_or(i64::MAX)
-        .min(w.max(h) + 1);
+    let half = half_window(grid, window_d);
     let mut out = vec![0.0; grid.len()];
     for y in 0..h {
         for x in 0..w {
-            let risky = match check {
-                SafetyCheck::Corners => {
-                    [(-half, -half), (half, -half), (-half, half), (half, half)]
-                        .iter()
-                        .any(|&(dx, dy)| !grid.is_free_signed(x + dx, y + dy))
-                }
-                SafetyCheck::Clearance => {
-                    clearance.values_m()[(y * w + x) as usize] < safety_distance_m
-                }
-            };
-            if risky {
-                out[(y * w + x) as usize] = 1.0;
-            }
+            out[(y * w + x) as usize] =
+                risk_at(grid, clearance, check, half, safety_distance_m, x, y);
         }
     }
     out
+}
+
+/// The cells whose `S(n)` can change when `added` become occupied and the clearance changes
+/// inside `clearance_changed` (as returned by [`ClearanceMap::add_obstacle_cells`]): the
+/// clearance box for the `clearance` check; for `corners`, every cell that has an added cell as
+/// one of its four window corners, i.e. the added cells' box grown by the half-window.
+pub(crate) fn risk_region(
+    grid: &OccupancyGrid,
+    check: SafetyCheck,
+    window_d: usize,
+    added: &[Cell],
+    clearance_changed: Option<CellRect>,
+) -> Option<CellRect> {
+    match check {
+        SafetyCheck::Clearance => clearance_changed,
+        SafetyCheck::Corners => {
+            let half = usize::try_from(half_window(grid, window_d)).unwrap_or(usize::MAX);
+            added
+                .iter()
+                .filter(|c| grid.contains(**c))
+                .map(|&c| CellRect::of_cell(c))
+                .reduce(CellRect::union)
+                .map(|r| r.expanded(half, grid.width(), grid.height()))
+        }
+    }
+}
+
+/// Recomputes `S(n)` for every cell of `region` from the grid and clearance after a change and
+/// hands each `(cell, S)` to `write` (e.g. into a map built by [`risk_map`] with the same
+/// parameters, which then equals a rebuild). Cost O(area of `region`).
+pub(crate) fn update_risk_map(
+    grid: &OccupancyGrid,
+    clearance: &ClearanceMap,
+    check: SafetyCheck,
+    window_d: usize,
+    safety_distance_m: f64,
+    region: CellRect,
+    mut write: impl FnMut(Cell, f64),
+) {
+    let half = half_window(grid, window_d);
+    let w = grid.width();
+    let x1 = region.max.x.min(w.saturating_sub(1));
+    let y1 = region.max.y.min(grid.height().saturating_sub(1));
+    for y in region.min.y..=y1 {
+        for x in region.min.x..=x1 {
+            let s = risk_at(
+                grid,
+                clearance,
+                check,
+                half,
+                safety_distance_m,
+                x as i64,
+                y as i64,
+            );
+            write(Cell::new(x, y), s);
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::Point2;
-    use crate::grid::{Cell, CellState};
+    use crate::grid::CellState;
+    use proptest::prelude::*;
 
     #[test]
     fn absurd_window_and_safety_distance_do_not_overflow() {
@@ -134,5 +209,51 @@ mod tests {
         assert_eq!(clear[3 * 7 + 3], 1.0);
         // (3, 2) has it at its upper-right corner.
         assert_eq!(corners[2 * 7 + 3], 1.0);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(150))]
+        /// The incremental risk update over `risk_region` equals a full rebuild, both checks.
+        #[test]
+        fn incremental_risk_equals_rebuild(
+            w in 1usize..30,
+            h in 1usize..30,
+            density in 0.0f64..0.4,
+            d in prop::sample::select(vec![3usize, 5, 7, 11, 41]),
+            l in prop::sample::select(vec![0.05f64, 0.2, 0.35, 1.0]),
+            seed in any::<u64>(),
+            batch in prop::collection::vec((0usize..30, 0usize..30), 0..8),
+        ) {
+            let mut state = seed | 1;
+            let mut next = move || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let mut g = OccupancyGrid::new(w, h, 0.1, Point2::default()).unwrap();
+            for i in 0..w * h {
+                if next() < density {
+                    g.set(g.cell_at(i), CellState::Occupied).unwrap();
+                }
+            }
+            let mut c = ClearanceMap::new(&g);
+            let before = g.clone();
+            let added: Vec<Cell> = batch.iter().map(|&(x, y)| Cell::new(x % w, y % h)).collect();
+            let mut risks: Vec<Vec<f64>> = [SafetyCheck::Corners, SafetyCheck::Clearance]
+                .iter()
+                .map(|&k| risk_map(&before, &c, k, d, l))
+                .collect();
+            for &a in &added {
+                g.set(a, CellState::Occupied).unwrap();
+            }
+            let changed = c.add_obstacle_cells(&added).unwrap();
+            for (risk, check) in risks.iter_mut().zip([SafetyCheck::Corners, SafetyCheck::Clearance]) {
+                if let Some(r) = risk_region(&g, check, d, &added, changed) {
+                    update_risk_map(&g, &c, check, d, l, r, |cell, v| risk[cell.y * w + cell.x] = v);
+                }
+                prop_assert_eq!(&*risk, &risk_map(&g, &c, check, d, l));
+            }
+        }
     }
 }
