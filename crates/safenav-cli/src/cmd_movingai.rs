@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use safenav::{GlobalPlanner, GridPlanner, SearchStatus};
+use safenav::{GlobalPlanner, GridPlanner, JumpPointSearch, SearchStatus};
 use safenav_io::{GridFrame, ScenProblem, load_movingai_map, load_movingai_scen};
 use serde::Serialize;
 
@@ -67,9 +67,14 @@ pub fn run(args: &MovingaiArgs) -> Result<()> {
     }
     // Lengths are in cells, so plan on 1 m cells with a point robot (the benchmark's model).
     let kind = args.planner.kind(PlannerKind::Astar);
-    let params = args.planner.params(kind, 1.0, 0.0)?;
     let name = kind.name();
-    let mut planner = GridPlanner::new(name, &grid, params)?;
+    let mut planner: Box<dyn GlobalPlanner> = if kind == PlannerKind::Jps {
+        let budget = args.planner.jps_budget()?;
+        Box::new(JumpPointSearch::new(name, &grid).with_budget(budget)?)
+    } else {
+        let params = args.planner.params(kind, 1.0, 0.0)?;
+        Box::new(GridPlanner::new(name, &grid, params)?)
+    };
     let mut report = MovingaiReport {
         map: args.map.display().to_string(),
         planner: name.to_string(),

@@ -1,10 +1,11 @@
 //! `safenav plan`: one global plan on a map or scenario.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
 use anyhow::{Result, bail};
 use clap::Args;
-use safenav::{AntColony, ClearanceMap, GlobalPlanner, GridPlanner, Plan, Rrt};
+use safenav::{AntColony, ClearanceMap, GlobalPlanner, GridPlanner, JumpPointSearch, Plan, Rrt};
 
 use crate::figures::{DrawnPath, write_plan_figure};
 use crate::map_arg::{load_map_input, resolve_endpoint};
@@ -18,6 +19,7 @@ use crate::report::{PlanReport, PlannerFacts, table};
     safenav plan --map builtin:paper-20 --planner improved-astar\n  \
     safenav plan --map ../shared/data/ros/turtlebot3_world.yaml --start -1.5,-0.5 --goal 1.8,0.5 --json\n  \
     safenav plan --map arena.map --resolution 1 --start-cell 3,4 --goal-cell 40,40 --planner astar\n  \
+    safenav plan --map ../shared/data/ros/warehouse.yaml --start-cell 100,100 --goal-cell 900,1500 --planner jps --json\n  \
     safenav plan --map builtin:paper-30a --planner rrt --seed 3 --json\n  \
     safenav plan --map builtin:paper-30b --planner ant-colony --ants 20 --iterations 50 --seed 1"
 )]
@@ -49,6 +51,10 @@ pub struct PlanArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Skip the exact clearance metrics of the path (DNO): then a planner that needs no
+    /// clearance (astar without --radius-limit, jps) never computes the distance transform.
+    #[arg(long)]
+    pub no_metrics: bool,
 }
 
 pub fn run(args: &PlanArgs) -> Result<()> {
@@ -82,36 +88,63 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     let report_of = |facts: PlannerFacts<'_>, plan: &Plan| {
         PlanReport::from_facts(facts, name, profile, map, &input.label, start, goal, plan)
     };
-    let (plan, report) = match kind {
+    let metrics = !args.no_metrics;
+    // Setup = map -> planner ready (everything before the query), timed apart from the search.
+    let t_setup = Instant::now();
+    let (plan, mut report, setup) = match kind {
         PlannerKind::Astar | PlannerKind::ImprovedAstar => {
             let params = args.planner.params(kind, default_l, default_radius)?;
             let mut planner = GridPlanner::new(name, &map.grid, params)?;
+            let setup = t_setup.elapsed();
             let plan = planner.plan(start, goal)?;
-            let report = report_of(PlannerFacts::of_grid_planner(&planner), &plan);
-            (plan, report)
+            let mut facts = PlannerFacts::of_grid_planner(&planner);
+            if !metrics {
+                facts.clearance = None;
+            }
+            let report = report_of(facts, &plan);
+            (plan, report, setup)
+        }
+        PlannerKind::Jps => {
+            let budget = args.planner.jps_budget()?;
+            let mut planner = JumpPointSearch::new(name, &map.grid).with_budget(budget)?;
+            let setup = t_setup.elapsed();
+            let plan = planner.plan(start, goal)?;
+            let clearance = metrics.then(|| ClearanceMap::new(&map.grid));
+            let facts = PlannerFacts {
+                clearance: clearance.as_ref(),
+                safety: None,
+                safety_distance_m: args.planner.safety_distance.unwrap_or(default_l),
+                robot_radius_m: args.planner.robot_radius.unwrap_or(default_radius),
+            };
+            let report = report_of(facts, &plan);
+            (plan, report, setup)
         }
         PlannerKind::Rrt | PlannerKind::AntColony => {
             let radius = args.planner.robot_radius.unwrap_or(default_radius);
             let clearance = ClearanceMap::new(&map.grid);
-            let plan = if kind == PlannerKind::Rrt {
+            let (plan, setup) = if kind == PlannerKind::Rrt {
                 let params = args.planner.rrt_params();
-                Rrt::with_clearance(&map.grid, clearance.clone(), params, radius)?
-                    .plan(start, goal)?
+                let mut p = Rrt::with_clearance(&map.grid, clearance.clone(), params, radius)?;
+                let setup = t_setup.elapsed();
+                (p.plan(start, goal)?, setup)
             } else {
                 let params = args.planner.ant_colony_params();
-                AntColony::with_clearance(&map.grid, clearance.clone(), params, radius)?
-                    .plan(start, goal)?
+                let mut p =
+                    AntColony::with_clearance(&map.grid, clearance.clone(), params, radius)?;
+                let setup = t_setup.elapsed();
+                (p.plan(start, goal)?, setup)
             };
             let facts = PlannerFacts {
-                clearance: &clearance,
+                clearance: metrics.then_some(&clearance),
                 safety: None,
                 safety_distance_m: args.planner.safety_distance.unwrap_or(default_l),
                 robot_radius_m: radius,
             };
             let report = report_of(facts, &plan);
-            (plan, report)
+            (plan, report, setup)
         }
     };
+    report.setup_ms = Some(setup.as_secs_f64() * 1e3);
     if let Some(dir) = &args.out {
         let key_nodes = if matches!(kind, PlannerKind::ImprovedAstar | PlannerKind::AntColony) {
             plan.waypoints.clone()

@@ -21,6 +21,9 @@ pub enum PlannerKind {
     /// Ant colony on the grid (ref [7], Table 2 baseline); seeded by --seed; waypoints are its
     /// key turning nodes.
     AntColony,
+    /// Jump point search: traditional A*'s optimal cost (8-connected, no corner cutting, free
+    /// cells only), far fewer expansions on open maps; the path may be another optimal one.
+    Jps,
 }
 
 impl PlannerKind {
@@ -30,6 +33,7 @@ impl PlannerKind {
             PlannerKind::ImprovedAstar => "improved-astar",
             PlannerKind::Rrt => "rrt",
             PlannerKind::AntColony => "ant-colony",
+            PlannerKind::Jps => "jps",
         }
     }
 }
@@ -193,7 +197,7 @@ impl PlannerArgs {
         let mut p = match kind {
             PlannerKind::Astar => GridPlannerParams::traditional(profile),
             PlannerKind::ImprovedAstar => GridPlannerParams::improved(profile),
-            PlannerKind::Rrt | PlannerKind::AntColony => {
+            PlannerKind::Rrt | PlannerKind::AntColony | PlannerKind::Jps => {
                 bail!("--planner {} is not a grid A* planner here", kind.name())
             }
         };
@@ -252,6 +256,26 @@ impl PlannerArgs {
             p.budget.deadline = Some(deadline);
         }
         Ok(p)
+    }
+
+    /// The search budget of `--planner jps`, refusing the options it does not have (it plans on
+    /// the free cells, 8-connected without corner cutting, without a safety term).
+    pub fn jps_budget(&self) -> Result<safenav::SearchBudget> {
+        if self.corner_cutting
+            || self.radius_limit == Some(true)
+            || self.key_nodes.is_some()
+            || self.weight_a.is_some()
+            || self.window_d.is_some()
+            || self.safety_cost.is_some()
+            || self.safety_check.is_some()
+        {
+            bail!(
+                "--planner jps plans without corner cutting, radius limit, key nodes or safety \
+                 matrix: drop --corner-cutting, --radius-limit, --key-nodes, --weight-a, \
+                 --window-d, --safety-cost and --safety-check"
+            );
+        }
+        Ok(self.params(PlannerKind::Astar, 0.2, 0.05)?.budget)
     }
 
     /// RRT parameters: the defaults, then every option given.

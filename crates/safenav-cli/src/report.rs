@@ -21,6 +21,9 @@ pub struct PlanReport {
     pub dno_m: Option<f64>,
     pub turns: Option<usize>,
     pub expansions: usize,
+    /// Map -> planner ready (clearance, risk map, search graph, buffers), before the query;
+    /// `None` where the caller did not time it.
+    pub setup_ms: Option<f64>,
     pub planning_time_ms: f64,
     pub search_time_ms: f64,
     pub simplify_time_ms: f64,
@@ -44,8 +47,8 @@ pub struct PlanReport {
 /// What a report needs to know about the planner besides its plan.
 #[derive(Debug, Clone, Copy)]
 pub struct PlannerFacts<'a> {
-    /// The map's clearance (for DNO).
-    pub clearance: &'a ClearanceMap,
+    /// The map's clearance (for DNO); `None` skips the exact clearance metrics.
+    pub clearance: Option<&'a ClearanceMap>,
     /// The safety matrix's `a` and `d`, where the planner has one.
     pub safety: Option<ResolvedSafety>,
     /// L (m).
@@ -58,7 +61,7 @@ impl<'a> PlannerFacts<'a> {
     /// The facts of a grid planner.
     pub fn of_grid_planner(planner: &'a GridPlanner) -> Self {
         Self {
-            clearance: planner.clearance(),
+            clearance: Some(planner.clearance()),
             safety: planner.safety(),
             safety_distance_m: planner.params().safety_distance_m,
             robot_radius_m: planner.params().robot_radius_m,
@@ -101,9 +104,10 @@ impl PlanReport {
         goal: Cell,
         plan: &Plan,
     ) -> Self {
-        let metrics = plan
-            .found()
-            .then(|| PathMetrics::of_polyline(&plan.waypoints, facts.clearance));
+        let metrics = facts
+            .clearance
+            .filter(|_| plan.found())
+            .map(|c| PathMetrics::of_polyline(&plan.waypoints, c));
         let safety = facts.safety;
         let world = |c: Cell| {
             let p = map.grid.world_from_cell(c);
@@ -120,10 +124,15 @@ impl PlanReport {
             map: map_label.to_string(),
             found: plan.found(),
             status: plan.status,
-            path_length_m: metrics.map(|m| m.path_length_m),
+            path_length_m: metrics.map(|m| m.path_length_m).or_else(|| {
+                plan.found().then(|| path_length_m(&plan.waypoints))
+            }),
             dno_m: metrics.map(|m| m.dno_m),
-            turns: metrics.map(|m| m.turns),
+            turns: metrics
+                .map(|m| m.turns)
+                .or_else(|| plan.found().then(|| safenav::turns(&plan.waypoints))),
             expansions: plan.expansions,
+            setup_ms: None,
             planning_time_ms: plan.planning_time_ms(),
             search_time_ms: plan.search_time.as_secs_f64() * 1e3,
             simplify_time_ms: plan.simplify_time.as_secs_f64() * 1e3,

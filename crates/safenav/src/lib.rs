@@ -51,6 +51,7 @@ pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{GridPlanner, GridPlannerParams, MAX_WEIGHT_A, ResolvedSafety};
+pub use global::jps::JumpPointSearch;
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
 pub use global::rrt::{Rrt, RrtParams};

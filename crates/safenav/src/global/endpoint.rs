@@ -13,6 +13,30 @@ pub(crate) fn check_endpoint(
     cell: Cell,
     is_start: bool,
 ) -> Result<(), PlanError> {
+    check_cell(grid, cell, is_start)?;
+    let clearance_m = clearance.at(cell);
+    if let Some(robot_radius_m) = robot_radius_m
+        && clearance_m < robot_radius_m
+    {
+        return Err(if is_start {
+            PlanError::StartInCollision {
+                cell,
+                clearance_m,
+                robot_radius_m,
+            }
+        } else {
+            PlanError::GoalInCollision {
+                cell,
+                clearance_m,
+                robot_radius_m,
+            }
+        });
+    }
+    Ok(())
+}
+
+/// Refuses a start (`is_start`) or goal cell that is outside `grid` or blocked.
+pub(crate) fn check_cell(grid: &OccupancyGrid, cell: Cell, is_start: bool) -> Result<(), PlanError> {
     let (width, height) = (grid.width(), grid.height());
     if !grid.contains(cell) {
         return Err(if is_start {
@@ -34,24 +58,6 @@ pub(crate) fn check_endpoint(
             PlanError::StartBlocked { cell }
         } else {
             PlanError::GoalBlocked { cell }
-        });
-    }
-    let clearance_m = clearance.at(cell);
-    if let Some(robot_radius_m) = robot_radius_m
-        && clearance_m < robot_radius_m
-    {
-        return Err(if is_start {
-            PlanError::StartInCollision {
-                cell,
-                clearance_m,
-                robot_radius_m,
-            }
-        } else {
-            PlanError::GoalInCollision {
-                cell,
-                clearance_m,
-                robot_radius_m,
-            }
         });
     }
     Ok(())

@@ -5,6 +5,7 @@
 //! the robot disc off obstacles. Each part is an option, so the paper's ablation (Fig. 5) is a
 //! matter of switching them.
 
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
@@ -13,11 +14,11 @@ use crate::clearance::ClearanceMap;
 use crate::global::astar::{
     Heuristic, PenaltyMode, SearchBudget, SearchGraph, SearchStatus, SearchWorkspace, search,
 };
-use crate::global::endpoint::check_endpoint;
+use crate::global::endpoint::{check_cell, check_endpoint};
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
-    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_map,
-    risk_region, update_risk_map,
+    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
+    risk_map_with, risk_region, update_risk_map,
 };
 use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into};
 use crate::grid::{Cell, CellRect, CellState, OccupancyGrid};
@@ -150,7 +151,9 @@ pub struct GridPlanner {
     name: String,
     params: GridPlannerParams,
     grid: OccupancyGrid,
-    clearance: ClearanceMap,
+    /// Computed at construction when the search needs it (radius limit, clearance check,
+    /// clearance-preserving key nodes), else on the first [`GridPlanner::clearance`] call.
+    clearance: OnceLock<ClearanceMap>,
     graph: SearchGraph,
     safety: Option<ResolvedSafety>,
     workspace: SearchWorkspace,
@@ -166,8 +169,21 @@ impl GridPlanner {
         grid: &OccupancyGrid,
         params: GridPlannerParams,
     ) -> Result<Self, PlanError> {
-        let clearance = ClearanceMap::new(grid);
-        Self::with_clearance(name, grid, clearance, params)
+        params.validate()?;
+        let clearance = OnceLock::new();
+        if Self::needs_clearance(&params) {
+            let _ = clearance.set(ClearanceMap::new(grid));
+        }
+        Self::build(name.into(), grid, clearance, params)
+    }
+
+    /// Whether the search itself reads the clearance (else only reports do, lazily).
+    fn needs_clearance(params: &GridPlannerParams) -> bool {
+        params.radius_limit
+            || params
+                .safety_matrix
+                .is_some_and(|sm| sm.check == SafetyCheck::Clearance)
+            || params.key_nodes == Some(KeyNodeRule::ClearancePreserving)
     }
 
     /// A planner for `grid` reusing an already computed clearance of the same grid.
@@ -184,20 +200,35 @@ impl GridPlanner {
                 reason: "computed for a grid of another size".into(),
             });
         }
-        let values = clearance.values_m();
-        let blocked = clearance.blocked();
-        let limit = if params.radius_limit {
-            params.robot_radius_m
-        } else {
-            0.0
+        Self::build(name.into(), grid, OnceLock::from(clearance), params)
+    }
+
+    fn build(
+        name: String,
+        grid: &OccupancyGrid,
+        clearance: OnceLock<ClearanceMap>,
+        params: GridPlannerParams,
+    ) -> Result<Self, PlanError> {
+        let cells = grid.cells();
+        let mut graph = match (params.radius_limit, clearance.get()) {
+            (true, Some(c)) => {
+                let (values, limit) = (c.values_m(), params.robot_radius_m);
+                SearchGraph::new(
+                    grid.width(),
+                    grid.height(),
+                    |i| cells[i] == CellState::Free && values[i] >= limit,
+                    params.allow_corner_cutting,
+                    params.heuristic,
+                )
+            }
+            _ => SearchGraph::new(
+                grid.width(),
+                grid.height(),
+                |i| cells[i] == CellState::Free,
+                params.allow_corner_cutting,
+                params.heuristic,
+            ),
         };
-        let mut graph = SearchGraph::new(
-            grid.width(),
-            grid.height(),
-            |i| !blocked[i] && values[i] >= limit,
-            params.allow_corner_cutting,
-            params.heuristic,
-        );
         if let Some(sm) = params.safety_matrix {
             let weight_a = sm
                 .weight_a
@@ -224,9 +255,9 @@ impl GridPlanner {
                     derived_window_d(grid.resolution_m(), params.safety_distance_m)
                 }),
             };
-            let penalty: Vec<f64> = risk_map(
+            let penalty: Vec<f64> = risk_map_with(
                 grid,
-                &clearance,
+                clearance.get(),
                 sm.check,
                 resolved.window_d,
                 params.safety_distance_m,
@@ -246,7 +277,7 @@ impl GridPlanner {
         let mut workspace = SearchWorkspace::new();
         workspace.size_for(graph.passable.len());
         Ok(Self {
-            name: name.into(),
+            name,
             params,
             grid: grid.clone(),
             clearance,
@@ -268,9 +299,9 @@ impl GridPlanner {
         self.safety
     }
 
-    /// The map's clearance.
+    /// The map's clearance (computed on the first call if the search did not need it).
     pub fn clearance(&self) -> &ClearanceMap {
-        &self.clearance
+        self.clearance.get_or_init(|| ClearanceMap::new(&self.grid))
     }
 
     /// The map.
@@ -281,11 +312,13 @@ impl GridPlanner {
     /// Marks `cells` as occupied on the planner's map and updates, only where that changes
     /// them, the clearance ([`ClearanceMap::add_obstacle_cells`]), the passability and legal
     /// moves, and the safety penalties `a·S(n)`: afterwards the planner plans exactly as one
-    /// built from scratch on the new map would. Returns the box of cells whose clearance,
-    /// passability or penalty may have changed (`None` if every cell was already blocked).
+    /// built from scratch on the new map would (property-tested). Returns the box of cells whose
+    /// passability, moves or penalty may have changed (`None` if every cell was already
+    /// blocked); the clearance itself may change farther out (see
+    /// [`ClearanceMap::add_obstacle_cells`]).
     ///
-    /// Cost: proportional to the regions touched (the clearance change of each new cell, and for
-    /// the `corners` check the window of each), not to the map.
+    /// Cost: the clearance update (proportional to the region whose clearance changes) plus
+    /// O(box of the added cells grown by max(L, robot radius, d / 2))), not O(map).
     ///
     /// # Errors
     /// [`PlanError::InvalidParameter`] (`cells`) naming the first cell outside the map; the
@@ -296,41 +329,74 @@ impl GridPlanner {
             .copied()
             .filter(|&c| !self.grid.contains(c) || !self.grid.is_blocked(c))
             .collect();
-        let changed = self
-            .clearance
-            .add_obstacle_cells(&fresh)
-            .map_err(|e| PlanError::InvalidParameter {
+        if let Some(&cell) = fresh.iter().find(|c| !self.grid.contains(**c)) {
+            return Err(PlanError::InvalidParameter {
                 name: "cells",
-                reason: e.to_string(),
-            })?;
-        for &c in &fresh {
-            // In the map: the clearance update above refused any cell outside it.
-            let _ = self.grid.set(c, CellState::Occupied);
+                reason: format!(
+                    "cell {cell} is outside the {} x {} map",
+                    self.grid.width(),
+                    self.grid.height()
+                ),
+            });
         }
-        let Some(changed) = changed else {
+        let Some(first) = fresh.first() else {
             return Ok(None);
         };
-        let limit = if self.params.radius_limit {
-            self.params.robot_radius_m
-        } else {
-            0.0
+        for &c in &fresh {
+            // In the map: checked above.
+            let _ = self.grid.set(c, CellState::Occupied);
+        }
+        let added = fresh
+            .iter()
+            .fold(CellRect::of_cell(*first), |r, &c| r.including(c));
+        let (w, h) = (self.grid.width(), self.grid.height());
+        // A clearance drops below a threshold T only within T of an added square (the added
+        // squares are the only ones that got nearer): the cells around the added ones, one cell
+        // of margin for the half cell between a centre and a square's edge.
+        let res = self.grid.resolution_m();
+        let within = |threshold_m: f64| {
+            let cells = (threshold_m / res).ceil().max(0.0) as usize;
+            added.expanded(cells.saturating_add(1), w, h)
         };
-        let (values, blocked) = (self.clearance.values_m(), self.clearance.blocked());
-        self.graph
-            .refresh_region(changed, |i| !blocked[i] && values[i] >= limit);
-        let mut touched = changed.expanded(1, self.grid.width(), self.grid.height());
+        // A clearance not computed yet will be computed from the updated grid when asked for.
+        if let Some(c) = self.clearance.get_mut() {
+            c.add_obstacle_cells(&fresh)
+                .map_err(|e| PlanError::InvalidParameter {
+                    name: "cells",
+                    reason: e.to_string(),
+                })?;
+        }
+        let cells = self.grid.cells();
+        let passability = match (self.params.radius_limit, self.clearance.get()) {
+            (true, Some(c)) => {
+                let region = within(self.params.robot_radius_m);
+                let (values, limit) = (c.values_m(), self.params.robot_radius_m);
+                self.graph.refresh_region(region, |i| {
+                    cells[i] == CellState::Free && values[i] >= limit
+                });
+                region
+            }
+            _ => {
+                self.graph
+                    .refresh_region(added, |i| cells[i] == CellState::Free);
+                added
+            }
+        };
+        // The moves of the cells around a passability change change too.
+        let mut touched = passability.expanded(1, w, h);
         if let (Some(sm), Some(resolved)) = (self.params.safety_matrix, self.safety) {
+            let clearance_region = within(self.params.safety_distance_m);
             if let Some(region) = risk_region(
                 &self.grid,
                 sm.check,
                 resolved.window_d,
                 &fresh,
-                Some(changed),
+                Some(clearance_region),
             ) {
                 let graph = &mut self.graph;
                 update_risk_map(
                     &self.grid,
-                    &self.clearance,
+                    self.clearance.get(),
                     sm.check,
                     resolved.window_d,
                     self.params.safety_distance_m,
@@ -344,11 +410,12 @@ impl GridPlanner {
     }
 
     fn check_endpoint(&self, cell: Cell, is_start: bool) -> Result<(), PlanError> {
-        let radius = self
-            .params
-            .radius_limit
-            .then_some(self.params.robot_radius_m);
-        check_endpoint(&self.grid, &self.clearance, radius, cell, is_start)
+        if self.params.radius_limit {
+            let radius = Some(self.params.robot_radius_m);
+            check_endpoint(&self.grid, self.clearance(), radius, cell, is_start)
+        } else {
+            check_cell(&self.grid, cell, is_start)
+        }
     }
 }
 
@@ -386,7 +453,7 @@ impl GridPlanner {
             (SearchStatus::Found, Some(rule)) => key_turning_nodes_into(
                 cells,
                 &self.grid,
-                &self.clearance,
+                self.clearance.get(),
                 rule,
                 self.params.safety_distance_m,
                 &mut self.turning,

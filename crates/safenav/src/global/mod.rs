@@ -2,8 +2,10 @@
 
 pub(crate) mod aco;
 pub(crate) mod astar;
+pub(crate) mod bit_rows;
 pub(crate) mod endpoint;
 pub(crate) mod grid_planner;
+pub(crate) mod jps;
 pub(crate) mod line_of_sight;
 pub(crate) mod open_list;
 pub(crate) mod plan;

@@ -74,7 +74,7 @@ fn half_window(grid: &OccupancyGrid, window_d: usize) -> i64 {
 #[inline]
 fn risk_at(
     grid: &OccupancyGrid,
-    clearance: &ClearanceMap,
+    clearance: Option<&ClearanceMap>,
     check: SafetyCheck,
     half: i64,
     safety_distance_m: f64,
@@ -85,9 +85,10 @@ fn risk_at(
         SafetyCheck::Corners => [(-half, -half), (half, -half), (-half, half), (half, half)]
             .iter()
             .any(|&(dx, dy)| !grid.is_free_signed(x + dx, y + dy)),
-        SafetyCheck::Clearance => {
-            clearance.values_m()[(y * grid.width() as i64 + x) as usize] < safety_distance_m
-        }
+        // Without a clearance (callers pass one for this check) every node counts as risky.
+        SafetyCheck::Clearance => clearance.is_none_or(|c| {
+            c.values_m()[(y * grid.width() as i64 + x) as usize] < safety_distance_m
+        }),
     };
     if risky { 1.0 } else { 0.0 }
 }
@@ -96,6 +97,17 @@ fn risk_at(
 pub(crate) fn risk_map(
     grid: &OccupancyGrid,
     clearance: &ClearanceMap,
+    check: SafetyCheck,
+    window_d: usize,
+    safety_distance_m: f64,
+) -> Vec<f64> {
+    risk_map_with(grid, Some(clearance), check, window_d, safety_distance_m)
+}
+
+/// [`risk_map`] where the clearance may be absent (the `corners` check does not read it).
+pub(crate) fn risk_map_with(
+    grid: &OccupancyGrid,
+    clearance: Option<&ClearanceMap>,
     check: SafetyCheck,
     window_d: usize,
     safety_distance_m: f64,
@@ -142,7 +154,7 @@ pub(crate) fn risk_region(
 /// parameters, which then equals a rebuild). Cost O(area of `region`).
 pub(crate) fn update_risk_map(
     grid: &OccupancyGrid,
-    clearance: &ClearanceMap,
+    clearance: Option<&ClearanceMap>,
     check: SafetyCheck,
     window_d: usize,
     safety_distance_m: f64,
@@ -250,7 +262,7 @@ mod tests {
             let changed = c.add_obstacle_cells(&added).unwrap();
             for (risk, check) in risks.iter_mut().zip([SafetyCheck::Corners, SafetyCheck::Clearance]) {
                 if let Some(r) = risk_region(&g, check, d, &added, changed) {
-                    update_risk_map(&g, &c, check, d, l, r, |cell, v| risk[cell.y * w + cell.x] = v);
+                    update_risk_map(&g, Some(&c), check, d, l, r, |cell, v| risk[cell.y * w + cell.x] = v);
                 }
                 prop_assert_eq!(&*risk, &risk_map(&g, &c, check, d, l));
             }

@@ -69,7 +69,7 @@ pub fn key_turning_nodes(
     key_turning_nodes_into(
         path,
         grid,
-        clearance,
+        Some(clearance),
         rule,
         safety_distance_m,
         &mut buffers,
@@ -90,7 +90,7 @@ pub(crate) struct TurningBuffers {
 pub(crate) fn key_turning_nodes_into(
     path: &[Cell],
     grid: &OccupancyGrid,
-    clearance: &ClearanceMap,
+    clearance: Option<&ClearanceMap>,
     rule: KeyNodeRule,
     safety_distance_m: f64,
     buffers: &mut TurningBuffers,
@@ -108,11 +108,14 @@ pub(crate) fn key_turning_nodes_into(
     // Exact clearance of each straight leg between consecutive turning nodes.
     let leg_clearance = &mut buffers.leg_clearance;
     leg_clearance.clear();
+    // The plain rule reads no clearance; the clearance-preserving one always gets one, and
+    // without it would keep every turning node (an infinite requirement).
+    let segment = |a, b| clearance.map_or(f64::NEG_INFINITY, |c| c.segment_clearance_m(a, b));
     if rule == KeyNodeRule::ClearancePreserving {
         leg_clearance.extend(
             turning
                 .windows(2)
-                .map(|w| clearance.segment_clearance_m(centre(w[0]), centre(w[1]))),
+                .map(|w| segment(centre(w[0]), centre(w[1]))),
         );
     }
 
@@ -126,7 +129,7 @@ pub(crate) fn key_turning_nodes_into(
         if allowed && rule == KeyNodeRule::ClearancePreserving {
             let sub = replaced_min.min(leg_clearance[k - 1]).min(leg_clearance[k]);
             let needed = safety_distance_m.min(sub);
-            allowed = clearance.segment_clearance_m(centre(from), centre(next)) >= needed - 1e-12;
+            allowed = segment(centre(from), centre(next)) >= needed - 1e-12;
         }
         if allowed {
             if rule == KeyNodeRule::ClearancePreserving {

@@ -1,0 +1,439 @@
+//! Jump point search (Harabor & Grastien 2011), block-based (2014): exact shortest paths on the
+//! uniform-cost 8-connected grid without corner cutting, the same problem as traditional A*
+//! (costs 1 and sqrt 2, a diagonal move needs both orthogonal neighbours free), expanding only
+//! the jump points instead of every cell.
+//!
+//! Straight jumps scan 64 cells per step over rows of bits ([`BitRows`], one copy row-major and
+//! one transposed for the columns); a diagonal jump steps one cell at a time and runs both
+//! straight scans from each cell. Without corner cutting a diagonal arrival has no forced
+//! neighbours; a straight arrival at `n` along `(dx, 0)` forces `(0, s)` and `(dx, s)` when the
+//! cell `(x, y + s)` is free and `(x - dx, y + s)` is blocked (columns alike).
+//!
+//! The search is A* over the jump points with the octile heuristic (consistent), octile edge
+//! costs and ties toward larger g: the cost is optimal, like traditional A*'s; the path may be a
+//! different one of the optimal paths. The returned cells are the full grid path (consecutive
+//! cells adjacent), so it is a drop-in replacement for traditional A* where any optimal path
+//! does. Set-up O(cells / 64) words; memory 16 bytes per cell for the search state, allocated
+//! zeroed (the OS hands it out lazily) and reused across queries.
+
+use std::time::{Duration, Instant};
+
+use crate::global::astar::{SearchBudget, SearchStatus};
+use crate::global::bit_rows::{BitRows, Stop};
+use crate::global::endpoint::check_cell;
+use crate::global::open_list::{OpenEntry, OpenList};
+use crate::global::plan::{GlobalPlanner, Plan, PlanError};
+use crate::grid::{Cell, OccupancyGrid};
+
+const SQRT_2: f64 = std::f64::consts::SQRT_2;
+
+/// Octile distance between two cells (cells of cost).
+#[inline]
+fn octile(ax: usize, ay: usize, bx: usize, by: usize) -> f64 {
+    let (dx, dy) = (ax.abs_diff(bx) as f64, ay.abs_diff(by) as f64);
+    dx.max(dy) + (SQRT_2 - 1.0) * dx.min(dy)
+}
+
+/// Expansions between two reads of the clock (as in A*).
+const DEADLINE_POLL_EXPANSIONS: usize = 64;
+
+/// Jump point search on one map: traditional A*'s optimal cost, far fewer expansions on open
+/// maps. Traversable cells are the grid's free cells (no robot-radius limit).
+///
+/// ```
+/// use safenav::{Cell, GlobalPlanner, JumpPointSearch, OccupancyGrid, Point2};
+/// let grid = OccupancyGrid::new(50, 30, 0.1, Point2::default()).unwrap();
+/// let mut jps = JumpPointSearch::new("jps", &grid);
+/// let plan = jps.plan(Cell::new(0, 0), Cell::new(49, 10)).unwrap();
+/// assert!(plan.found());
+/// assert!((plan.cost - (39.0 + 10.0 * 2f64.sqrt())).abs() < 1e-9);
+/// ```
+#[derive(Debug, Clone)]
+pub struct JumpPointSearch {
+    name: String,
+    grid: OccupancyGrid,
+    budget: SearchBudget,
+    /// Free cells row by row (line = y, bit = x), and column by column (line = x, bit = y).
+    rows: BitRows,
+    cols: BitRows,
+    /// Per cell `[g bits, parent << 32 | stamp]`; zero = untouched.
+    nodes: Vec<[u64; 2]>,
+    generation: u32,
+    open: OpenList,
+    jump_points: Vec<Cell>,
+}
+
+impl JumpPointSearch {
+    /// A planner for `grid` (unknown cells blocked); `name` is how reports refer to it.
+    pub fn new(name: impl Into<String>, grid: &OccupancyGrid) -> Self {
+        let (w, h) = (grid.width(), grid.height());
+        let cells = grid.cells();
+        let free = |x: usize, y: usize| cells[y * w + x] == crate::grid::CellState::Free;
+        Self {
+            name: name.into(),
+            grid: grid.clone(),
+            budget: SearchBudget::default(),
+            rows: BitRows::new(h, w, |y, x| free(x, y)),
+            cols: BitRows::new(w, h, |x, y| free(x, y)),
+            nodes: vec![[0u64; 2]; w * h],
+            generation: 0,
+            open: OpenList::default(),
+            jump_points: Vec::new(),
+        }
+    }
+
+    /// The same planner with a search budget (expansions count jump points).
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] for `max_expansions = 0`.
+    pub fn with_budget(mut self, budget: SearchBudget) -> Result<Self, PlanError> {
+        if budget.max_expansions == Some(0) {
+            return Err(PlanError::InvalidParameter {
+                name: "max_expansions",
+                reason: "must be at least 1".into(),
+            });
+        }
+        self.budget = budget;
+        Ok(self)
+    }
+
+    /// The map.
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    #[inline]
+    fn free(&self, x: isize, y: isize) -> bool {
+        // Padded coordinates: -1 and width/height are the blocked border.
+        self.rows.free((y + 1) as usize, (x + 1) as usize)
+    }
+
+    /// Straight jump from `(x, y)` along `(dx, dy)` (one of them 0): the jump point or the goal
+    /// it reaches, if any.
+    #[inline]
+    fn jump_straight(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
+        // In padded bit coordinates the first scanned cell is the neighbour, `b = (x + 1) + dx`.
+        let (lines, line, b, dir, goal_line, goal_b) = if dy == 0 {
+            (&self.rows, y + 1, (x + 1).wrapping_add_signed(dx), dx, goal.y + 1, goal.x + 1)
+        } else {
+            (&self.cols, x + 1, (y + 1).wrapping_add_signed(dy), dy, goal.x + 1, goal.y + 1)
+        };
+        let stop = if dir > 0 {
+            lines.scan_forward(line, b)
+        } else {
+            lines.scan_backward(line, b)
+        };
+        let (q, jump) = match stop {
+            Stop::Jump(q) => (q, true),
+            Stop::Wall(q) => (q, false),
+        };
+        // The goal counts as a jump point if the scan passes it first.
+        if goal_line == line {
+            let reached = if dir > 0 {
+                goal_b >= b && (goal_b < q || (jump && goal_b == q))
+            } else {
+                goal_b <= b && (goal_b > q || (jump && goal_b == q))
+            };
+            if reached {
+                return Some(goal);
+            }
+        }
+        if !jump {
+            return None;
+        }
+        Some(if dy == 0 {
+            Cell::new(q - 1, y)
+        } else {
+            Cell::new(x, q - 1)
+        })
+    }
+
+    /// Diagonal jump from `(x, y)` along `(dx, dy)`: the first cell on the diagonal that is the
+    /// goal or from which a straight jump finds something.
+    #[inline]
+    fn jump_diagonal(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
+        let (mut x, mut y) = (x as isize, y as isize);
+        loop {
+            if !(self.free(x + dx, y) && self.free(x, y + dy) && self.free(x + dx, y + dy)) {
+                return None;
+            }
+            x += dx;
+            y += dy;
+            let (ux, uy) = (x as usize, y as usize);
+            if (ux, uy) == (goal.x, goal.y)
+                || self.jump_straight(ux, uy, dx, 0, goal).is_some()
+                || self.jump_straight(ux, uy, 0, dy, goal).is_some()
+            {
+                return Some(Cell::new(ux, uy));
+            }
+        }
+    }
+
+    /// The directions to search from `n` reached along `dir` (`None` at the start), as a bit
+    /// mask over `DIRS`.
+    fn successors(&self, n: Cell, dir: Option<(isize, isize)>) -> u8 {
+        let (x, y) = (n.x as isize, n.y as isize);
+        let bit = |d: (isize, isize)| 1u8 << DIRS.iter().position(|&e| e == d).unwrap_or(0);
+        match dir {
+            None => 0xFF,
+            Some((dx, dy)) if dx != 0 && dy != 0 => bit((dx, 0)) | bit((0, dy)) | bit((dx, dy)),
+            Some((dx, 0)) => {
+                let mut m = bit((dx, 0));
+                for s in [-1, 1] {
+                    if self.free(x, y + s) && !self.free(x - dx, y + s) {
+                        m |= bit((0, s)) | bit((dx, s));
+                    }
+                }
+                m
+            }
+            Some((_, dy)) => {
+                let mut m = bit((0, dy));
+                for s in [-1, 1] {
+                    if self.free(x + s, y) && !self.free(x + s, y - dy) {
+                        m |= bit((s, 0)) | bit((s, dy));
+                    }
+                }
+                m
+            }
+        }
+    }
+
+    fn search(&mut self, start: Cell, goal: Cell, started: Instant) -> (SearchStatus, usize) {
+        let w = self.grid.width();
+        self.generation = self.generation.wrapping_add(2);
+        if self.generation < 2 {
+            self.nodes.fill([0, 0]);
+            self.generation = 2;
+        }
+        let (open_stamp, closed_stamp) = (self.generation as u64, self.generation as u64 + 1);
+        let idx = |c: Cell| c.y * w + c.x;
+        let cell_of = |i: usize| Cell::new(i % w, i / w);
+        self.open.clear();
+        let s = idx(start);
+        self.nodes[s] = [0f64.to_bits(), (u32::MAX as u64) << 32 | open_stamp];
+        self.open.push(OpenEntry::new(
+            octile(start.x, start.y, goal.x, goal.y),
+            0.0,
+            s as u32,
+        ));
+        let t = idx(goal);
+        let max_expansions = self.budget.max_expansions.unwrap_or(usize::MAX);
+        let mut expansions = 0usize;
+        while let Some(entry) = self.open.pop() {
+            let i = entry.index() as usize;
+            let [g_bits, meta] = self.nodes[i];
+            if meta as u32 as u64 == closed_stamp {
+                continue; // a stale duplicate
+            }
+            if i == t {
+                return (SearchStatus::Found, expansions);
+            }
+            if expansions >= max_expansions {
+                return (SearchStatus::BudgetExhausted, expansions);
+            }
+            if expansions.is_multiple_of(DEADLINE_POLL_EXPANSIONS)
+                && let Some(d) = self.budget.deadline
+                && started.elapsed() >= d
+            {
+                return (SearchStatus::BudgetExhausted, expansions);
+            }
+            self.nodes[i][1] = (meta & !0xFFFF_FFFF) | closed_stamp;
+            expansions += 1;
+            let g = f64::from_bits(g_bits);
+            let n = cell_of(i);
+            let parent = (meta >> 32) as u32;
+            let dir = (parent != u32::MAX).then(|| {
+                let p = cell_of(parent as usize);
+                (
+                    (n.x as isize - p.x as isize).signum(),
+                    (n.y as isize - p.y as isize).signum(),
+                )
+            });
+            let mut m = self.successors(n, dir);
+            while m != 0 {
+                let k = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let (dx, dy) = DIRS[k];
+                let found = if dx != 0 && dy != 0 {
+                    self.jump_diagonal(n.x, n.y, dx, dy, goal)
+                } else {
+                    self.jump_straight(n.x, n.y, dx, dy, goal)
+                };
+                let Some(c) = found else { continue };
+                let j = idx(c);
+                let [jg, jmeta] = self.nodes[j];
+                let stamp = jmeta as u32 as u64;
+                if stamp == closed_stamp {
+                    continue;
+                }
+                let ng = g + octile(n.x, n.y, c.x, c.y);
+                if stamp != open_stamp || ng < f64::from_bits(jg) {
+                    self.nodes[j] = [ng.to_bits(), (i as u64) << 32 | open_stamp];
+                    let f = ng + octile(c.x, c.y, goal.x, goal.y);
+                    self.open.push(OpenEntry::new(f, ng, j as u32));
+                }
+            }
+        }
+        (SearchStatus::NoPath, expansions)
+    }
+}
+
+/// The 8 directions, straight first (bit k of a successor mask = `DIRS[k]`).
+const DIRS: [(isize, isize); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (-1, 1),
+    (1, -1),
+    (-1, -1),
+];
+
+impl GlobalPlanner for JumpPointSearch {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn plan(&mut self, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        let t0 = Instant::now();
+        check_cell(&self.grid, start, true)?;
+        check_cell(&self.grid, goal, false)?;
+        let (status, expansions) = self.search(start, goal, t0);
+        let mut plan = Plan::empty();
+        plan.status = status;
+        plan.expansions = expansions;
+        if status == SearchStatus::Found {
+            let w = self.grid.width();
+            self.jump_points.clear();
+            let mut i = goal.y * w + goal.x;
+            loop {
+                self.jump_points.push(Cell::new(i % w, i / w));
+                let p = (self.nodes[i][1] >> 32) as u32;
+                if p == u32::MAX {
+                    break;
+                }
+                i = p as usize;
+            }
+            self.jump_points.reverse();
+            // Consecutive jump points lie on one straight or diagonal line: fill in the cells,
+            // and sum the step costs in path order, as A* accumulates them.
+            let mut cost = 0.0;
+            plan.cells.push(start);
+            for pair in self.jump_points.windows(2) {
+                let (a, b) = (pair[0], pair[1]);
+                let dx = (b.x as isize - a.x as isize).signum();
+                let dy = (b.y as isize - a.y as isize).signum();
+                let step = if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 };
+                let mut c = a;
+                while c != b {
+                    c = Cell::new(c.x.wrapping_add_signed(dx), c.y.wrapping_add_signed(dy));
+                    plan.cells.push(c);
+                    cost += step;
+                }
+            }
+            plan.cost = cost;
+            plan.waypoint_cells.clone_from(&plan.cells);
+            plan.waypoints = plan
+                .cells
+                .iter()
+                .map(|&c| self.grid.world_from_cell(c))
+                .collect();
+        }
+        plan.search_time = t0.elapsed();
+        plan.simplify_time = Duration::ZERO;
+        Ok(plan)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::geometry::Point2;
+    use crate::global::grid_planner::{GridPlanner, GridPlannerParams};
+    use crate::grid::CellState;
+    use crate::profile::Profile;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        /// Same optimal cost as traditional A* (octile), a valid path (adjacent free cells, no
+        /// corner cutting) whose step costs add up to it, and the same found / no-path outcome.
+        #[test]
+        fn same_cost_as_astar_and_a_valid_path(
+            w in 1usize..70,
+            h in 1usize..70,
+            density in 0.0f64..0.45,
+            seed in any::<u64>(),
+            ends in (0usize..70, 0usize..70, 0usize..70, 0usize..70),
+        ) {
+            let mut state = seed | 1;
+            let mut g = OccupancyGrid::new(w, h, 1.0, Point2::default()).unwrap();
+            for i in 0..w * h {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                if ((state >> 11) as f64 / (1u64 << 53) as f64) < density {
+                    g.set(g.cell_at(i), CellState::Occupied).unwrap();
+                }
+            }
+            let s = Cell::new(ends.0 % w, ends.1 % h);
+            let t = Cell::new(ends.2 % w, ends.3 % h);
+            let mut jps = JumpPointSearch::new("jps", &g);
+            let mut params = GridPlannerParams::traditional(Profile::Safenav);
+            params.robot_radius_m = 0.0;
+            let mut astar = GridPlanner::new("astar", &g, params).unwrap();
+            let (a, b) = (jps.plan(s, t), astar.plan(s, t));
+            prop_assert_eq!(a.is_err(), b.is_err());
+            let (Ok(a), Ok(b)) = (a, b) else { return Ok(()) };
+            prop_assert_eq!(a.status, b.status);
+            if b.found() {
+                prop_assert!((a.cost - b.cost).abs() <= 1e-9 * b.cost.max(1.0), "{} vs {}", a.cost, b.cost);
+                prop_assert_eq!(a.cells.first(), Some(&s));
+                prop_assert_eq!(a.cells.last(), Some(&t));
+                let mut len = 0.0;
+                for p in a.cells.windows(2) {
+                    let (dx, dy) = (p[0].x.abs_diff(p[1].x), p[0].y.abs_diff(p[1].y));
+                    prop_assert!(dx <= 1 && dy <= 1 && dx + dy > 0);
+                    prop_assert!(!g.is_blocked(p[1]));
+                    if dx + dy == 2 {
+                        prop_assert!(!g.is_blocked(Cell::new(p[1].x, p[0].y)));
+                        prop_assert!(!g.is_blocked(Cell::new(p[0].x, p[1].y)));
+                        len += SQRT_2;
+                    } else {
+                        len += 1.0;
+                    }
+                }
+                prop_assert!((len - a.cost).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn budget_and_endpoints() {
+        let g = OccupancyGrid::new(30, 30, 1.0, Point2::default()).unwrap();
+        let jps = JumpPointSearch::new("jps", &g);
+        assert!(jps.clone().with_budget(SearchBudget { max_expansions: Some(0), deadline: None }).is_err());
+        let mut one = jps
+            .with_budget(SearchBudget { max_expansions: Some(1), deadline: None })
+            .unwrap();
+        let wall = {
+            let mut g = g.clone();
+            for y in 0..29 {
+                g.set(Cell::new(15, y), CellState::Occupied).unwrap();
+            }
+            g
+        };
+        let mut walled = JumpPointSearch::new("jps", &wall)
+            .with_budget(SearchBudget { max_expansions: Some(1), deadline: None })
+            .unwrap();
+        let p = walled.plan(Cell::new(0, 0), Cell::new(29, 0)).unwrap();
+        assert_eq!(p.status, SearchStatus::BudgetExhausted);
+        assert!(one.plan(Cell::new(30, 0), Cell::new(1, 1)).is_err());
+        let same = one.plan(Cell::new(3, 3), Cell::new(3, 3)).unwrap();
+        assert!(same.found());
+        assert_eq!(same.cells, vec![Cell::new(3, 3)]);
+        assert_eq!(same.cost, 0.0);
+    }
+}
