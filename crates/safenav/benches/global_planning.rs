@@ -2,6 +2,9 @@
 //! - traditional A* vs the `pathfinding` crate's `astar` (same grid, moves, costs, heuristic and
 //!   path cost) on the 512 x 512 Moving AI maps and on 1024 x 1024 random grids;
 //! - improved A* vs traditional A* per expansion (throughput = expansions);
+//! - jump point search in the same group (same problems, same optimal cost), and the warehouse
+//!   ROS map (1006 x 1674 cells of 3 cm, issue 13's problem) as one more case;
+//! - the warehouse problem: query and set-up times of A*, JPS and improved A* (both profiles);
 //! - the exact distance transform of a 1024 x 1024 grid (throughput = cells).
 
 use std::hint::black_box;
@@ -11,8 +14,18 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use ordered_float::OrderedFloat;
 use safenav::{
     Cell, CellState, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, Heuristic,
-    OccupancyGrid, Point2, Profile,
+    JumpPointSearch, OccupancyGrid, Point2, Profile,
 };
+
+#[path = "common/ros_pgm.rs"]
+mod ros_pgm;
+
+/// The warehouse problem of issue 13: `--start-cell 100,100 --goal-cell 900,1500` in the PGM's
+/// convention (row 0 = top), as map cells (row 0 = bottom).
+fn warehouse_problem(grid: &OccupancyGrid) -> (Cell, Cell) {
+    let h = grid.height();
+    (Cell::new(100, h - 1 - 100), Cell::new(900, h - 1 - 1500))
+}
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/movingai");
 
@@ -176,16 +189,24 @@ fn bench_vs_peer(c: &mut Criterion) {
     }
     let (grid, problems) = random_grid(1024, 20, 10);
     cases.push(("random1024-20".into(), grid, problems));
+    let grid = ros_pgm::warehouse();
+    let problem = warehouse_problem(&grid);
+    cases.push(("warehouse".into(), grid, vec![problem]));
 
     for (name, grid, problems) in &cases {
         let mut ours = GridPlanner::new("astar", grid, octile_params()).unwrap();
+        let mut jps = JumpPointSearch::new("jps", grid);
         // Same path cost, checked before timing anything.
         for &(s, t) in problems {
             let a = ours.plan(s, t).unwrap();
+            let j = jps.plan(s, t).unwrap();
             let b = peer_astar(grid, s, t);
             match b {
-                Some(b) => assert!((a.cost - b).abs() < 1e-6, "{name}: {} vs {b}", a.cost),
-                None => assert!(!a.found()),
+                Some(b) => {
+                    assert!((a.cost - b).abs() < 1e-6, "{name}: {} vs {b}", a.cost);
+                    assert!((j.cost - b).abs() < 1e-6, "{name}: jps {} vs {b}", j.cost);
+                }
+                None => assert!(!a.found() && !j.found()),
             }
         }
         group.throughput(Throughput::Elements(problems.len() as u64));
@@ -193,6 +214,13 @@ fn bench_vs_peer(c: &mut Criterion) {
             bench.iter(|| {
                 for &(s, t) in problems {
                     black_box(ours.plan(s, t).unwrap().cost);
+                }
+            })
+        });
+        group.bench_function(BenchmarkId::new("jps", name), |bench| {
+            bench.iter(|| {
+                for &(s, t) in problems {
+                    black_box(jps.plan(s, t).unwrap().cost);
                 }
             })
         });
@@ -242,6 +270,40 @@ fn bench_improved_per_expansion(c: &mut Criterion) {
     group.finish();
 }
 
+/// Issue 13's warehouse problem: each planner's query (search + key nodes), and its set-up
+/// (map -> planner ready), in one group so the ratios are from the same run.
+fn bench_warehouse(c: &mut Criterion) {
+    let grid = ros_pgm::warehouse();
+    let (s, t) = warehouse_problem(&grid);
+    let mut group = c.benchmark_group("warehouse");
+    group.sample_size(10);
+    let mut jps = JumpPointSearch::new("jps", &grid);
+    group.bench_function("query/jps", |b| {
+        b.iter(|| black_box(jps.plan(s, t).unwrap().cost))
+    });
+    let planners = [
+        ("astar-safenav", GridPlannerParams::traditional(Profile::Safenav)),
+        ("improved-safenav", GridPlannerParams::improved(Profile::Safenav)),
+        ("improved-paper", GridPlannerParams::improved(Profile::Paper)),
+    ];
+    for (name, params) in planners {
+        let mut planner = GridPlanner::new(name, &grid, params).unwrap();
+        assert!(planner.plan(s, t).unwrap().found(), "{name}");
+        group.bench_function(format!("query/{name}"), |b| {
+            b.iter(|| black_box(planner.plan(s, t).unwrap().cost))
+        });
+    }
+    group.bench_function("setup/jps", |b| {
+        b.iter(|| black_box(JumpPointSearch::new("jps", &grid)))
+    });
+    for (name, params) in planners {
+        group.bench_function(format!("setup/{name}"), |b| {
+            b.iter(|| black_box(GridPlanner::new(name, &grid, params).unwrap()))
+        });
+    }
+    group.finish();
+}
+
 fn bench_distance_transform(c: &mut Criterion) {
     let mut group = c.benchmark_group("distance_transform");
     for density in [5u64, 30] {
@@ -259,6 +321,7 @@ criterion_group!(
     benches,
     bench_vs_peer,
     bench_improved_per_expansion,
+    bench_warehouse,
     bench_distance_transform
 );
 criterion_main!(benches);

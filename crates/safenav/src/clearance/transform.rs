@@ -97,9 +97,70 @@ pub(crate) fn distance_transform(
                 j += 1;
             }
             let du = p - env_u[j];
-            let d2 = (du * du + env_edge[j]).min(own);
-            *v = scale * d2.sqrt();
+            *v = (du * du + env_edge[j]).min(own);
+        }
+        // Apart from the envelope walk (a loop-carried dependency), so that the square roots
+        // vectorise: the same operations on the same values, hence the same bits.
+        for v in dst.iter_mut() {
+            *v = scale * v.sqrt();
         }
     }
 }
 
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    /// The exact squared half-cell distance from the centre of `(x, y)` to the nearest blocked
+    /// square or the outside, by brute force.
+    fn brute_d2(w: usize, h: usize, blocked: &[bool], x: usize, y: usize) -> f64 {
+        let (xi, yi) = (x as i64, y as i64);
+        let outside = (2 * xi + 1)
+            .min(2 * (w as i64 - xi) - 1)
+            .min(2 * yi + 1)
+            .min(2 * (h as i64 - yi) - 1);
+        let mut best = outside * outside;
+        for b in 0..w * h {
+            if blocked[b] {
+                let (bx, by) = ((b % w) as i64, (b / w) as i64);
+                let dx = (2 * (xi - bx).abs() - 1).max(0);
+                let dy = (2 * (yi - by).abs() - 1).max(0);
+                best = best.min(dx * dx + dy * dy);
+            }
+        }
+        best as f64
+    }
+
+    proptest! {
+        /// Bit for bit the brute-force exact clearance, on random grids of every density.
+        #[test]
+        fn exact_against_brute_force(
+            w in 1usize..24,
+            h in 1usize..24,
+            density in 0.0f64..1.0,
+            seed in any::<u64>(),
+        ) {
+            let mut state = seed | 1;
+            let blocked: Vec<bool> = (0..w * h)
+                .map(|_| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    ((state >> 11) as f64 / (1u64 << 53) as f64) < density
+                })
+                .collect();
+            let scale = 0.5 * 0.05;
+            let mut out = vec![0.0; w * h];
+            distance_transform(w, h, &blocked, scale, &mut out);
+            for y in 0..h {
+                for x in 0..w {
+                    let want = scale * brute_d2(w, h, &blocked, x, y).sqrt();
+                    prop_assert_eq!(out[y * w + x].to_bits(), want.to_bits(), "({}, {})", x, y);
+                }
+            }
+        }
+    }
+}

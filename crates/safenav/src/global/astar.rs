@@ -104,10 +104,10 @@ impl SearchGraph {
         };
         let mut moves = vec![0u8; graph.passable.len()];
         for y in 1..=height {
-            for x in 1..=width {
-                let i = y * pw + x;
-                moves[i] = graph.moves_at(i);
-            }
+            let rows = &graph.passable[(y - 1) * pw..(y + 2) * pw];
+            let (below, rest) = rows.split_at(pw);
+            let (cur, above) = rest.split_at(pw);
+            moves_row(below, cur, above, &mut moves[y * pw..(y + 1) * pw], corner_cutting);
         }
         graph.moves = moves;
         graph
@@ -192,6 +192,32 @@ impl SearchGraph {
     #[inline]
     pub fn padded_index(&self, x: usize, y: usize) -> usize {
         (y + 1) * self.padded_width + x + 1
+    }
+}
+
+/// The legal-move masks of one padded row from the passability of it and its two neighbours,
+/// the same as [`SearchGraph::moves_at`] cell by cell (tested), in one branch-free pass over
+/// the row that the compiler can vectorise: the set-up of a large map is dominated by it.
+fn moves_row(below: &[bool], cur: &[bool], above: &[bool], out: &mut [u8], corner_cutting: bool) {
+    let n = cur.len();
+    if n < 3 || below.len() != n || above.len() != n || out.len() != n {
+        return;
+    }
+    let cc = corner_cutting as u8;
+    for x in 1..n - 1 {
+        let (l, c, r) = (cur[x - 1] as u8, cur[x] as u8, cur[x + 1] as u8);
+        let (bl, b, br) = (below[x - 1] as u8, below[x] as u8, below[x + 1] as u8);
+        let (al, a, ar) = (above[x - 1] as u8, above[x] as u8, above[x + 1] as u8);
+        // Bit order of MOVES: (1,0) (-1,0) (0,1) (0,-1) (1,1) (-1,1) (1,-1) (-1,-1).
+        let m = r
+            | l << 1
+            | a << 2
+            | b << 3
+            | (ar & (cc | (r & a))) << 4
+            | (al & (cc | (l & a))) << 5
+            | (br & (cc | (r & b))) << 6
+            | (bl & (cc | (l & b))) << 7;
+        out[x] = m * c;
     }
 }
 
@@ -468,5 +494,31 @@ fn search_mode<const MODE: u8>(
         status,
         cost: nodes[t].g,
         expansions,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        /// The row pass builds the same move masks as the cell-by-cell rule.
+        #[test]
+        fn row_moves_equal_cell_moves(
+            w in 1usize..40,
+            h in 1usize..20,
+            cc in any::<bool>(),
+            cells in prop::collection::vec(any::<bool>(), 800),
+        ) {
+            let g = SearchGraph::new(w, h, |i| cells[i % cells.len()], cc, Heuristic::Octile);
+            for y in 1..=h {
+                for x in 1..=w {
+                    let i = y * g.padded_width + x;
+                    prop_assert_eq!(g.moves[i], g.moves_at(i), "({}, {})", x, y);
+                }
+            }
+        }
     }
 }

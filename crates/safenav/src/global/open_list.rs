@@ -36,41 +36,80 @@ impl OpenEntry {
     }
 }
 
-/// A 4-ary min-heap keyed on `(f, larger g first)`.
+/// Four entries on one 64-byte cache line: the four children of a heap node.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct Line([OpenEntry; 4]);
+
+impl Default for OpenEntry {
+    fn default() -> Self {
+        Self(u128::MAX)
+    }
+}
+
+/// Offset of the root in the line storage: logical node `i` lives at slot `i + ROOT_SLOT`, so
+/// that its children `4i + 1 ..= 4i + 4` are exactly line `i + 1`, and a pop reads one cache
+/// line per level instead of two (the heap itself, its shape and its order, is the plain
+/// 4-ary heap).
+const ROOT_SLOT: usize = 3;
+
+/// A 4-ary min-heap keyed on `(f, larger g first)`, cache-line aligned (see [`ROOT_SLOT`]).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct OpenList {
-    heap: Vec<OpenEntry>,
+    lines: Vec<Line>,
+    len: usize,
 }
 
 impl OpenList {
     pub fn clear(&mut self) {
-        self.heap.clear();
+        self.len = 0;
+    }
+
+    #[inline]
+    fn get(&self, i: usize) -> OpenEntry {
+        let s = i + ROOT_SLOT;
+        self.lines[s / 4].0[s % 4]
+    }
+
+    #[inline]
+    fn put(&mut self, i: usize, e: OpenEntry) {
+        let s = i + ROOT_SLOT;
+        self.lines[s / 4].0[s % 4] = e;
     }
 
     #[inline]
     pub fn push(&mut self, e: OpenEntry) {
-        let mut i = self.heap.len();
-        self.heap.push(e);
+        let mut i = self.len;
+        let slots = i + ROOT_SLOT + 1;
+        if slots > self.lines.len() * 4 {
+            self.lines.push(Line::default());
+        }
+        self.len += 1;
         let key = e.key();
         while i > 0 {
             let parent = (i - 1) / 4;
-            if self.heap[parent].key() <= key {
+            let p = self.get(parent);
+            if p.key() <= key {
                 break;
             }
-            self.heap[i] = self.heap[parent];
+            self.put(i, p);
             i = parent;
         }
-        self.heap[i] = e;
+        self.put(i, e);
     }
 
     #[inline]
     pub fn pop(&mut self) -> Option<OpenEntry> {
-        let last = self.heap.pop()?;
-        if self.heap.is_empty() {
+        if self.len == 0 {
+            return None;
+        }
+        self.len -= 1;
+        let n = self.len;
+        let last = self.get(n);
+        if n == 0 {
             return Some(last);
         }
-        let top = self.heap[0];
-        let n = self.heap.len();
+        let top = self.get(0);
         let key = last.key();
         let mut i = 0;
         loop {
@@ -78,11 +117,13 @@ impl OpenList {
             if first >= n {
                 break;
             }
-            let end = (first + 4).min(n);
-            let mut best = first;
-            let mut best_key = self.heap[first].key();
-            for c in first + 1..end {
-                let k = self.heap[c].key();
+            // The children are line `i + 1`; slots past the end are not compared.
+            let kids = &self.lines[i + 1].0;
+            let count = (n - first).min(4);
+            let mut best = 0;
+            let mut best_key = kids[0].key();
+            for (c, kid) in kids.iter().enumerate().take(count).skip(1) {
+                let k = kid.key();
                 if k < best_key {
                     best = c;
                     best_key = k;
@@ -91,10 +132,11 @@ impl OpenList {
             if best_key >= key {
                 break;
             }
-            self.heap[i] = self.heap[best];
-            i = best;
+            let moved = kids[best];
+            self.put(i, moved);
+            i = first + best;
         }
-        self.heap[i] = last;
+        self.put(i, last);
         Some(top)
     }
 }
