@@ -172,20 +172,14 @@ impl SearchGraph {
 }
 
 impl SearchGraph {
-    /// Sets per-node penalties from an unpadded row-major vector.
-    pub fn set_penalty(&mut self, mode: PenaltyMode, penalty: &[f64]) {
+    /// Sets the penalty mode with every penalty 0 (then [`SearchGraph::set_penalty_cell`]).
+    pub fn set_penalty_mode(&mut self, mode: PenaltyMode) {
         self.mode = mode;
-        if mode == PenaltyMode::None {
-            self.penalty.clear();
-            return;
-        }
-        let pw = self.padded_width;
-        self.penalty = vec![0.0; self.passable.len()];
-        for y in 0..self.height {
-            for x in 0..self.width {
-                self.penalty[(y + 1) * pw + x + 1] = penalty[y * self.width + x];
-            }
-        }
+        self.penalty = if mode == PenaltyMode::None {
+            Vec::new()
+        } else {
+            vec![0.0; self.passable.len()]
+        };
     }
 
     /// Padded index of map cell `(x, y)`.

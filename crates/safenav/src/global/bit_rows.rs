@@ -22,7 +22,9 @@ pub(crate) enum Stop {
 }
 
 impl BitRows {
-    /// `lines` rows of `len` cells; `free(line, i)` says whether cell `i` of `line` is free.
+    /// `lines` rows of `len` cells; `free(line, i)` says whether cell `i` of `line` is free
+    /// (the reference for [`BitRows::rows_and_columns`] in the tests).
+    #[cfg(test)]
     pub fn new(lines: usize, len: usize, free: impl Fn(usize, usize) -> bool) -> Self {
         let words = (len + 2).div_ceil(64);
         let mut bits = vec![0u64; words * (lines + 2)];
@@ -36,6 +38,39 @@ impl BitRows {
             }
         }
         Self { words, bits }
+    }
+
+    /// The free cells of a `width` x `height` row-major grid (`free(index)`), as rows (line = y,
+    /// bit = x) and as columns (line = x, bit = y), built in one row-major pass (the columns by
+    /// transposing on the fly, so the grid is read once, in order).
+    pub fn rows_and_columns(
+        width: usize,
+        height: usize,
+        free: impl Fn(usize) -> bool,
+    ) -> (Self, Self) {
+        let (row_words, col_words) = ((width + 2).div_ceil(64), (height + 2).div_ceil(64));
+        let mut rows = vec![0u64; row_words * (height + 2)];
+        let mut cols = vec![0u64; col_words * (width + 2)];
+        for y in 0..height {
+            let row = &mut rows[(y + 1) * row_words..(y + 2) * row_words];
+            let (col_word, col_bit) = ((y + 1) / 64, (y + 1) % 64);
+            for x in 0..width {
+                let f = free(y * width + x) as u64;
+                let b = x + 1;
+                row[b / 64] |= f << (b % 64);
+                cols[(x + 1) * col_words + col_word] |= f << col_bit;
+            }
+        }
+        (
+            Self {
+                words: row_words,
+                bits: rows,
+            },
+            Self {
+                words: col_words,
+                bits: cols,
+            },
+        )
     }
 
     /// Whether padded bit `b` of padded row `r` is free.
@@ -156,6 +191,10 @@ mod tests {
                     prop_assert_eq!(rows.free(r, b), free(r as i64, b as i64));
                 }
             }
+            let (by_rows, by_cols) = BitRows::rows_and_columns(len, lines, |i| cells[i]);
+            let cols = BitRows::new(len, lines, |x, y| cells[y * len + x]);
+            prop_assert_eq!(&by_rows.bits, &rows.bits);
+            prop_assert_eq!(&by_cols.bits, &cols.bits);
         }
     }
 }

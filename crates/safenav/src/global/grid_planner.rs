@@ -18,7 +18,7 @@ use crate::global::endpoint::{check_cell, check_endpoint};
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
-    risk_map_with, risk_region, update_risk_map,
+    risk_region, update_risk_map,
 };
 use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into};
 use crate::grid::{Cell, CellRect, CellState, OccupancyGrid};
@@ -255,21 +255,30 @@ impl GridPlanner {
                     derived_window_d(grid.resolution_m(), params.safety_distance_m)
                 }),
             };
-            let penalty: Vec<f64> = risk_map_with(
+            let mode = match sm.cost {
+                SafetyCost::Priority => PenaltyMode::Priority,
+                SafetyCost::Accumulated => PenaltyMode::Accumulated,
+            };
+            // a·S(n) straight into the search graph's (zeroed) padded penalties.
+            graph.set_penalty_mode(mode);
+            let (w, h) = (grid.width(), grid.height());
+            let whole = CellRect {
+                min: Cell::new(0, 0),
+                max: Cell::new(w - 1, h - 1),
+            };
+            update_risk_map(
                 grid,
                 clearance.get(),
                 sm.check,
                 resolved.window_d,
                 params.safety_distance_m,
-            )
-            .into_iter()
-            .map(|s| s * resolved.weight_a)
-            .collect();
-            let mode = match sm.cost {
-                SafetyCost::Priority => PenaltyMode::Priority,
-                SafetyCost::Accumulated => PenaltyMode::Accumulated,
-            };
-            graph.set_penalty(mode, &penalty);
+                whole,
+                |cell, s| {
+                    if s != 0.0 {
+                        graph.set_penalty_cell(cell, s * resolved.weight_a);
+                    }
+                },
+            );
             resolved
         });
         // Sized now, with the rest of the O(cells) set-up: the first query is then as bounded by

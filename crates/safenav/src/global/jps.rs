@@ -68,13 +68,14 @@ impl JumpPointSearch {
     pub fn new(name: impl Into<String>, grid: &OccupancyGrid) -> Self {
         let (w, h) = (grid.width(), grid.height());
         let cells = grid.cells();
-        let free = |x: usize, y: usize| cells[y * w + x] == crate::grid::CellState::Free;
+        let (rows, cols) =
+            BitRows::rows_and_columns(w, h, |i| cells[i] == crate::grid::CellState::Free);
         Self {
             name: name.into(),
             grid: grid.clone(),
             budget: SearchBudget::default(),
-            rows: BitRows::new(h, w, |y, x| free(x, y)),
-            cols: BitRows::new(w, h, |x, y| free(x, y)),
+            rows,
+            cols,
             nodes: vec![[0u64; 2]; w * h],
             generation: 0,
             open: OpenList::default(),

@@ -105,7 +105,7 @@ pub(crate) fn risk_map(
 }
 
 /// [`risk_map`] where the clearance may be absent (the `corners` check does not read it).
-pub(crate) fn risk_map_with(
+fn risk_map_with(
     grid: &OccupancyGrid,
     clearance: Option<&ClearanceMap>,
     check: SafetyCheck,
