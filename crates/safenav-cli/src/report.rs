@@ -124,9 +124,9 @@ impl PlanReport {
             map: map_label.to_string(),
             found: plan.found(),
             status: plan.status,
-            path_length_m: metrics.map(|m| m.path_length_m).or_else(|| {
-                plan.found().then(|| path_length_m(&plan.waypoints))
-            }),
+            path_length_m: metrics
+                .map(|m| m.path_length_m)
+                .or_else(|| plan.found().then(|| path_length_m(&plan.waypoints))),
             dno_m: metrics.map(|m| m.dno_m),
             turns: metrics
                 .map(|m| m.turns)

@@ -282,9 +282,18 @@ fn bench_warehouse(c: &mut Criterion) {
         b.iter(|| black_box(jps.plan(s, t).unwrap().cost))
     });
     let planners = [
-        ("astar-safenav", GridPlannerParams::traditional(Profile::Safenav)),
-        ("improved-safenav", GridPlannerParams::improved(Profile::Safenav)),
-        ("improved-paper", GridPlannerParams::improved(Profile::Paper)),
+        (
+            "astar-safenav",
+            GridPlannerParams::traditional(Profile::Safenav),
+        ),
+        (
+            "improved-safenav",
+            GridPlannerParams::improved(Profile::Safenav),
+        ),
+        (
+            "improved-paper",
+            GridPlannerParams::improved(Profile::Paper),
+        ),
     ];
     for (name, params) in planners {
         let mut planner = GridPlanner::new(name, &grid, params).unwrap();

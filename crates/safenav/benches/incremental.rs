@@ -56,7 +56,9 @@ fn bench_add_one_cell(c: &mut Criterion) {
     let grid = ros_pgm::warehouse();
     let cells = free_cells(&grid, POOL);
     let mut group = c.benchmark_group("warehouse_add_one_cell");
-    group.sample_size(20).measurement_time(Duration::from_secs(4));
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(4));
     let clearance = ClearanceMap::new(&grid);
     group.bench_function("clearance", |b| {
         b.iter_custom(|iters| {

@@ -74,8 +74,14 @@ impl CellRect {
                 self.min.y.saturating_sub(cells),
             ),
             max: Cell::new(
-                self.max.x.saturating_add(cells).min(width.saturating_sub(1)),
-                self.max.y.saturating_add(cells).min(height.saturating_sub(1)),
+                self.max
+                    .x
+                    .saturating_add(cells)
+                    .min(width.saturating_sub(1)),
+                self.max
+                    .y
+                    .saturating_add(cells)
+                    .min(height.saturating_sub(1)),
             ),
         }
     }

@@ -218,7 +218,10 @@ mod tests {
         let (w, h) = (200, 200);
         let occ: Vec<bool> = (0..w * h).map(|i| (i % w) % 10 == 0).collect();
         let mut c = ClearanceMap::new(&grid_from(w, h, 0.05, &occ));
-        let r = c.add_obstacle_cells(&[Cell::new(105, 100)]).unwrap().unwrap();
+        let r = c
+            .add_obstacle_cells(&[Cell::new(105, 100)])
+            .unwrap()
+            .unwrap();
         assert!(r.area() <= 11 * 11, "{r:?}");
     }
 }

@@ -114,7 +114,6 @@ pub(crate) fn distance_transform(
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use proptest::prelude::*;

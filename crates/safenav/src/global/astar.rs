@@ -107,7 +107,13 @@ impl SearchGraph {
             let rows = &graph.passable[(y - 1) * pw..(y + 2) * pw];
             let (below, rest) = rows.split_at(pw);
             let (cur, above) = rest.split_at(pw);
-            moves_row(below, cur, above, &mut moves[y * pw..(y + 1) * pw], corner_cutting);
+            moves_row(
+                below,
+                cur,
+                above,
+                &mut moves[y * pw..(y + 1) * pw],
+                corner_cutting,
+            );
         }
         graph.moves = moves;
         graph

@@ -36,7 +36,11 @@ pub(crate) fn check_endpoint(
 }
 
 /// Refuses a start (`is_start`) or goal cell that is outside `grid` or blocked.
-pub(crate) fn check_cell(grid: &OccupancyGrid, cell: Cell, is_start: bool) -> Result<(), PlanError> {
+pub(crate) fn check_cell(
+    grid: &OccupancyGrid,
+    cell: Cell,
+    is_start: bool,
+) -> Result<(), PlanError> {
     let (width, height) = (grid.width(), grid.height());
     if !grid.contains(cell) {
         return Err(if is_start {

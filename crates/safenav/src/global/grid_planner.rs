@@ -17,8 +17,8 @@ use crate::global::astar::{
 use crate::global::endpoint::{check_cell, check_endpoint};
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
-    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
-    risk_region, update_risk_map,
+    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_region,
+    update_risk_map,
 };
 use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into};
 use crate::grid::{Cell, CellRect, CellState, OccupancyGrid};
@@ -561,9 +561,13 @@ mod tests {
     #[test]
     fn cells_outside_the_map_are_refused() {
         let g = OccupancyGrid::new(4, 4, 0.05, Point2::default()).unwrap();
-        let mut p = GridPlanner::new("p", &g, GridPlannerParams::improved(Profile::Safenav)).unwrap();
+        let mut p =
+            GridPlanner::new("p", &g, GridPlannerParams::improved(Profile::Safenav)).unwrap();
         let err = p.add_obstacle_cells(&[Cell::new(4, 1)]).unwrap_err();
-        assert!(matches!(err, PlanError::InvalidParameter { name: "cells", .. }));
+        assert!(matches!(
+            err,
+            PlanError::InvalidParameter { name: "cells", .. }
+        ));
         assert_eq!(p.grid(), &g);
     }
 }

@@ -115,9 +115,23 @@ impl JumpPointSearch {
     fn jump_straight(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
         // In padded bit coordinates the first scanned cell is the neighbour, `b = (x + 1) + dx`.
         let (lines, line, b, dir, goal_line, goal_b) = if dy == 0 {
-            (&self.rows, y + 1, (x + 1).wrapping_add_signed(dx), dx, goal.y + 1, goal.x + 1)
+            (
+                &self.rows,
+                y + 1,
+                (x + 1).wrapping_add_signed(dx),
+                dx,
+                goal.y + 1,
+                goal.x + 1,
+            )
         } else {
-            (&self.cols, x + 1, (y + 1).wrapping_add_signed(dy), dy, goal.x + 1, goal.y + 1)
+            (
+                &self.cols,
+                x + 1,
+                (y + 1).wrapping_add_signed(dy),
+                dy,
+                goal.x + 1,
+                goal.y + 1,
+            )
         };
         let stop = if dir > 0 {
             lines.scan_forward(line, b)
@@ -415,9 +429,19 @@ mod tests {
     fn budget_and_endpoints() {
         let g = OccupancyGrid::new(30, 30, 1.0, Point2::default()).unwrap();
         let jps = JumpPointSearch::new("jps", &g);
-        assert!(jps.clone().with_budget(SearchBudget { max_expansions: Some(0), deadline: None }).is_err());
+        assert!(
+            jps.clone()
+                .with_budget(SearchBudget {
+                    max_expansions: Some(0),
+                    deadline: None
+                })
+                .is_err()
+        );
         let mut one = jps
-            .with_budget(SearchBudget { max_expansions: Some(1), deadline: None })
+            .with_budget(SearchBudget {
+                max_expansions: Some(1),
+                deadline: None,
+            })
             .unwrap();
         let wall = {
             let mut g = g.clone();
@@ -427,7 +451,10 @@ mod tests {
             g
         };
         let mut walled = JumpPointSearch::new("jps", &wall)
-            .with_budget(SearchBudget { max_expansions: Some(1), deadline: None })
+            .with_budget(SearchBudget {
+                max_expansions: Some(1),
+                deadline: None,
+            })
             .unwrap();
         let p = walled.plan(Cell::new(0, 0), Cell::new(29, 0)).unwrap();
         assert_eq!(p.status, SearchStatus::BudgetExhausted);
