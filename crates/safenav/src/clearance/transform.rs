@@ -129,13 +129,11 @@ mod tests {
             .min(2 * yi + 1)
             .min(2 * (h as i64 - yi) - 1);
         let mut best = outside * outside;
-        for b in 0..w * h {
-            if blocked[b] {
-                let (bx, by) = ((b % w) as i64, (b / w) as i64);
-                let dx = (2 * (xi - bx).abs() - 1).max(0);
-                let dy = (2 * (yi - by).abs() - 1).max(0);
-                best = best.min(dx * dx + dy * dy);
-            }
+        for (b, _) in blocked.iter().enumerate().filter(|(_, blocked)| **blocked) {
+            let (bx, by) = ((b % w) as i64, (b / w) as i64);
+            let dx = (2 * (xi - bx).abs() - 1).max(0);
+            let dy = (2 * (yi - by).abs() - 1).max(0);
+            best = best.min(dx * dx + dy * dy);
         }
         best as f64
     }
