@@ -448,3 +448,39 @@ fn simulate_ac_apf_is_deterministic_per_seed() {
     }
     assert_eq!(a["invariant_violations"], 0);
 }
+
+#[test]
+fn plan_jps_has_the_optimal_cost_and_setup_is_reported_apart() {
+    let astar = ok_json(&[
+        "plan",
+        "--map",
+        "builtin:paper-20",
+        "--planner",
+        "astar",
+        "--json",
+    ]);
+    let jps = ok_json(&[
+        "plan",
+        "--map",
+        "builtin:paper-20",
+        "--planner",
+        "jps",
+        "--json",
+        "--no-metrics",
+    ]);
+    assert_eq!(jps["planner"], "jps");
+    assert_eq!(jps["found"], true, "{jps}");
+    let (a, j) = (
+        astar["cost_cells"].as_f64().unwrap(),
+        jps["cost_cells"].as_f64().unwrap(),
+    );
+    assert!((a - j).abs() < 1e-9, "astar {a} vs jps {j}");
+    // --no-metrics skips the exact clearance metrics; the length is still reported.
+    assert!(jps["dno_m"].is_null(), "{jps}");
+    assert!(jps["path_length_m"].as_f64().unwrap() > 0.0);
+    for r in [&astar, &jps] {
+        let setup = r["setup_ms"].as_f64().unwrap();
+        assert!(setup.is_finite() && setup >= 0.0, "{r}");
+    }
+    assert!(astar["dno_m"].as_f64().is_some());
+}
