@@ -143,9 +143,12 @@ pub struct ResolvedSafety {
 
 /// A grid planner bound to one map: traditional or improved A* depending on its parameters.
 ///
-/// Construction precomputes, once per map, the clearance, the risk map `S(n)`, the passability
-/// and the search buffers (O(cells)); each query then costs one A* search plus the key node
-/// extraction, and [`GridPlanner::plan_into`] makes it allocation-free once warm.
+/// Construction precomputes, once per map, the risk map `S(n)`, the passability and the search
+/// buffers (O(cells)), and the clearance only when the search reads it (radius limit, clearance
+/// check, clearance-preserving key nodes; otherwise on the first [`GridPlanner::clearance`]
+/// call); each query then costs one A* search plus the key node extraction, and
+/// [`GridPlanner::plan_into`] makes it allocation-free once warm. New obstacles are folded in
+/// with [`GridPlanner::add_obstacle_cells`] at the cost of the region they change.
 #[derive(Debug, Clone)]
 pub struct GridPlanner {
     name: String,
