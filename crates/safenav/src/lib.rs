@@ -97,6 +97,7 @@ pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{GridPlanner, GridPlannerParams, MAX_WEIGHT_A, ResolvedSafety};
+pub use global::jps::JumpPointSearch;
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
 pub use global::rrt::{Rrt, RrtParams};
@@ -104,7 +105,7 @@ pub use global::safety::{
     SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d,
 };
 pub use global::turning::{KeyNodeRule, key_turning_nodes, remove_collinear};
-pub use grid::{Cell, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
+pub use grid::{Cell, CellRect, CellState, GridError, MAX_GRID_CELLS, OccupancyGrid};
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
 pub use local::apf::{APF_MIN_DISTANCE_M, Apf, ApfForces, ApfParams};
 pub use local::dwa::{

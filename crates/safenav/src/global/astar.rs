@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::global::open_list::{OpenEntry, OpenList};
-use crate::grid::Cell;
+use crate::grid::{Cell, CellRect};
 
 /// The heuristic `H(n)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -71,6 +71,8 @@ pub(crate) struct SearchGraph {
     pub mode: PenaltyMode,
     /// The heuristic.
     pub heuristic: Heuristic,
+    /// Whether a diagonal may pass a blocked orthogonal neighbour.
+    pub corner_cutting: bool,
 }
 
 impl SearchGraph {
@@ -89,58 +91,133 @@ impl SearchGraph {
                 padded[(y + 1) * pw + x + 1] = passable(y * width + x);
             }
         }
-        let mut moves = vec![0u8; padded.len()];
-        for y in 1..=height {
-            for x in 1..=width {
-                let i = y * pw + x;
-                if !padded[i] {
-                    continue;
-                }
-                let free =
-                    |dx: isize, dy: isize| padded[(i as isize + dx + dy * pw as isize) as usize];
-                let mut m = 0u8;
-                for (k, &(dx, dy)) in MOVES.iter().enumerate() {
-                    let legal = free(dx, dy)
-                        && (dx == 0 || dy == 0 || corner_cutting || (free(dx, 0) && free(0, dy)));
-                    if legal {
-                        m |= 1 << k;
-                    }
-                }
-                moves[i] = m;
-            }
-        }
-        Self {
+        let mut graph = Self {
             width,
             height,
             padded_width: pw,
             passable: padded,
-            moves,
+            moves: Vec::new(),
             penalty: Vec::new(),
             mode: PenaltyMode::None,
             heuristic,
+            corner_cutting,
+        };
+        let mut moves = vec![0u8; graph.passable.len()];
+        for y in 1..=height {
+            let rows = &graph.passable[(y - 1) * pw..(y + 2) * pw];
+            let (below, rest) = rows.split_at(pw);
+            let (cur, above) = rest.split_at(pw);
+            moves_row(
+                below,
+                cur,
+                above,
+                &mut moves[y * pw..(y + 1) * pw],
+                corner_cutting,
+            );
+        }
+        graph.moves = moves;
+        graph
+    }
+
+    /// The legal-move mask of padded cell `i` (not on the ring) from the passability around it.
+    #[inline]
+    fn moves_at(&self, i: usize) -> u8 {
+        let padded = &self.passable;
+        if !padded[i] {
+            return 0;
+        }
+        let pw = self.padded_width as isize;
+        let free = |dx: isize, dy: isize| padded[(i as isize + dx + dy * pw) as usize];
+        let mut m = 0u8;
+        for (k, &(dx, dy)) in MOVES.iter().enumerate() {
+            let legal = free(dx, dy)
+                && (dx == 0 || dy == 0 || self.corner_cutting || (free(dx, 0) && free(0, dy)));
+            if legal {
+                m |= 1 << k;
+            }
+        }
+        m
+    }
+
+    /// Re-reads the passability of the map cells in `region` (unpadded row-major index ->
+    /// passable) and recomputes the legal moves there and one cell around it, whose moves
+    /// depend on it. Cost O(area of `region`).
+    pub fn refresh_region(&mut self, region: CellRect, passable: impl Fn(usize) -> bool) {
+        let (w, h) = (self.width, self.height);
+        if w == 0 || h == 0 {
+            return;
+        }
+        let x1 = region.max.x.min(w - 1);
+        let y1 = region.max.y.min(h - 1);
+        for y in region.min.y..=y1 {
+            for x in region.min.x..=x1 {
+                let i = self.padded_index(x, y);
+                self.passable[i] = passable(y * w + x);
+            }
+        }
+        let grown = CellRect {
+            min: region.min,
+            max: Cell::new(x1, y1),
+        }
+        .expanded(1, w, h);
+        for y in grown.min.y..=grown.max.y {
+            for x in grown.min.x..=grown.max.x {
+                let i = self.padded_index(x, y);
+                self.moves[i] = self.moves_at(i);
+            }
         }
     }
 
-    /// Sets per-node penalties from an unpadded row-major vector.
-    pub fn set_penalty(&mut self, mode: PenaltyMode, penalty: &[f64]) {
+    /// Sets the penalty of map cell `cell` (no-op without a penalty or outside the map).
+    pub fn set_penalty_cell(&mut self, cell: Cell, penalty: f64) {
+        if self.mode != PenaltyMode::None && cell.x < self.width && cell.y < self.height {
+            let i = self.padded_index(cell.x, cell.y);
+            self.penalty[i] = penalty;
+        }
+    }
+}
+
+impl SearchGraph {
+    /// Sets the penalty mode with every penalty 0 (then [`SearchGraph::set_penalty_cell`]).
+    pub fn set_penalty_mode(&mut self, mode: PenaltyMode) {
         self.mode = mode;
-        if mode == PenaltyMode::None {
-            self.penalty.clear();
-            return;
-        }
-        let pw = self.padded_width;
-        self.penalty = vec![0.0; self.passable.len()];
-        for y in 0..self.height {
-            for x in 0..self.width {
-                self.penalty[(y + 1) * pw + x + 1] = penalty[y * self.width + x];
-            }
-        }
+        self.penalty = if mode == PenaltyMode::None {
+            Vec::new()
+        } else {
+            vec![0.0; self.passable.len()]
+        };
     }
 
     /// Padded index of map cell `(x, y)`.
     #[inline]
     pub fn padded_index(&self, x: usize, y: usize) -> usize {
         (y + 1) * self.padded_width + x + 1
+    }
+}
+
+/// The legal-move masks of one padded row from the passability of it and its two neighbours,
+/// the same as [`SearchGraph::moves_at`] cell by cell (tested), in one branch-free pass over
+/// the row that the compiler can vectorise: the set-up of a large map is dominated by it.
+fn moves_row(below: &[bool], cur: &[bool], above: &[bool], out: &mut [u8], corner_cutting: bool) {
+    let n = cur.len();
+    if n < 3 || below.len() != n || above.len() != n || out.len() != n {
+        return;
+    }
+    let cc = corner_cutting as u8;
+    for x in 1..n - 1 {
+        let (l, c, r) = (cur[x - 1] as u8, cur[x] as u8, cur[x + 1] as u8);
+        let (bl, b, br) = (below[x - 1] as u8, below[x] as u8, below[x + 1] as u8);
+        let (al, a, ar) = (above[x - 1] as u8, above[x] as u8, above[x + 1] as u8);
+        // Bit order of MOVES: (1,0) (-1,0) (0,1) (0,-1) (1,1) (-1,1) (1,-1) (-1,-1).
+        let m = r
+            | l << 1
+            | a << 2
+            | b << 3
+            | (ar & (cc | (r & a))) << 4
+            | (al & (cc | (l & a))) << 5
+            | (br & (cc | (r & b))) << 6
+            | (bl & (cc | (l & b))) << 7;
+        out[x] = m * c;
     }
 }
 
@@ -417,5 +494,31 @@ fn search_mode<const MODE: u8>(
         status,
         cost: nodes[t].g,
         expansions,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        /// The row pass builds the same move masks as the cell-by-cell rule.
+        #[test]
+        fn row_moves_equal_cell_moves(
+            w in 1usize..40,
+            h in 1usize..20,
+            cc in any::<bool>(),
+            cells in prop::collection::vec(any::<bool>(), 800),
+        ) {
+            let g = SearchGraph::new(w, h, |i| cells[i % cells.len()], cc, Heuristic::Octile);
+            for y in 1..=h {
+                for x in 1..=w {
+                    let i = y * g.padded_width + x;
+                    prop_assert_eq!(g.moves[i], g.moves_at(i), "({}, {})", x, y);
+                }
+            }
+        }
     }
 }

@@ -5,6 +5,7 @@
 //! the robot disc off obstacles. Each part is an option, so the paper's ablation (Fig. 5) is a
 //! matter of switching them.
 
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
@@ -13,13 +14,14 @@ use crate::clearance::ClearanceMap;
 use crate::global::astar::{
     Heuristic, PenaltyMode, SearchBudget, SearchGraph, SearchStatus, SearchWorkspace, search,
 };
-use crate::global::endpoint::check_endpoint;
+use crate::global::endpoint::{check_cell, check_endpoint};
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::global::safety::{
-    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_map,
+    SafetyCheck, SafetyCost, SafetyMatrixParams, derived_weight_a, derived_window_d, risk_region,
+    update_risk_map,
 };
 use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into};
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, CellRect, CellState, OccupancyGrid};
 use crate::profile::Profile;
 
 /// The largest safety weight `a` (cells of cost) a planner accepts, given or derived.
@@ -141,15 +143,20 @@ pub struct ResolvedSafety {
 
 /// A grid planner bound to one map: traditional or improved A* depending on its parameters.
 ///
-/// Construction precomputes, once per map, the clearance, the risk map `S(n)`, the passability
-/// and the search buffers (O(cells)); each query then costs one A* search plus the key node
-/// extraction, and [`GridPlanner::plan_into`] makes it allocation-free once warm.
+/// Construction precomputes, once per map, the risk map `S(n)`, the passability and the search
+/// buffers (O(cells)), and the clearance only when the search reads it (radius limit, clearance
+/// check, clearance-preserving key nodes; otherwise on the first [`GridPlanner::clearance`]
+/// call); each query then costs one A* search plus the key node extraction, and
+/// [`GridPlanner::plan_into`] makes it allocation-free once warm. New obstacles are folded in
+/// with [`GridPlanner::add_obstacle_cells`] at the cost of the region they change.
 #[derive(Debug, Clone)]
 pub struct GridPlanner {
     name: String,
     params: GridPlannerParams,
     grid: OccupancyGrid,
-    clearance: ClearanceMap,
+    /// Computed at construction when the search needs it (radius limit, clearance check,
+    /// clearance-preserving key nodes), else on the first [`GridPlanner::clearance`] call.
+    clearance: OnceLock<ClearanceMap>,
     graph: SearchGraph,
     safety: Option<ResolvedSafety>,
     workspace: SearchWorkspace,
@@ -165,8 +172,21 @@ impl GridPlanner {
         grid: &OccupancyGrid,
         params: GridPlannerParams,
     ) -> Result<Self, PlanError> {
-        let clearance = ClearanceMap::new(grid);
-        Self::with_clearance(name, grid, clearance, params)
+        params.validate()?;
+        let clearance = OnceLock::new();
+        if Self::needs_clearance(&params) {
+            let _ = clearance.set(ClearanceMap::new(grid));
+        }
+        Self::build(name.into(), grid, clearance, params)
+    }
+
+    /// Whether the search itself reads the clearance (else only reports do, lazily).
+    fn needs_clearance(params: &GridPlannerParams) -> bool {
+        params.radius_limit
+            || params
+                .safety_matrix
+                .is_some_and(|sm| sm.check == SafetyCheck::Clearance)
+            || params.key_nodes == Some(KeyNodeRule::ClearancePreserving)
     }
 
     /// A planner for `grid` reusing an already computed clearance of the same grid.
@@ -183,20 +203,35 @@ impl GridPlanner {
                 reason: "computed for a grid of another size".into(),
             });
         }
-        let values = clearance.values_m();
-        let blocked = clearance.blocked();
-        let limit = if params.radius_limit {
-            params.robot_radius_m
-        } else {
-            0.0
+        Self::build(name.into(), grid, OnceLock::from(clearance), params)
+    }
+
+    fn build(
+        name: String,
+        grid: &OccupancyGrid,
+        clearance: OnceLock<ClearanceMap>,
+        params: GridPlannerParams,
+    ) -> Result<Self, PlanError> {
+        let cells = grid.cells();
+        let mut graph = match (params.radius_limit, clearance.get()) {
+            (true, Some(c)) => {
+                let (values, limit) = (c.values_m(), params.robot_radius_m);
+                SearchGraph::new(
+                    grid.width(),
+                    grid.height(),
+                    |i| cells[i] == CellState::Free && values[i] >= limit,
+                    params.allow_corner_cutting,
+                    params.heuristic,
+                )
+            }
+            _ => SearchGraph::new(
+                grid.width(),
+                grid.height(),
+                |i| cells[i] == CellState::Free,
+                params.allow_corner_cutting,
+                params.heuristic,
+            ),
         };
-        let mut graph = SearchGraph::new(
-            grid.width(),
-            grid.height(),
-            |i| !blocked[i] && values[i] >= limit,
-            params.allow_corner_cutting,
-            params.heuristic,
-        );
         if let Some(sm) = params.safety_matrix {
             let weight_a = sm
                 .weight_a
@@ -223,21 +258,30 @@ impl GridPlanner {
                     derived_window_d(grid.resolution_m(), params.safety_distance_m)
                 }),
             };
-            let penalty: Vec<f64> = risk_map(
-                grid,
-                &clearance,
-                sm.check,
-                resolved.window_d,
-                params.safety_distance_m,
-            )
-            .into_iter()
-            .map(|s| s * resolved.weight_a)
-            .collect();
             let mode = match sm.cost {
                 SafetyCost::Priority => PenaltyMode::Priority,
                 SafetyCost::Accumulated => PenaltyMode::Accumulated,
             };
-            graph.set_penalty(mode, &penalty);
+            // a·S(n) straight into the search graph's (zeroed) padded penalties.
+            graph.set_penalty_mode(mode);
+            let (w, h) = (grid.width(), grid.height());
+            let whole = CellRect {
+                min: Cell::new(0, 0),
+                max: Cell::new(w - 1, h - 1),
+            };
+            update_risk_map(
+                grid,
+                clearance.get(),
+                sm.check,
+                resolved.window_d,
+                params.safety_distance_m,
+                whole,
+                |cell, s| {
+                    if s != 0.0 {
+                        graph.set_penalty_cell(cell, s * resolved.weight_a);
+                    }
+                },
+            );
             resolved
         });
         // Sized now, with the rest of the O(cells) set-up: the first query is then as bounded by
@@ -245,7 +289,7 @@ impl GridPlanner {
         let mut workspace = SearchWorkspace::new();
         workspace.size_for(graph.passable.len());
         Ok(Self {
-            name: name.into(),
+            name,
             params,
             grid: grid.clone(),
             clearance,
@@ -267,9 +311,9 @@ impl GridPlanner {
         self.safety
     }
 
-    /// The map's clearance.
+    /// The map's clearance (computed on the first call if the search did not need it).
     pub fn clearance(&self) -> &ClearanceMap {
-        &self.clearance
+        self.clearance.get_or_init(|| ClearanceMap::new(&self.grid))
     }
 
     /// The map.
@@ -277,12 +321,113 @@ impl GridPlanner {
         &self.grid
     }
 
+    /// Marks `cells` as occupied on the planner's map and updates, only where that changes
+    /// them, the clearance ([`ClearanceMap::add_obstacle_cells`]), the passability and legal
+    /// moves, and the safety penalties `a·S(n)`: afterwards the planner plans exactly as one
+    /// built from scratch on the new map would (property-tested). Returns the box of cells whose
+    /// passability, moves or penalty may have changed (`None` if every cell was already
+    /// blocked); the clearance itself may change farther out (see
+    /// [`ClearanceMap::add_obstacle_cells`]).
+    ///
+    /// Cost: the clearance update (proportional to the region whose clearance changes) plus
+    /// O(box of the added cells grown by max(L, robot radius, d / 2))), not O(map).
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] (`cells`) naming the first cell outside the map; the
+    /// planner is then unchanged.
+    pub fn add_obstacle_cells(&mut self, cells: &[Cell]) -> Result<Option<CellRect>, PlanError> {
+        let fresh: Vec<Cell> = cells
+            .iter()
+            .copied()
+            .filter(|&c| !self.grid.contains(c) || !self.grid.is_blocked(c))
+            .collect();
+        if let Some(&cell) = fresh.iter().find(|c| !self.grid.contains(**c)) {
+            return Err(PlanError::InvalidParameter {
+                name: "cells",
+                reason: format!(
+                    "cell {cell} is outside the {} x {} map",
+                    self.grid.width(),
+                    self.grid.height()
+                ),
+            });
+        }
+        let Some(first) = fresh.first() else {
+            return Ok(None);
+        };
+        for &c in &fresh {
+            // In the map: checked above.
+            let _ = self.grid.set(c, CellState::Occupied);
+        }
+        let added = fresh
+            .iter()
+            .fold(CellRect::of_cell(*first), |r, &c| r.including(c));
+        let (w, h) = (self.grid.width(), self.grid.height());
+        // A clearance drops below a threshold T only within T of an added square (the added
+        // squares are the only ones that got nearer): the cells around the added ones, one cell
+        // of margin for the half cell between a centre and a square's edge.
+        let res = self.grid.resolution_m();
+        let within = |threshold_m: f64| {
+            let cells = (threshold_m / res).ceil().max(0.0) as usize;
+            added.expanded(cells.saturating_add(1), w, h)
+        };
+        // A clearance not computed yet will be computed from the updated grid when asked for.
+        if let Some(c) = self.clearance.get_mut() {
+            c.add_obstacle_cells(&fresh)
+                .map_err(|e| PlanError::InvalidParameter {
+                    name: "cells",
+                    reason: e.to_string(),
+                })?;
+        }
+        let cells = self.grid.cells();
+        let passability = match (self.params.radius_limit, self.clearance.get()) {
+            (true, Some(c)) => {
+                let region = within(self.params.robot_radius_m);
+                let (values, limit) = (c.values_m(), self.params.robot_radius_m);
+                self.graph.refresh_region(region, |i| {
+                    cells[i] == CellState::Free && values[i] >= limit
+                });
+                region
+            }
+            _ => {
+                self.graph
+                    .refresh_region(added, |i| cells[i] == CellState::Free);
+                added
+            }
+        };
+        // The moves of the cells around a passability change change too.
+        let mut touched = passability.expanded(1, w, h);
+        if let (Some(sm), Some(resolved)) = (self.params.safety_matrix, self.safety) {
+            let clearance_region = within(self.params.safety_distance_m);
+            if let Some(region) = risk_region(
+                &self.grid,
+                sm.check,
+                resolved.window_d,
+                &fresh,
+                Some(clearance_region),
+            ) {
+                let graph = &mut self.graph;
+                update_risk_map(
+                    &self.grid,
+                    self.clearance.get(),
+                    sm.check,
+                    resolved.window_d,
+                    self.params.safety_distance_m,
+                    region,
+                    |cell, s| graph.set_penalty_cell(cell, s * resolved.weight_a),
+                );
+                touched = touched.union(region);
+            }
+        }
+        Ok(Some(touched))
+    }
+
     fn check_endpoint(&self, cell: Cell, is_start: bool) -> Result<(), PlanError> {
-        let radius = self
-            .params
-            .radius_limit
-            .then_some(self.params.robot_radius_m);
-        check_endpoint(&self.grid, &self.clearance, radius, cell, is_start)
+        if self.params.radius_limit {
+            let radius = Some(self.params.robot_radius_m);
+            check_endpoint(&self.grid, self.clearance(), radius, cell, is_start)
+        } else {
+            check_cell(&self.grid, cell, is_start)
+        }
     }
 }
 
@@ -320,7 +465,7 @@ impl GridPlanner {
             (SearchStatus::Found, Some(rule)) => key_turning_nodes_into(
                 cells,
                 &self.grid,
-                &self.clearance,
+                self.clearance.get(),
                 rule,
                 self.params.safety_distance_m,
                 &mut self.turning,
@@ -356,5 +501,76 @@ impl GlobalPlanner for GridPlanner {
         let mut plan = Plan::empty();
         self.plan_into(start, goal, &mut plan)?;
         Ok(plan)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::geometry::Point2;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(60))]
+        /// After `add_obstacle_cells` the planner's graph (passability, moves, penalties) and its
+        /// plans equal those of a planner built from scratch on the new map, in every preset.
+        #[test]
+        fn incremental_planner_equals_rebuild(
+            w in 2usize..36,
+            h in 2usize..36,
+            density in 0.0f64..0.3,
+            seed in any::<u64>(),
+            batch in prop::collection::vec((0usize..36, 0usize..36), 1..6),
+        ) {
+            let mut state = seed | 1;
+            let mut next = move || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let mut g = OccupancyGrid::new(w, h, 0.05, Point2::default()).unwrap();
+            for i in 0..w * h {
+                if next() < density {
+                    g.set(g.cell_at(i), CellState::Occupied).unwrap();
+                }
+            }
+            let cells: Vec<Cell> = batch.iter().map(|&(x, y)| Cell::new(x % w, y % h)).collect();
+            let mut after = g.clone();
+            for &c in &cells {
+                after.set(c, CellState::Occupied).unwrap();
+            }
+            for params in [
+                GridPlannerParams::traditional(Profile::Paper),
+                GridPlannerParams::improved(Profile::Paper),
+                GridPlannerParams::improved(Profile::Safenav),
+            ] {
+                let mut inc = GridPlanner::new("p", &g, params).unwrap();
+                inc.add_obstacle_cells(&cells).unwrap();
+                let mut full = GridPlanner::new("p", &after, params).unwrap();
+                prop_assert_eq!(inc.grid(), full.grid());
+                prop_assert_eq!(inc.clearance(), full.clearance());
+                prop_assert_eq!(&inc.graph.passable, &full.graph.passable);
+                prop_assert_eq!(&inc.graph.moves, &full.graph.moves);
+                prop_assert_eq!(&inc.graph.penalty, &full.graph.penalty);
+                let (s, t) = (Cell::new(0, 0), Cell::new(w - 1, h - 1));
+                let (a, b) = (inc.plan(s, t), full.plan(s, t));
+                prop_assert_eq!(a.map(|p| (p.cells, p.cost.to_bits())), b.map(|p| (p.cells, p.cost.to_bits())));
+            }
+        }
+    }
+
+    #[test]
+    fn cells_outside_the_map_are_refused() {
+        let g = OccupancyGrid::new(4, 4, 0.05, Point2::default()).unwrap();
+        let mut p =
+            GridPlanner::new("p", &g, GridPlannerParams::improved(Profile::Safenav)).unwrap();
+        let err = p.add_obstacle_cells(&[Cell::new(4, 1)]).unwrap_err();
+        assert!(matches!(
+            err,
+            PlanError::InvalidParameter { name: "cells", .. }
+        ));
+        assert_eq!(p.grid(), &g);
     }
 }
