@@ -41,6 +41,7 @@ mod load;
 mod movingai;
 mod pgm;
 mod png_map;
+mod record;
 mod render;
 mod ros;
 mod run_setup;
@@ -58,6 +59,11 @@ pub use movingai::{
 };
 pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
 pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
+pub use record::{
+    AtomicFile, BASE_FRAME, CYCLE_SCHEMA_NAME, Cadence, CycleRecord, DEFAULT_LIVE_ADDR, LiveServer,
+    MAP_FRAME, Pacer, RECORDING_EPOCH_S, RecordError, RecordOptions, Recorder, Recording, TOPICS,
+    Topic, cycle_json_schema, log_time_ns, parse_live_addr, record_scenario, write_atomic,
+};
 pub use render::{
     ANIMATION_FINAL_HOLD_S, ANIMATION_MAX_PIXELS_PER_CELL, ANIMATION_TARGET_WIDTH_PX,
     AUTO_GRID_LINES_MIN_PX, AUTO_MAX_PIXELS_PER_CELL, AUTO_MIN_PIXELS_PER_CELL,
