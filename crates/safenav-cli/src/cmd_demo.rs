@@ -118,7 +118,12 @@ fn table_three(scenario: &safenav_io::Scenario, out: &std::path::Path) -> Result
             seed: 1,
             static_only: false,
         };
-        runs.push((algorithm, run_scenario(scenario, &options)?));
+        let run = if algorithm == NavAlgorithm::Fusion {
+            crate::record_args::record_to(scenario, &options, &out.join("run.mcap"))?
+        } else {
+            run_scenario(scenario, &options)?
+        };
+        runs.push((algorithm, run));
     }
     outln!(
         "Table 3 (paper: A*-DWA 5.26 m, DNO 0.02 m; fusion 4.95 m, DNO 0.07 m), one moving obstacle, seed 1"
@@ -175,6 +180,10 @@ fn table_three(scenario: &safenav_io::Scenario, out: &std::path::Path) -> Result
         "figures: {} (both runs) and {} (the fusion)",
         svg.display(),
         gif.display()
+    )?;
+    outln!(
+        "recording: {} (the fusion; open it in Foxglove with docs/foxglove-layout.json)",
+        out.join("run.mcap").display()
     )?;
     Ok(())
 }

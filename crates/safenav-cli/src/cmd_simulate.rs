@@ -9,7 +9,6 @@ use safenav::{NavAlgorithm, SimOutcome};
 use safenav_io::{
     AnimationOptions, FigurePath, RenderOptions, RunFigure, RunOptions, RunOutput, RunTrack,
     Scenario, load_builtin_scenario, load_scenario, render_run_gif, render_run_png, render_run_svg,
-    run_scenario,
 };
 use serde::Serialize;
 
@@ -70,6 +69,8 @@ pub struct SimulateArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub record: crate::record_args::RecordArgs,
 }
 
 /// What `simulate --json` prints.
@@ -112,7 +113,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         seed: args.seed,
         static_only: args.static_only,
     };
-    let out = run_scenario(&scenario, &options)?;
+    let (out, live) = crate::record_args::run(&scenario, &options, &args.record)?;
     let r = &out.result;
     let report = SimReport {
         scenario: args.scenario.clone(),
@@ -179,7 +180,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             report.cycle_ms_max
         )?;
     }
-    Ok(())
+    crate::record_args::linger(live)
 }
 
 /// trace.csv: t, x, y, yaw, v, ω, local goal index, clearance, weight mode.

@@ -26,6 +26,7 @@ mod cmd_simulate;
 mod figures;
 mod map_arg;
 mod planner_args;
+mod record_args;
 mod report;
 
 use std::process::ExitCode;
