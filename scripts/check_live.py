@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Checks a `safenav simulate --live` server with a plain WebSocket client (PyPI `websockets`,
-subprotocol foxglove.websocket.v1): it must send serverInfo and advertise every documented
+subprotocol foxglove.sdk.v1, formerly foxglove.websocket.v1): it must send serverInfo and advertise every documented
 channel; after a subscription to /robot/pose it must send pose messages that decode as
 foxglove.PoseInFrame (with the advertised protobuf schema). Then stops the server by PID.
 
@@ -18,7 +18,10 @@ import sys
 import websockets
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 
-SUBPROTOCOL = "foxglove.websocket.v1"
+# The Foxglove WebSocket protocol's subprotocol: `foxglove.websocket.v1` is its historical name,
+# `foxglove.sdk.v1` the one the foxglove crate's server (0.30) negotiates; same messages. We offer
+# both and accept either (not v1.1, whose advertisements reference a schema table).
+SUBPROTOCOLS = ["foxglove.sdk.v1", "foxglove.websocket.v1"]
 DOCUMENTED = {
     "/map", "/map/clearance", "/nav/global_path", "/nav/key_nodes", "/log", "/tf", "/robot/pose",
     "/robot/footprint", "/nav/local_goal", "/nav/trajectory", "/nav/samples", "/obstacles/moving",
@@ -35,8 +38,8 @@ def message_class(schema_name, schema_b64):
 
 
 async def check(url, want_messages):
-    async with websockets.connect(url, subprotocols=[SUBPROTOCOL], max_size=None) as ws:
-        if ws.subprotocol != SUBPROTOCOL:
+    async with websockets.connect(url, subprotocols=SUBPROTOCOLS, max_size=None) as ws:
+        if ws.subprotocol not in SUBPROTOCOLS:
             raise AssertionError(f"server chose subprotocol {ws.subprotocol!r}")
         server_info = None
         channels = {}
@@ -73,7 +76,7 @@ async def check(url, want_messages):
         times = [t for t, _, _ in got]
         if times != sorted(times):
             raise AssertionError(f"pose times go backwards: {times}")
-        return server_info["name"], len(channels), got
+        return f"{server_info['name']} ({ws.subprotocol})", len(channels), got
 
 
 def main():
