@@ -30,6 +30,20 @@
 //! assert_eq!(map.start, Some(Cell::new(0, 0)));
 //! assert_eq!(map.goal, Some(Cell::new(3, 1)));
 //! ```
+//!
+//! ## Reading and writing files
+//!
+//! Every loader reads through [`read_bounded`]: only regular files (a FIFO, device, directory or
+//! socket is a [`ReadError::NotRegularFile`], and a FIFO with no writer never blocks), symbolic
+//! links followed once (a loop is [`ReadError::SymlinkLoop`]), and a size cap per
+//! [`FileKind`] checked from the metadata and again while reading ([`ReadLimits`]: 16 MiB for
+//! text, [`MAX_IMAGE_FILE_BYTES`] for images). [`load_map`] takes the caps in
+//! [`MapLoadOptions::read_limits`]; the `*_with_limits` loaders take them directly.
+//!
+//! Every file this project writes goes through [`write_atomic`] (a closure writing to an
+//! `impl Write`) or the [`AtomicFile`] guard (`Write + Seek`, replaced on
+//! [`AtomicFile::commit`]): a temporary file in the same folder, synced and renamed over the
+//! final name when complete, removed on failure.
 #![deny(missing_docs)]
 
 mod ascii;
@@ -39,14 +53,18 @@ mod frame;
 mod image_decode;
 mod load;
 mod movingai;
+mod num;
 mod pgm;
 mod png_map;
 mod record;
+mod read;
 mod render;
 mod ros;
 mod run_setup;
 mod scenario;
+mod sim_defaults;
 mod text;
+mod write;
 
 pub use ascii::{AsciiMap, load_ascii_map, parse_ascii_str, to_ascii};
 pub use builtin::{builtin_scenario_names, builtin_scenarios, load_builtin_scenario};
@@ -54,15 +72,20 @@ pub use error::MapError;
 pub use frame::GridFrame;
 pub use load::{LoadedMap, MapFormat, MapLoadOptions, load_map};
 pub use movingai::{
-    ScenProblem, load_movingai_map, load_movingai_scen, movingai_cell, parse_movingai_scen_str,
-    parse_movingai_str,
+    ScenProblem, load_movingai_map, load_movingai_map_with_limits, load_movingai_scen,
+    load_movingai_scen_with_limits, movingai_cell, parse_movingai_scen_str, parse_movingai_str,
 };
+pub use num::{Num, num};
 pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
 pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
 pub use record::{
-    AtomicFile, BASE_FRAME, CYCLE_SCHEMA_NAME, Cadence, CycleRecord, DEFAULT_LIVE_ADDR, LiveServer,
+    BASE_FRAME, CYCLE_SCHEMA_NAME, Cadence, CycleRecord, DEFAULT_LIVE_ADDR, LiveServer,
     MAP_FRAME, Pacer, RECORDING_EPOCH_S, RecordError, RecordOptions, Recorder, Recording, TOPICS,
-    Topic, cycle_json_schema, log_time_ns, parse_live_addr, record_scenario, write_atomic,
+    Topic, cycle_json_schema, log_time_ns, parse_live_addr, record_scenario,
+};
+pub use read::{
+    FileKind, MAX_IMAGE_FILE_BYTES, MAX_TEXT_FILE_BYTES, ReadError, ReadLimits, read_bounded,
+    read_capped,
 };
 pub use render::{
     ANIMATION_FINAL_HOLD_S, ANIMATION_MAX_PIXELS_PER_CELL, ANIMATION_TARGET_WIDTH_PX,
@@ -83,5 +106,10 @@ pub use run_setup::{
 };
 pub use scenario::{
     DwaOverrides, RobotPreset, RobotSpec, Scenario, ScenarioError, SimulationSpec, load_scenario,
-    parse_scenario_str,
+    load_scenario_with_limits, parse_scenario_str,
 };
+pub use sim_defaults::{
+    ROUTE_TIME_FACTOR, ROUTE_TIME_SLACK_S, TimeLimit, TimeLimitSource, apply_time_limit,
+    remaining_along_route_m, scenario_time_limit, time_limit_for_route,
+};
+pub use write::{AtomicFile, WriteError, write_atomic, write_file_atomic};

@@ -100,6 +100,7 @@ impl Controller for GoToGoal {
                     .calls
                     .is_multiple_of(5)
                     .then(|| format!("call {}", self.calls)),
+                ..StepInfo::default()
             },
         }
     }

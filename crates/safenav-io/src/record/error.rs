@@ -5,16 +5,19 @@ use std::path::PathBuf;
 /// Errors of recordings and the live view; each names the file or address.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
-    /// The recording file could not be created, written or renamed.
-    #[error("recording {path}: {source}")]
-    Io {
+    /// The recording file could not be created, written or moved into place.
+    #[error("recording {0}")]
+    Write(#[from] crate::write::WriteError),
+    /// The recording's path is not a file name (a directory, an empty path).
+    #[error("recording {}: {reason}", path.display())]
+    BadPath {
         /// The recording's path.
         path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
+        /// Why it is refused.
+        reason: &'static str,
     },
     /// The MCAP writer failed.
-    #[error("recording {path}: {reason}")]
+    #[error("recording {}: {reason}", path.display())]
     Mcap {
         /// The recording's path.
         path: PathBuf,

@@ -4,11 +4,10 @@
 //! - `topics.rs`: the channel list (topic, schema, cadence), the documented contract;
 //! - `convert.rs`: safenav types as `foxglove.*` messages;
 //! - `cycle.rs`: the per-cycle JSON numbers of `/nav/cycle`;
-//! - `session.rs`: a [`Recording`] (context, channels, MCAP sink, live server), stamped with
-//!   simulated time from a fixed epoch;
+//! - `session.rs`: a [`Recording`] (context, channels, MCAP sink on an atomically written
+//!   file, live server), stamped with simulated time from a fixed epoch;
 //! - `recorder.rs`: the [`Recorder`] controller that wraps a navigator and records each cycle;
 //! - `live.rs`: the WebSocket server and the real-time [`Pacer`];
-//! - `atomic.rs`: the temporary-file-and-rename write;
 //! - `run.rs`: [`record_scenario`], a scenario run with a recording.
 //!
 //! ```no_run
@@ -27,7 +26,6 @@
 //! println!("{}", out.unwrap().result.outcome.name());
 //! ```
 
-mod atomic;
 mod convert;
 mod cycle;
 mod error;
@@ -37,7 +35,6 @@ mod run;
 mod session;
 mod topics;
 
-pub use atomic::{AtomicFile, write_atomic};
 pub use convert::{BASE_FRAME, MAP_FRAME};
 pub use cycle::{CYCLE_SCHEMA_NAME, CycleRecord, cycle_json_schema};
 pub use error::RecordError;

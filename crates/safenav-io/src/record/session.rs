@@ -4,8 +4,6 @@
 //! runs of the same scenario and seed give byte-identical files (with compute times left out).
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -13,12 +11,12 @@ use foxglove::messages::{FrameTransform, Grid, Log, PoseInFrame, PosesInFrame, S
 use foxglove::{Channel, Context, McapWriteOptions, McapWriterHandle, RawChannel, Schema};
 use safenav::Pose2;
 
-use super::atomic::AtomicFile;
 use super::convert::{BASE_FRAME, MAP_FRAME, timestamp, yaw_quaternion};
 use super::cycle::{CYCLE_SCHEMA_NAME, CycleRecord, cycle_json_schema};
 use super::error::RecordError;
 use super::live::LiveServer;
 use super::topics;
+use crate::write::AtomicFile;
 
 /// Simulated time 0 is this Unix time (2023-01-01T00:00:00Z, the paper's year): a fixed epoch,
 /// so timestamps depend on the run only.
@@ -75,7 +73,8 @@ pub struct Recording {
     _ctx: Arc<Context>,
     pub(crate) ch: Channels,
     pub(crate) options: RecordOptions,
-    file: Option<(AtomicFile, McapWriterHandle<BufWriter<File>>)>,
+    file: Option<McapWriterHandle<AtomicFile>>,
+    path: Option<PathBuf>,
     live: Option<LiveServer>,
     metadata: BTreeMap<String, String>,
 }
@@ -84,7 +83,7 @@ impl std::fmt::Debug for Recording {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Recording")
             .field("options", &self.options)
-            .field("file", &self.file.as_ref().map(|(f, _)| f.target().to_path_buf()))
+            .field("path", &self.path)
             .field("live", &self.live.as_ref().map(LiveServer::addr))
             .finish()
     }
@@ -94,16 +93,23 @@ impl Recording {
     /// A recording to `file` (created now, in its folder, so an unwritable path fails before
     /// the run) and/or served live at `live` (`HOST:PORT`). Neither: channels with no sink.
     pub fn open(
-        file: Option<&Path>,
+        file_path: Option<&Path>,
         live: Option<&str>,
         options: RecordOptions,
     ) -> Result<Self, RecordError> {
         let ctx = Context::new();
         // Bind the live server first: an address in use fails before any file is created.
         let live = live.map(|addr| LiveServer::start(addr, &ctx)).transpose()?;
-        let file = match file {
+        let file = match file_path {
             Some(path) => {
-                let (atomic, writer) = AtomicFile::create(path)?;
+                // A directory would only fail at the final rename, after the whole run.
+                if path.is_dir() || path.file_name().is_none() {
+                    return Err(RecordError::BadPath {
+                        path: path.to_path_buf(),
+                        reason: "is a directory, not a file name",
+                    });
+                }
+                let writer = AtomicFile::create(path)?;
                 // No compression: the MCAP crate's lz4 and zstd are C libraries (see README).
                 let write_options = McapWriteOptions::default().compression(None);
                 let handle = foxglove::McapWriter::with_options(write_options)
@@ -113,14 +119,13 @@ impl Recording {
                         path: path.to_path_buf(),
                         reason: e.to_string(),
                     })?;
-                Some((atomic, handle))
+                Some(handle)
             }
             None => None,
         };
+        let path = file.as_ref().and(file_path.map(Path::to_path_buf));
         let ch = build_channels(&ctx, options.samples).map_err(|e| RecordError::Mcap {
-            path: file
-                .as_ref()
-                .map_or_else(PathBuf::new, |(f, _)| f.target().to_path_buf()),
+            path: path.clone().unwrap_or_default(),
             reason: e,
         })?;
         Ok(Self {
@@ -128,6 +133,7 @@ impl Recording {
             ch,
             options,
             file,
+            path,
             live,
             metadata: BTreeMap::new(),
         })
@@ -140,7 +146,7 @@ impl Recording {
 
     /// The recording's final path, when writing a file.
     pub fn path(&self) -> Option<&Path> {
-        self.file.as_ref().map(|(f, _)| f.target())
+        self.path.as_deref()
     }
 
     /// A key of the `safenav.run` metadata record written when the file is finished
@@ -202,10 +208,9 @@ impl Recording {
     /// server (if any) is returned still serving, for the caller to keep or stop.
     pub fn finish(mut self) -> Result<(Option<PathBuf>, Option<LiveServer>), RecordError> {
         let live = self.live.take();
-        let Some((atomic, handle)) = self.file.take() else {
+        let (Some(handle), Some(path)) = (self.file.take(), self.path.clone()) else {
             return Ok((None, live));
         };
-        let path = atomic.target().to_path_buf();
         let mcap_err = |e: foxglove::FoxgloveError| RecordError::Mcap {
             path: path.clone(),
             reason: e.to_string(),
@@ -215,8 +220,8 @@ impl Recording {
             .write_metadata("safenav.run", metadata)
             .map_err(mcap_err)?;
         let writer = handle.close().map_err(mcap_err)?;
-        let written = atomic.commit(writer)?;
-        Ok((Some(written), live))
+        writer.commit()?;
+        Ok((Some(path), live))
     }
 }
 
