@@ -59,6 +59,20 @@ fn simulate_json(extra: &[&str]) -> serde_json::Value {
 
 /// Runs scripts/check_mcap.py over `file` with what the simulator itself reported.
 fn check_mcap(py: &Path, file: &Path, report: &serde_json::Value, scenario: &str, extra: &[&str]) {
+    let out = run_check_mcap(py, file, report, scenario, extra, 0);
+    assert!(out.0, "check_mcap.py failed:\n{}", out.1);
+}
+
+/// Runs scripts/check_mcap.py; `cycles_off` shifts the expected cycle count (to see the
+/// checker fail). Returns (passed, its output).
+fn run_check_mcap(
+    py: &Path,
+    file: &Path,
+    report: &serde_json::Value,
+    scenario: &str,
+    extra: &[&str],
+    cycles_off: i64,
+) -> (bool, String) {
     let s = if let Some(name) = scenario.strip_prefix("builtin:") {
         safenav_io::load_builtin_scenario(name).unwrap()
     } else {
@@ -74,7 +88,7 @@ fn check_mcap(py: &Path, file: &Path, report: &serde_json::Value, scenario: &str
         .unwrap()
         .config
         .goal_tolerance_m;
-    let cycles = report["control_cycles"].as_u64().unwrap().to_string();
+    let cycles = (report["control_cycles"].as_i64().unwrap() + cycles_off).to_string();
     let outcome = report["outcome"].as_str().unwrap();
     let goal = format!("{},{}", s.goal.x, s.goal.y);
     let tol = tolerance.to_string();
@@ -98,7 +112,7 @@ fn check_mcap(py: &Path, file: &Path, report: &serde_json::Value, scenario: &str
         String::from_utf8_lossy(&out.stderr)
     );
     eprintln!("{text}");
-    assert!(out.status.success(), "check_mcap.py failed:\n{text}");
+    (out.status.success(), text)
 }
 
 #[test]
@@ -116,6 +130,12 @@ fn paper_20_recording_reads_back_with_the_python_mcap_reader() {
     assert!(bytes.starts_with(b"\x89MCAP0\r\n") && bytes.ends_with(b"\x89MCAP0\r\n"));
     if let Some(py) = python() {
         check_mcap(&py, &file, &report, "builtin:paper-20", &[]);
+        // The checker can fail: one cycle off, and without --no-samples on a file that has them.
+        let (passed, text) = run_check_mcap(&py, &file, &report, "builtin:paper-20", &[], -1);
+        assert!(!passed && text.contains("expected"), "{text}");
+        let (passed, text) =
+            run_check_mcap(&py, &file, &report, "builtin:paper-20", &["--no-samples"], 0);
+        assert!(!passed && text.contains("documented"), "{text}");
     }
 }
 
