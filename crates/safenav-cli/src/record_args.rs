@@ -7,8 +7,8 @@ use std::time::Duration;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use safenav_io::{
-    DEFAULT_LIVE_ADDR, LiveServer, Pacer, RecordOptions, Recording, RunOptions, RunOutput, Scenario,
-    record_scenario, run_scenario,
+    DEFAULT_LIVE_ADDR, LiveServer, Pacer, RecordOptions, Recording, RunOptions, RunOutput,
+    Scenario, record_scenario, run_scenario,
 };
 
 #[derive(Debug, Clone, Args)]
@@ -105,7 +105,11 @@ pub fn linger(live: Option<LiveServer>) -> Result<()> {
 }
 
 /// One run recorded to `path` with the default channels (the demo's `run.mcap`).
-pub fn record_to(scenario: &Scenario, options: &RunOptions, path: &std::path::Path) -> Result<RunOutput> {
+pub fn record_to(
+    scenario: &Scenario,
+    options: &RunOptions,
+    path: &std::path::Path,
+) -> Result<RunOutput> {
     let mut rec = Recording::open(Some(path), None, RecordOptions::default())?;
     let out = record_scenario(scenario, options, &mut rec, None);
     rec.finish()?;

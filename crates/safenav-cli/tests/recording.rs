@@ -120,11 +120,21 @@ fn paper_20_recording_reads_back_with_the_python_mcap_reader() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("run.mcap");
     let f = file.to_str().unwrap();
-    let report = simulate_json(&["--scenario", "builtin:paper-20", "--seed", "1", "--record", f]);
+    let report = simulate_json(&[
+        "--scenario",
+        "builtin:paper-20",
+        "--seed",
+        "1",
+        "--record",
+        f,
+    ]);
     assert_eq!(report["outcome"], "reached", "{report}");
     assert!(file.exists());
     // No temporary file is left next to it.
-    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 1, "{names:?}");
     let bytes = std::fs::read(&file).unwrap();
     assert!(bytes.starts_with(b"\x89MCAP0\r\n") && bytes.ends_with(b"\x89MCAP0\r\n"));
@@ -133,8 +143,14 @@ fn paper_20_recording_reads_back_with_the_python_mcap_reader() {
         // The checker can fail: one cycle off, and without --no-samples on a file that has them.
         let (passed, text) = run_check_mcap(&py, &file, &report, "builtin:paper-20", &[], -1);
         assert!(!passed && text.contains("expected"), "{text}");
-        let (passed, text) =
-            run_check_mcap(&py, &file, &report, "builtin:paper-20", &["--no-samples"], 0);
+        let (passed, text) = run_check_mcap(
+            &py,
+            &file,
+            &report,
+            "builtin:paper-20",
+            &["--no-samples"],
+            0,
+        );
         assert!(!passed && text.contains("documented"), "{text}");
     }
 }
@@ -145,11 +161,27 @@ fn no_samples_leaves_the_samples_channel_out() {
     let file = dir.path().join("run.mcap");
     let f = file.to_str().unwrap();
     let report = simulate_json(&[
-        "--scenario", "builtin:paper-20", "--seed", "1", "--record", f, "--no-samples",
+        "--scenario",
+        "builtin:paper-20",
+        "--seed",
+        "1",
+        "--record",
+        f,
+        "--no-samples",
     ]);
     let with = dir.path().join("with.mcap");
-    simulate_json(&["--scenario", "builtin:paper-20", "--seed", "1", "--record", with.to_str().unwrap()]);
-    let (small, big) = (std::fs::metadata(&file).unwrap().len(), std::fs::metadata(&with).unwrap().len());
+    simulate_json(&[
+        "--scenario",
+        "builtin:paper-20",
+        "--seed",
+        "1",
+        "--record",
+        with.to_str().unwrap(),
+    ]);
+    let (small, big) = (
+        std::fs::metadata(&file).unwrap().len(),
+        std::fs::metadata(&with).unwrap().len(),
+    );
     eprintln!("recording sizes: {small} bytes without samples, {big} with");
     assert!(small < big);
     if let Some(py) = python() {
@@ -164,17 +196,34 @@ fn two_runs_of_the_same_scenario_and_seed_give_byte_identical_recordings() {
     for name in ["a.mcap", "b.mcap"] {
         let file = dir.path().join(name);
         simulate_json(&[
-            "--scenario", "builtin:paper-20", "--seed", "2", "--record", file.to_str().unwrap(),
+            "--scenario",
+            "builtin:paper-20",
+            "--seed",
+            "2",
+            "--record",
+            file.to_str().unwrap(),
             "--record-no-timing",
         ]);
         files.push(std::fs::read(&file).unwrap());
     }
     assert!(files[0].len() > 10_000);
-    assert!(files[0] == files[1], "recordings differ ({} vs {} bytes)", files[0].len(), files[1].len());
+    assert!(
+        files[0] == files[1],
+        "recordings differ ({} vs {} bytes)",
+        files[0].len(),
+        files[1].len()
+    );
     // With compute times the file differs (they are wall-clock): the option is what makes the
     // files identical, and it changes nothing else of the run.
     let timed = dir.path().join("timed.mcap");
-    simulate_json(&["--scenario", "builtin:paper-20", "--seed", "2", "--record", timed.to_str().unwrap()]);
+    simulate_json(&[
+        "--scenario",
+        "builtin:paper-20",
+        "--seed",
+        "2",
+        "--record",
+        timed.to_str().unwrap(),
+    ]);
     assert!(std::fs::read(&timed).unwrap() != files[0]);
 }
 
@@ -184,13 +233,21 @@ fn an_unwritable_record_path_fails_before_the_run_and_names_the_path() {
     let file = dir.path().join("no/such/folder/run.mcap");
     let t0 = Instant::now();
     let out = safenav(&[
-        "simulate", "--scenario", "builtin:paper-20", "--record", file.to_str().unwrap(),
+        "simulate",
+        "--scenario",
+        "builtin:paper-20",
+        "--record",
+        file.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains(file.to_str().unwrap()), "{err}");
     // Nothing ran: no summary on stdout.
-    assert!(out.stdout.is_empty(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     eprintln!("failed in {:?}: {err}", t0.elapsed());
 }
 
@@ -235,7 +292,10 @@ fn start_live(addr: &str, extra: &[&str]) -> (std::process::Child, String) {
     (child, url)
 }
 
-fn wait_exit(child: &mut std::process::Child, timeout: Duration) -> Option<std::process::ExitStatus> {
+fn wait_exit(
+    child: &mut std::process::Child,
+    timeout: Duration,
+) -> Option<std::process::ExitStatus> {
     let t0 = Instant::now();
     while t0.elapsed() < timeout {
         if let Some(s) = child.try_wait().unwrap() {
@@ -253,7 +313,12 @@ fn a_websocket_client_gets_server_info_advertisements_and_poses() {
     let (mut child, url) = start_live("127.0.0.1:0", &["--speed", "2"]);
     let pid = child.id().to_string();
     let out = Command::new(&py)
-        .args([script("check_live.py").to_str().unwrap(), &url, "--pid", &pid])
+        .args([
+            script("check_live.py").to_str().unwrap(),
+            &url,
+            "--pid",
+            &pid,
+        ])
         .output()
         .expect("run python");
     let text = format!(
@@ -276,7 +341,13 @@ fn a_websocket_client_gets_server_info_advertisements_and_poses() {
 fn live_on_an_address_in_use_says_so_and_exits_1() {
     let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
     let addr = taken.local_addr().unwrap().to_string();
-    let out = safenav(&["simulate", "--scenario", "builtin:paper-20", "--live", &addr]);
+    let out = safenav(&[
+        "simulate",
+        "--scenario",
+        "builtin:paper-20",
+        "--live",
+        &addr,
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("in use") && err.contains(&addr), "{err}");

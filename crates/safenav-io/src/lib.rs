@@ -56,8 +56,8 @@ mod movingai;
 mod num;
 mod pgm;
 mod png_map;
-mod record;
 mod read;
+mod record;
 mod render;
 mod ros;
 mod run_setup;
@@ -78,14 +78,14 @@ pub use movingai::{
 pub use num::{Num, num};
 pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
 pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
-pub use record::{
-    BASE_FRAME, CYCLE_SCHEMA_NAME, Cadence, CycleRecord, DEFAULT_LIVE_ADDR, LiveServer,
-    MAP_FRAME, Pacer, RECORDING_EPOCH_S, RecordError, RecordOptions, Recorder, Recording, TOPICS,
-    Topic, cycle_json_schema, log_time_ns, parse_live_addr, record_scenario,
-};
 pub use read::{
     FileKind, MAX_IMAGE_FILE_BYTES, MAX_TEXT_FILE_BYTES, ReadError, ReadLimits, read_bounded,
     read_capped,
+};
+pub use record::{
+    BASE_FRAME, CYCLE_SCHEMA_NAME, Cadence, CycleRecord, DEFAULT_LIVE_ADDR, LiveServer, MAP_FRAME,
+    Pacer, RECORDING_EPOCH_S, RecordError, RecordOptions, Recorder, Recording, TOPICS, Topic,
+    cycle_json_schema, log_time_ns, parse_live_addr, record_scenario,
 };
 pub use render::{
     ANIMATION_FINAL_HOLD_S, ANIMATION_MAX_PIXELS_PER_CELL, ANIMATION_TARGET_WIDTH_PX,

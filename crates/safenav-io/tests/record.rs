@@ -31,7 +31,10 @@ fn recording_changes_no_result() {
         let (written, live) = rec.finish().unwrap();
         assert!(live.is_none());
         assert_eq!(written.as_deref(), Some(path.as_path()));
-        assert_eq!(plain.result.outcome, recorded.result.outcome, "{algorithm:?}");
+        assert_eq!(
+            plain.result.outcome, recorded.result.outcome,
+            "{algorithm:?}"
+        );
         assert_eq!(plain.result.trace, recorded.result.trace, "{algorithm:?}");
         assert_eq!(plain.waypoints, recorded.waypoints);
         let bytes = std::fs::read(&path).unwrap();
@@ -102,12 +105,20 @@ fn the_channel_list_has_unique_topics_and_the_documented_schemas() {
     let topics: std::collections::BTreeSet<_> = TOPICS.iter().map(|t| t.name).collect();
     assert_eq!(topics.len(), TOPICS.len());
     for t in TOPICS {
-        assert!(t.schema.starts_with("foxglove.") || t.schema == "safenav.Cycle", "{t:?}");
+        assert!(
+            t.schema.starts_with("foxglove.") || t.schema == "safenav.Cycle",
+            "{t:?}"
+        );
     }
     // The README's table lists every channel.
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
     for t in TOPICS {
-        assert!(readme.contains(&format!("| `{}` |", t.name)), "README lacks {}", t.name);
+        assert!(
+            readme.contains(&format!("| `{}` |", t.name)),
+            "README lacks {}",
+            t.name
+        );
     }
 }
 
@@ -128,10 +139,23 @@ fn times_are_simulated_time_from_the_fixed_epoch() {
 
 #[test]
 fn live_addresses_and_speeds_are_validated() {
-    assert_eq!(parse_live_addr("127.0.0.1:8765").unwrap(), ("127.0.0.1".into(), 8765));
+    assert_eq!(
+        parse_live_addr("127.0.0.1:8765").unwrap(),
+        ("127.0.0.1".into(), 8765)
+    );
     assert_eq!(parse_live_addr("[::1]:9000").unwrap(), ("::1".into(), 9000));
-    assert_eq!(parse_live_addr("localhost:0").unwrap(), ("localhost".into(), 0));
-    for bad in ["8765", "127.0.0.1", "127.0.0.1:99999", ":8765", "example.com:80", "1.2.3.4:x"] {
+    assert_eq!(
+        parse_live_addr("localhost:0").unwrap(),
+        ("localhost".into(), 0)
+    );
+    for bad in [
+        "8765",
+        "127.0.0.1",
+        "127.0.0.1:99999",
+        ":8765",
+        "example.com:80",
+        "1.2.3.4:x",
+    ] {
         let e = parse_live_addr(bad).unwrap_err();
         assert!(matches!(e, RecordError::BadAddress { .. }), "{bad}: {e}");
         assert!(e.to_string().contains(bad), "{e}");
@@ -146,10 +170,16 @@ fn live_addresses_and_speeds_are_validated() {
 fn a_directory_or_missing_folder_is_refused_before_anything_runs() {
     let dir = tempfile::tempdir().unwrap();
     let e = Recording::open(Some(dir.path()), None, RecordOptions::default()).unwrap_err();
-    assert!(e.to_string().contains(&dir.path().display().to_string()), "{e}");
+    assert!(
+        e.to_string().contains(&dir.path().display().to_string()),
+        "{e}"
+    );
     let missing = dir.path().join("nope/run.mcap");
     let e = Recording::open(Some(&missing), None, RecordOptions::default()).unwrap_err();
-    assert!(e.to_string().contains(&missing.display().to_string()), "{e}");
+    assert!(
+        e.to_string().contains(&missing.display().to_string()),
+        "{e}"
+    );
     // Nothing was left behind.
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }

@@ -130,22 +130,45 @@ pub fn occupancy_grid(nanos: u64, map: &OccupancyGrid) -> Grid {
             });
         }
     }
-    grid_message(nanos, map, 1, "occupancy", packed_element_field::NumericType::Uint8, data)
+    grid_message(
+        nanos,
+        map,
+        1,
+        "occupancy",
+        packed_element_field::NumericType::Uint8,
+        data,
+    )
 }
 
 /// The exact clearance of each cell centre (m) as a `foxglove.Grid` with one float32 field
 /// `clearance_m`: 0 inside obstacles, capped at `cap_m` (infinity would break colour maps).
-pub fn clearance_grid(nanos: u64, map: &OccupancyGrid, clearance: &ClearanceMap, cap_m: f64) -> Grid {
+pub fn clearance_grid(
+    nanos: u64,
+    map: &OccupancyGrid,
+    clearance: &ClearanceMap,
+    cap_m: f64,
+) -> Grid {
     let (w, h) = (map.width(), map.height());
     let mut data = Vec::with_capacity(w * h * 4);
     for y in 0..h {
         for x in 0..w {
             let c = clearance.at(Cell::new(x, y));
-            let c = if c.is_finite() { c.clamp(0.0, cap_m) } else { cap_m };
+            let c = if c.is_finite() {
+                c.clamp(0.0, cap_m)
+            } else {
+                cap_m
+            };
             data.extend_from_slice(&(c as f32).to_le_bytes());
         }
     }
-    grid_message(nanos, map, 4, "clearance_m", packed_element_field::NumericType::Float32, data)
+    grid_message(
+        nanos,
+        map,
+        4,
+        "clearance_m",
+        packed_element_field::NumericType::Float32,
+        data,
+    )
 }
 
 fn grid_message(
@@ -239,9 +262,13 @@ pub fn shape_at(
     color: Color,
 ) {
     match shape {
-        ObstacleShape::Disc { radius_m } => entity.cylinders.push(disc(p, radius_m, height_m, color)),
+        ObstacleShape::Disc { radius_m } => {
+            entity.cylinders.push(disc(p, radius_m, height_m, color))
+        }
         ObstacleShape::Square { half_side_m } => {
-            entity.cubes.push(square(p, 2.0 * half_side_m, height_m, color));
+            entity
+                .cubes
+                .push(square(p, 2.0 * half_side_m, height_m, color));
         }
     }
 }
@@ -262,6 +289,10 @@ pub fn score_colour(admissible: bool, score_01: f64) -> Color {
     if !admissible {
         return rgba(0.55, 0.25, 0.25, 0.35);
     }
-    let s = if score_01.is_finite() { score_01.clamp(0.0, 1.0) } else { 0.0 };
+    let s = if score_01.is_finite() {
+        score_01.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     rgba(0.15 + 0.85 * s, 0.25 + 0.65 * s, 0.9 - 0.8 * s, 0.6)
 }

@@ -33,7 +33,9 @@ pub enum RecordError {
         reason: String,
     },
     /// The live view's address is taken by another program.
-    #[error("--live address {addr} is already in use (another safenav --live or Foxglove bridge?); pick another port")]
+    #[error(
+        "--live address {addr} is already in use (another safenav --live or Foxglove bridge?); pick another port"
+    )]
     AddressInUse {
         /// The address.
         addr: String,

@@ -33,7 +33,9 @@ pub struct LiveServer {
 
 impl std::fmt::Debug for LiveServer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("LiveServer").field("addr", &self.addr).finish()
+        f.debug_struct("LiveServer")
+            .field("addr", &self.addr)
+            .finish()
     }
 }
 
@@ -43,7 +45,9 @@ pub fn parse_live_addr(addr: &str) -> Result<(String, u16), RecordError> {
         addr: addr.into(),
         reason: reason.into(),
     };
-    let (host, port) = addr.rsplit_once(':').ok_or_else(|| bad("expected HOST:PORT"))?;
+    let (host, port) = addr
+        .rsplit_once(':')
+        .ok_or_else(|| bad("expected HOST:PORT"))?;
     let port: u16 = port.parse().map_err(|_| bad("the port must be 0-65535"))?;
     let host = host.trim_start_matches('[').trim_end_matches(']');
     if host.is_empty() {

@@ -7,8 +7,8 @@ use std::collections::HashSet;
 use foxglove::messages::log::Level;
 use foxglove::messages::{ArrowPrimitive, SceneUpdate, TextPrimitive};
 use safenav::{
-    Cell, CellState, ControlCommand, Controller, NavStatus, Navigator, OccupancyGrid, Point2, Pose2,
-    RobotState, SampleEvaluation, Sensed, SimResult,
+    Cell, CellState, ControlCommand, Controller, NavStatus, Navigator, OccupancyGrid, Point2,
+    Pose2, RobotState, SampleEvaluation, Sensed, SimResult,
 };
 
 use super::convert::{
@@ -122,15 +122,25 @@ impl<'a> Recorder<'a> {
         if let (Some(prev), Some(now)) = (self.last_goal_index, info.local_goal_index)
             && now > prev
         {
-            self.rec.log(t_s, Level::Info, format!("local goal {prev} passed, heading for {now}"));
+            self.rec.log(
+                t_s,
+                Level::Info,
+                format!("local goal {prev} passed, heading for {now}"),
+            );
         }
         self.last_goal_index = info.local_goal_index.or(self.last_goal_index);
         let entered = self.last_status != Some(info.status);
         let note = info.note.as_deref().unwrap_or("");
         match info.status {
             NavStatus::Replanned => self.rec.log(t_s, Level::Info, format!("replan: {note}")),
-            NavStatus::Blocked if entered => self.rec.log(t_s, Level::Warning, format!("blocked: {note}")),
-            NavStatus::Evading if entered => self.rec.log(t_s, Level::Warning, format!("evasion: {note}")),
+            NavStatus::Blocked if entered => {
+                self.rec
+                    .log(t_s, Level::Warning, format!("blocked: {note}"))
+            }
+            NavStatus::Evading if entered => {
+                self.rec
+                    .log(t_s, Level::Warning, format!("evasion: {note}"))
+            }
             NavStatus::NoAdmissibleCommand if entered => {
                 self.rec.log(t_s, Level::Warning, note.to_string());
             }
@@ -155,8 +165,12 @@ impl<'a> Recorder<'a> {
         let mut foot = entity(ns, "robot");
         foot.frame_id = BASE_FRAME.into();
         foot.frame_locked = true;
-        foot.cylinders
-            .push(disc(Point2::new(0.0, 0.0), radius, ROBOT_HEIGHT_M, rgba(0.2, 0.4, 1.0, 0.8)));
+        foot.cylinders.push(disc(
+            Point2::new(0.0, 0.0),
+            radius,
+            ROBOT_HEIGHT_M,
+            rgba(0.2, 0.4, 1.0, 0.8),
+        ));
         foot.arrows.push(ArrowPrimitive {
             pose: Some(position(Point2::new(0.0, 0.0), ROBOT_HEIGHT_M)),
             shaft_length: 1.5 * radius,
@@ -181,8 +195,10 @@ impl<'a> Recorder<'a> {
         }
         ch.local_goal.log_with_time(&update(goal), ns);
 
-        ch.trajectory
-            .log_with_time(&poses_in_map(ns, command.info.predicted.iter().copied()), ns);
+        ch.trajectory.log_with_time(
+            &poses_in_map(ns, command.info.predicted.iter().copied()),
+            ns,
+        );
 
         if let Some(samples) = &ch.samples {
             samples.log_with_time(&update(self.samples_entity(ns, state)), ns);
@@ -191,7 +207,13 @@ impl<'a> Recorder<'a> {
         let horizon = self.nav.params().dwa.horizon_s;
         let mut moving = entity(ns, "moving");
         for o in sensed.moving {
-            shape_at(&mut moving, o.shape, o.position, OBSTACLE_HEIGHT_M, rgba(0.9, 0.1, 0.1, 0.9));
+            shape_at(
+                &mut moving,
+                o.shape,
+                o.position,
+                OBSTACLE_HEIGHT_M,
+                rgba(0.9, 0.1, 0.1, 0.9),
+            );
             let speed = o.velocity_m_s.x.hypot(o.velocity_m_s.y);
             if speed > 1e-9 {
                 let yaw = o.velocity_m_s.y.atan2(o.velocity_m_s.x);
@@ -212,16 +234,24 @@ impl<'a> Recorder<'a> {
                 o.position.x + o.velocity_m_s.x * horizon,
                 o.position.y + o.velocity_m_s.y * horizon,
             );
-            moving
-                .lines
-                .push(line_strip(&[o.position, end], 0.01, rgba(0.9, 0.1, 0.1, 0.6)));
+            moving.lines.push(line_strip(
+                &[o.position, end],
+                0.01,
+                rgba(0.9, 0.1, 0.1, 0.6),
+            ));
             for k in 1..=PREDICTION_GHOSTS {
                 let f = k as f64 / PREDICTION_GHOSTS as f64 * horizon;
                 let p = Point2::new(
                     o.position.x + o.velocity_m_s.x * f,
                     o.position.y + o.velocity_m_s.y * f,
                 );
-                shape_at(&mut moving, o.shape, p, 0.3 * OBSTACLE_HEIGHT_M, rgba(0.9, 0.1, 0.1, 0.25));
+                shape_at(
+                    &mut moving,
+                    o.shape,
+                    p,
+                    0.3 * OBSTACLE_HEIGHT_M,
+                    rgba(0.9, 0.1, 0.1, 0.25),
+                );
             }
         }
         ch.moving.log_with_time(&update(moving), ns);
@@ -234,7 +264,12 @@ impl<'a> Recorder<'a> {
         let r = self.map.resolution_m();
         let mut cells = entity(ns, "sensed");
         for &c in &self.sensed_cells {
-            cells.cubes.push(square(self.map.world_from_cell(c), r, 0.5 * r, rgba(0.6, 0.2, 0.8, 0.9)));
+            cells.cubes.push(square(
+                self.map.world_from_cell(c),
+                r,
+                0.5 * r,
+                rgba(0.6, 0.2, 0.8, 0.9),
+            ));
         }
         ch.sensed.log_with_time(&update(cells), ns);
     }
@@ -269,14 +304,22 @@ impl<'a> Recorder<'a> {
             } else {
                 1.0
             };
-            e.lines
-                .push(line_strip(&points, 0.005, score_colour(s.admissible, score)));
+            e.lines.push(line_strip(
+                &points,
+                0.005,
+                score_colour(s.admissible, score),
+            ));
         }
         e
     }
 
     /// `/nav/cycle`.
-    fn cycle_record(&self, state: &RobotState, sensed: &Sensed<'_>, command: &ControlCommand) -> CycleRecord {
+    fn cycle_record(
+        &self,
+        state: &RobotState,
+        sensed: &Sensed<'_>,
+        command: &ControlCommand,
+    ) -> CycleRecord {
         let info = &command.info;
         let samples = self.nav.last_samples();
         let chosen = chosen_sample(samples, command);
@@ -285,7 +328,9 @@ impl<'a> Recorder<'a> {
             .moving
             .iter()
             .map(|o| o.shape.distance_to_point_m(o.position, position))
-            .fold(None, |acc: Option<f64>, d| Some(acc.map_or(d, |a| a.min(d))));
+            .fold(None, |acc: Option<f64>, d| {
+                Some(acc.map_or(d, |a| a.min(d)))
+            });
         let cond = info.adaptive_conditions;
         CycleRecord {
             t_s: sensed.t_s,
@@ -351,7 +396,10 @@ impl<'a> Recorder<'a> {
 
 /// The sample the command came from: the one with the command's (v, ω), else the best
 /// admissible one.
-fn chosen_sample<'s>(samples: &'s [SampleEvaluation], command: &ControlCommand) -> Option<&'s SampleEvaluation> {
+fn chosen_sample<'s>(
+    samples: &'s [SampleEvaluation],
+    command: &ControlCommand,
+) -> Option<&'s SampleEvaluation> {
     samples
         .iter()
         .find(|s| s.admissible && s.v_m_s == command.v_m_s && s.omega_rad_s == command.omega_rad_s)

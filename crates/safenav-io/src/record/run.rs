@@ -40,7 +40,11 @@ pub fn record_scenario(
         Err(e) => {
             rec.set_metadata("outcome", "error");
             rec.set_metadata("error", e.to_string());
-            rec.log(0.0, foxglove::messages::log::Level::Error, format!("error: {e}"));
+            rec.log(
+                0.0,
+                foxglove::messages::log::Level::Error,
+                format!("error: {e}"),
+            );
         }
     }
     result.map(|(out, _)| out)
@@ -53,12 +57,13 @@ fn run(
     pacer: Option<Pacer>,
 ) -> Result<(RunOutput, u64), RunError> {
     let prepared = prepare_run(s, options)?;
-    let mut nav = Navigator::new(&s.map.grid, s.start, s.goal, prepared.params).map_err(
-        |source| RunError::Nav {
-            scenario: s.name.clone(),
-            source,
-        },
-    )?;
+    let mut nav =
+        Navigator::new(&s.map.grid, s.start, s.goal, prepared.params).map_err(|source| {
+            RunError::Nav {
+                scenario: s.name.clone(),
+                source,
+            }
+        })?;
     let mut recorder = Recorder::new(&mut nav, rec, &s.map.grid, pacer);
     let result = simulate(
         &prepared.world,

@@ -7,7 +7,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use foxglove::messages::{FrameTransform, Grid, Log, PoseInFrame, PosesInFrame, SceneUpdate, Vector3};
+use foxglove::messages::{
+    FrameTransform, Grid, Log, PoseInFrame, PosesInFrame, SceneUpdate, Vector3,
+};
 use foxglove::{Channel, Context, McapWriteOptions, McapWriterHandle, RawChannel, Schema};
 use safenav::Pose2;
 
@@ -45,7 +47,11 @@ impl Default for RecordOptions {
 /// Nanoseconds since the Unix epoch of simulated time `t_s` (negative or non-finite times
 /// count as 0).
 pub fn log_time_ns(t_s: f64) -> u64 {
-    let t = if t_s.is_finite() && t_s > 0.0 { t_s } else { 0.0 };
+    let t = if t_s.is_finite() && t_s > 0.0 {
+        t_s
+    } else {
+        0.0
+    };
     RECORDING_EPOCH_S * 1_000_000_000 + (t * 1e9).round() as u64
 }
 
