@@ -9,7 +9,7 @@ use safenav::{GlobalChoice, NavAlgorithm, SimOutcome};
 use safenav_io::{
     AnimationOptions, FigurePath, RenderOptions, RunFigure, RunOptions, RunOutput, RunTrack,
     Scenario, TimeLimit, apply_time_limit, load_builtin_scenario, load_scenario_with_limits,
-    remaining_along_route_m, render_run_gif, render_run_png, render_run_svg, run_scenario,
+    remaining_along_route_m, render_run_gif, render_run_png, render_run_svg,
 };
 use serde::Serialize;
 
@@ -71,6 +71,8 @@ pub struct SimulateArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub record: crate::record_args::RecordArgs,
 }
 
 /// What `simulate --json` prints.
@@ -127,7 +129,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     };
     // A long route on a big map must not be cut off by a fixed default time limit.
     let time_limit = apply_time_limit(&mut scenario, options.profile);
-    let out = run_scenario(&scenario, &options)?;
+    let (out, live) = crate::record_args::run(&scenario, &options, &args.record)?;
     let r = &out.result;
     let end = r
         .trace
@@ -229,7 +231,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             )?;
         }
     }
-    Ok(())
+    crate::record_args::linger(live)
 }
 
 /// `v_max² / (2 a_decel)`, the stopping distance from full speed (m).

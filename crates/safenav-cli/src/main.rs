@@ -29,6 +29,7 @@ mod map_arg;
 mod message;
 mod output;
 mod planner_args;
+mod record_args;
 mod report;
 
 use std::process::ExitCode;
