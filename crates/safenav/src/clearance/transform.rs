@@ -39,11 +39,7 @@ pub(crate) fn distance_transform(
     let mut env_u = vec![0.0f64; width + 1];
     let mut env_g = vec![0.0f64; width + 1];
     let mut env_edge = vec![0.0f64; width + 1];
-    // Where each parabola starts to be the lowest, as the fraction from_num / from_den (den > 0;
-    // den = 0 is +infinity): comparing cross-multiplied keeps a division off the loop-carried
-    // path, and with integer-valued operands below 2^53 both products are exact.
-    let mut from_num = vec![0.0f64; width + 2];
-    let mut from_den = vec![0.0f64; width + 2];
+    let mut env_from = vec![0.0f64; width + 2];
     for y in (0..height).rev() {
         let mask = &blocked[y * width..(y + 1) * width];
         let down = &below[y * width..(y + 1) * width];
@@ -69,9 +65,8 @@ pub(crate) fn distance_transform(
         env_u[0] = 0.0;
         env_g[0] = edge[0];
         env_edge[0] = edge[0];
-        // Entry 0 starts at -infinity (never compared); the sentinel after the last is +infinity.
-        from_num[1] = 1.0;
-        from_den[1] = 0.0;
+        env_from[0] = f64::NEG_INFINITY;
+        env_from[1] = f64::INFINITY;
         let mut uq = 0.0f64;
         for &eq in &edge[1..] {
             uq += 2.0;
@@ -80,17 +75,15 @@ pub(crate) fn distance_transform(
                 // Intersection s = (g_q - g_n) / (2 (u_q - u_n)); compared without dividing.
                 let num = gq - env_g[n];
                 let den = 2.0 * (uq - env_u[n]);
-                if n > 0 && num * from_den[n] <= from_num[n] * den {
+                if n > 0 && num <= env_from[n] * den {
                     n -= 1;
                 } else {
                     n += 1;
                     env_u[n] = uq;
                     env_g[n] = gq;
                     env_edge[n] = eq;
-                    from_num[n] = num;
-                    from_den[n] = den;
-                    from_num[n + 1] = 1.0;
-                    from_den[n + 1] = 0.0;
+                    env_from[n] = num / den;
+                    env_from[n + 1] = f64::INFINITY;
                     break;
                 }
             }
@@ -100,16 +93,12 @@ pub(crate) fn distance_transform(
         let mut p = -1.0f64;
         for (v, &own) in dst.iter_mut().zip(vertical.iter()) {
             p += 2.0;
-            while from_num[j + 1] < p * from_den[j + 1] {
+            while env_from[j + 1] < p {
                 j += 1;
             }
             let du = p - env_u[j];
-            *v = (du * du + env_edge[j]).min(own);
-        }
-        // Apart from the envelope walk (a loop-carried dependency), so that the square roots
-        // vectorise: the same operations on the same values, hence the same bits.
-        for v in dst.iter_mut() {
-            *v = scale * v.sqrt();
+            let d2 = (du * du + env_edge[j]).min(own);
+            *v = scale * d2.sqrt();
         }
     }
 }
