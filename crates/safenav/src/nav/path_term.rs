@@ -5,8 +5,8 @@
 use crate::clearance::ClearanceMap;
 use crate::geometry::Point2;
 use crate::global::line_of_sight::supercover;
-use crate::global::safety::{SafetyCheck, risk_map};
-use crate::grid::{Cell, OccupancyGrid};
+use crate::global::safety::{SafetyCheck, risk_map, risk_region, update_risk_map};
+use crate::grid::{Cell, CellRect, OccupancyGrid};
 
 /// How `S(p)` is computed: what the global planner resolved for its map.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,6 +69,42 @@ impl PathTerm {
         };
         self.risk = risk_map(known, clearance, s.check, s.window_d, s.safety_distance_m);
         self.forgive_accepted_risk();
+    }
+
+    /// Updates `S` after `added` cells became occupied in `known` and the clearance changed over
+    /// `clearance_changed`: only the region whose risk can change is recomputed (the same values
+    /// as [`PathTerm::rebuild`]).
+    pub(crate) fn update(
+        &mut self,
+        known: &OccupancyGrid,
+        clearance: &ClearanceMap,
+        added: &[Cell],
+        clearance_changed: Option<CellRect>,
+    ) {
+        let Some(s) = self.spec else {
+            return;
+        };
+        let Some(region) = risk_region(known, s.check, s.window_d, added, clearance_changed) else {
+            return;
+        };
+        let w = known.width();
+        let forgive = !self.charge_accepted_risk;
+        let (path_cells, risk) = (&self.path_cells, &mut self.risk);
+        update_risk_map(
+            known,
+            Some(clearance),
+            s.check,
+            s.window_d,
+            s.safety_distance_m,
+            region,
+            |c, value| {
+                let i = c.y * w + c.x;
+                if let Some(r) = risk.get_mut(i) {
+                    let accepted = forgive && path_cells.binary_search(&i).is_ok();
+                    *r = if accepted { 0.0 } else { value };
+                }
+            },
+        );
     }
 
     /// `F(p)` on the leg from `prev` to `next` (cells).
