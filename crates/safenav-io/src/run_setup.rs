@@ -4,9 +4,9 @@
 
 use safenav::{
     Cell, DwaParams, GlobalChoice, GlobalPlanner, GridPlanner, GridPlannerParams, MovingObstacle,
-    NavAlgorithm, NavError, Navigator, NavigatorParams, Point2, Profile,
-    RandomObstacleParams, RobotLimits, Sampling, SimConfig, SimError, SimResult, World,
-    random_moving_obstacles, simulate, with_unmapped_obstacles,
+    NavAlgorithm, NavError, Navigator, NavigatorParams, Point2, Profile, RandomObstacleParams,
+    RobotLimits, Sampling, SimConfig, SimError, SimResult, World, random_moving_obstacles,
+    simulate, with_unmapped_obstacles,
 };
 
 use crate::scenario::{RobotPreset, Scenario};

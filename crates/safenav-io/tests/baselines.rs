@@ -2,8 +2,8 @@
 //! AC-APF runs (Tables 3-4).
 
 use safenav::{
-    AntColony, AntColonyParams, GlobalPlanner, NavAlgorithm, Navigator,
-    PathMetrics, Profile, Rrt, RrtParams, SimOutcome, simulate,
+    AntColony, AntColonyParams, GlobalPlanner, NavAlgorithm, Navigator, PathMetrics, Profile, Rrt,
+    RrtParams, SimOutcome, simulate,
 };
 use safenav_io::{
     RunOptions, builtin_scenario_names, load_builtin_scenario, prepare_run, run_scenario,

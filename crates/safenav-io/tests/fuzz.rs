@@ -261,8 +261,8 @@ fn files_dir() -> tempfile::TempDir {
 /// Parses scenario TOML (its map `paper-20.txt` beside it); when accepted, builds the run in both
 /// profiles and simulates a few seconds: no panic, and nothing NaN in what comes back.
 fn check_scenario(dir: &std::path::Path, text: &str) -> Result<(), TestCaseError> {
+    use safenav::testing::audit_result;
     use safenav::{NavAlgorithm, Navigator, Profile, simulate};
-use safenav::testing::{audit_result};
     use safenav_io::{RunOptions, parse_scenario_str, prepare_run, robot_and_dwa};
     let path = dir.join("s.toml");
     let s = match parse_scenario_str(text, &path, |file, options| {

@@ -7,8 +7,12 @@
 //! `SAFENAV_FUZZ_CASES` sets the case count (CI default 64).
 
 use proptest::prelude::*;
-use safenav::{Cell, CellState, DwaParams, GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm, Navigator, NavigatorParams, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, Sampling, SimConfig, World, simulate};
-use safenav::testing::{audit_result};
+use safenav::testing::audit_result;
+use safenav::{
+    Cell, CellState, DwaParams, GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm,
+    Navigator, NavigatorParams, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, Sampling,
+    SimConfig, World, simulate,
+};
 
 fn fuzz_cases(ci: u32) -> u32 {
     std::env::var("SAFENAV_FUZZ_CASES")

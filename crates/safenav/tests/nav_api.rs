@@ -29,7 +29,12 @@ fn sensed<'a>(t_s: f64, moving: &'a [TrackedObstacle]) -> Sensed<'a> {
 
 /// Drives `nav` with a perfect robot at `dt` until it reports arrival (or `max_s` passes);
 /// returns the commands in order with the state each was computed from.
-fn drive(nav: &mut Navigator, start: Pose2, dt: f64, max_s: f64) -> (bool, Vec<(RobotState, ControlCommand)>) {
+fn drive(
+    nav: &mut Navigator,
+    start: Pose2,
+    dt: f64,
+    max_s: f64,
+) -> (bool, Vec<(RobotState, ControlCommand)>) {
     let mut state = RobotState {
         pose: start,
         v_m_s: 0.0,
@@ -88,7 +93,11 @@ fn every_preset_reaches_the_goal_through_the_opening() {
     let map = walled();
     let start = Pose2::new(0.5, 0.5, 0.0);
     let goal = Point2::new(0.7, 3.5);
-    for algorithm in [NavAlgorithm::Fusion, NavAlgorithm::AstarDwa, NavAlgorithm::AcApf] {
+    for algorithm in [
+        NavAlgorithm::Fusion,
+        NavAlgorithm::AstarDwa,
+        NavAlgorithm::AcApf,
+    ] {
         let mut p = params(algorithm, Profile::Safenav);
         if let GlobalChoice::AntColony(c) = &mut p.global {
             c.seed = 1;
@@ -97,7 +106,12 @@ fn every_preset_reaches_the_goal_through_the_opening() {
         assert_eq!(nav.waypoints().first(), Some(&start.position()));
         assert_eq!(nav.waypoints().last(), Some(&goal));
         let (arrived, log) = drive(&mut nav, start, 0.1, 120.0);
-        assert!(arrived, "{}: not arrived after {} cycles", algorithm.name(), log.len());
+        assert!(
+            arrived,
+            "{}: not arrived after {} cycles",
+            algorithm.name(),
+            log.len()
+        );
         let (last_state, _) = log.last().unwrap();
         assert!(last_state.pose.position().distance(goal) <= p.goal_tolerance_m);
     }
@@ -124,7 +138,11 @@ fn a_one_cell_plan_keeps_the_exact_start_and_goal() {
     let map = walled();
     let start = Pose2::new(0.52, 0.55, 0.0);
     let goal = Point2::new(0.58, 0.45);
-    for algorithm in [NavAlgorithm::Fusion, NavAlgorithm::AstarDwa, NavAlgorithm::AcApf] {
+    for algorithm in [
+        NavAlgorithm::Fusion,
+        NavAlgorithm::AstarDwa,
+        NavAlgorithm::AcApf,
+    ] {
         let nav = Navigator::new(&map, start, goal, params(algorithm, Profile::Safenav)).unwrap();
         assert_eq!(
             nav.waypoints(),
@@ -139,9 +157,13 @@ fn a_one_cell_plan_keeps_the_exact_start_and_goal() {
 fn bad_input_is_a_typed_error_and_a_stop_never_a_silent_zero() {
     let map = walled();
     let start = Pose2::new(0.5, 0.5, 0.0);
-    let mut nav =
-        Navigator::new(&map, start, Point2::new(0.7, 3.5), params(NavAlgorithm::Fusion, Profile::Safenav))
-            .unwrap();
+    let mut nav = Navigator::new(
+        &map,
+        start,
+        Point2::new(0.7, 3.5),
+        params(NavAlgorithm::Fusion, Profile::Safenav),
+    )
+    .unwrap();
     let ok = RobotState {
         pose: start,
         v_m_s: 0.0,
@@ -155,31 +177,47 @@ fn bad_input_is_a_typed_error_and_a_stop_never_a_silent_zero() {
         pose: Pose2::new(f64::NAN, 0.5, 0.0),
         ..ok
     };
-    assert!(matches!(err(nan_pose, 0.1, &[]), NavError::InvalidInput { name, .. } if name == "state.pose.x"));
+    assert!(
+        matches!(err(nan_pose, 0.1, &[]), NavError::InvalidInput { name, .. } if name == "state.pose.x")
+    );
     assert!(matches!(err(ok, 0.0, &[]), NavError::InvalidInput { name, .. } if name == "dt_s"));
-    assert!(matches!(err(ok, f64::INFINITY, &[]), NavError::InvalidInput { name, .. } if name == "dt_s"));
+    assert!(
+        matches!(err(ok, f64::INFINITY, &[]), NavError::InvalidInput { name, .. } if name == "dt_s")
+    );
     let outside = RobotState {
         pose: Pose2::new(-1.0, 0.5, 0.0),
         ..ok
     };
-    assert!(matches!(err(outside, 0.1, &[]), NavError::OutsideMap { what: "pose", .. }));
+    assert!(matches!(
+        err(outside, 0.1, &[]),
+        NavError::OutsideMap { what: "pose", .. }
+    ));
     let inside = RobotState {
         pose: Pose2::new(1.1, 2.1, 0.0),
         ..ok
     };
-    assert!(matches!(err(inside, 0.1, &[]), NavError::InsideObstacle { what: "pose", .. }));
+    assert!(matches!(
+        err(inside, 0.1, &[]),
+        NavError::InsideObstacle { what: "pose", .. }
+    ));
     let walker = TrackedObstacle {
         id: 3,
         shape: ObstacleShape::Disc { radius_m: 0.1 },
         position: Point2::new(2.0, 1.0),
         velocity_m_s: Point2::new(f64::NAN, 0.0),
     };
-    assert!(matches!(err(ok, 0.1, &[walker]), NavError::InvalidInput { name, .. } if name == "moving[0].velocity_m_s.x"));
+    assert!(
+        matches!(err(ok, 0.1, &[walker]), NavError::InvalidInput { name, .. } if name == "moving[0].velocity_m_s.x")
+    );
     // Through the Controller seam the same error is a stop with a status and a note.
     let c = nav.control(&nan_pose, &sensed(0.0, &[]), 0.1);
     assert_eq!((c.v_m_s, c.omega_rad_s), (0.0, 0.0));
     assert_eq!(c.info.status, NavStatus::Stopped);
-    assert!(c.info.note.as_deref().unwrap().contains("state.pose.x"), "{:?}", c.info.note);
+    assert!(
+        c.info.note.as_deref().unwrap().contains("state.pose.x"),
+        "{:?}",
+        c.info.note
+    );
 }
 
 #[test]
@@ -201,7 +239,12 @@ fn refusals_at_construction_are_errors_not_panics() {
     }
     for algorithm in [NavAlgorithm::Fusion, NavAlgorithm::AcApf] {
         assert!(matches!(
-            Navigator::new(&closed, start, Point2::new(0.7, 3.5), params(algorithm, Profile::Safenav)),
+            Navigator::new(
+                &closed,
+                start,
+                Point2::new(0.7, 3.5),
+                params(algorithm, Profile::Safenav)
+            ),
             Err(NavError::NoGlobalPath { status: "no path" })
         ));
     }
@@ -211,19 +254,28 @@ fn refusals_at_construction_are_errors_not_panics() {
     }
     assert!(matches!(
         Navigator::new(&grid, start, Point2::new(0.7, 3.5), bad),
-        Err(NavError::Plan(PlanError::InvalidParameter { name: "ants", .. }))
+        Err(NavError::Plan(PlanError::InvalidParameter {
+            name: "ants",
+            ..
+        }))
     ));
     let mut bad = p;
     bad.apf.heading_gain = f64::NAN;
     assert!(matches!(
         Navigator::new(&grid, start, Point2::new(0.7, 3.5), bad),
-        Err(NavError::Local(safenav::LocalError::InvalidParameter { name: "heading_gain", .. }))
+        Err(NavError::Local(safenav::LocalError::InvalidParameter {
+            name: "heading_gain",
+            ..
+        }))
     ));
     let mut bad = params(NavAlgorithm::Fusion, Profile::Safenav);
     bad.goal_tolerance_m = f64::NAN;
     assert!(matches!(
         Navigator::new(&grid, start, Point2::new(0.7, 3.5), bad),
-        Err(NavError::InvalidParameter { name: "goal_tolerance_m", .. })
+        Err(NavError::InvalidParameter {
+            name: "goal_tolerance_m",
+            ..
+        })
     ));
 }
 
@@ -231,9 +283,13 @@ fn refusals_at_construction_are_errors_not_panics() {
 fn a_new_goal_replans_and_a_failed_one_keeps_the_route() {
     let map = walled();
     let start = Pose2::new(0.5, 0.5, 0.0);
-    let mut nav =
-        Navigator::new(&map, start, Point2::new(0.7, 3.5), params(NavAlgorithm::Fusion, Profile::Safenav))
-            .unwrap();
+    let mut nav = Navigator::new(
+        &map,
+        start,
+        Point2::new(0.7, 3.5),
+        params(NavAlgorithm::Fusion, Profile::Safenav),
+    )
+    .unwrap();
     let before = nav.waypoints().to_vec();
     assert!(nav.set_goal(start, Point2::new(1.1, 2.1)).is_err());
     assert_eq!(nav.waypoints(), &before[..]);
@@ -249,19 +305,35 @@ fn learned_cells_update_the_clearance_and_a_new_map_replans() {
     let map = walled();
     let start = Pose2::new(0.5, 0.5, 0.0);
     let goal = Point2::new(0.7, 3.5);
-    let mut nav = Navigator::new(&map, start, goal, params(NavAlgorithm::Fusion, Profile::Safenav)).unwrap();
+    let mut nav = Navigator::new(
+        &map,
+        start,
+        goal,
+        params(NavAlgorithm::Fusion, Profile::Safenav),
+    )
+    .unwrap();
     let p = Point2::new(3.1, 0.5);
     let before = nav.clearance().point_clearance_m(p);
     nav.add_obstacle_cells(&[Cell::new(16, 2), Cell::new(16, 2), Cell::new(99, 99)]);
-    assert_eq!(nav.known_map().state(Cell::new(16, 2)), Some(CellState::Occupied));
+    assert_eq!(
+        nav.known_map().state(Cell::new(16, 2)),
+        Some(CellState::Occupied)
+    );
     let after = nav.clearance().point_clearance_m(p);
     assert!(after < before, "{before} -> {after}");
-    assert_eq!(after, ClearanceMap::new(nav.known_map()).point_clearance_m(p));
+    assert_eq!(
+        after,
+        ClearanceMap::new(nav.known_map()).point_clearance_m(p)
+    );
     // A new map closes the opening on the right and opens one on the left.
     let mut other = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
     for x in 6..20 {
         other.set(Cell::new(x, 10), CellState::Occupied).unwrap();
     }
     nav.update_map(&other, start).unwrap();
-    assert!(nav.waypoints().iter().all(|w| w.x < 1.4), "{:?}", nav.waypoints());
+    assert!(
+        nav.waypoints().iter().all(|w| w.x < 1.4),
+        "{:?}",
+        nav.waypoints()
+    );
 }

@@ -5,8 +5,8 @@
 //! wall).
 
 use proptest::prelude::*;
-use safenav::prelude::*;
 use safenav::GlobalChoice;
+use safenav::prelude::*;
 
 const RADIUS_M: f64 = 0.05;
 

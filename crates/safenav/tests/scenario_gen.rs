@@ -4,8 +4,11 @@
 
 use std::collections::HashSet;
 
-use safenav::{Cell, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig, World, simulate};
 use safenav::testing::{MapLayout, RandomScenarioParams, audit_result, random_scenario, run_seed};
+use safenav::{
+    Cell, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, NavAlgorithm, Navigator,
+    NavigatorParams, Profile, SimConfig, World, simulate,
+};
 
 #[test]
 fn scenarios_are_in_range_clear_and_connected() {

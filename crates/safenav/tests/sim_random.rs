@@ -1,8 +1,12 @@
 //! Random moving obstacles: they cross the global path, sweep only free space, follow the
 //! parameters, and are deterministic per seed.
 
-use safenav::{Cell, CellState, GlobalPlanner, GridPlanner, GridPlannerParams, MovingObstacle, ObstacleShape, OccupancyGrid, Point2, Profile, RandomObstacleParams, SimError, World, point_segment_distance, random_moving_obstacles};
-use safenav::testing::{sweep_is_free};
+use safenav::testing::sweep_is_free;
+use safenav::{
+    Cell, CellState, GlobalPlanner, GridPlanner, GridPlannerParams, MovingObstacle, ObstacleShape,
+    OccupancyGrid, Point2, Profile, RandomObstacleParams, SimError, World, point_segment_distance,
+    random_moving_obstacles,
+};
 
 const RES: f64 = 0.2;
 

@@ -1,8 +1,12 @@
 //! Sensing: unmapped obstacles are reported once, when within range, and remembered; moving
 //! obstacles are snapshots of those within range.
 
-use safenav::{Cell, CellState, ControlCommand, Controller, MovingObstacle, ObstacleShape, OccupancyGrid, Point2, Pose2, RobotState, Sensed, SimConfig, SimError, SimOutcome, World, simulate, with_unmapped_obstacles};
-use safenav::testing::{Sensor};
+use safenav::testing::Sensor;
+use safenav::{
+    Cell, CellState, ControlCommand, Controller, MovingObstacle, ObstacleShape, OccupancyGrid,
+    Point2, Pose2, RobotState, Sensed, SimConfig, SimError, SimOutcome, World, simulate,
+    with_unmapped_obstacles,
+};
 
 const RES: f64 = 0.2;
 
@@ -144,7 +148,10 @@ fn the_controller_is_told_each_new_cell_once_and_the_knowledge_persists() {
         stuck_after_s: f64::INFINITY,
         ..SimConfig::default()
     };
-    let mut c = Logger { log: vec![], seen: vec![] };
+    let mut c = Logger {
+        log: vec![],
+        seen: vec![],
+    };
     let r = simulate(
         &world,
         &map,

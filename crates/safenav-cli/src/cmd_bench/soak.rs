@@ -9,8 +9,10 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use rayon::prelude::*;
+use safenav::testing::{
+    RandomScenario, RandomScenarioParams, audit_result, random_scenario, run_seed,
+};
 use safenav::{NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig, World, simulate};
-use safenav::testing::{RandomScenario, RandomScenarioParams, audit_result, random_scenario, run_seed};
 use serde::Serialize;
 
 /// Largest `--runs`: a bound on the work one command line can ask for.
@@ -215,7 +217,10 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
                 continue;
             }
         };
-        if let Some(k) = safenav::testing::MapLayout::ALL.iter().position(|&l| l == s.layout) {
+        if let Some(k) = safenav::testing::MapLayout::ALL
+            .iter()
+            .position(|&l| l == s.layout)
+        {
             layouts[k] += 1;
         }
         with_moving += usize::from(!s.moving.is_empty());

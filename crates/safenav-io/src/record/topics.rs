@@ -59,7 +59,7 @@ pub const TF: &str = "/tf";
 /// Events.
 pub const LOG: &str = "/log";
 
-/// Every channel, in the order they are first written. [`SAMPLES`] is left out with
+/// Every channel, in the order they are first written. `SAMPLES` is left out with
 /// `--no-samples`.
 pub const TOPICS: [Topic; 14] = [
     Topic {

@@ -19,8 +19,8 @@
 use crate::geometry::Point2;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::local::obstacles::DynamicObstacle;
-use crate::shape::ObstacleShape;
 use crate::local::tracked::TrackedObstacle;
+use crate::shape::ObstacleShape;
 
 /// What is remembered of one obstacle.
 #[derive(Debug, Clone, Copy)]

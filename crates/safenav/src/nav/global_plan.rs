@@ -53,9 +53,7 @@ pub(crate) fn plan(
             let risk = planner.safety().map(|s| RiskSpec {
                 weight_a: s.weight_a,
                 window_d: s.window_d,
-                check: p
-                    .safety_matrix
-                    .map_or(SafetyCheck::Clearance, |m| m.check),
+                check: p.safety_matrix.map_or(SafetyCheck::Clearance, |m| m.check),
                 safety_distance_m: p.safety_distance_m,
             });
             // The standard every leg of this planner meets: the robot's disc where the planner

@@ -167,7 +167,10 @@ impl Navigator {
         self.learned_since_plan = true;
         self.fresh.clear();
         for &c in cells {
-            if matches!(self.known.state(c), Some(CellState::Free | CellState::Unknown)) {
+            if matches!(
+                self.known.state(c),
+                Some(CellState::Free | CellState::Unknown)
+            ) {
                 let _ = self.known.set(c, CellState::Occupied);
                 self.fresh.push(c);
             }
@@ -192,13 +195,18 @@ impl Navigator {
     /// (Re)plans from `from` on the known map and sets the route.
     fn plan_global(&mut self, from: Point2) -> Result<(), NavError> {
         let t0 = Instant::now();
-        let planned = global_plan::plan(&self.params, &self.known, &self.clearance, from, self.goal)?;
+        let planned =
+            global_plan::plan(&self.params, &self.known, &self.clearance, from, self.goal)?;
         let Some(path) = planned else {
             self.route = Route::straight(from, self.goal);
             return Ok(());
         };
-        self.path_term
-            .set_plan(path.risk, &path.waypoint_cells, &self.known, &self.clearance);
+        self.path_term.set_plan(
+            path.risk,
+            &path.waypoint_cells,
+            &self.known,
+            &self.clearance,
+        );
         let speeds = if self.params.corner_speed_cap {
             corner_speeds(
                 &path.waypoints,
@@ -286,13 +294,14 @@ impl Navigator {
             });
         }
         self.dynamic.clear();
-        self.dynamic.extend(sensed.moving.iter().map(|o| DynamicObstacle {
-            shape: o.shape,
-            position: o.position,
-            velocity_m_s: o.velocity_m_s,
-            // A tracked obstacle is there now (predicted futures appear later).
-            appears_at_s: 0.0,
-        }));
+        self.dynamic
+            .extend(sensed.moving.iter().map(|o| DynamicObstacle {
+                shape: o.shape,
+                position: o.position,
+                velocity_m_s: o.velocity_m_s,
+                // A tracked obstacle is there now (predicted futures appear later).
+                appears_at_s: 0.0,
+            }));
 
         let goal_distance = position.distance(self.goal);
         if goal_distance <= self.params.goal_tolerance_m {
@@ -423,7 +432,10 @@ impl Navigator {
             Ok(()) => {
                 self.replans += 1;
                 let n = self.route.waypoints().len();
-                (NavStatus::Replanned, Some(format!("replanned ({n} waypoints)")))
+                (
+                    NavStatus::Replanned,
+                    Some(format!("replanned ({n} waypoints)")),
+                )
             }
             Err(e) => (NavStatus::Blocked, Some(format!("replanning failed: {e}"))),
         }
@@ -493,7 +505,11 @@ fn check_inputs(state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> Result<()
             ("velocity_m_s.y", o.velocity_m_s.y),
         ] {
             if !v.is_finite() {
-                return Err(invalid(format!("moving[{i}].{field}"), v, "must be a finite number"));
+                return Err(invalid(
+                    format!("moving[{i}].{field}"),
+                    v,
+                    "must be a finite number",
+                ));
             }
         }
     }

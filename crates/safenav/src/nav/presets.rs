@@ -76,8 +76,10 @@ impl NavigatorParams {
             NavAlgorithm::AcApf => GlobalChoice::AntColony(AntColonyParams::default()),
         };
         let ac_apf = algorithm == NavAlgorithm::AcApf;
-        let mut apf = ApfParams::default();
-        apf.stop_at_goal = safenav;
+        let apf = ApfParams {
+            stop_at_goal: safenav,
+            ..ApfParams::default()
+        };
         Self {
             global,
             local: if ac_apf {

@@ -24,8 +24,6 @@ pub use result::{
     ComputeStats, ControlNote, MAX_NOTES, MAX_VIOLATIONS, PredictedTrajectory, SimResult, TraceRow,
 };
 pub use run::simulate;
-pub use scenario_gen::{
-    MapLayout, RandomScenario, RandomScenarioParams, random_scenario,
-};
+pub use scenario_gen::{MapLayout, RandomScenario, RandomScenarioParams, random_scenario};
 pub use sensing::Sensor;
 pub use world::{MovingObstacle, World, with_unmapped_obstacles};

@@ -20,8 +20,8 @@
 //! outputs (53-bit mantissas), not from a distribution whose algorithm could change. So the
 //! first `n` obstacles do not depend on how many are asked for.
 
-use rand::rngs::Xoshiro256PlusPlus;
 use rand::SeedableRng;
+use rand::rngs::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Rect};

@@ -5,12 +5,12 @@ use std::borrow::Cow;
 use crate::geometry::{Point2, Pose2, wrap_angle};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::local::robot::RobotState;
+use crate::nav::{Controller, Sensed};
 use crate::sim::collision::{
     centre_crosses_wall, goal_crossing, moving_sweep, nearest_moving_at, nearest_static,
     static_sweep,
 };
 use crate::sim::config::SimConfig;
-use crate::nav::{Controller, Sensed};
 use crate::sim::error::{SimError, invalid};
 use crate::sim::outcome::{CollisionWith, SimOutcome};
 use crate::sim::result::{

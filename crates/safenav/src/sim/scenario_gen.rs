@@ -16,8 +16,8 @@ use crate::global::grid_planner::{GridPlanner, GridPlannerParams};
 use crate::global::plan::GlobalPlanner;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::profile::Profile;
-use crate::sim::error::SimError;
 use crate::rng::stream_seed;
+use crate::sim::error::SimError;
 use crate::sim::random_obstacles::{RandomObstacleParams, random_moving_obstacles};
 use crate::sim::world::MovingObstacle;
 

@@ -177,7 +177,7 @@ impl MovingObstacle {
 /// against the true grid (occupied and unknown cells, and the map's outside) and the moving
 /// obstacles. Moving obstacles are not checked against the grid here (they may pass through
 /// walls or leave the map); [`random_moving_obstacles`](crate::random_moving_obstacles) keeps
-/// its obstacles in free space, and [`sweep_is_free`](crate::sweep_is_free) checks any other.
+/// its obstacles in free space, and [`sweep_is_free`](crate::testing::sweep_is_free) checks any other.
 #[derive(Debug, Clone)]
 pub struct World {
     truth: OccupancyGrid,

@@ -18,9 +18,7 @@ pub use params::{
     Admissibility, DwaParams, MAX_SAMPLES, MAX_STEPS, MAX_TRAJECTORY_STEPS, ObstacleTerm, Sampling,
     Weights,
 };
-pub use score::{
-    SampleEvaluation, SampleScores, ScoreTerms,
-};
+pub use score::{SampleEvaluation, SampleScores, ScoreTerms};
 
 use crate::geometry::Pose2;
 use crate::local::robot::{RobotLimits, RobotState, VelocityWindow};

@@ -16,7 +16,7 @@ pub const MAX_STEPS: usize = 10_000;
 /// parameters trace 1 650, a 20 x 20 grid over 3 s 12 000.
 pub const MAX_TRAJECTORY_STEPS: usize = 2_000_000;
 
-/// How the velocity window is sampled (see [`Dwa`], step 2, for the exact lattice).
+/// How the velocity window is sampled (see [`Dwa`](crate::Dwa), step 2, for the exact lattice).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Sampling {
     /// Fixed resolutions (section 5.1: 0.01 m/s and 1°/s).
@@ -127,7 +127,7 @@ pub struct DwaParams {
     /// before a wall keeps the robot safe; braking before an obstacle that comes on does not.
     /// When this leaves no admissible sample and some sample touches a moving obstacle, the
     /// robot evades: the sample whose first contact comes latest is chosen
-    /// ([`LocalOutcome::Evading`]).
+    /// ([`LocalOutcome::Evading`](crate::LocalOutcome::Evading)).
     pub dynamic_contact_inadmissible: bool,
     /// Cap `|v| <= sqrt(2 v̇_b g)` when the caller passes the final goal distance `g`, so the robot
     /// can stop on the goal (safenav); ignored otherwise (paper).

@@ -55,7 +55,7 @@ pub struct SampleEvaluation {
     /// In `V_b` (eq 11-12, as the admissibility switch reads it).
     pub admissible: bool,
     /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
-    /// robot's disc touches an obstacle; with [`Admissibility::Literal`], on which the clearance
+    /// robot's disc touches an obstacle; with [`Admissibility::Literal`](crate::Admissibility::Literal), on which the clearance
     /// falls below `radius + eq 11's margin`. `None` when none does.
     pub first_contact_step: Option<usize>,
     /// That first contact is with a moving obstacle.

@@ -2,10 +2,10 @@
 
 use super::window::{AxisSpec, sample_axis};
 use super::*;
-use crate::local::dwa::score::{normalise_method_i, normalise_method_ii};
 use crate::clearance::ClearanceMap;
 use crate::geometry::Point2;
 use crate::grid::OccupancyGrid;
+use crate::local::dwa::score::{normalise_method_i, normalise_method_ii};
 use crate::local::obstacles::ObstacleView;
 use crate::profile::Profile;
 
