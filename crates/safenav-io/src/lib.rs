@@ -54,6 +54,7 @@ mod image_decode;
 mod load;
 mod movingai;
 mod num;
+mod occupancy_rule;
 mod pgm;
 mod png_map;
 mod read;
@@ -76,6 +77,7 @@ pub use movingai::{
     load_movingai_scen_with_limits, movingai_cell, parse_movingai_scen_str, parse_movingai_str,
 };
 pub use num::{Num, num};
+pub use occupancy_rule::{RosMapMode, RosThresholds};
 pub use pgm::{PgmImage, decode_pgm, load_pgm_map, parse_pgm_bytes};
 pub use png_map::{PngOptions, load_png_map, parse_png_bytes};
 pub use read::{
@@ -97,10 +99,7 @@ pub use render::{
     auto_pixels_per_cell, outcome_text, pixel_from_world, render_panels_png, render_panels_svg,
     render_png, render_run_gif, render_run_png, render_run_svg, render_svg,
 };
-pub use ros::{
-    RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,
-    parse_ros_yaml,
-};
+pub use ros::{RosMap, RosMapMeta, load_ros_map, parse_ros_map_bytes, parse_ros_yaml};
 pub use run_setup::{
     PreparedRun, RunError, RunOptions, RunOutput, prepare_run, robot_and_dwa, run_scenario,
 };

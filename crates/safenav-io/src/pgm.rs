@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use safenav::{OccupancyGrid, Point2};
+use safenav::{CellState, OccupancyGrid, Point2};
 
+use crate::occupancy_rule::RosThresholds;
 use crate::read::{FileKind, ReadLimits};
-use crate::ros::{RosThresholds, grid_from_pgm};
 use crate::text::{plain_usize, quote, read_file};
 use crate::{GridFrame, MapError};
 
@@ -361,4 +361,37 @@ mod tests {
             "{msg}"
         );
     }
+}
+
+/// A PGM's samples classified by `thresholds`, rows flipped so the top row ends on top.
+pub(crate) fn grid_from_pgm(
+    pgm: &PgmImage,
+    frame: &GridFrame,
+    thresholds: &RosThresholds,
+    path: &Path,
+) -> Result<OccupancyGrid, MapError> {
+    let grid_err = |source| MapError::Grid {
+        path: path.to_path_buf(),
+        source,
+    };
+    OccupancyGrid::check_shape(pgm.width, pgm.height, frame.resolution_m, frame.origin)
+        .map_err(grid_err)?;
+    let maxval = f64::from(pgm.maxval.max(1));
+    let cells: Vec<CellState> = pgm
+        .samples
+        .chunks_exact(pgm.width)
+        .rev()
+        .flat_map(|row| {
+            row.iter()
+                .map(|&s| thresholds.classify(f64::from(s) / maxval, None))
+        })
+        .collect();
+    OccupancyGrid::from_cells(
+        pgm.width,
+        pgm.height,
+        frame.resolution_m,
+        frame.origin,
+        cells,
+    )
+    .map_err(grid_err)
 }
