@@ -157,11 +157,6 @@ impl Rrt {
         &self.params
     }
 
-    /// Changes the seed for the next query (the other parameters stay).
-    pub fn set_seed(&mut self, seed: u64) {
-        self.params.seed = seed;
-    }
-
     /// The map's clearance.
     pub fn clearance(&self) -> &ClearanceMap {
         &self.clearance
