@@ -19,6 +19,7 @@ macro_rules! out {
 
 mod cmd_bench;
 mod cmd_demo;
+mod cmd_export_map;
 mod cmd_movingai;
 mod cmd_plan;
 mod cmd_scenarios;
@@ -57,6 +58,8 @@ enum Command {
     /// (many random scenarios through the fusion).
     #[command(subcommand)]
     Bench(cmd_bench::BenchCommand),
+    /// Write a map or built-in scenario as a ROS map_server map (YAML + PGM) and its task (JSON).
+    ExportMap(cmd_export_map::ExportMapArgs),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +74,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => cmd_simulate::run(&args),
         Command::Scenarios => cmd_scenarios::run(),
         Command::Bench(command) => cmd_bench::run(&command),
+        Command::ExportMap(args) => cmd_export_map::run(&args),
     };
     let result = result.and_then(|()| {
         use std::io::Write as _;

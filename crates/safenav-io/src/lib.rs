@@ -43,6 +43,7 @@ mod pgm;
 mod png_map;
 mod render;
 mod ros;
+mod ros_export;
 mod run_setup;
 mod scenario;
 mod text;
@@ -71,6 +72,9 @@ pub use render::{
 pub use ros::{
     RosMap, RosMapMeta, RosMapMode, RosThresholds, load_ros_map, parse_ros_map_bytes,
     parse_ros_yaml,
+};
+pub use ros_export::{
+    FREE_PIXEL, OCCUPIED_PIXEL, UNKNOWN_PIXEL, ros_pgm_bytes, ros_yaml_text, write_ros_map,
 };
 pub use run_setup::{
     PreparedRun, RunError, RunOptions, RunOutput, prepare_run, robot_and_dwa, run_scenario,
