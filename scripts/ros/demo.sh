@@ -46,11 +46,11 @@ PIDS+=($!)
 sleep 1
 echo "map $MAP_YAML, start $START, goal $GOAL; watch: rostopic echo /safenav/status"
 set +e
-/usr/bin/python3 scripts/ros/fake_robot.py --map "$MAP_YAML" --start "$START" --goal "$GOAL" \
+/usr/bin/python3 scripts/ros/fake_robot.py --map "$MAP_YAML" --start="$START" --goal="$GOAL" \
   --radius "$RADIUS" "${MOVING[@]}" --trace "$OUT/trace.csv" | tee "$OUT/result.json"
 code=${PIPESTATUS[0]}
 set -e
 /usr/bin/python3 scripts/ros/plot_run.py --map "$MAP_YAML" --trace "$OUT/trace.csv" \
-  --goal "$GOAL" --radius "$RADIUS" "${MOVING[@]}" --out "$OUT/run.svg"
+  --goal="$GOAL" --radius "$RADIUS" "${MOVING[@]}" --out "$OUT/run.svg"
 echo "driven path: $OUT/run.svg; node log: $OUT/node.log"
 exit "$code"

@@ -1061,16 +1061,25 @@ fn robustness_doc(rows: &[[String; 4]]) -> String {
     s
 }
 
+/// Where the generated part of docs/robustness.md ends.
+const HAND_MAINTAINED_MARKER: &str = "\n<!-- hand-maintained below -->\n";
+
 #[test]
 fn robustness_doc_is_up_to_date() {
     let rows = run_cases();
     let doc = robustness_doc(&rows);
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/robustness.md");
+    let file = std::fs::read_to_string(&path).unwrap_or_default();
+    // Sections after this marker are maintained by hand (the ROS node's bad-input cases, each
+    // backed by a test in crates/safenav-ros); only the part before it is generated here.
+    let (committed, tail) = match file.find(HAND_MAINTAINED_MARKER) {
+        Some(i) => (file[..i].to_string(), file[i..].to_string()),
+        None => (file.clone(), String::new()),
+    };
     if std::env::var_os("SAFENAV_UPDATE_DOCS").is_some_and(|v| v == "1") {
-        std::fs::write(&path, &doc).unwrap();
+        std::fs::write(&path, format!("{doc}{tail}")).unwrap();
         return;
     }
-    let committed = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         committed == doc,
         "docs/robustness.md is stale: regenerate it with\n  SAFENAV_UPDATE_DOCS=1 cargo test --release -p safenav-cli --test hostile robustness_doc\n(first difference at line {})",

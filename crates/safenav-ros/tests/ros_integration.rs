@@ -176,9 +176,11 @@ fn run_case(case: &Case) -> Outcome {
         .arg(repo().join("scripts/ros/fake_robot.py"))
         .arg("--map")
         .arg(&case.map_yaml)
-        .args(["--start", &fmt(&case.start), "--goal", &fmt(&case.goal)])
-        .args(["--radius", &case.radius_m.to_string()])
-        .args(["--timeout", &case.timeout_s.to_string()])
+        // `--key=value`: argparse would take a leading minus for an option.
+        .arg(format!("--start={}", fmt(&case.start)))
+        .arg(format!("--goal={}", fmt(&case.goal)))
+        .arg(format!("--radius={}", case.radius_m))
+        .arg(format!("--timeout={}", case.timeout_s))
         .args(&case.fake_args)
         .stdout(Stdio::piped())
         .stderr(Stdio::null());
