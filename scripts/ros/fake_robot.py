@@ -11,7 +11,8 @@ It knows the map and physics, nothing of the navigator:
   - sends one goal on /move_base_simple/goal,
   - judges the run: reached (centre within --goal-tolerance of the goal), collision (the robot
     disc overlaps an occupied or unknown cell, or a moving obstacle), or timeout,
-and prints one JSON line, exiting 0 (reached, or stayed when --expect stay), 1 collision,
+and prints one JSON line, exiting 0 (reached; stayed with --expect stay; resumed with
+--expect resume: drove 0.1 m after a --fault window passed without a command), 1 collision,
 2 timeout, 3 moved although --expect stay, 4 bad input, 5 a non-zero command in a fault window.
 
 Faults for the bad-input tests (--fault KIND@T, seconds after start):
@@ -211,7 +212,8 @@ def main():
     ap.add_argument("--moving", action="append", default=[], help="x0,y0,x1,y1,speed,radius")
     ap.add_argument("--unmapped-box", action="append", default=[], help="x0,y0,x1,y1 (true world only)")
     ap.add_argument("--odom-offset", help="x,y,yaw of the odom frame in the map frame (publishes map->odom)")
-    ap.add_argument("--expect", choices=["reach", "stay"], default="reach")
+    ap.add_argument("--expect", choices=["reach", "stay", "resume"], default="reach",
+                    help="resume: pass once the robot drove 0.1 m after the fault window")
     ap.add_argument("--stay-for", type=float, default=6.0, help="with --expect stay: watch this long (s)")
     ap.add_argument("--fault", help="nan-odom@T, stop-odom@T, short-map, map-delay@T")
     ap.add_argument("--fault-duration", type=float, default=3.0)
@@ -300,6 +302,7 @@ def main():
     sx, sy = x, y
     rate = rospy.Rate(args.rate)
     odom_frame = "odom"
+    resume_from = None  # where the robot was when the fault window was judged
     while not rospy.is_shutdown():
         now_abs = time.monotonic()
         t = now_abs - t0
@@ -406,12 +409,18 @@ def main():
             if worst > 0.0 or not window:
                 finish("fault-violated", 5, **summary)
             fault = "checked"
+            resume_from = (x, y)
         if fault == "map-delay" and t >= fault_t and "before_map_max_cmd" not in summary:
             early = [c for c in cmds if c[0] < fault_t]
             worst = max([abs(c[1]) + abs(c[2]) for c in early] or [0.0])
             if worst > 0.0:
                 summary["before_map_max_cmd"] = worst
                 finish("fault-violated", 5, **summary)
+            if resume_from is None:
+                resume_from = (x, y)
+        if args.expect == "resume" and resume_from is not None:
+            if math.hypot(x - resume_from[0], y - resume_from[1]) >= 0.1:
+                finish("resumed", 0, **summary)
 
         if args.expect == "reach" and math.hypot(x - gx, y - gy) <= args.goal_tolerance:
             finish("reached", 0, **summary)

@@ -68,7 +68,13 @@ pub fn grid_from_msg(
             actual: msg.data.len(),
         });
     }
-    let resolution_m = finite("map", "info.resolution", f64::from(info.resolution))?;
+    // The message carries an f32: take the decimal it was written as (0.05, not
+    // 0.0500000007), so cell borders fall where the map's author put them.
+    let resolution_m = finite(
+        "map",
+        "info.resolution",
+        info.resolution.to_string().parse::<f64>().unwrap_or(f64::NAN),
+    )?;
     if resolution_m <= 0.0 {
         return Err(InputError::Field {
             topic: "map",
@@ -150,7 +156,7 @@ mod tests {
         assert_eq!(s(1, 1), CellState::Unknown);
         assert_eq!(s(2, 1), CellState::Occupied);
         assert!((g.origin().x + 1.0).abs() < 1e-12 && (g.origin().y - 2.0).abs() < 1e-12);
-        assert!((g.resolution_m() - 0.05).abs() < 1e-6);
+        assert_eq!(g.resolution_m(), 0.05);
     }
 
     #[test]

@@ -256,10 +256,10 @@ mod tests {
         s.goal_pending();
         assert_eq!(s.phase(0.0), Phase::NoMap, "a goal without a map does not drive");
         s.map_accepted();
-        assert_eq!(s.phase(0.0), Phase::WaitingForGoal);
-        s.goal_accepted();
         assert_eq!(s.phase(0.0), Phase::Stopped(StopReason::NoOdom));
         s.odom_ok(1.0);
+        assert_eq!(s.phase(1.0), Phase::WaitingForGoal, "pending: planned at this odometry");
+        s.goal_accepted();
         assert!(s.phase(1.1).may_drive());
         s.goal_reached();
         assert_eq!(s.phase(1.2), Phase::Arrived);

@@ -301,7 +301,8 @@ mod tests {
         pts.extend(arc(Point2::new(0.0, 2.0)));
         let c = cluster(&pts, 0.2);
         assert_eq!(c.len(), 2);
-        assert!(c.iter().all(|c| c.points.len() == 9 && c.spread_m < 0.16));
+        // The centroid of a half circle sits 0.09 m inside it: the ends are ~0.16 m from it.
+        assert!(c.iter().all(|c| c.points.len() == 9 && c.spread_m < 0.2), "{c:?}");
     }
 
     #[test]

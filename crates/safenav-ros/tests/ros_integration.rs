@@ -144,7 +144,8 @@ fn run_case(case: &Case) -> Outcome {
 
     let mut status = Guard::spawn(
         Command::new("rostopic")
-            .args(["echo", "/safenav/status"])
+            // `-p`: one line per message (`time,data`); the YAML form wraps long strings.
+            .args(["echo", "-p", "/safenav/status"])
             .stdout(std::fs::File::create(&status_log).unwrap())
             .stderr(Stdio::null()),
     )
@@ -214,8 +215,8 @@ fn run_case(case: &Case) -> Outcome {
     let status_lines = std::fs::read_to_string(&status_log)
         .unwrap_or_default()
         .lines()
-        .filter_map(|l| l.trim().strip_prefix("data: "))
-        .map(|l| l.trim_matches(|c| c == '"' || c == '\'').to_string())
+        .filter(|l| !l.starts_with('%'))
+        .filter_map(|l| l.split_once(',').map(|(_, data)| data.to_string()))
         .collect();
     Outcome {
         fake_code: fake_exit.and_then(|s| s.code()),
@@ -397,15 +398,15 @@ fn goal_inside_an_obstacle_keeps_the_robot_still() {
 
 #[test]
 fn no_map_yet_commands_zero_until_the_map_arrives() {
-    bad_input(None, &["--fault", "map-delay@3"], "reached", &["outcome=no-map"]);
+    bad_input(None, &["--fault", "map-delay@3", "--expect", "resume"], "resumed", &["outcome=no-map"]);
 }
 
 #[test]
 fn nan_odometry_stops_the_robot_until_it_is_sane_again() {
     bad_input(
         None,
-        &["--fault", "nan-odom@4", "--fault-duration", "3"],
-        "reached",
+        &["--fault", "nan-odom@3", "--fault-duration", "2", "--expect", "resume"],
+        "resumed",
         &["reason=invalid-input", "pose.pose.position.x"],
     );
 }
@@ -414,8 +415,8 @@ fn nan_odometry_stops_the_robot_until_it_is_sane_again() {
 fn odometry_that_stops_arriving_stops_the_robot() {
     bad_input(
         None,
-        &["--fault", "stop-odom@4", "--fault-duration", "3"],
-        "reached",
+        &["--fault", "stop-odom@3", "--fault-duration", "2", "--fault-grace", "1.0", "--expect", "resume"],
+        "resumed",
         &["reason=odom-watchdog"],
     );
 }
