@@ -48,6 +48,10 @@ def main():
             X, Y = px(m.ox + cx * m.res, m.oy + (cy + 1) * m.res)
             out.append('<rect x="%.1f" y="%.1f" width="%.2f" height="%.2f" fill="%s"/>'
                        % (X, Y, m.res * s + 0.3, m.res * s + 0.3, "#222" if st == OCCUPIED else "#bbb"))
+    bx0, by0 = px(m.ox, m.oy + m.h * m.res)
+    bx1, by1 = px(m.ox + m.w * m.res, m.oy)
+    out.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="none" stroke="#222"/>'
+               % (bx0, by0, bx1 - bx0, by1 - by0))
     for spec in args.moving:
         a, b, c, d, _, r = (float(v) for v in spec.split(","))
         (X0, Y0), (X1, Y1) = px(a, b), px(c, d)

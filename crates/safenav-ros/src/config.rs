@@ -214,6 +214,9 @@ impl NodeConfig {
         if !(self.tracker.moving_speed_m_s.is_finite() && self.tracker.moving_speed_m_s >= 0.0) {
             return Err(bad("tracker.moving_speed_m_s", "must be finite and >= 0".into()));
         }
+        if self.tracker.static_frames == 0 {
+            return Err(bad("tracker.static_frames", "must be >= 1".into()));
+        }
         if self.tracker.min_frames < 2 || self.tracker.history < self.tracker.min_frames {
             return Err(bad(
                 "tracker.min_frames",

@@ -12,9 +12,11 @@
 //!   history (`history` frames) over their time difference: a finite difference over several
 //!   frames, which averages the centroid's jitter as the visible side of an object changes.
 //! - **Class**: a track with `min_frames` or more positions is *moving* once its speed exceeds
-//!   `moving_speed_m_s` (and stays moving: a walker who pauses is still a walker), else *static*.
-//!   Younger tracks are reported as obstacles with zero velocity, so the robot avoids them
-//!   without writing them into its map; static tracks' returns become map cells.
+//!   `moving_speed_m_s` (and stays moving: a walker who pauses is still a walker); it is
+//!   *static* only after `static_frames` such frames in a row below that speed (a walker seen
+//!   first where it turns round is still for a frame or two, never for eight). Tracks not yet
+//!   classified are reported as obstacles with zero velocity, so the robot avoids them without
+//!   writing them into its map; static tracks' returns become map cells (for good).
 
 use std::collections::VecDeque;
 
@@ -34,6 +36,9 @@ pub struct TrackerParams {
     pub min_frames: usize,
     /// Speed above which a track is moving (m/s). Default 0.1.
     pub moving_speed_m_s: f64,
+    /// Consecutive classified frames below `moving_speed_m_s` before a track is static.
+    /// Default 8 (0.8 s at 10 Hz).
+    pub static_frames: usize,
     /// A track not seen for this long is dropped (s). Default 0.6.
     pub forget_after_s: f64,
     /// Smallest reported obstacle radius (m). Default 0.1.
@@ -48,6 +53,7 @@ impl Default for TrackerParams {
             history: 5,
             min_frames: 3,
             moving_speed_m_s: 0.1,
+            static_frames: 8,
             forget_after_s: 0.6,
             min_radius_m: 0.1,
         }
@@ -97,6 +103,7 @@ struct Track {
     history: VecDeque<(f64, Point2)>,
     radius_m: f64,
     class: TrackClass,
+    still_frames: usize,
 }
 
 impl Track {
@@ -241,6 +248,7 @@ impl Tracker {
                         history: VecDeque::new(),
                         radius_m,
                         class: TrackClass::Young,
+                        still_frames: 0,
                     });
                     self.next_id += 1;
                     self.tracks.len() - 1
@@ -255,11 +263,14 @@ impl Tracker {
             tr.radius_m = tr.radius_m.max(radius_m);
             if tr.history.len() >= p.min_frames && tr.class != TrackClass::Moving {
                 let v = tr.velocity();
-                tr.class = if v.x.hypot(v.y) > p.moving_speed_m_s {
-                    TrackClass::Moving
+                if v.x.hypot(v.y) > p.moving_speed_m_s {
+                    tr.class = TrackClass::Moving;
                 } else {
-                    TrackClass::Static
-                };
+                    tr.still_frames += 1;
+                    if tr.still_frames >= p.static_frames.max(1) {
+                        tr.class = TrackClass::Static;
+                    }
+                }
             }
             match tr.class {
                 TrackClass::Static => out.static_points.extend_from_slice(&c.points),
@@ -329,10 +340,25 @@ mod tests {
     fn a_box_that_stays_put_becomes_static_points() {
         let mut t = Tracker::new(TrackerParams::default());
         let pts = arc(Point2::new(1.0, 1.0));
-        let outs: Vec<_> = (0..4).map(|k| t.update(0.1 * k as f64, &pts, 0.025)).collect();
-        assert!(outs[0].static_points.is_empty() && outs[1].static_points.is_empty());
-        assert_eq!(outs[2].static_points.len(), pts.len());
-        assert!(outs[3].obstacles.is_empty());
+        let outs: Vec<_> = (0..12).map(|k| t.update(0.1 * k as f64, &pts, 0.025)).collect();
+        // Classified from frame min_frames - 1 = 2 on, static after 8 still frames: frame 9.
+        let first = outs.iter().position(|o| !o.static_points.is_empty());
+        assert_eq!(first, Some(9));
+        assert_eq!(outs[9].static_points.len(), pts.len());
+        assert!(outs[8].obstacles.len() == 1 && outs[10].obstacles.is_empty());
+    }
+
+    #[test]
+    fn a_walker_first_seen_where_it_turns_round_is_never_static() {
+        let mut t = Tracker::new(TrackerParams::default());
+        for k in 0..30 {
+            let ts = 0.1 * k as f64;
+            // 0.25 m/s back and forth, turning round at t = 0.2 s and every 2 s after.
+            let phase = (ts + 0.8) % 2.0;
+            let x = 2.0 + 0.25 * if phase < 1.0 { phase } else { 2.0 - phase };
+            let out = t.update(ts, &arc(Point2::new(x, 1.0)), 0.025);
+            assert!(out.static_points.is_empty(), "frame {k}: learned as static");
+        }
     }
 
     #[test]
