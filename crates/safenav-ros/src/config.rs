@@ -212,7 +212,10 @@ impl NodeConfig {
             return Err(bad("scan_offset_x_m", "must be finite".into()));
         }
         if !(self.tracker.moving_speed_m_s.is_finite() && self.tracker.moving_speed_m_s >= 0.0) {
-            return Err(bad("tracker.moving_speed_m_s", "must be finite and >= 0".into()));
+            return Err(bad(
+                "tracker.moving_speed_m_s",
+                "must be finite and >= 0".into(),
+            ));
         }
         if self.tracker.static_frames == 0 {
             return Err(bad("tracker.static_frames", "must be >= 1".into()));
@@ -272,9 +275,14 @@ mod tests {
             "x.toml",
         )
         .unwrap();
-        assert_eq!((c.algorithm, c.profile, c.radius_m), (NavAlgorithm::AstarDwa, Profile::Paper, 0.05));
+        assert_eq!(
+            (c.algorithm, c.profile, c.radius_m),
+            (NavAlgorithm::AstarDwa, Profile::Paper, 0.05)
+        );
         assert_eq!(c.topics.cmd_vel, "/robot/cmd_vel");
-        let e = NodeConfig::parse("radius = 0.05\n", "x.toml").unwrap_err().to_string();
+        let e = NodeConfig::parse("radius = 0.05\n", "x.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("radius") && e.contains("x.toml"), "{e}");
     }
 
@@ -285,7 +293,10 @@ mod tests {
             ("control_period_s = nan", "control_period_s"),
             ("algorithm = \"ac-apf\"", "algorithm"),
             ("odom_watchdog_s = 0.1", "odom_watchdog_s"),
-            ("[map_thresholds]\noccupied_thresh = 0.1\nfree_thresh = 0.5", "map_thresholds"),
+            (
+                "[map_thresholds]\noccupied_thresh = 0.1\nfree_thresh = 0.5",
+                "map_thresholds",
+            ),
         ] {
             let e = NodeConfig::parse(text, "x.toml").unwrap_err().to_string();
             assert!(e.contains(key), "{text}: {e}");

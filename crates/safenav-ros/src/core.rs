@@ -79,7 +79,9 @@ impl NodeCore {
             map_replans: 0,
             latency: Latency::default(),
             last_error: None,
-            log: vec!["no map -> odom transform on /tf yet: using the identity until one arrives".into()],
+            log: vec![
+                "no map -> odom transform on /tf yet: using the identity until one arrives".into(),
+            ],
         }
     }
 
@@ -140,7 +142,8 @@ impl NodeCore {
                 if self.goal.is_some() {
                     if replan {
                         self.map_replans += 1;
-                        self.log.push("the map changed while driving: replanning".into());
+                        self.log
+                            .push("the map changed while driving: replanning".into());
                     }
                     self.state.goal_pending();
                     self.try_plan(&mut out);
@@ -156,17 +159,24 @@ impl NodeCore {
             status: true,
             ..Outputs::default()
         };
-        match goal_in_map(msg, &self.cfg.map_frame, &self.cfg.odom_frame, &self.map_from_odom) {
+        match goal_in_map(
+            msg,
+            &self.cfg.map_frame,
+            &self.cfg.odom_frame,
+            &self.map_from_odom,
+        ) {
             Err(e) => {
                 let reason = e.to_string();
                 self.goal = None;
                 self.drive = None;
-                self.state.goal_refused(StopReason::InvalidInput(reason.clone()));
+                self.state
+                    .goal_refused(StopReason::InvalidInput(reason.clone()));
                 self.refuse(reason);
                 out.cmd = Some((0.0, 0.0));
             }
             Ok(goal) => {
-                self.log.push(format!("goal ({:.3}, {:.3})", goal.x, goal.y));
+                self.log
+                    .push(format!("goal ({:.3}, {:.3})", goal.x, goal.y));
                 self.goal = Some(goal);
                 self.drive = None;
                 self.state.goal_pending();
@@ -343,7 +353,8 @@ impl NodeCore {
         let c = drive.step(now_s, &robot, &cells, &tracked);
         if c.replans != replans {
             out.plan = Some(drive.key_nodes().to_vec());
-            self.log.push(format!("replanned: {} key nodes", drive.key_nodes().len()));
+            self.log
+                .push(format!("replanned: {} key nodes", drive.key_nodes().len()));
         }
         if c.arrived {
             self.state.goal_reached();
@@ -366,11 +377,14 @@ impl NodeCore {
             Phase::Stopped(r) => (r.code(), r.detail()),
             _ => ("-", self.last_error.clone().unwrap_or_default()),
         };
-        let pt = |p: Option<Point2>| p.map_or("-".to_string(), |p| format!("{:.3},{:.3}", p.x, p.y));
+        let pt =
+            |p: Option<Point2>| p.map_or("-".to_string(), |p| format!("{:.3},{:.3}", p.x, p.y));
         let (p50, p99, max, cycles) = self
             .latency
             .summary()
-            .map_or((f64::NAN, f64::NAN, f64::NAN, 0), |s| (s.p50_ms, s.p99_ms, s.max_ms, s.count));
+            .map_or((f64::NAN, f64::NAN, f64::NAN, 0), |s| {
+                (s.p50_ms, s.p99_ms, s.max_ms, s.count)
+            });
         let replans = self.drive.as_ref().map_or(0, Drive::replans) + self.map_replans;
         let learned = self.drive.as_ref().map_or(0, |d| {
             self.map.as_ref().map_or(0, |m| {
@@ -434,7 +448,11 @@ mod tests {
         m.data = (0..w * h)
             .map(|i| {
                 let (x, y) = (i % w, i / w);
-                if x == 0 || y == 0 || x == w - 1 || y == h - 1 { 100 } else { 0 }
+                if x == 0 || y == 0 || x == w - 1 || y == h - 1 {
+                    100
+                } else {
+                    0
+                }
             })
             .collect();
         m
@@ -545,7 +563,11 @@ mod tests {
         n.on_map(0.0, &map_msg());
         n.on_odom(0.0, &odom(0.5, 1.5));
         let out = n.on_goal(0.0, &goal(3.0, 1.5));
-        assert_eq!(out.plan.as_ref().map(Vec::len), Some(2), "straight line: start and goal");
+        assert_eq!(
+            out.plan.as_ref().map(Vec::len),
+            Some(2),
+            "straight line: start and goal"
+        );
         // A wall across the room with a gap at the top.
         let mut m = map_msg();
         for y in 1..20 {

@@ -43,9 +43,10 @@ impl DriveSettings {
                 RobotLimits::paper_ros_experiment(),
                 DwaParams::paper_ros_experiment(),
             ),
-            RobotPreset::PaperSimulation => {
-                (RobotLimits::paper_simulation(), DwaParams::paper_simulation())
-            }
+            RobotPreset::PaperSimulation => (
+                RobotLimits::paper_simulation(),
+                DwaParams::paper_simulation(),
+            ),
         };
         limits.radius_m = c.radius_m;
         let mut dwa = dwa.with_profile(c.profile);
@@ -172,12 +173,12 @@ impl Drive {
                 start.x, start.y
             )));
         }
-        let nav = Navigator::new(map, start, goal, settings.navigator_params()).map_err(|e| match e
-        {
-            NavError::NoGlobalPath { .. } => DriveError::NoPath(e.to_string()),
-            NavError::Plan(_) => DriveError::InvalidGoal(e.to_string()),
-            other => DriveError::Navigator(other.to_string()),
-        })?;
+        let nav =
+            Navigator::new(map, start, goal, settings.navigator_params()).map_err(|e| match e {
+                NavError::NoGlobalPath { .. } => DriveError::NoPath(e.to_string()),
+                NavError::Plan(_) => DriveError::InvalidGoal(e.to_string()),
+                other => DriveError::Navigator(other.to_string()),
+            })?;
         let grid_path = grid_path(map, start.position(), goal, settings);
         Ok(Self {
             nav,
@@ -349,10 +350,18 @@ mod tests {
         let start = Pose2::new(0.5, 1.5, 0.0);
         for goal in [Point2::new(5.0, 1.0), Point2::new(f64::NAN, 1.0)] {
             let e = Drive::new(&g, start, goal, &settings()).err().unwrap();
-            assert!(matches!(e, DriveError::InvalidGoal(ref m) if m.contains("outside")), "{e}");
+            assert!(
+                matches!(e, DriveError::InvalidGoal(ref m) if m.contains("outside")),
+                "{e}"
+            );
         }
-        let e = Drive::new(&g, start, Point2::new(2.0, 1.5), &settings()).err().unwrap();
-        assert!(matches!(e, DriveError::InvalidGoal(ref m) if m.contains("inside an obstacle")), "{e}");
+        let e = Drive::new(&g, start, Point2::new(2.0, 1.5), &settings())
+            .err()
+            .unwrap();
+        assert!(
+            matches!(e, DriveError::InvalidGoal(ref m) if m.contains("inside an obstacle")),
+            "{e}"
+        );
     }
 
     #[test]
@@ -362,9 +371,14 @@ mod tests {
         for y in 0..30 {
             g.set(Cell::new(30, y), CellState::Occupied).unwrap();
         }
-        let e = Drive::new(&g, Pose2::new(0.5, 1.5, 0.0), Point2::new(3.5, 1.5), &settings())
-            .err()
-            .unwrap();
+        let e = Drive::new(
+            &g,
+            Pose2::new(0.5, 1.5, 0.0),
+            Point2::new(3.5, 1.5),
+            &settings(),
+        )
+        .err()
+        .unwrap();
         assert!(matches!(e, DriveError::NoPath(_)), "{e}");
     }
 
@@ -387,7 +401,10 @@ mod tests {
             }
             assert!(!c.local_plan.is_empty());
             state = safenav::step(&state, c.v_m_s, c.omega_rad_s, dt);
-            assert!(disc_is_free(&g, state.pose.position(), s.limits.radius_m), "{state:?}");
+            assert!(
+                disc_is_free(&g, state.pose.position(), s.limits.radius_m),
+                "{state:?}"
+            );
         }
         panic!("not arrived: {state:?}");
     }
@@ -395,10 +412,24 @@ mod tests {
     #[test]
     fn learned_cells_are_kept_once_and_a_nan_pose_stops() {
         let g = room();
-        let mut d = Drive::new(&g, Pose2::new(0.5, 1.5, 0.0), Point2::new(3.5, 1.5), &settings()).unwrap();
+        let mut d = Drive::new(
+            &g,
+            Pose2::new(0.5, 1.5, 0.0),
+            Point2::new(3.5, 1.5),
+            &settings(),
+        )
+        .unwrap();
         let st = RobotState::new(Pose2::new(0.5, 1.5, 0.0), 0.0, 0.0);
-        d.step(0.0, &st, &[Cell::new(10, 5), Cell::new(10, 5), Cell::new(0, 0)], &[]);
-        assert_eq!(d.known_map().count(CellState::Occupied), g.count(CellState::Occupied) + 1);
+        d.step(
+            0.0,
+            &st,
+            &[Cell::new(10, 5), Cell::new(10, 5), Cell::new(0, 0)],
+            &[],
+        );
+        assert_eq!(
+            d.known_map().count(CellState::Occupied),
+            g.count(CellState::Occupied) + 1
+        );
         let bad = RobotState::new(Pose2::new(f64::NAN, 1.5, 0.0), 0.0, 0.0);
         let c = d.step(0.2, &bad, &[], &[]);
         assert_eq!((c.v_m_s, c.omega_rad_s), (0.0, 0.0));

@@ -15,7 +15,9 @@ pub enum InputError {
         value: f64,
     },
     /// `data.len()` of an occupancy grid does not equal `width * height`.
-    #[error("map: data has {actual} cells, info.width x info.height = {width} x {height} = {expected}")]
+    #[error(
+        "map: data has {actual} cells, info.width x info.height = {width} x {height} = {expected}"
+    )]
     MapSize {
         /// `info.width`.
         width: u32,

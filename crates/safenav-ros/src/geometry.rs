@@ -146,7 +146,12 @@ mod tests {
             z: 0.0,
             w: 0.0,
         };
-        assert!(zero.yaw_rad("goal").unwrap_err().to_string().contains("length 0"));
+        assert!(
+            zero.yaw_rad("goal")
+                .unwrap_err()
+                .to_string()
+                .contains("length 0")
+        );
     }
 
     #[test]

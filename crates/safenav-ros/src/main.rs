@@ -46,10 +46,16 @@ fn main() -> ExitCode {
         print!("{effective}");
         return ExitCode::SUCCESS;
     }
-    let source = config.map_or("defaults (no --config)".to_string(), |p| p.display().to_string());
+    let source = config.map_or("defaults (no --config)".to_string(), |p| {
+        p.display().to_string()
+    });
     eprintln!("[safenav-ros] config from {source}:\n{effective}");
-    let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311".into());
-    let rt = match tokio::runtime::Builder::new_current_thread().enable_all().build() {
+    let master =
+        std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311".into());
+    let rt = match tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+    {
         Ok(rt) => rt,
         Err(e) => {
             eprintln!("safenav-ros: cannot start the async runtime: {e}");

@@ -73,7 +73,10 @@ pub fn grid_from_msg(
     let resolution_m = finite(
         "map",
         "info.resolution",
-        info.resolution.to_string().parse::<f64>().unwrap_or(f64::NAN),
+        info.resolution
+            .to_string()
+            .parse::<f64>()
+            .unwrap_or(f64::NAN),
     )?;
     if resolution_m <= 0.0 {
         return Err(InputError::Field {
@@ -96,7 +99,9 @@ pub fn grid_from_msg(
         return Err(InputError::Field {
             topic: "map",
             field: "info.origin.orientation",
-            reason: format!("a rotated map (yaw {yaw} rad) is not supported: grids are axis-aligned"),
+            reason: format!(
+                "a rotated map (yaw {yaw} rad) is not supported: grids are axis-aligned"
+            ),
         });
     }
     let mut cells = Vec::with_capacity(msg.data.len());
@@ -145,8 +150,11 @@ mod tests {
     #[test]
     fn values_follow_map_server_thresholds_and_layout() {
         // Row 0 (bottom): -1, 0, 100; row 1: 19, 20, 66.
-        let g = grid_from_msg(&msg(3, 2, vec![-1, 0, 100, 19, 20, 66]), &MapThresholds::default())
-            .unwrap();
+        let g = grid_from_msg(
+            &msg(3, 2, vec![-1, 0, 100, 19, 20, 66]),
+            &MapThresholds::default(),
+        )
+        .unwrap();
         use safenav::Cell;
         let s = |x, y| g.state(Cell::new(x, y)).unwrap();
         assert_eq!(s(0, 0), CellState::Unknown);
@@ -179,19 +187,45 @@ mod tests {
         let t = MapThresholds::default();
         let mut m = msg(2, 2, vec![0; 4]);
         m.info.origin.position.x = f64::NAN;
-        assert!(grid_from_msg(&m, &t).unwrap_err().to_string().contains("origin.position.x"));
+        assert!(
+            grid_from_msg(&m, &t)
+                .unwrap_err()
+                .to_string()
+                .contains("origin.position.x")
+        );
         let mut m = msg(2, 2, vec![0; 4]);
         m.info.resolution = f32::NAN;
-        assert!(grid_from_msg(&m, &t).unwrap_err().to_string().contains("info.resolution"));
+        assert!(
+            grid_from_msg(&m, &t)
+                .unwrap_err()
+                .to_string()
+                .contains("info.resolution")
+        );
         let mut m = msg(2, 2, vec![0; 4]);
         m.info.resolution = 0.0;
-        assert!(grid_from_msg(&m, &t).unwrap_err().to_string().contains("> 0"));
+        assert!(
+            grid_from_msg(&m, &t)
+                .unwrap_err()
+                .to_string()
+                .contains("> 0")
+        );
         let mut m = msg(2, 2, vec![0; 4]);
         m.info.origin.orientation.z = 0.5f64.sin();
         m.info.origin.orientation.w = 0.5f64.cos();
-        assert!(grid_from_msg(&m, &t).unwrap_err().to_string().contains("rotated"));
+        assert!(
+            grid_from_msg(&m, &t)
+                .unwrap_err()
+                .to_string()
+                .contains("rotated")
+        );
         let e = grid_from_msg(&msg(2, 2, vec![0, 0, 101, 0]), &t).unwrap_err();
-        assert_eq!(e, InputError::MapValue { index: 2, value: 101 });
+        assert_eq!(
+            e,
+            InputError::MapValue {
+                index: 2,
+                value: 101
+            }
+        );
         let e = grid_from_msg(&msg(0, 0, vec![]), &t).unwrap_err();
         assert!(matches!(e, InputError::Grid(_)), "{e:?}");
     }

@@ -73,14 +73,35 @@ pub async fn run(cfg: NodeConfig, master_uri: &str) -> Result<(), String> {
     let nh = NodeHandle::new(master_uri, &cfg.node_name)
         .await
         .map_err(|e| ros(&format!("connecting to the ROS master at {master_uri}"), &e))?;
-    log(start, &format!("registered as /{} with {master_uri}", cfg.node_name.trim_start_matches('/')));
+    log(
+        start,
+        &format!(
+            "registered as /{} with {master_uri}",
+            cfg.node_name.trim_start_matches('/')
+        ),
+    );
     let pubs = Pubs {
-        cmd_vel: nh.advertise(&t.cmd_vel, 10, false).await.map_err(|e| ros(&t.cmd_vel, &e))?,
+        cmd_vel: nh
+            .advertise(&t.cmd_vel, 10, false)
+            .await
+            .map_err(|e| ros(&t.cmd_vel, &e))?,
         // Plans are latched: a late `rostopic echo /plan -n 1` still gets the current one.
-        plan: nh.advertise(&t.plan, 1, true).await.map_err(|e| ros(&t.plan, &e))?,
-        grid_plan: nh.advertise(&t.grid_plan, 1, true).await.map_err(|e| ros(&t.grid_plan, &e))?,
-        local_plan: nh.advertise(&t.local_plan, 5, false).await.map_err(|e| ros(&t.local_plan, &e))?,
-        status: nh.advertise(&t.status, 5, true).await.map_err(|e| ros(&t.status, &e))?,
+        plan: nh
+            .advertise(&t.plan, 1, true)
+            .await
+            .map_err(|e| ros(&t.plan, &e))?,
+        grid_plan: nh
+            .advertise(&t.grid_plan, 1, true)
+            .await
+            .map_err(|e| ros(&t.grid_plan, &e))?,
+        local_plan: nh
+            .advertise(&t.local_plan, 5, false)
+            .await
+            .map_err(|e| ros(&t.local_plan, &e))?,
+        status: nh
+            .advertise(&t.status, 5, true)
+            .await
+            .map_err(|e| ros(&t.status, &e))?,
     };
     let mut map_sub = nh
         .subscribe::<nav_msgs::OccupancyGrid>(&t.map, 1)

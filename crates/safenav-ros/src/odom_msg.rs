@@ -34,9 +34,16 @@ pub fn state_in_odom(msg: &nav_msgs::Odometry) -> Result<RobotState, InputError>
 }
 
 /// The state in the map frame, given `map_from_odom`.
-pub fn state_in_map(msg: &nav_msgs::Odometry, map_from_odom: &Transform2) -> Result<RobotState, InputError> {
+pub fn state_in_map(
+    msg: &nav_msgs::Odometry,
+    map_from_odom: &Transform2,
+) -> Result<RobotState, InputError> {
     let s = state_in_odom(msg)?;
-    Ok(RobotState::new(map_from_odom.apply_pose(s.pose), s.v_m_s, s.omega_rad_s))
+    Ok(RobotState::new(
+        map_from_odom.apply_pose(s.pose),
+        s.v_m_s,
+        s.omega_rad_s,
+    ))
 }
 
 /// A goal's position in the map frame. The goal's frame must be the map's (`map`, or empty as
@@ -88,7 +95,10 @@ mod tests {
             yaw: std::f64::consts::FRAC_PI_2,
         };
         let s = state_in_map(&odom(1.0, 0.0, 0.25, 0.3, -0.1), &t).unwrap();
-        assert!((s.pose.x - 1.0).abs() < 1e-12 && (s.pose.y - 3.0).abs() < 1e-12, "{s:?}");
+        assert!(
+            (s.pose.x - 1.0).abs() < 1e-12 && (s.pose.y - 3.0).abs() < 1e-12,
+            "{s:?}"
+        );
         assert!((s.pose.yaw - (0.25 + std::f64::consts::FRAC_PI_2)).abs() < 1e-12);
         assert_eq!((s.v_m_s, s.omega_rad_s), (0.3, -0.1));
     }
@@ -101,7 +111,12 @@ mod tests {
         assert!(e.to_string().contains("twist.twist.linear.x"), "{e}");
         let mut m = odom(0.0, 0.0, 0.0, 0.0, 0.0);
         m.pose.pose.orientation.w = f64::NAN;
-        assert!(state_in_odom(&m).unwrap_err().to_string().contains("orientation.w"));
+        assert!(
+            state_in_odom(&m)
+                .unwrap_err()
+                .to_string()
+                .contains("orientation.w")
+        );
     }
 
     #[test]
@@ -114,13 +129,24 @@ mod tests {
             y: 0.0,
             yaw: 0.0,
         };
-        assert_eq!(goal_in_map(&g, "map", "odom", &t).unwrap(), Point2::new(2.0, 1.0));
+        assert_eq!(
+            goal_in_map(&g, "map", "odom", &t).unwrap(),
+            Point2::new(2.0, 1.0)
+        );
         g.header.frame_id = "/odom".into();
-        assert_eq!(goal_in_map(&g, "map", "odom", &t).unwrap(), Point2::new(2.5, 1.0));
+        assert_eq!(
+            goal_in_map(&g, "map", "odom", &t).unwrap(),
+            Point2::new(2.5, 1.0)
+        );
         g.header.frame_id = "base_link".into();
         assert!(goal_in_map(&g, "map", "odom", &t).is_err());
         g.header.frame_id = "map".into();
         g.pose.position.y = f64::NAN;
-        assert!(goal_in_map(&g, "map", "odom", &t).unwrap_err().to_string().contains("position.y"));
+        assert!(
+            goal_in_map(&g, "map", "odom", &t)
+                .unwrap_err()
+                .to_string()
+                .contains("position.y")
+        );
     }
 }

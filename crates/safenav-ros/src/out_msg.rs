@@ -93,12 +93,26 @@ mod tests {
 
     #[test]
     fn plan_poses_head_for_the_next_point() {
-        let p = path_of_points("map", &[Point2::new(0.0, 0.0), Point2::new(0.0, 1.0), Point2::new(1.0, 1.0)]);
+        let p = path_of_points(
+            "map",
+            &[
+                Point2::new(0.0, 0.0),
+                Point2::new(0.0, 1.0),
+                Point2::new(1.0, 1.0),
+            ],
+        );
         assert_eq!(p.poses.len(), 3);
         assert_eq!(p.header.frame_id, "map");
         let yaw = |i: usize| {
             let q = &p.poses[i].pose.orientation;
-            Quat { x: q.x, y: q.y, z: q.z, w: q.w }.yaw_rad("plan").unwrap()
+            Quat {
+                x: q.x,
+                y: q.y,
+                z: q.z,
+                w: q.w,
+            }
+            .yaw_rad("plan")
+            .unwrap()
         };
         assert!((yaw(0) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         assert!(yaw(1).abs() < 1e-12 && yaw(2).abs() < 1e-12);

@@ -110,7 +110,12 @@ mod tests {
     fn room() -> OccupancyGrid {
         let mut g = OccupancyGrid::new(40, 40, 0.1, Point2::new(0.0, 0.0)).unwrap();
         for i in 0..40 {
-            for c in [Cell::new(i, 0), Cell::new(i, 39), Cell::new(0, i), Cell::new(39, i)] {
+            for c in [
+                Cell::new(i, 0),
+                Cell::new(i, 39),
+                Cell::new(0, i),
+                Cell::new(39, i),
+            ] {
                 g.set(c, CellState::Occupied).unwrap();
             }
         }
@@ -139,7 +144,11 @@ mod tests {
         let p = scan_points(&s, Pose2::new(2.0, 2.0, 0.0), 0.0, &g).unwrap();
         assert_eq!(p.on_known.len(), 1);
         assert_eq!(p.new.len(), 1);
-        assert!(p.new[0].distance(Point2::new(2.0, 3.0)) < 1e-6, "{:?}", p.new);
+        assert!(
+            p.new[0].distance(Point2::new(2.0, 3.0)) < 1e-6,
+            "{:?}",
+            p.new
+        );
         assert_eq!(p.skipped, 2);
     }
 
@@ -148,7 +157,13 @@ mod tests {
         let g = room();
         let s = scan(vec![1.0, 3.6, 0.01, 1.0]);
         // Facing +y: beam 0 points north, beam 3 (270°) east.
-        let p = scan_points(&s, Pose2::new(2.0, 2.0, std::f64::consts::FRAC_PI_2), 0.0, &g).unwrap();
+        let p = scan_points(
+            &s,
+            Pose2::new(2.0, 2.0, std::f64::consts::FRAC_PI_2),
+            0.0,
+            &g,
+        )
+        .unwrap();
         assert_eq!(p.skipped, 2, "beyond range_max and below range_min");
         assert!(p.new[0].distance(Point2::new(2.0, 3.0)) < 1e-6);
         assert!(p.new[1].distance(Point2::new(3.0, 2.0)) < 1e-6);
@@ -165,7 +180,14 @@ mod tests {
     #[test]
     fn cells_are_deduplicated() {
         let g = room();
-        let cells = cells_of(&g, &[Point2::new(1.01, 1.01), Point2::new(1.05, 1.02), Point2::new(2.0, 2.0)]);
+        let cells = cells_of(
+            &g,
+            &[
+                Point2::new(1.01, 1.01),
+                Point2::new(1.05, 1.02),
+                Point2::new(2.0, 2.0),
+            ],
+        );
         assert_eq!(cells, vec![Cell::new(10, 10), Cell::new(20, 20)]);
     }
 }

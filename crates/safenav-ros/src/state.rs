@@ -254,11 +254,19 @@ mod tests {
         let mut s = NodeState::new(0.5);
         assert_eq!(s.phase(0.0), Phase::NoMap);
         s.goal_pending();
-        assert_eq!(s.phase(0.0), Phase::NoMap, "a goal without a map does not drive");
+        assert_eq!(
+            s.phase(0.0),
+            Phase::NoMap,
+            "a goal without a map does not drive"
+        );
         s.map_accepted();
         assert_eq!(s.phase(0.0), Phase::Stopped(StopReason::NoOdom));
         s.odom_ok(1.0);
-        assert_eq!(s.phase(1.0), Phase::WaitingForGoal, "pending: planned at this odometry");
+        assert_eq!(
+            s.phase(1.0),
+            Phase::WaitingForGoal,
+            "pending: planned at this odometry"
+        );
         s.goal_accepted();
         assert!(s.phase(1.1).may_drive());
         s.goal_reached();
@@ -288,7 +296,9 @@ mod tests {
         s.odom_refused("odom: field `pose.pose.position.x` is not finite (NaN)".into());
         let p = s.phase(10.0);
         assert!(!p.may_drive());
-        assert!(matches!(&p, Phase::Stopped(StopReason::InvalidInput(m)) if m.contains("position.x")));
+        assert!(
+            matches!(&p, Phase::Stopped(StopReason::InvalidInput(m)) if m.contains("position.x"))
+        );
         s.odom_ok(10.1);
         assert!(s.phase(10.1).may_drive());
 
@@ -296,14 +306,20 @@ mod tests {
         assert_eq!(s.phase(10.1).name(), "stopped");
         s.set_nav_error(Some("x".into()));
         s.goal_accepted();
-        assert!(s.phase(10.1).may_drive(), "a new goal clears the navigator error");
+        assert!(
+            s.phase(10.1).may_drive(),
+            "a new goal clears the navigator error"
+        );
     }
 
     #[test]
     fn a_refused_first_map_stops_but_a_refused_update_keeps_the_old_map() {
         let mut s = NodeState::new(0.5);
         s.map_refused("map: data has 5 cells".into());
-        assert!(matches!(s.phase(0.0), Phase::Stopped(StopReason::InvalidInput(_))));
+        assert!(matches!(
+            s.phase(0.0),
+            Phase::Stopped(StopReason::InvalidInput(_))
+        ));
         let mut s = driving();
         s.map_refused("map: data has 5 cells".into());
         assert_eq!(s.phase(10.0), Phase::Driving);

@@ -57,7 +57,10 @@ mod tests {
     #[test]
     fn finds_the_map_to_odom_edge_among_others() {
         let msg = tf2_msgs::TFMessage {
-            transforms: vec![edge("odom", "base_link", 5.0, 0.0), edge("/map", "odom", 1.5, 0.3)],
+            transforms: vec![
+                edge("odom", "base_link", 5.0, 0.0),
+                edge("/map", "odom", 1.5, 0.3),
+            ],
         };
         let t = find_transform(&msg, "map", "odom").unwrap().unwrap();
         assert!((t.x - 1.5).abs() < 1e-12 && (t.yaw - 0.3).abs() < 1e-12);

@@ -72,7 +72,10 @@ mod tests {
         }
         l.record(f64::NAN);
         let s = l.summary().unwrap();
-        assert_eq!((s.count, s.p50_ms, s.p99_ms, s.max_ms), (100, 50.0, 99.0, 100.0));
+        assert_eq!(
+            (s.count, s.p50_ms, s.p99_ms, s.max_ms),
+            (100, 50.0, 99.0, 100.0)
+        );
     }
 
     #[test]

@@ -108,7 +108,10 @@ struct Track {
 
 impl Track {
     fn last(&self) -> (f64, Point2) {
-        self.history.back().copied().unwrap_or((0.0, Point2::new(0.0, 0.0)))
+        self.history
+            .back()
+            .copied()
+            .unwrap_or((0.0, Point2::new(0.0, 0.0)))
     }
 
     fn velocity(&self) -> Point2 {
@@ -313,7 +316,10 @@ mod tests {
         let c = cluster(&pts, 0.2);
         assert_eq!(c.len(), 2);
         // The centroid of a half circle sits 0.09 m inside it: the ends are ~0.16 m from it.
-        assert!(c.iter().all(|c| c.points.len() == 9 && c.spread_m < 0.2), "{c:?}");
+        assert!(
+            c.iter().all(|c| c.points.len() == 9 && c.spread_m < 0.2),
+            "{c:?}"
+        );
     }
 
     #[test]
@@ -332,7 +338,10 @@ mod tests {
         assert_eq!(out.obstacles.len(), 1);
         let o = out.obstacles[0];
         assert_eq!((o.id, o.class), (0, TrackClass::Moving));
-        assert!((o.velocity_m_s.x - 0.4).abs() < 0.02 && (o.velocity_m_s.y + 0.3).abs() < 0.02, "{o:?}");
+        assert!(
+            (o.velocity_m_s.x - 0.4).abs() < 0.02 && (o.velocity_m_s.y + 0.3).abs() < 0.02,
+            "{o:?}"
+        );
         assert!(o.radius_m >= 0.15, "{o:?}");
     }
 
@@ -340,7 +349,9 @@ mod tests {
     fn a_box_that_stays_put_becomes_static_points() {
         let mut t = Tracker::new(TrackerParams::default());
         let pts = arc(Point2::new(1.0, 1.0));
-        let outs: Vec<_> = (0..12).map(|k| t.update(0.1 * k as f64, &pts, 0.025)).collect();
+        let outs: Vec<_> = (0..12)
+            .map(|k| t.update(0.1 * k as f64, &pts, 0.025))
+            .collect();
         // Classified from frame min_frames - 1 = 2 on, static after 8 still frames: frame 9.
         let first = outs.iter().position(|o| !o.static_points.is_empty());
         assert_eq!(first, Some(9));

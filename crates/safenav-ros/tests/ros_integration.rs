@@ -29,12 +29,16 @@ fn shared_data() -> PathBuf {
 
 /// True when a roscore answers; otherwise skips (prints why) or, under CI, panics.
 fn roscore_up() -> bool {
-    let ok = run_with_timeout(Command::new("rostopic").arg("list"), Duration::from_secs(10))
-        .is_some_and(|s| s.success());
+    let ok = run_with_timeout(
+        Command::new("rostopic").arg("list"),
+        Duration::from_secs(10),
+    )
+    .is_some_and(|s| s.success());
     if ok {
         return true;
     }
-    let master = std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311".into());
+    let master =
+        std::env::var("ROS_MASTER_URI").unwrap_or_else(|_| "http://localhost:11311".into());
     let msg = format!(
         "roscore not reachable at {master} (`rostopic list` failed): start `roscore` with \
          ROS_MASTER_URI and ROS_HOSTNAME=localhost set, or run .ci/run"
@@ -137,7 +141,11 @@ impl Outcome {
 fn run_case(case: &Case) -> Outcome {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("node.toml");
-    std::fs::write(&cfg, format!("radius_m = {}\n{}\n", case.radius_m, case.config)).unwrap();
+    std::fs::write(
+        &cfg,
+        format!("radius_m = {}\n{}\n", case.radius_m, case.config),
+    )
+    .unwrap();
     let node_log = dir.path().join("node.log");
     let status_log = dir.path().join("status.log");
     let t0 = Instant::now();
@@ -163,7 +171,17 @@ fn run_case(case: &Case) -> Outcome {
             Command::new("rosbag")
                 .args(["record", "-O"])
                 .arg(b)
-                .args(["/map", "/odom", "/scan", "/cmd_vel", "/plan", "/plan_grid", "/local_plan", "/safenav/status", "/tf"])
+                .args([
+                    "/map",
+                    "/odom",
+                    "/scan",
+                    "/cmd_vel",
+                    "/plan",
+                    "/plan_grid",
+                    "/local_plan",
+                    "/safenav/status",
+                    "/tf",
+                ])
                 .stdout(Stdio::null())
                 .stderr(Stdio::null()),
         )
@@ -171,7 +189,12 @@ fn run_case(case: &Case) -> Outcome {
     });
     // Let the node register before the robot sends its goal (the goal is latched anyway).
     std::thread::sleep(Duration::from_millis(800));
-    let fmt = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
     let mut fake_cmd = Command::new("/usr/bin/python3");
     fake_cmd
         .arg(repo().join("scripts/ros/fake_robot.py"))
@@ -233,7 +256,12 @@ fn run_case(case: &Case) -> Outcome {
 fn paper20(dir: &Path) -> (PathBuf, [f64; 3], [f64; 2], f64) {
     let s = load_builtin_scenario("paper-20").unwrap();
     let yaml = write_ros_map(&s.map.grid, dir, "paper-20").unwrap();
-    (yaml, [s.start.x, s.start.y, s.start.yaw], [s.goal.x, s.goal.y], s.robot_radius_m)
+    (
+        yaml,
+        [s.start.x, s.start.y, s.start.yaw],
+        [s.goal.x, s.goal.y],
+        s.robot_radius_m,
+    )
 }
 
 fn assert_clean_exit(o: &Outcome) {
@@ -273,13 +301,24 @@ fn paper_20_reached_without_collision_with_plan_and_bag() {
         bag: Some(bag.clone()),
     });
     assert_reached(&o);
-    assert!(o.plan_echo.contains("poses:") && o.plan_echo.contains("frame_id: \"map\""), "plan echo: {}", o.plan_echo);
+    assert!(
+        o.plan_echo.contains("poses:") && o.plan_echo.contains("frame_id: \"map\""),
+        "plan echo: {}",
+        o.plan_echo
+    );
     // Latency is measured and reported.
     let last = o.status_lines.last().cloned().unwrap_or_default();
-    assert!(last.contains("latency_ms_p99=") && !last.contains("latency_ms_p99=NaN"), "{last}");
+    assert!(
+        last.contains("latency_ms_p99=") && !last.contains("latency_ms_p99=NaN"),
+        "{last}"
+    );
     eprintln!("last status: {last}");
 
-    let info = Command::new("rosbag").arg("info").arg(&bag).output().expect("rosbag info");
+    let info = Command::new("rosbag")
+        .arg("info")
+        .arg(&bag)
+        .output()
+        .expect("rosbag info");
     let info = String::from_utf8_lossy(&info.stdout);
     for (topic, ty) in [
         ("/cmd_vel", "geometry_msgs/Twist"),
@@ -313,7 +352,11 @@ fn paper_20_with_a_moving_obstacle_reached_without_collision() {
         bag: None,
     });
     assert_reached(&o);
-    assert!(o.any_status("moving_obstacles=1"), "the walker was never tracked as moving\n{}", o.describe());
+    assert!(
+        o.any_status("moving_obstacles=1"),
+        "the walker was never tracked as moving\n{}",
+        o.describe()
+    );
 }
 
 #[test]
@@ -335,7 +378,11 @@ fn turtlebot3_world_reached_with_a_map_to_odom_offset() {
         bag: None,
     });
     assert_reached(&o);
-    assert!(o.node_log.contains("map -> odom transform from /tf"), "{}", o.describe());
+    assert!(
+        o.node_log.contains("map -> odom transform from /tf"),
+        "{}",
+        o.describe()
+    );
 }
 
 /// A bad-input case on paper-20: the fake robot must report `expect` and some status line
@@ -359,7 +406,11 @@ fn bad_input(goal: Option<[f64; 2]>, fake_args: &[&str], expect: &str, needles: 
     });
     assert_eq!(o.outcome(), expect, "{}", o.describe());
     for n in needles {
-        assert!(o.any_status(n), "no status line contains {n:?}\n{}", o.describe());
+        assert!(
+            o.any_status(n),
+            "no status line contains {n:?}\n{}",
+            o.describe()
+        );
     }
     assert_clean_exit(&o);
     eprintln!("{expect} in {:.1} s wall: {}", o.elapsed_s, o.fake);
@@ -369,7 +420,14 @@ fn bad_input(goal: Option<[f64; 2]>, fake_args: &[&str], expect: &str, needles: 
 fn bad_map_data_length_keeps_the_robot_still() {
     bad_input(
         None,
-        &["--fault", "short-map", "--expect", "stay", "--stay-for", "4"],
+        &[
+            "--fault",
+            "short-map",
+            "--expect",
+            "stay",
+            "--stay-for",
+            "4",
+        ],
         "stayed",
         &["outcome=stopped reason=invalid-input", "data has 399 cells"],
     );
@@ -398,14 +456,26 @@ fn goal_inside_an_obstacle_keeps_the_robot_still() {
 
 #[test]
 fn no_map_yet_commands_zero_until_the_map_arrives() {
-    bad_input(None, &["--fault", "map-delay@3", "--expect", "resume"], "resumed", &["outcome=no-map"]);
+    bad_input(
+        None,
+        &["--fault", "map-delay@3", "--expect", "resume"],
+        "resumed",
+        &["outcome=no-map"],
+    );
 }
 
 #[test]
 fn nan_odometry_stops_the_robot_until_it_is_sane_again() {
     bad_input(
         None,
-        &["--fault", "nan-odom@3", "--fault-duration", "2", "--expect", "resume"],
+        &[
+            "--fault",
+            "nan-odom@3",
+            "--fault-duration",
+            "2",
+            "--expect",
+            "resume",
+        ],
         "resumed",
         &["reason=invalid-input", "pose.pose.position.x"],
     );
@@ -415,7 +485,16 @@ fn nan_odometry_stops_the_robot_until_it_is_sane_again() {
 fn odometry_that_stops_arriving_stops_the_robot() {
     bad_input(
         None,
-        &["--fault", "stop-odom@3", "--fault-duration", "2", "--fault-grace", "1.0", "--expect", "resume"],
+        &[
+            "--fault",
+            "stop-odom@3",
+            "--fault-duration",
+            "2",
+            "--fault-grace",
+            "1.0",
+            "--expect",
+            "resume",
+        ],
         "resumed",
         &["reason=odom-watchdog"],
     );
