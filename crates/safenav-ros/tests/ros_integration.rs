@@ -220,12 +220,17 @@ fn run_case(case: &Case) -> Outcome {
         .find_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
         .unwrap_or(serde_json::Value::Null);
 
-    // `/plan` is latched: a late echo still gets one message.
-    let plan_echo = Command::new("timeout")
-        .args(["10", "rostopic", "echo", "/plan", "-n", "1"])
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).into_owned())
-        .unwrap_or_default();
+    // `/plan` is latched: a late echo still gets one message (asked only where a plan is
+    // expected: otherwise it waits for its timeout).
+    let plan_echo = if case.bag.is_some() {
+        Command::new("timeout")
+            .args(["10", "rostopic", "echo", "/plan", "-n", "1"])
+            .output()
+            .map(|o| String::from_utf8_lossy(&o.stdout).into_owned())
+            .unwrap_or_default()
+    } else {
+        String::new()
+    };
 
     if let Some(b) = bag.as_mut() {
         b.signal("-INT");
@@ -279,6 +284,10 @@ fn assert_reached(o: &Outcome) {
     assert!(o.any_status("outcome=driving"), "{}", o.describe());
     assert_clean_exit(o);
     eprintln!("{} in {:.1} s wall: {}", o.outcome(), o.elapsed_s, o.fake);
+    eprintln!(
+        "last status: {}",
+        o.status_lines.last().map_or("-", String::as_str)
+    );
 }
 
 #[test]
