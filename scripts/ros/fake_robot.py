@@ -9,7 +9,8 @@ It knows the map and physics, nothing of the navigator:
   - ray-casts /scan (sensor_msgs/LaserScan) against the true map (the map plus --unmapped-box
     obstacles) and the moving obstacles (--moving),
   - sends one goal on /move_base_simple/goal,
-  - judges the run: reached (centre within --goal-tolerance of the goal), collision (the robot
+  - judges the run: reached (centre within --goal-tolerance of the goal, commanded to stop, for
+    --settle s), collision (the robot
     disc overlaps an occupied or unknown cell, or a moving obstacle), or timeout,
 and prints one JSON line, exiting 0 (reached; stayed with --expect stay; resumed with
 --expect resume: drove 0.1 m after a --fault window passed without a command), 1 collision,
@@ -204,6 +205,8 @@ def main():
     ap.add_argument("--goal", required=True, help="x,y (map frame, m)")
     ap.add_argument("--radius", type=float, default=0.1, help="robot disc radius (m)")
     ap.add_argument("--goal-tolerance", type=float, default=0.25)
+    ap.add_argument("--settle", type=float, default=0.5,
+                    help="s the robot must be at the goal with a zero command to count as reached")
     ap.add_argument("--timeout", type=float, default=60.0, help="s")
     ap.add_argument("--rate", type=float, default=50.0, help="integration and odom rate (Hz)")
     ap.add_argument("--scan-rate", type=float, default=10.0)
@@ -303,6 +306,7 @@ def main():
     rate = rospy.Rate(args.rate)
     odom_frame = "odom"
     resume_from = None  # where the robot was when the fault window was judged
+    settled_since = None  # since when the robot is at the goal with a zero command
     while not rospy.is_shutdown():
         now_abs = time.monotonic()
         t = now_abs - t0
@@ -422,8 +426,15 @@ def main():
             if math.hypot(x - resume_from[0], y - resume_from[1]) >= 0.1:
                 finish("resumed", 0, **summary)
 
-        if args.expect == "reach" and math.hypot(x - gx, y - gy) <= args.goal_tolerance:
-            finish("reached", 0, **summary)
+        # Reached: within the tolerance and told to stop (zero command) for --settle s.
+        at_goal = math.hypot(x - gx, y - gy) <= args.goal_tolerance
+        if at_goal and v == 0.0 and w == 0.0:
+            if settled_since is None:
+                settled_since = t
+            if args.expect == "reach" and t - settled_since >= args.settle:
+                finish("reached", 0, **summary)
+        else:
+            settled_since = None
         if args.expect == "stay":
             if max_disp > 0.05:
                 finish("moved", 3, **summary)

@@ -282,6 +282,8 @@ fn assert_reached(o: &Outcome) {
     assert_eq!(o.outcome(), "reached", "{}", o.describe());
     assert_eq!(o.fake_code, Some(0), "{}", o.describe());
     assert!(o.any_status("outcome=driving"), "{}", o.describe());
+    // The node stopped the robot at the goal and said so.
+    assert!(o.any_status("outcome=arrived"), "{}", o.describe());
     assert_clean_exit(o);
     eprintln!("{} in {:.1} s wall: {}", o.outcome(), o.elapsed_s, o.fake);
     eprintln!(
