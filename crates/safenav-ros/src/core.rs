@@ -580,6 +580,24 @@ mod tests {
     }
 
     #[test]
+    fn a_new_goal_replaces_the_current_one_and_arrival_stops() {
+        let mut n = NodeCore::new(NodeConfig::default());
+        n.on_map(0.0, &map_msg());
+        n.on_odom(0.0, &odom(0.5, 1.5));
+        n.on_goal(0.0, &goal(3.0, 1.5));
+        let out = n.on_goal(0.1, &goal(0.6, 1.5));
+        assert_eq!(
+            out.plan.as_ref().and_then(|p| p.last().copied()),
+            Some(Point2::new(0.6, 1.5))
+        );
+        let out = n.on_odom(0.3, &odom(0.5, 1.5));
+        assert_eq!(out.cmd, Some((0.0, 0.0)));
+        let line = n.status_line(0.3);
+        assert_eq!(field(&line, "outcome"), "arrived", "{line}");
+        assert_eq!(n.on_tick(0.6).cmd, Some((0.0, 0.0)), "held at the goal");
+    }
+
+    #[test]
     fn the_map_to_odom_transform_moves_the_robot() {
         let mut n = NodeCore::new(NodeConfig::default());
         assert!(n.take_log()[0].contains("identity"));
