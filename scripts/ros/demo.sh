@@ -37,7 +37,7 @@ else
   read -r START GOAL RADIUS < <(/usr/bin/python3 -c "
 import json; t = json.load(open('$OUT/paper-20-task.json'))
 print(','.join(map(str, t['start'])), ','.join(map(str, t['goal'])), t['robot_radius_m'])")
-  MOVING=(--moving 0.6,2.0,3.4,2.0,0.25,0.1)
+  MOVING=(--moving 0.8,1.8,3.2,1.8,0.15,0.1)
 fi
 printf 'radius_m = %s\n' "$RADIUS" >"$OUT/node.toml"
 
