@@ -61,6 +61,7 @@ mod read;
 mod record;
 mod render;
 mod ros;
+mod ros_export;
 mod run_setup;
 mod scenario;
 mod sim_defaults;
@@ -100,6 +101,9 @@ pub use render::{
     render_png, render_run_gif, render_run_png, render_run_svg, render_svg,
 };
 pub use ros::{RosMap, RosMapMeta, load_ros_map, parse_ros_map_bytes, parse_ros_yaml};
+pub use ros_export::{
+    FREE_PIXEL, OCCUPIED_PIXEL, UNKNOWN_PIXEL, ros_pgm_bytes, ros_yaml_text, write_ros_map,
+};
 pub use run_setup::{
     PreparedRun, RunError, RunOptions, RunOutput, prepare_run, robot_and_dwa, run_scenario,
 };
