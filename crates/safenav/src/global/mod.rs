@@ -4,6 +4,7 @@ pub(crate) mod aco;
 pub(crate) mod astar;
 pub(crate) mod bit_rows;
 pub(crate) mod endpoint;
+pub(crate) mod exact_endpoints;
 pub(crate) mod grid_planner;
 pub(crate) mod jps;
 pub(crate) mod line_of_sight;

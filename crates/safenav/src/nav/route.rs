@@ -145,16 +145,3 @@ pub(crate) fn corner_speeds(
         })
         .collect()
 }
-
-/// The plan's waypoints with the exact `from` and `goal` in place of their cells' centres: a
-/// one-cell plan gives `[from, goal]`.
-pub(crate) fn with_exact_endpoints(planned: &[Point2], from: Point2, goal: Point2) -> Vec<Point2> {
-    if planned.len() < 2 {
-        return vec![from, goal];
-    }
-    let mut waypoints = planned.to_vec();
-    waypoints[0] = from;
-    let last = waypoints.len() - 1;
-    waypoints[last] = goal;
-    waypoints
-}
