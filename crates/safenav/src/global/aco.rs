@@ -131,6 +131,25 @@ impl AntColonyParams {
 }
 
 /// The ant colony global planner bound to one map (see the module docs).
+///
+/// ```
+/// use safenav::prelude::*;
+/// use safenav::{AntColony, AntColonyParams};
+///
+/// let mut grid = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+/// for y in 0..14 {
+///     grid.set(Cell::new(10, y), CellState::Occupied).unwrap();
+/// }
+/// let params = AntColonyParams { seed: 1, ..AntColonyParams::default() };
+/// let mut colony = AntColony::new(&grid, params, 0.05).unwrap();
+/// let plan = colony.plan(Cell::new(2, 2), Cell::new(17, 2)).unwrap();
+/// assert!(plan.found());
+/// assert_eq!(plan.waypoint_cells.first(), Some(&Cell::new(2, 2)));
+/// assert_eq!(plan.waypoint_cells.last(), Some(&Cell::new(17, 2)));
+/// // Same seed, same path.
+/// let again = AntColony::new(&grid, params, 0.05).unwrap().plan(Cell::new(2, 2), Cell::new(17, 2));
+/// assert_eq!(again.unwrap().waypoints, plan.waypoints);
+/// ```
 #[derive(Debug, Clone)]
 pub struct AntColony {
     params: AntColonyParams,

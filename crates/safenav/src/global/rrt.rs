@@ -114,6 +114,23 @@ pub(crate) fn check_radius(robot_radius_m: f64) -> Result<(), PlanError> {
 }
 
 /// The RRT global planner bound to one map (see the module docs).
+///
+/// ```
+/// use safenav::prelude::*;
+/// use safenav::{Rrt, RrtParams};
+///
+/// let mut grid = OccupancyGrid::new(20, 20, 0.2, Point2::new(0.0, 0.0)).unwrap();
+/// for y in 0..14 {
+///     grid.set(Cell::new(10, y), CellState::Occupied).unwrap();
+/// }
+/// let params = RrtParams { seed: 3, ..RrtParams::default() };
+/// let mut rrt = Rrt::new(&grid, params, 0.05).unwrap();
+/// let plan = rrt.plan(Cell::new(2, 2), Cell::new(17, 2)).unwrap();
+/// assert!(plan.found());
+/// // Every leg of the tree's path keeps the robot's disc off the wall.
+/// let clearance = ClearanceMap::new(&grid);
+/// assert!(clearance.polyline_clearance_m(&plan.waypoints) >= 0.05);
+/// ```
 #[derive(Debug, Clone)]
 pub struct Rrt {
     params: RrtParams,
