@@ -334,35 +334,6 @@ impl<'a> Tokens<'a> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn p2_with_comments_and_16_bit_p5() {
-        let p2 = b"P2\n# a comment\n3 2 # trailing\n# another\n100\n0 50 100\n100 # x\n 50 0\n";
-        let img = decode_pgm(p2, "a.pgm").unwrap();
-        assert_eq!((img.width, img.height, img.maxval), (3, 2, 100));
-        assert_eq!(img.samples, vec![0, 50, 100, 100, 50, 0]);
-
-        let mut p5 = b"P5 2 1 65535\n".to_vec();
-        p5.extend_from_slice(&[0x12, 0x34, 0xFF, 0xFF]);
-        let img = decode_pgm(&p5, "b.pgm").unwrap();
-        assert_eq!(img.samples, vec![0x1234, 0xFFFF]);
-    }
-
-    #[test]
-    fn sample_above_maxval_is_refused() {
-        let err = decode_pgm(b"P2 2 1 10 3 11", "c.pgm").unwrap_err();
-        let msg = err.to_string();
-        assert!(matches!(err, MapError::Pgm { .. }), "{msg}");
-        assert!(
-            msg.contains("sample 11") && msg.contains("column 2"),
-            "{msg}"
-        );
-    }
-}
-
 /// A PGM's samples classified by `thresholds`, rows flipped so the top row ends on top.
 pub(crate) fn grid_from_pgm(
     pgm: &PgmImage,
@@ -394,4 +365,33 @@ pub(crate) fn grid_from_pgm(
         cells,
     )
     .map_err(grid_err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn p2_with_comments_and_16_bit_p5() {
+        let p2 = b"P2\n# a comment\n3 2 # trailing\n# another\n100\n0 50 100\n100 # x\n 50 0\n";
+        let img = decode_pgm(p2, "a.pgm").unwrap();
+        assert_eq!((img.width, img.height, img.maxval), (3, 2, 100));
+        assert_eq!(img.samples, vec![0, 50, 100, 100, 50, 0]);
+
+        let mut p5 = b"P5 2 1 65535\n".to_vec();
+        p5.extend_from_slice(&[0x12, 0x34, 0xFF, 0xFF]);
+        let img = decode_pgm(&p5, "b.pgm").unwrap();
+        assert_eq!(img.samples, vec![0x1234, 0xFFFF]);
+    }
+
+    #[test]
+    fn sample_above_maxval_is_refused() {
+        let err = decode_pgm(b"P2 2 1 10 3 11", "c.pgm").unwrap_err();
+        let msg = err.to_string();
+        assert!(matches!(err, MapError::Pgm { .. }), "{msg}");
+        assert!(
+            msg.contains("sample 11") && msg.contains("column 2"),
+            "{msg}"
+        );
+    }
 }

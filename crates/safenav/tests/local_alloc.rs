@@ -6,31 +6,13 @@ use std::cell::Cell;
 
 use safenav::{
     AdaptiveWeights, Cell as GridCell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle,
-    LocalCommand, LocalError, LocalPlanner, LocalRequest, ObstacleShape, ObstacleView,
-    OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState, Sampling, Weights, step,
+    ObstacleShape, ObstacleView, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState,
+    Sampling, Weights, step,
 };
 
-/// One DWA cycle through the [`LocalPlanner`] trait at the configured control period.
-fn ask(
-    dwa: &mut Dwa,
-    state: &RobotState,
-    local_goal: Point2,
-    view: &ObstacleView<'_>,
-    weights: Weights,
-    global_cost: Option<&dyn Fn(Point2) -> f64>,
-    braking_room_m: Option<f64>,
-) -> Result<LocalCommand, LocalError> {
-    let dt_s = dwa.params().control_period_s;
-    dwa.command(&LocalRequest {
-        state: *state,
-        local_goal,
-        view: *view,
-        weights: Some(weights),
-        global_cost,
-        braking_room_m,
-        dt_s,
-    })
-}
+#[path = "common/dwa_ask.rs"]
+mod dwa_ask;
+use dwa_ask::ask;
 
 struct Counting;
 

@@ -4,33 +4,14 @@
 
 use proptest::prelude::*;
 use safenav::{
-    Admissibility, Cell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle, LocalCommand,
-    LocalError, LocalOutcome, LocalPlanner, LocalRequest, ObstacleShape, ObstacleTerm,
-    ObstacleView, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState, Sampling,
-    Weights, step, wrap_angle,
+    Admissibility, Cell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle, LocalOutcome,
+    LocalPlanner, LocalRequest, ObstacleShape, ObstacleTerm, ObstacleView, OccupancyGrid, Point2,
+    Pose2, Profile, RobotLimits, RobotState, Sampling, Weights, step, wrap_angle,
 };
 
-/// One DWA cycle through [`LocalPlanner`] at the configured control period.
-fn ask(
-    dwa: &mut Dwa,
-    state: &RobotState,
-    local_goal: Point2,
-    view: &ObstacleView<'_>,
-    weights: Weights,
-    global_cost: Option<&dyn Fn(Point2) -> f64>,
-    braking_room_m: Option<f64>,
-) -> Result<LocalCommand, LocalError> {
-    let dt_s = dwa.params().control_period_s;
-    dwa.command(&LocalRequest {
-        state: *state,
-        local_goal,
-        view: *view,
-        weights: Some(weights),
-        global_cost,
-        braking_room_m,
-        dt_s,
-    })
-}
+#[path = "common/dwa_ask.rs"]
+mod dwa_ask;
+use dwa_ask::ask;
 
 fn random_grid() -> impl Strategy<Value = OccupancyGrid> {
     (4usize..16, 4usize..16, 0.1f64..0.4, 0u32..30).prop_flat_map(|(w, h, r, density)| {
