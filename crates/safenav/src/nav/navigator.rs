@@ -146,7 +146,9 @@ impl Navigator {
     }
 
     /// Replaces the known map (e.g. a new `/map` from a mapping node) and replans from `from`.
-    /// The new map may have another size, resolution or origin.
+    /// The new map may have another size, resolution or origin. On an error (no path on the new
+    /// map, `from` outside it) the new map is kept and the robot must not drive on the old route:
+    /// stop, and call [`Navigator::set_goal`] once it can be reached.
     pub fn update_map(&mut self, map: &OccupancyGrid, from: Pose2) -> Result<(), NavError> {
         self.known = map.clone();
         self.clearance = ClearanceMap::new(map);
