@@ -83,6 +83,9 @@ pub struct Navigator {
     learned_since_plan: bool,
     best_goal_distance_m: f64,
     last_progress_t_s: f64,
+    /// False after [`Navigator::update_map`] failed to plan on the new map: the old route no
+    /// longer describes the world, and `step` refuses to drive on it.
+    route_valid: bool,
 }
 
 impl Navigator {
@@ -124,6 +127,7 @@ impl Navigator {
             learned_since_plan: false,
             best_goal_distance_m: f64::INFINITY,
             last_progress_t_s: 0.0,
+            route_valid: true,
         };
         nav.set_goal(start, goal)?;
         Ok(nav)
@@ -147,12 +151,14 @@ impl Navigator {
 
     /// Replaces the known map (e.g. a new `/map` from a mapping node) and replans from `from`.
     /// The new map may have another size, resolution or origin. On an error (no path on the new
-    /// map, `from` outside it) the new map is kept and the robot must not drive on the old route:
-    /// stop, and call [`Navigator::set_goal`] once it can be reached.
+    /// map, `from` outside it) the new map is kept and [`Navigator::step`] refuses to drive on the
+    /// old route ([`NavError::NoGlobalPath`]) until [`Navigator::set_goal`] succeeds.
     pub fn update_map(&mut self, map: &OccupancyGrid, from: Pose2) -> Result<(), NavError> {
         self.known = map.clone();
         self.clearance = ClearanceMap::new(map);
-        self.plan_global(from.position())
+        let planned = self.plan_global(from.position());
+        self.route_valid = planned.is_ok();
+        planned
     }
 
     /// Marks `cells` occupied in the known map (obstacles the map did not show, seen by the
@@ -201,6 +207,7 @@ impl Navigator {
             global_plan::plan(&self.params, &self.known, &self.clearance, from, self.goal)?;
         let Some(path) = planned else {
             self.route = Route::straight(from, self.goal);
+            self.route_valid = true;
             return Ok(());
         };
         self.path_term.set_plan(
@@ -220,6 +227,7 @@ impl Navigator {
             vec![f64::INFINITY; path.waypoints.len()]
         };
         self.route = Route::along(path.waypoints, speeds);
+        self.route_valid = true;
         self.learned_since_plan = false;
         self.global_planning_time += t0.elapsed();
         Ok(())
@@ -281,6 +289,11 @@ impl Navigator {
         dt_s: f64,
     ) -> Result<ControlCommand, NavError> {
         check_inputs(state, sensed, dt_s)?;
+        if !self.route_valid {
+            return Err(NavError::NoGlobalPath {
+                status: "no path on the updated map",
+            });
+        }
         let position = state.pose.position();
         let Some(cell) = self.known.cell_from_world(position) else {
             return Err(NavError::OutsideMap {
