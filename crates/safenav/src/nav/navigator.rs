@@ -281,7 +281,8 @@ impl Navigator {
     /// command brakes to rest within the limits.
     ///
     /// Errors (typed, the robot must stop): a non-finite state, time, `dt_s` or tracked
-    /// obstacle; a pose outside the map or inside a known obstacle; a local planner refusal.
+    /// obstacle; a pose outside the map or inside a known obstacle; a local planner refusal;
+    /// no route after a failed [`Navigator::update_map`].
     pub fn step(
         &mut self,
         state: &RobotState,
