@@ -337,3 +337,57 @@ fn learned_cells_update_the_clearance_and_a_new_map_replans() {
         nav.waypoints()
     );
 }
+
+#[test]
+fn extreme_but_finite_inputs_never_panic_and_never_give_nan() {
+    let map = walled();
+    let start = Pose2::new(0.5, 0.5, 0.0);
+    let goal = Point2::new(0.7, 3.5);
+    let huge = TrackedObstacle {
+        id: usize::MAX,
+        shape: ObstacleShape::Disc { radius_m: 0.1 },
+        position: Point2::new(1e300, -1e300),
+        velocity_m_s: Point2::new(1e300, 1e300),
+    };
+    let near = TrackedObstacle {
+        id: 1,
+        shape: ObstacleShape::Disc { radius_m: 0.1 },
+        position: Point2::new(0.8, 0.5),
+        velocity_m_s: Point2::new(-1e6, 0.0),
+    };
+    for algorithm in [
+        NavAlgorithm::Fusion,
+        NavAlgorithm::AstarDwa,
+        NavAlgorithm::Dwa,
+        NavAlgorithm::AcApf,
+    ] {
+        for profile in Profile::ALL {
+            let mut nav = Navigator::new(&map, start, goal, params(algorithm, profile)).unwrap();
+            for (dt, v, w, t) in [
+                (1e300, 0.0, 0.0, 0.0),
+                (1e-300, 0.0, 0.0, 1e-300),
+                (0.1, 1e300, -1e300, 1e300),
+                (0.1, 0.3, 0.2, f64::MAX),
+            ] {
+                let state = RobotState {
+                    pose: start,
+                    v_m_s: v,
+                    omega_rad_s: w,
+                };
+                for moving in [&[huge][..], &[near][..], &[huge, near][..]] {
+                    let s = Sensed {
+                        t_s: t,
+                        new_static_cells: &[Cell::new(usize::MAX, 0), Cell::new(3, 3)],
+                        moving,
+                    };
+                    let c = nav.control(&state, &s, dt);
+                    assert!(
+                        c.v_m_s.is_finite() && c.omega_rad_s.is_finite(),
+                        "{} {profile} dt {dt} v {v}: {c:?}",
+                        algorithm.name()
+                    );
+                }
+            }
+        }
+    }
+}
