@@ -84,6 +84,12 @@ pub fn robot_and_dwa(s: &Scenario, profile: Profile) -> (RobotLimits, DwaParams)
     if let Some(a) = s.robot.omega_accel_deg_s2 {
         limits.angular_accel_rad_s2 = a.to_radians();
     }
+    if let Some(v) = s.robot.min_speed_m_s {
+        limits.min_speed_m_s = v;
+    }
+    if let Some(m) = s.robot.clearance_margin_m {
+        limits.clearance_margin_m = m;
+    }
     dwa = dwa.with_profile(profile);
     let o = &s.dwa;
     if o.v_resolution_m_s.is_some() || o.omega_resolution_deg_s.is_some() {

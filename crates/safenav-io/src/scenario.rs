@@ -22,6 +22,8 @@
 //! radius_m = 0.05           # disc footprint (default 0.05)
 //! safety_distance_m = 0.2   # L of the safety distance matrix (default 0.2)
 //! # max_speed_m_s, max_omega_deg_s, accel_m_s2, omega_accel_deg_s2: override the preset
+//! # min_speed_m_s (<= 0: how fast it may reverse), clearance_margin_m (>= 0): override the
+//! # profile's defaults (paper: 0 and 0; safenav: -max_speed/4 and 0.05)
 //!
 //! [dwa]                     # optional overrides of the preset's DWA parameters
 //! # v_resolution_m_s, omega_resolution_deg_s, dt_s, predict_s, alpha, beta, gamma, eta, d_max_m
@@ -115,6 +117,10 @@ pub struct RobotSpec {
     pub accel_m_s2: Option<f64>,
     /// Angular acceleration (deg/s²).
     pub omega_accel_deg_s2: Option<f64>,
+    /// Smallest linear speed (m/s, <= 0; negative: the robot may reverse this fast).
+    pub min_speed_m_s: Option<f64>,
+    /// Clearance the robot keeps from obstacles where there is room (m, >= 0).
+    pub clearance_margin_m: Option<f64>,
 }
 
 /// `[dwa]`: optional overrides of the DWA parameters.
@@ -284,6 +290,8 @@ struct RobotSection {
     max_omega_deg_s: Option<f64>,
     accel_m_s2: Option<f64>,
     omega_accel_deg_s2: Option<f64>,
+    min_speed_m_s: Option<f64>,
+    clearance_margin_m: Option<f64>,
 }
 
 impl Default for RobotSection {
@@ -296,6 +304,8 @@ impl Default for RobotSection {
             max_omega_deg_s: None,
             accel_m_s2: None,
             omega_accel_deg_s2: None,
+            min_speed_m_s: None,
+            clearance_margin_m: None,
         }
     }
 }
@@ -521,6 +531,22 @@ pub fn parse_scenario_str(
     let (start_cell, start_p, start_yaw) = place("start", &file.start, map.start)?;
     let (goal_cell, goal, _) = place("goal", &file.goal, map.goal)?;
 
+    if let Some(v) = robot.min_speed_m_s
+        && !(v.is_finite() && v <= 0.0)
+    {
+        return Err(field(
+            "robot.min_speed_m_s",
+            format!("must be a finite number <= 0, got {}", num(v)),
+        ));
+    }
+    if let Some(v) = robot.clearance_margin_m
+        && !(v.is_finite() && v >= 0.0)
+    {
+        return Err(field(
+            "robot.clearance_margin_m",
+            format!("must be a finite number >= 0, got {}", num(v)),
+        ));
+    }
     check_positive(
         path,
         &[
@@ -621,6 +647,8 @@ pub fn parse_scenario_str(
             max_omega_deg_s: robot.max_omega_deg_s,
             accel_m_s2: robot.accel_m_s2,
             omega_accel_deg_s2: robot.omega_accel_deg_s2,
+            min_speed_m_s: robot.min_speed_m_s,
+            clearance_margin_m: robot.clearance_margin_m,
         },
         dwa: file.dwa,
         simulation: file.simulation,

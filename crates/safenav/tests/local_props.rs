@@ -47,6 +47,7 @@ fn random_limits() -> impl Strategy<Value = RobotLimits> {
             linear_decel_m_s2: dec,
             angular_accel_rad_s2: wacc,
             radius_m: radius,
+            clearance_margin_m: 0.0,
         })
 }
 

@@ -6,6 +6,13 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{Pose2, wrap_angle};
 use crate::local::LocalError;
 
+/// The safenav profile's clearance margin (m): 5 cm, a typical localisation error of an indoor
+/// robot.
+pub const SAFENAV_CLEARANCE_MARGIN_M: f64 = 0.05;
+
+/// The safenav profile's reverse speed, as a fraction of the top speed.
+pub const SAFENAV_REVERSE_FRACTION: f64 = 0.25;
+
 /// What the robot can do: speed and acceleration limits and its footprint (a disc).
 ///
 /// Angular deceleration equals `angular_accel_rad_s2` (the paper gives one angular value).
@@ -31,6 +38,13 @@ pub struct RobotLimits {
     /// robot is a point protected by the safety distance L). Zero is refused:
     /// contact is "clearance < radius", which a point would never meet even inside an obstacle.
     pub radius_m: f64,
+    /// The clearance the robot keeps between its footprint and every known obstacle, static or
+    /// moving, wherever the map leaves room for it (m, finite, >= 0): the local planner prefers
+    /// trajectories that stay this far away and gives the margin up only where no trajectory
+    /// keeps it (a gap narrower than the footprint plus two margins). The paper profile uses 0
+    /// (the paper has no such margin); the safenav profile 0.05 ([`RobotLimits::with_profile`]).
+    #[serde(default)]
+    pub clearance_margin_m: f64,
 }
 
 impl RobotLimits {
@@ -45,6 +59,7 @@ impl RobotLimits {
             linear_decel_m_s2: 0.2,
             angular_accel_rad_s2: 50f64.to_radians(),
             radius_m: 0.05,
+            clearance_margin_m: 0.0,
         }
     }
 
@@ -63,7 +78,24 @@ impl RobotLimits {
             linear_decel_m_s2: 0.5,
             angular_accel_rad_s2: 1.0,
             radius_m: 0.2,
+            clearance_margin_m: 0.0,
         }
+    }
+
+    /// These limits with the profile's defaults for the fields the paper leaves open: the paper
+    /// profile keeps `min_speed_m_s` and `clearance_margin_m` as they are; the safenav profile
+    /// keeps a [`SAFENAV_CLEARANCE_MARGIN_M`] margin and lets a robot that was set never to
+    /// reverse back up at a quarter of its top speed ([`SAFENAV_REVERSE_FRACTION`]), which a
+    /// differential-drive robot can do and which is its way out when a moving obstacle comes at
+    /// it or a sensed obstacle closes the way ahead.
+    pub fn with_profile(mut self, profile: crate::profile::Profile) -> Self {
+        if profile == crate::profile::Profile::Safenav {
+            self.clearance_margin_m = SAFENAV_CLEARANCE_MARGIN_M;
+            if self.min_speed_m_s == 0.0 {
+                self.min_speed_m_s = -SAFENAV_REVERSE_FRACTION * self.max_speed_m_s;
+            }
+        }
+        self
     }
 
     /// Checks every field, naming the first bad one: NaN or infinite values, negative speeds,
@@ -76,6 +108,7 @@ impl RobotLimits {
         positive("linear_decel_m_s2", self.linear_decel_m_s2)?;
         positive("angular_accel_rad_s2", self.angular_accel_rad_s2)?;
         positive("radius_m", self.radius_m)?;
+        non_negative("clearance_margin_m", self.clearance_margin_m)?;
         if self.min_speed_m_s > self.max_speed_m_s {
             return Err(LocalError::MinAboveMax {
                 min_name: "min_speed_m_s",
