@@ -84,6 +84,8 @@ pub fn robot_and_dwa(s: &Scenario, profile: Profile) -> (RobotLimits, DwaParams)
     if let Some(a) = s.robot.omega_accel_deg_s2 {
         limits.angular_accel_rad_s2 = a.to_radians();
     }
+    // The profile's reverse speed and margin follow the preset's (overridden) top speed.
+    limits = limits.with_profile(profile);
     if let Some(v) = s.robot.min_speed_m_s {
         limits.min_speed_m_s = v;
     }

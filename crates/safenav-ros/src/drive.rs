@@ -48,6 +48,7 @@ impl DriveSettings {
             ),
         };
         limits.radius_m = c.radius_m;
+        let limits = limits.with_profile(c.profile);
         let mut dwa = dwa.with_profile(c.profile);
         dwa.control_period_s = c.control_period_s;
         Self {

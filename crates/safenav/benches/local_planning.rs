@@ -39,6 +39,7 @@ fn scene() -> (OccupancyGrid, ClearanceMap, Vec<DynamicObstacle>) {
         position: Point2::new(2.4, 1.2),
         velocity_m_s: Point2::new(-0.2, 0.1),
         appears_at_s: 0.0,
+        vanishes_at_s: f64::INFINITY,
     }];
     (g, c, dynamic)
 }
@@ -83,6 +84,7 @@ fn bench(c: &mut Criterion) {
                             global_cost: Some(&global),
                             braking_room_m: Some(3.0),
                             dt_s: params.control_period_s,
+                            clearance_margin_m: None,
                         };
                         let d = dwa.command(&request).unwrap();
                         black_box((d.v_m_s, d.omega_rad_s, dwa.last_cycle().admissible_count))

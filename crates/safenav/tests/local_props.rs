@@ -135,6 +135,7 @@ fn random_case() -> impl Strategy<Value = Case> {
                         position: at(p),
                         velocity_m_s: Point2::new(v.0, v.1),
                         appears_at_s: 0.0,
+                        vanishes_at_s: f64::INFINITY,
                     })
                     .collect();
                 let params = DwaParams {
@@ -427,6 +428,7 @@ fn drive(profile: Profile, wall: bool, start: Pose2, goal: Point2, seconds: f64)
             global_cost: None,
             braking_room_m: Some(dist),
             dt_s: params.control_period_s,
+            clearance_margin_m: None,
         };
         let cmd = LocalPlanner::command(&mut dwa, &request).unwrap();
         assert!(cmd.v_m_s.is_finite() && cmd.omega_rad_s.is_finite());

@@ -324,6 +324,7 @@ mod tests {
             global_cost: None,
             braking_room_m: None,
             dt_s: ApfParams::default().control_period_s,
+            clearance_margin_m: None,
         }
     }
 
@@ -365,6 +366,7 @@ mod tests {
             position: Point2::new(2.0, 2.3),
             velocity_m_s: Point2::new(0.1, 0.0),
             appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
         }];
         let view = ObstacleView::new(&grid, &cm, &o).unwrap();
         let f = apf().forces(Point2::new(2.0, 2.0), Point2::new(2.0, 3.5), &view);
@@ -406,6 +408,7 @@ mod tests {
             position: Point2::new(1.0, 1.0),
             velocity_m_s: Point2::new(0.0, 0.0),
             appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
         }];
         let view = ObstacleView::new(&grid, &cm, &o).unwrap();
         for i in 0..400 {
@@ -461,6 +464,7 @@ mod tests {
             position: Point2::new(1.0, 1.0),
             velocity_m_s: Point2::new(0.0, 0.0),
             appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
         }];
         let view2 = ObstacleView::new(&grid, &cm, &o).unwrap();
         let c = planner

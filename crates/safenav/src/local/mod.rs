@@ -153,6 +153,11 @@ pub struct LocalRequest<'a> {
     /// limits at any control rate. The planners' `control_period_s` parameter is only the
     /// configured default a caller may pass here.
     pub dt_s: f64,
+    /// The clearance margin to keep this cycle (m, finite, >= 0), for planners that keep one
+    /// (the DWA with [`DwaParams::keep_margin`](crate::DwaParams::keep_margin)); `None` keeps
+    /// the robot's [`RobotLimits::clearance_margin_m`](crate::RobotLimits::clearance_margin_m).
+    /// The navigator passes less where its route leaves less room.
+    pub clearance_margin_m: Option<f64>,
 }
 
 impl LocalRequest<'_> {
@@ -183,6 +188,15 @@ impl LocalRequest<'_> {
             return Err(LocalError::InvalidInput {
                 name: "braking_room_m",
                 value: g,
+                reason: "must be finite and >= 0",
+            });
+        }
+        if let Some(m) = self.clearance_margin_m
+            && !(m.is_finite() && m >= 0.0)
+        {
+            return Err(LocalError::InvalidInput {
+                name: "clearance_margin_m",
+                value: m,
                 reason: "must be finite and >= 0",
             });
         }

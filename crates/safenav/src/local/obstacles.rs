@@ -37,6 +37,16 @@ pub struct DynamicObstacle {
     /// [`crate::PatrolTracker`]) appears only from the turn on.
     #[serde(default)]
     pub appears_at_s: f64,
+    /// Prediction time (s, > `appears_at_s`, `+inf` for never) from which the obstacle no longer
+    /// exists: a patrolling obstacle predicted to turn back is replaced at its turn by its
+    /// mirror image ([`crate::PatrolTracker`]), so it does not go on through the end of its
+    /// sweep in the prediction.
+    #[serde(default = "never")]
+    pub vanishes_at_s: f64,
+}
+
+fn never() -> f64 {
+    f64::INFINITY
 }
 
 impl DynamicObstacle {
@@ -47,13 +57,20 @@ impl DynamicObstacle {
             position,
             velocity_m_s,
             appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
         }
     }
 
     /// True when it exists at prediction time `t_s`.
     #[inline]
     pub fn exists_at(&self, t_s: f64) -> bool {
-        t_s >= self.appears_at_s
+        t_s >= self.appears_at_s && t_s < self.vanishes_at_s
+    }
+
+    /// True when it exists at some time of `[t0_s, t1_s]`.
+    #[inline]
+    pub fn exists_during(&self, t0_s: f64, t1_s: f64) -> bool {
+        t1_s >= self.appears_at_s && t0_s < self.vanishes_at_s
     }
 
     /// Centre at time `t_s` (s from now) under constant velocity: `position + velocity * t`.
@@ -80,7 +97,7 @@ impl DynamicObstacle {
     /// is a segment in the obstacle's frame (infinite when it has not appeared by `t1_s`; the
     /// whole interval counts when it appears within it).
     pub fn distance_to_moving_point(&self, a: Point2, t0_s: f64, b: Point2, t1_s: f64) -> f64 {
-        if !self.exists_at(t1_s) {
+        if !self.exists_during(t0_s, t1_s) {
             return f64::INFINITY;
         }
         let c0 = self.position_at(t0_s);
@@ -119,6 +136,13 @@ impl DynamicObstacle {
         }
         if !(self.appears_at_s.is_finite() && self.appears_at_s >= 0.0) {
             return bad("appears_at_s", self.appears_at_s, "must be finite and >= 0");
+        }
+        if self.vanishes_at_s.is_nan() || self.vanishes_at_s < self.appears_at_s {
+            return bad(
+                "vanishes_at_s",
+                self.vanishes_at_s,
+                "must be >= appears_at_s (+inf for never)",
+            );
         }
         let (field, size) = match self.shape {
             ObstacleShape::Square { half_side_m } => ("half_side_m", half_side_m),

@@ -67,8 +67,26 @@ impl PatrolTracker {
         }
     }
 
+    /// The sweeps of the obstacles in `sensed` whose two ends were both seen: `(end, end, shape)`
+    /// for each, the segment its centre patrols.
+    pub fn sweeps(&self, sensed: &[TrackedObstacle]) -> Vec<(Point2, Point2, ObstacleShape)> {
+        sensed
+            .iter()
+            .filter_map(|o| {
+                let t = self.tracks.iter().find(|t| t.id == o.id)?;
+                match t.turns {
+                    [Some(a), Some(b)] if a.distance(b) > 0.0 => Some((a, b, o.shape)),
+                    _ => None,
+                }
+            })
+            .collect()
+    }
+
     /// Appends to `out` the mirror images of every sensed obstacle that can turn back within
-    /// `horizon_s` (see the module docs), using `known` for the walls.
+    /// `horizon_s` (see the module docs), using `known` for the walls. A sensed obstacle that
+    /// `out` already holds (same position and velocity, there now) is given its turn time as
+    /// [`DynamicObstacle::vanishes_at_s`]: from then on its mirror stands for it, and each mirror
+    /// likewise vanishes at the next turn.
     pub fn mirrors(
         &self,
         sensed: &[TrackedObstacle],
@@ -92,23 +110,40 @@ impl PatrolTracker {
             let Some(ahead_m) = end_along(o, dir, reach_m, &turns, known) else {
                 continue;
             };
+            // The obstacle itself, if the caller listed it, is gone once it turns.
+            let turn_s = ahead_m / speed;
+            if let Some(me) = out.iter_mut().find(|d| {
+                d.position == o.position
+                    && d.velocity_m_s == u
+                    && d.appears_at_s == 0.0
+                    && d.vanishes_at_s > turn_s
+            }) {
+                me.vanishes_at_s = turn_s;
+            }
             // After turning at `c + ahead dir`: the mirror about that end.
-            let first = DynamicObstacle {
+            let mut first = DynamicObstacle {
                 shape: o.shape,
                 position: Point2::new(
                     o.position.x + 2.0 * ahead_m * dir.x,
                     o.position.y + 2.0 * ahead_m * dir.y,
                 ),
                 velocity_m_s: Point2::new(-u.x, -u.y),
-                appears_at_s: ahead_m / speed,
+                appears_at_s: turn_s,
+                vanishes_at_s: f64::INFINITY,
             };
-            out.push(first);
             // After the second turn, at the end behind the obstacle.
             let back = Point2::new(-dir.x, -dir.y);
             let left_m = reach_m - 2.0 * ahead_m;
-            if left_m > 0.0
-                && let Some(behind_m) = end_along(o, back, left_m, &turns, known)
-            {
+            let second = if left_m > 0.0 {
+                end_along(o, back, left_m, &turns, known)
+            } else {
+                None
+            };
+            if let Some(behind_m) = second {
+                first.vanishes_at_s = (2.0 * ahead_m + behind_m) / speed;
+            }
+            out.push(first);
+            if let Some(behind_m) = second {
                 // The first mirror reflected about `c - behind dir`.
                 out.push(DynamicObstacle {
                     shape: o.shape,
@@ -118,6 +153,7 @@ impl PatrolTracker {
                     ),
                     velocity_m_s: u,
                     appears_at_s: (2.0 * ahead_m + behind_m) / speed,
+                    vanishes_at_s: f64::INFINITY,
                 });
             }
         }

@@ -21,6 +21,10 @@ use crate::nav::params::{GlobalChoice, LocalChoice, NavigatorParams};
 use crate::nav::path_term::PathTerm;
 use crate::nav::route::{Route, corner_speeds};
 
+/// How much of the route's room the clearance margin leaves the DWA's constant-curvature arcs
+/// to follow a leg whose room is exactly the margin (m).
+const MARGIN_SLACK_M: f64 = 0.005;
+
 /// The navigator (section 4): a global plan on the known map, its waypoints as successive local
 /// goals, a local planner that scores eq 21's path term, obstacles sensed on the way.
 ///
@@ -83,6 +87,8 @@ pub struct Navigator {
     learned_since_plan: bool,
     best_goal_distance_m: f64,
     last_progress_t_s: f64,
+    /// When the last detour around a patrol was tried (s; -inf: never).
+    last_detour_t_s: f64,
     /// False after [`Navigator::update_map`] failed to plan on the new map: the old route no
     /// longer describes the world, and `step` refuses to drive on it.
     route_valid: bool,
@@ -127,6 +133,7 @@ impl Navigator {
             learned_since_plan: false,
             best_goal_distance_m: f64::INFINITY,
             last_progress_t_s: 0.0,
+            last_detour_t_s: f64::NEG_INFINITY,
             route_valid: true,
         };
         nav.set_goal(start, goal)?;
@@ -186,6 +193,7 @@ impl Navigator {
         if self.fresh.is_empty() {
             return;
         }
+        self.route.forget_clearance();
         // Exact and equal to a rebuild, at the cost of the region whose clearance changes.
         match self.clearance.add_obstacle_cells(&self.fresh) {
             Ok(changed) => {
@@ -210,6 +218,14 @@ impl Navigator {
             self.route_valid = true;
             return Ok(());
         };
+        self.adopt(path);
+        self.learned_since_plan = false;
+        self.global_planning_time += t0.elapsed();
+        Ok(())
+    }
+
+    /// Follows `path` (planned on the known map, or on a copy with more obstacles).
+    fn adopt(&mut self, path: global_plan::GlobalPath) {
         self.path_term.set_plan(
             path.risk,
             &path.waypoint_cells,
@@ -228,9 +244,20 @@ impl Navigator {
         };
         self.route = Route::along(path.waypoints, speeds);
         self.route_valid = true;
-        self.learned_since_plan = false;
-        self.global_planning_time += t0.elapsed();
-        Ok(())
+    }
+
+    /// How far ahead (s) moving obstacles are predicted, their turns included: the DWA's horizon,
+    /// plus, with passive safety, the longest stop and the time at rest it checks.
+    fn prediction_reach_s(&self) -> f64 {
+        let d = &self.params.dwa;
+        if d.passive_safety {
+            let l = &self.params.limits;
+            let stop_s = l.max_speed_m_s.max(-l.min_speed_m_s) / l.linear_decel_m_s2;
+            d.horizon_s
+                .max(d.control_period_s + stop_s + d.rest_horizon_s)
+        } else {
+            d.horizon_s
+        }
     }
 
     /// The current local goals (world metres), the start first, the goal last.
@@ -317,6 +344,7 @@ impl Navigator {
                 velocity_m_s: o.velocity_m_s,
                 // A tracked obstacle is there now (predicted futures appear later).
                 appears_at_s: 0.0,
+                vanishes_at_s: f64::INFINITY,
             }));
 
         let goal_distance = position.distance(self.goal);
@@ -324,6 +352,12 @@ impl Navigator {
             return Ok(self.arrived(state, dt_s));
         }
         let (mut status, mut note) = self.replan_if_blocked(sensed.t_s, position, goal_distance);
+        if status == NavStatus::Driving
+            && let Some(n) = self.detour_if_waiting(sensed, position, goal_distance)
+        {
+            status = NavStatus::Replanned;
+            note = Some(n);
+        }
         self.route.advance(position, self.params.waypoint_radius_m);
         let local_goal = self.route.local_goal();
 
@@ -351,6 +385,16 @@ impl Navigator {
             self.params.limits.linear_decel_m_s2,
             self.params.waypoint_radius_m,
         );
+        // Keep the margin only as far as the route has room for it (less the 5 mm the DWA's
+        // arcs need to follow a leg that has exactly the margin's room).
+        let room_m = self
+            .route
+            .room_m(&self.clearance, self.params.limits.radius_m);
+        let margin_m = self
+            .params
+            .limits
+            .clearance_margin_m
+            .min((room_m - MARGIN_SLACK_M).max(0.0));
         self.dynamic_with_turns.clear();
         self.dynamic_with_turns.extend_from_slice(&self.dynamic);
         if self.params.predict_turns {
@@ -358,7 +402,7 @@ impl Navigator {
             self.patrol.mirrors(
                 sensed.moving,
                 known,
-                self.params.dwa.horizon_s,
+                self.prediction_reach_s(),
                 &mut self.dynamic_with_turns,
             );
         }
@@ -370,6 +414,7 @@ impl Navigator {
             global_cost: if has_global { Some(&global_term) } else { None },
             braking_room_m: Some(braking_room_m),
             dt_s,
+            clearance_margin_m: Some(margin_m),
         };
         let command = self.local.command(&request)?;
         match command.outcome {
@@ -421,6 +466,68 @@ impl Navigator {
 
     /// Progress bookkeeping, and a replan from `position` when obstacles the map did not show
     /// block the route and the robot made no progress for [`NavigatorParams::replan_after_s`].
+    /// After [`NavigatorParams::detour_patrols_after_s`] without progress, plans around the
+    /// sweeps of patrolling obstacles that cross the route (see there); the note when it did.
+    fn detour_if_waiting(
+        &mut self,
+        sensed: &Sensed<'_>,
+        position: Point2,
+        goal_distance_m: f64,
+    ) -> Option<String> {
+        let after = self.params.detour_patrols_after_s?;
+        let t = sensed.t_s;
+        if matches!(self.params.global, GlobalChoice::None)
+            || t - self.last_progress_t_s < after
+            || t - self.last_detour_t_s < after
+        {
+            return None;
+        }
+        let sweeps = self.patrol.sweeps(sensed.moving);
+        if sweeps.is_empty() {
+            return None;
+        }
+        self.last_detour_t_s = t;
+        let radius = self.params.limits.radius_m;
+        let mut grid = self.known.clone();
+        let res = grid.resolution_m();
+        let keep_free = radius + res;
+        for (a, b, shape) in sweeps {
+            let reach = shape.bounding_radius_m() + 0.5 * res;
+            let lo = Point2::new(a.x.min(b.x) - reach, a.y.min(b.y) - reach);
+            let hi = Point2::new(a.x.max(b.x) + reach, a.y.max(b.y) + reach);
+            let (Some(c0), Some(c1)) = (clamped_cell(&grid, lo), clamped_cell(&grid, hi)) else {
+                continue;
+            };
+            for y in c0.y..=c1.y {
+                for x in c0.x..=c1.x {
+                    let cell = Cell::new(x, y);
+                    let c = grid.world_from_cell(cell);
+                    if crate::geometry::point_segment_distance(c, a, b) <= reach
+                        && c.distance(position) > keep_free
+                    {
+                        let _ = grid.set(cell, CellState::Occupied);
+                    }
+                }
+            }
+        }
+        let clearance = ClearanceMap::new(&grid);
+        // Only when a sweep closes the route does going around it help.
+        if !self.route.blocked(&clearance, position, radius) {
+            return None;
+        }
+        let path = global_plan::plan(&self.params, &grid, &clearance, position, self.goal)
+            .ok()
+            .flatten()?;
+        self.adopt(path);
+        self.replans += 1;
+        self.last_progress_t_s = t;
+        self.best_goal_distance_m = goal_distance_m;
+        Some(format!(
+            "detour around a patrolling obstacle ({} waypoints)",
+            self.route.waypoints().len()
+        ))
+    }
+
     fn replan_if_blocked(
         &mut self,
         t_s: f64,
@@ -456,6 +563,16 @@ impl Navigator {
             Err(e) => (NavStatus::Blocked, Some(format!("replanning failed: {e}"))),
         }
     }
+}
+
+/// The cell of `p` clamped into the grid (`None` for a non-finite point).
+fn clamped_cell(grid: &OccupancyGrid, p: Point2) -> Option<Cell> {
+    let o = grid.origin();
+    let e = 1e-9 * grid.resolution_m();
+    grid.cell_from_world(Point2::new(
+        p.x.clamp(o.x, o.x + grid.width_m() - e),
+        p.y.clamp(o.y, o.y + grid.height_m() - e),
+    ))
 }
 
 impl Controller for Navigator {

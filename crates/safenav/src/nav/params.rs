@@ -76,6 +76,13 @@ pub struct NavigatorParams {
     /// Predict that moving obstacles turn back at walls and where they were seen turning
     /// ([`crate::PatrolTracker`]; safenav): the DWA then also avoids their mirror images.
     pub predict_turns: bool,
+    /// When the robot has made no progress for this long (s) and a moving obstacle patrols
+    /// across its route (both ends of its sweep seen), plan around the sweep: the same global
+    /// planner on the known map with the sweep marked occupied. Taken when such a path exists;
+    /// otherwise the robot keeps waiting for the way to clear (a patrol across the only door).
+    /// `None` never detours (the paper). safenav: 4 s.
+    #[serde(default)]
+    pub detour_patrols_after_s: Option<f64>,
 }
 
 impl Default for NavigatorParams {
@@ -113,6 +120,11 @@ impl NavigatorParams {
             && !(r.is_finite() && r > 0.0)
         {
             return bad("replan_after_s", r);
+        }
+        if let Some(r) = self.detour_patrols_after_s
+            && !(r.is_finite() && r > 0.0)
+        {
+            return bad("detour_patrols_after_s", r);
         }
         Ok(())
     }

@@ -88,7 +88,7 @@ impl NavigatorParams {
                 LocalChoice::Dwa
             },
             adaptive_weights: matches!(algorithm, NavAlgorithm::Fusion | NavAlgorithm::ImprovedDwa),
-            limits: RobotLimits::paper_simulation(),
+            limits: RobotLimits::paper_simulation().with_profile(profile),
             dwa: DwaParams::paper_simulation().with_profile(profile),
             apf,
             safety_distance_m: 0.2,
@@ -99,6 +99,7 @@ impl NavigatorParams {
             corner_speed_cap: safenav && !ac_apf,
             charge_accepted_risk: !safenav,
             predict_turns: safenav && !ac_apf,
+            detour_patrols_after_s: (safenav && !ac_apf).then_some(4.0),
         }
     }
 }

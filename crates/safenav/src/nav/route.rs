@@ -16,6 +16,9 @@ pub(crate) struct Route {
     /// Per waypoint, the speed (m/s) at which the robot can turn onto the next leg there
     /// (infinite where the path does not turn or corner speeds are off; 0 at the goal).
     corner_speed_m_s: Vec<f64>,
+    /// Per leg (ending at waypoint i), its exact clearance (m), computed when first asked and
+    /// forgotten when the known map changes; NaN until then.
+    leg_clearance_m: Vec<f64>,
 }
 
 impl Route {
@@ -25,12 +28,14 @@ impl Route {
             waypoints: vec![from, goal],
             goal_index: 1,
             corner_speed_m_s: vec![f64::INFINITY, 0.0],
+            leg_clearance_m: vec![f64::NAN; 2],
         }
     }
 
     /// Along `waypoints` (at least two: the start and the goal), the first leg current.
     pub(crate) fn along(waypoints: Vec<Point2>, corner_speed_m_s: Vec<f64>) -> Self {
         Self {
+            leg_clearance_m: vec![f64::NAN; waypoints.len()],
             waypoints,
             goal_index: 1,
             corner_speed_m_s,
@@ -65,6 +70,32 @@ impl Route {
         {
             self.goal_index += 1;
         }
+    }
+
+    /// The gap (m) the route leaves the robot's footprint near it: the smallest clearance of the
+    /// current and the next leg less `radius_m`, over the legs that are passable at all (a
+    /// straight leg through a wall, as the presets without a global planner have, says nothing
+    /// about the room); infinite when none is. The navigator keeps its clearance margin only up
+    /// to this, so it never asks the robot for more room than the plan has.
+    pub(crate) fn room_m(&mut self, clearance: &ClearanceMap, radius_m: f64) -> f64 {
+        let last = self.waypoints.len() - 1;
+        let mut room = f64::INFINITY;
+        for i in self.goal_index..=(self.goal_index + 1).min(last) {
+            if self.leg_clearance_m[i].is_nan() {
+                self.leg_clearance_m[i] =
+                    clearance.segment_clearance_m(self.waypoints[i - 1], self.waypoints[i]);
+            }
+            let gap = self.leg_clearance_m[i] - radius_m;
+            if gap >= 0.0 {
+                room = room.min(gap);
+            }
+        }
+        room
+    }
+
+    /// Forgets the legs' clearances (the known map changed).
+    pub(crate) fn forget_clearance(&mut self) {
+        self.leg_clearance_m.fill(f64::NAN);
     }
 
     /// True when a remaining leg, from `from` on, passes closer than `radius_m` to a known

@@ -25,5 +25,6 @@ pub fn ask(
         global_cost,
         braking_room_m,
         dt_s,
+        clearance_margin_m: None,
     })
 }

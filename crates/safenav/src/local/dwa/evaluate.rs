@@ -57,6 +57,19 @@ pub(super) struct EvalConfig {
     start: Point2,
     /// Exact clearance of `start` (m), capped at the cycle's largest cap.
     start_clearance: f64,
+    /// The margin the request asks for (m, >= 0; 0 without [`DwaParams::keep_margin`]): an
+    /// upper bound of the two below, used to size the exact queries.
+    margin_request: f64,
+    /// The static margin of this cycle (m): the requested one, but never more than the robot's
+    /// gap now (less 0.1 mm), so that a robot already inside the margin may keep its distance
+    /// without being asked to get out first. 0: no margin test.
+    margin_static: f64,
+    /// The margin from moving obstacles (m); 0: no margin test.
+    margin_dynamic: f64,
+    /// [`DwaParams::passive_safety`], and how long a braked robot must stay untouched at rest
+    /// ([`DwaParams::rest_horizon_s`]).
+    passive: bool,
+    rest_s: f64,
 }
 
 impl EvalConfig {
@@ -83,7 +96,37 @@ impl EvalConfig {
             steps,
             start,
             start_clearance: 0.0,
+            margin_request: 0.0,
+            margin_static: 0.0,
+            margin_dynamic: 0.0,
+            passive: params.passive_safety && params.admissibility == Admissibility::BrakingArc,
+            rest_s: params.rest_horizon_s,
         }
+    }
+
+    pub(super) fn debug_margin(&self) -> f64 {
+        self.margin_static
+    }
+
+    /// The static margin of this cycle (m).
+    pub(super) fn static_margin(&self) -> f64 {
+        self.margin_static
+    }
+
+    /// Lowers the static and dynamic margins to at most `margin_m` (the narrow-gap fallback:
+    /// the exact queries prepared for the larger margin stay valid).
+    pub(super) fn lower_margin(&mut self, margin_m: f64) {
+        self.margin_static = self.margin_static.min(margin_m.max(0.0));
+        self.margin_dynamic = self.margin_dynamic.min(margin_m.max(0.0));
+    }
+
+    /// Sets the clearance margin the cycle keeps (`margin_m`, finite and >= 0), when
+    /// [`DwaParams::keep_margin`] is on and eq 11 is read as the braking arc; otherwise no
+    /// margin is kept. Call before [`prepare_query`].
+    pub(super) fn set_margin(&mut self, params: &DwaParams, margin_m: f64) {
+        let on = params.keep_margin && self.admissibility == Admissibility::BrakingArc;
+        self.margin_request = if on { margin_m.max(0.0) } else { 0.0 };
+        self.margin_dynamic = self.margin_request;
     }
 
     /// Braking-arc admissibility for a first contact after arc length `d` (known to the start
@@ -118,6 +161,12 @@ struct Evaluated {
     static_admissible: bool,
     first_contact_step: Option<usize>,
     obstacle_m: f64,
+    /// Admissible with the cycle's clearance margin added to the contact threshold (true when
+    /// no margin is kept).
+    keeps_margin: bool,
+    /// Holding the command one period and then braking to rest along its arc, and resting there
+    /// for the rest horizon, meets no moving obstacle (true without passive safety).
+    passive_safe: bool,
 }
 
 /// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
@@ -133,8 +182,11 @@ fn query_reach(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
 /// The largest cap of any exact query of a cycle whose samples stay within `|v| <= v_abs`,
 /// `|ω| <= w_abs`: the obstacle term's, or a contact threshold plus the certified steps.
 fn largest_cap(cfg: &EvalConfig, v_abs: f64, w_abs: f64) -> f64 {
-    (cfg.obstacle_cap + cfg.radius)
-        .max(cfg.threshold(v_abs, w_abs) + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3))
+    (cfg.obstacle_cap + cfg.radius).max(
+        cfg.threshold(v_abs, w_abs)
+            + cfg.margin_request
+            + (CERTIFY_STEPS * v_abs * cfg.dt).max(1e-3),
+    )
 }
 
 /// The unit path of eq 8 for `ω`: `U_0 = 0`, `U_{k+1} = U_k + (cos θ_k, sin θ_k)` with
@@ -229,6 +281,10 @@ pub(super) fn prepare_query<'a>(
     index.reserve(cw.saturating_mul(ch), cw);
     let query = index.prepare(view, cfg.start, half);
     cfg.start_clearance = query.exact(cfg.start, largest_cap(cfg, v_abs, w_abs));
+    cfg.margin_static = cfg
+        .margin_request
+        .min(cfg.start_clearance - cfg.radius - 1e-4)
+        .max(0.0);
     query
 }
 
@@ -279,6 +335,8 @@ pub(super) fn evaluate_samples(
                 v_m_s: v,
                 omega_rad_s: w,
                 admissible: e.admissible,
+                keeps_margin: e.keeps_margin,
+                passive_safe: e.passive_safe,
                 first_contact_step: e.first_contact_step,
                 dynamic_contact: e.dynamic_contact,
                 static_admissible: e.static_admissible,
@@ -332,8 +390,13 @@ struct Sample {
 
 impl Sample {
     fn new(cfg: &EvalConfig, v: f64, w: f64) -> Self {
+        Self::with_margin(cfg, v, w, 0.0)
+    }
+
+    /// The sample with `margin_m` added to its contact threshold.
+    fn with_margin(cfg: &EvalConfig, v: f64, w: f64, margin_m: f64) -> Self {
         let len = v.abs() * cfg.dt;
-        let thr = cfg.threshold(v, w);
+        let thr = cfg.threshold(v, w) + margin_m;
         Self {
             step_m: v * cfg.dt,
             len,
@@ -367,14 +430,47 @@ fn evaluate(
     let s = Sample::new(cfg, v, w);
     let n = cfg.steps;
     sc.exact[..=n].fill(-1.0);
+    // The margin pass first: its threshold and cap are the larger, so the exact values it
+    // caches (capped at its cap: "at least") stay valid lower bounds for the contact pass.
+    let sm = Sample::with_margin(cfg, v, w, cfg.margin_static);
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
-    sc.exact[0] = fmin(cfg.start_clearance, s.cap);
-    let static_contact = first_static_contact(q, sc, cfg, &s);
+    sc.exact[0] = fmin(cfg.start_clearance, sm.cap);
+    let (static_margin, static_contact) = if cfg.margin_static > 0.0 {
+        let m = first_static_contact(q, sc, cfg, &sm, 0);
+        // No contact within the margin means none at all.
+        (m, m.and_then(|k| first_static_contact(q, sc, cfg, &s, k)))
+    } else {
+        let c = first_static_contact(q, sc, cfg, &s, 0);
+        (c, c)
+    };
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
+    let dynamic_margin = if cfg.margin_dynamic > 0.0 && !dynamic.is_empty() {
+        let sd = Sample::with_margin(cfg, v, w, cfg.margin_dynamic);
+        first_dynamic_contact(dynamic, sc, cfg, &sd, None).0
+    } else if dynamic_contact {
+        contact
+    } else {
+        None
+    };
+    let brakes_before =
+        |k: Option<usize>| k.is_none_or(|k| cfg.brakes_within(v, w, k as f64 * s.len));
     let static_admissible = match (cfg.admissibility, static_contact) {
         (_, None) => true,
         (Admissibility::Literal, Some(_)) => false,
         (Admissibility::BrakingArc, Some(k)) => cfg.brakes_within(v, w, k as f64 * s.len),
+    };
+    let keeps_margin = cfg.admissibility == Admissibility::Literal
+        || (brakes_before(static_margin)
+            && (cfg.margin_dynamic <= 0.0 || dynamic_margin.is_none()));
+    let passive_safe = !cfg.passive
+        || dynamic.is_empty()
+        || !static_admissible
+        || brakes_safely(dynamic, sc, cfg, &s, v);
+    // `D` of the arc: the arc length driven before the footprint enters the margin (before it
+    // touches when no margin is kept).
+    let margin_contact = match (static_margin, dynamic_margin) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
     };
     let touched = |admissible: bool, obstacle_m: f64| Evaluated {
         admissible,
@@ -382,6 +478,13 @@ fn evaluate(
         static_admissible,
         first_contact_step: contact,
         obstacle_m,
+        keeps_margin,
+        passive_safe,
+    };
+    let arc_term = || {
+        margin_contact.map_or(cfg.obstacle_cap, |k| {
+            (k as f64 * s.len).min(cfg.obstacle_cap)
+        })
     };
     match (cfg.admissibility, contact) {
         (Admissibility::Literal, Some(_)) => touched(false, 0.0),
@@ -391,21 +494,106 @@ fn evaluate(
                 cfg.brakes_within(v, w, d) && !(dynamic_contact && cfg.strict_dynamic),
                 match cfg.obstacle_term {
                     ObstacleTerm::Clearance => 0.0,
-                    ObstacleTerm::ArcToContact => d.min(cfg.obstacle_cap),
+                    ObstacleTerm::ArcToContact => arc_term(),
                 },
             )
         }
-        (_, None) => Evaluated {
-            admissible: true,
-            dynamic_contact: false,
-            static_admissible: true,
-            first_contact_step: None,
-            obstacle_m: match cfg.obstacle_term {
-                ObstacleTerm::ArcToContact => cfg.obstacle_cap,
+        (_, None) => touched(
+            true,
+            match cfg.obstacle_term {
+                ObstacleTerm::ArcToContact => arc_term(),
                 ObstacleTerm::Clearance => clearance_term(q, dynamic, sc, cfg, &s),
             },
-        },
+        ),
     }
+}
+
+/// Passive safety against the moving obstacles (Fraichard & Asama's inevitable collision
+/// states, read for a braking robot): the command `(v, ω)` is held one control period, then the
+/// robot brakes at `v̇_b` along the same arc (the curvature kept, as the no-admissible fallback
+/// brakes) and rests where it stops for [`DwaParams::rest_horizon_s`]. True when no moving
+/// obstacle, predicted with its velocity (and its turns, as mirror images), touches the disc
+/// on the way or at rest. A stop beyond the predicted arc is taken at the arc's end.
+fn brakes_safely(
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+    v: f64,
+) -> bool {
+    let n = cfg.steps;
+    let unit = &sc.unit[..=n];
+    let va = v.abs();
+    let t_brake = va / cfg.decel;
+    let t_stop = cfg.period + t_brake;
+    let t_end = t_stop + cfg.rest_s;
+    // Arc length driven by time t.
+    let arc_at = |t: f64| {
+        if t <= cfg.period {
+            va * t
+        } else {
+            let tb = (t - cfg.period).min(t_brake);
+            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
+        }
+    };
+    // Position at arc length `a` along the sample's unit path (linear between its poses).
+    let at_arc = |a: f64| {
+        if s.len <= 0.0 {
+            return cfg.start;
+        }
+        let kf = (a / s.len).min(n as f64);
+        let k = (kf as usize).min(n.saturating_sub(1));
+        let f = kf - k as f64;
+        let (u0, u1) = (unit[k], unit[(k + 1).min(n)]);
+        pose_point(
+            cfg.start,
+            s.step_m,
+            Point2::new(u0.x + (u1.x - u0.x) * f, u0.y + (u1.y - u0.y) * f),
+        )
+    };
+    let arc_total = arc_at(t_stop);
+    let rest = at_arc(arc_total);
+    let moving_steps = (t_stop / cfg.dt).ceil() as usize;
+    for o in dynamic {
+        let circ = o.shape.bounding_radius_m();
+        let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
+        let gap = {
+            let r = o.relative(cfg.start, 0.0);
+            norm(r.x, r.y) - circ - s.thr
+        };
+        // Out of reach over the whole manoeuvre: the relative point moves at most this far.
+        if gap > arc_total + speed * t_end {
+            continue;
+        }
+        let mut t0 = 0.0_f64;
+        let mut p0 = cfg.start;
+        for j in 1..=moving_steps {
+            let t1 = (j as f64 * cfg.dt).min(t_stop);
+            let p1 = at_arc(arc_at(t1));
+            if o.exists_during(t0, t1) {
+                // The part of the step during which it exists (the robot's end points kept:
+                // conservative for the short step).
+                let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
+                if o.shape
+                    .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
+                {
+                    return false;
+                }
+            }
+            t0 = t1;
+            p0 = p1;
+        }
+        // At rest: the obstacle sweeps past a fixed point.
+        if o.exists_during(t_stop, t_end) {
+            let (ta, tb) = (t_stop.max(o.appears_at_s), t_end.min(o.vanishes_at_s));
+            if o.shape
+                .centred_segment_within(o.relative(rest, ta), o.relative(rest, tb), s.thr)
+            {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// The first step whose segment comes closer to a static obstacle than the threshold, caching
@@ -415,6 +603,7 @@ fn first_static_contact(
     sc: &mut Scratch,
     cfg: &EvalConfig,
     s: &Sample,
+    from_step: usize,
 ) -> Option<usize> {
     let n = cfg.steps;
     let (len, thr, cap) = (s.len, s.thr, s.cap);
@@ -427,7 +616,7 @@ fn first_static_contact(
         }
         exact[k]
     };
-    let mut k = 0;
+    let mut k = from_step;
     while k < n {
         let bound = fmax(exact[k], q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
@@ -484,6 +673,9 @@ fn first_dynamic_contact(
             continue;
         };
         while k < limit {
+            if times[k] >= o.vanishes_at_s {
+                break; // turned back: its mirror image goes on
+            }
             let ra = o.relative(s.at(cfg, unit, k), times[k]);
             let bound = norm(ra.x, ra.y) - circ;
             let skip = steps_within(bound - s.thr, rel_step);
@@ -537,6 +729,9 @@ fn clearance_term(
             None => continue,
         };
         while k <= n {
+            if times[k] >= o.vanishes_at_s {
+                break;
+            }
             let rel = o.relative(pt(k), times[k]);
             let bound = norm(rel.x, rel.y) - circ;
             if bound >= best {

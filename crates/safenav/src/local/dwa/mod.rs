@@ -27,6 +27,9 @@ use evaluate::{EvalConfig, Scratch};
 use index::StaticIndex;
 use score::Choice;
 
+/// The narrow-gap fallback halves the margin down to this (m), then gives it up.
+const MIN_MARGIN_STEP_M: f64 = 0.005;
+
 /// `min` without NaN handling: one instruction, where `f64::min` adds a NaN test to a latency
 /// chain of the hot path, which never sees NaN (inputs are validated).
 #[inline(always)]
@@ -51,6 +54,10 @@ pub struct DwaCycle {
     /// Scores of the chosen sample (`None` unless the outcome is
     /// [`LocalOutcome::Selected`]).
     pub scores: Option<SampleScores>,
+    /// The preference class the command was chosen from (step 6 of [`Dwa`]): 0 keeps the margin
+    /// and can brake safely, 1 gives up the margin, 2 reverses, 3 cannot brake safely, 4 would
+    /// meet a moving obstacle if held but can brake safely; `None` when evading or falling back.
+    pub tier: Option<u8>,
 }
 
 /// The Dynamic Window Approach local planner (eqs 8-16, with eq 21's global term). Holds its
@@ -227,6 +234,10 @@ impl Dwa {
     }
 }
 
+fn cfg_margin(c: &EvalConfig) -> f64 {
+    c.debug_margin()
+}
+
 impl LocalPlanner for Dwa {
     fn name(&self) -> &str {
         "dwa"
@@ -256,6 +267,12 @@ impl LocalPlanner for Dwa {
         );
         let start = state.pose.position();
         let mut cfg = EvalConfig::new(&self.limits, &self.params, self.steps, request.dt_s, start);
+        cfg.set_margin(
+            &self.params,
+            request
+                .clearance_margin_m
+                .unwrap_or(self.limits.clearance_margin_m),
+        );
         let query = evaluate::prepare_query(
             &mut self.index,
             &request.view,
@@ -263,18 +280,67 @@ impl LocalPlanner for Dwa {
             &window,
             &mut cfg,
         );
-        evaluate::evaluate_samples(
-            &query,
-            request,
-            &cfg,
-            &self.v_samples,
-            &self.w_samples,
-            &mut self.scratch,
+        let pref = score::Preference {
+            reverse_last: self.params.reverse_only_to_escape,
+            passive: self.params.passive_safety
+                && self.params.admissibility == Admissibility::BrakingArc,
+        };
+        // Keep the margin where some forward sample keeps it for a while; where none does
+        // (a gap narrower than the footprint plus two margins), halve it, and at last give it
+        // up, so the robot passes the narrow gap instead of freezing in front of it.
+        loop {
+            evaluate::evaluate_samples(
+                &query,
+                request,
+                &cfg,
+                &self.v_samples,
+                &self.w_samples,
+                &mut self.scratch,
+                &mut self.records,
+            )?;
+            let margin = cfg.static_margin();
+            if margin <= 0.0 || score::keeps_going(&self.records, pref) {
+                break;
+            }
+            cfg.lower_margin(if margin > 2.0 * MIN_MARGIN_STEP_M {
+                0.5 * margin
+            } else {
+                0.0
+            });
+        }
+        let tier = score::best_tier(&self.records, pref);
+        let admissible_count = score::normalise(
             &mut self.records,
-        )?;
-        let admissible_count =
-            score::normalise(&mut self.records, &weights, request.global_cost.is_some());
-        let (v, w, outcome, scores) = match score::choose(&self.records, cfg.strict_dynamic) {
+            &weights,
+            request.global_cost.is_some(),
+            pref,
+            tier,
+        );
+        let choice = score::choose(&self.records, pref, tier, cfg.strict_dynamic);
+        if std::env::var_os("SAFENAV_DEBUG_DWA").is_some() {
+            let mut counts = [0usize; 6];
+            for r in &self.records {
+                counts[score::tier(r, pref).map_or(5, usize::from)] += 1;
+            }
+            let stat = self.records.iter().filter(|r| r.static_admissible).count();
+            let dynp = self.records.iter().filter(|r| r.passive_safe).count();
+            eprintln!(
+                "DWA p=({:.3},{:.3}) yaw={:.2} v={:.2} w={:.2} n={} tiers={:?} static_adm={} passive={} dyn={} margin={:.3} choice={:?}",
+                state.pose.x,
+                state.pose.y,
+                state.pose.yaw,
+                state.v_m_s,
+                state.omega_rad_s,
+                self.records.len(),
+                counts,
+                stat,
+                dynp,
+                request.view.dynamic().len(),
+                cfg_margin(&cfg),
+                choice
+            );
+        }
+        let (v, w, outcome, scores) = match choice {
             Choice::Selected(i) => {
                 let s = &self.records[i];
                 (
@@ -305,6 +371,9 @@ impl LocalPlanner for Dwa {
             window,
             admissible_count,
             scores,
+            tier: matches!(choice, Choice::Selected(_))
+                .then_some(tier)
+                .flatten(),
         };
         Ok(LocalCommand {
             v_m_s: v,

@@ -16,6 +16,10 @@ pub const MAX_STEPS: usize = 10_000;
 /// parameters trace 1 650, a 20 x 20 grid over 3 s 12 000.
 pub const MAX_TRAJECTORY_STEPS: usize = 2_000_000;
 
+/// The safenav profile's [`DwaParams::rest_horizon_s`] (s): long enough for the paper's robot
+/// (0.2 m/s²) to get clear of a lane once an obstacle coming down it is predicted to arrive.
+pub const SAFENAV_REST_HORIZON_S: f64 = 4.0;
+
 /// How the velocity window is sampled (see [`Dwa`](crate::Dwa), step 2, for the exact lattice).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Sampling {
@@ -132,6 +136,28 @@ pub struct DwaParams {
     /// Cap `|v| <= sqrt(2 v̇_b g)` when the caller passes the final goal distance `g`, so the robot
     /// can stop on the goal (safenav); ignored otherwise (paper).
     pub stop_at_goal: bool,
+    /// With [`Admissibility::BrakingArc`]: keep the robot's clearance margin
+    /// ([`RobotLimits::clearance_margin_m`](crate::RobotLimits::clearance_margin_m), or the
+    /// request's): samples that can stop before their footprint comes within the margin of a
+    /// static obstacle, and never come within it of a moving one over the horizon, are chosen
+    /// before any that cannot (the margin is given up only when no sample keeps it), and `D`
+    /// measures the arc before the margin is entered (safenav).
+    #[serde(default)]
+    pub keep_margin: bool,
+    /// With [`Admissibility::BrakingArc`]: prefer samples from which the robot can still brake
+    /// to rest and stay there [`DwaParams::rest_horizon_s`] without a moving obstacle reaching
+    /// it (passive safety, Fraichard & Asama 2004), so it never drives into a moving obstacle
+    /// and never stops where one will run into it (safenav).
+    #[serde(default)]
+    pub passive_safety: bool,
+    /// How long a braked robot must stay untouched at rest for [`DwaParams::passive_safety`]
+    /// (s, finite, >= 0). safenav: 4.
+    #[serde(default)]
+    pub rest_horizon_s: f64,
+    /// Reverse (`v < 0`) only when no forward sample is admissible: backing up is a way out,
+    /// not a way to drive (safenav; a robot whose `min_speed_m_s` is 0 never reverses anyway).
+    #[serde(default)]
+    pub reverse_only_to_escape: bool,
 }
 
 impl DwaParams {
@@ -154,6 +180,10 @@ impl DwaParams {
             predict_dynamic_obstacles: true,
             dynamic_contact_inadmissible: true,
             stop_at_goal: true,
+            keep_margin: true,
+            passive_safety: true,
+            rest_horizon_s: SAFENAV_REST_HORIZON_S,
+            reverse_only_to_escape: true,
         }
         .with_profile(Profile::default())
     }
@@ -188,6 +218,10 @@ impl DwaParams {
         self.predict_dynamic_obstacles = safenav;
         self.dynamic_contact_inadmissible = safenav;
         self.stop_at_goal = safenav;
+        self.keep_margin = safenav;
+        self.passive_safety = safenav;
+        self.rest_horizon_s = if safenav { SAFENAV_REST_HORIZON_S } else { 0.0 };
+        self.reverse_only_to_escape = safenav;
         self
     }
 
@@ -233,6 +267,7 @@ impl DwaParams {
         positive("horizon_s", self.horizon_s)?;
         positive("control_period_s", self.control_period_s)?;
         positive("obstacle_cap_m", self.obstacle_cap_m)?;
+        non_negative("rest_horizon_s", self.rest_horizon_s)?;
         self.weights.validate()?;
         let steps = self.steps();
         if steps > MAX_STEPS {

@@ -54,6 +54,12 @@ pub struct SampleEvaluation {
     pub omega_rad_s: f64,
     /// In `V_b` (eq 11-12, as the admissibility switch reads it).
     pub admissible: bool,
+    /// Keeps the clearance margin ([`DwaParams::keep_margin`](crate::DwaParams::keep_margin));
+    /// true when no margin is kept.
+    pub keeps_margin: bool,
+    /// The robot can brake to rest from it and stay there untouched by the moving obstacles
+    /// ([`DwaParams::passive_safety`](crate::DwaParams::passive_safety)); true when not checked.
+    pub passive_safe: bool,
     /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
     /// robot's disc touches an obstacle; with [`Admissibility::Literal`](crate::Admissibility::Literal), on which the clearance
     /// falls below `radius + eq 11's margin`. `None` when none does.
@@ -93,24 +99,87 @@ fn fast_wrap(a: f64) -> f64 {
     a
 }
 
-/// Normalises the raw terms across the admissible samples (H, S, D by method I, G' by method
-/// II when `with_global`) and sets each admissible sample's total `α H + β S + γ D (+ η G')`;
-/// returns how many samples are admissible.
+/// What the choice prefers among the samples (see [`tier`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Preference {
+    /// [`DwaParams::reverse_only_to_escape`](crate::DwaParams::reverse_only_to_escape).
+    pub reverse_last: bool,
+    /// [`DwaParams::passive_safety`](crate::DwaParams::passive_safety): a sample that would
+    /// meet a moving obstacle if held, but from which the robot can brake safely, may be chosen.
+    pub passive: bool,
+}
+
+/// The preference class of a sample, lower is better; `None` for a sample that is never
+/// selected (it may still evade). 0: admissible, passively safe, keeps the margin, not
+/// reversing; 1: the same without the margin; 2: the same reversing; 3: admissible but the robot
+/// could not brake safely from it; 4 (with passive safety): statically admissible and passively
+/// safe, though holding it would meet a moving obstacle within the horizon. With every switch off
+/// (the paper profile) the classes are exactly "admissible" (0) and nothing else.
+pub(super) fn tier(s: &SampleEvaluation, pref: Preference) -> Option<u8> {
+    let forward = !pref.reverse_last || s.v_m_s >= 0.0;
+    if s.admissible {
+        Some(match (s.passive_safe, s.keeps_margin, forward) {
+            (true, true, true) => 0,
+            (true, false, true) => 1,
+            (true, _, false) => 2,
+            (false, _, _) => 3,
+        })
+    } else if pref.passive && s.static_admissible && s.passive_safe {
+        Some(4)
+    } else {
+        None
+    }
+}
+
+/// How far (m) a forward sample must drive before it enters the margin for the margin to be
+/// kept: a robot that can only creep a few centimetres keeping it is in a gap too narrow for it.
+pub(super) const PROGRESS_ARC_M: f64 = 0.1;
+
+/// True when a sample of the best class drives forward at least [`PROGRESS_ARC_M`] before it
+/// enters the margin (its `D` is that arc), or when none drives forward in any class (turning
+/// on the spot is all the window allows).
+pub(super) fn keeps_going(records: &[SampleEvaluation], pref: Preference) -> bool {
+    let mut any_forward = false;
+    for s in records {
+        if s.v_m_s > 0.0 && s.static_admissible {
+            any_forward = true;
+            if tier(s, pref) == Some(0) && s.scores.raw.obstacle >= PROGRESS_ARC_M {
+                return true;
+            }
+        }
+    }
+    !any_forward
+}
+
+/// The best class any sample reaches.
+pub(super) fn best_tier(records: &[SampleEvaluation], pref: Preference) -> Option<u8> {
+    records.iter().filter_map(|s| tier(s, pref)).min()
+}
+
+/// Normalises the raw terms across the samples of class `chosen` (H, S, D by method I, G' by
+/// method II when `with_global`) and sets each one's total `α H + β S + γ D (+ η G')` (the
+/// others keep 0); returns how many samples are admissible. With every preference switch off
+/// the class is the admissible set of eqs 13-16.
 pub(super) fn normalise(
     records: &mut [SampleEvaluation],
     weights: &Weights,
     with_global: bool,
+    pref: Preference,
+    chosen: Option<u8>,
 ) -> usize {
     let mut sums = ScoreTerms::default();
-    let mut admissible_count = 0;
-    for s in records.iter().filter(|s| s.admissible) {
-        admissible_count += 1;
+    let admissible_count = records.iter().filter(|s| s.admissible).count();
+    let Some(chosen) = chosen else {
+        return admissible_count;
+    };
+    let in_class = |s: &SampleEvaluation| tier(s, pref) == Some(chosen);
+    for s in records.iter().filter(|s| in_class(s)) {
         sums.heading += s.scores.raw.heading;
         sums.velocity += s.scores.raw.velocity;
         sums.obstacle += s.scores.raw.obstacle;
         sums.global += s.scores.raw.global;
     }
-    for s in records.iter_mut().filter(|s| s.admissible) {
+    for s in records.iter_mut().filter(|s| in_class(s)) {
         let raw = s.scores.raw;
         let n = ScoreTerms {
             heading: normalise_method_i(raw.heading, sums.heading),
@@ -143,14 +212,21 @@ pub(super) enum Choice {
     None,
 }
 
-/// The admissible sample with the largest total ([`better`]); failing that, with `evade`, the
-/// statically admissible sample touching a moving obstacle whose first contact comes latest
-/// (ties as [`better`]).
-pub(super) fn choose(records: &[SampleEvaluation], evade: bool) -> Choice {
+/// The sample of class `chosen` with the largest total ([`better`]); failing that, with
+/// `evade`, the statically admissible sample touching a moving obstacle whose first contact
+/// comes latest (ties as [`better`]).
+pub(super) fn choose(
+    records: &[SampleEvaluation],
+    pref: Preference,
+    chosen: Option<u8>,
+    evade: bool,
+) -> Choice {
     let mut best: Option<usize> = None;
-    for (i, s) in records.iter().enumerate() {
-        if s.admissible && best.is_none_or(|b| better(s, &records[b])) {
-            best = Some(i);
+    if chosen.is_some() {
+        for (i, s) in records.iter().enumerate() {
+            if tier(s, pref) == chosen && best.is_none_or(|b| better(s, &records[b])) {
+                best = Some(i);
+            }
         }
     }
     if let Some(i) = best {

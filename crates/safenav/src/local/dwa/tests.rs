@@ -208,6 +208,7 @@ fn ask(
         global_cost,
         braking_room_m,
         dt_s,
+        clearance_margin_m: None,
     })
 }
 
@@ -610,6 +611,7 @@ fn the_window_follows_the_callers_period_within_the_sized_bound() {
             global_cost: None,
             braking_room_m: None,
             dt_s,
+            clearance_margin_m: None,
         };
         let cmd = dwa.command(&request).unwrap();
         let window = limits.reachable_window(&s, dt_s);
@@ -644,6 +646,7 @@ fn the_window_follows_the_callers_period_within_the_sized_bound() {
             global_cost: None,
             braking_room_m: None,
             dt_s,
+            clearance_margin_m: None,
         };
         assert!(matches!(
             dwa.command(&request),
