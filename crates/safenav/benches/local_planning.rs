@@ -40,6 +40,7 @@ fn scene() -> (OccupancyGrid, ClearanceMap, Vec<DynamicObstacle>) {
         velocity_m_s: Point2::new(-0.2, 0.1),
         appears_at_s: 0.0,
         vanishes_at_s: f64::INFINITY,
+        hypothetical: false,
     }];
     (g, c, dynamic)
 }

@@ -54,6 +54,7 @@ fn dwa_cycles_do_not_allocate_after_warm_up() {
         velocity_m_s: Point2::new(-0.2, -0.1),
         appears_at_s: 0.0,
         vanishes_at_s: f64::INFINITY,
+        hypothetical: false,
     }];
     let view = ObstacleView::new(&g, &c, &dynamic).unwrap();
     let goal = Point2::new(3.5, 3.5);

@@ -136,6 +136,7 @@ fn random_case() -> impl Strategy<Value = Case> {
                         velocity_m_s: Point2::new(v.0, v.1),
                         appears_at_s: 0.0,
                         vanishes_at_s: f64::INFINITY,
+                        hypothetical: false,
                     })
                     .collect();
                 let params = DwaParams {

@@ -222,6 +222,7 @@ mod tests {
             velocity_m_s: Point2::new(0.0, 0.0),
             appears_at_s: 0.0,
             vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         };
         let d = decide(&[], &[disc], Point2::new(1.5, 1.5), Point2::new(1.6, 1.5));
         assert_eq!(d.conditions, [false, false, true]);

@@ -367,6 +367,7 @@ mod tests {
             velocity_m_s: Point2::new(0.1, 0.0),
             appears_at_s: 0.0,
             vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         }];
         let view = ObstacleView::new(&grid, &cm, &o).unwrap();
         let f = apf().forces(Point2::new(2.0, 2.0), Point2::new(2.0, 3.5), &view);
@@ -409,6 +410,7 @@ mod tests {
             velocity_m_s: Point2::new(0.0, 0.0),
             appears_at_s: 0.0,
             vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         }];
         let view = ObstacleView::new(&grid, &cm, &o).unwrap();
         for i in 0..400 {
@@ -465,6 +467,7 @@ mod tests {
             velocity_m_s: Point2::new(0.0, 0.0),
             appears_at_s: 0.0,
             vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         }];
         let view2 = ObstacleView::new(&grid, &cm, &o).unwrap();
         let c = planner

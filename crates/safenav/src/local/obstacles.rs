@@ -43,6 +43,13 @@ pub struct DynamicObstacle {
     /// sweep in the prediction.
     #[serde(default = "never")]
     pub vanishes_at_s: f64,
+    /// A possibility, not a prediction: an obstacle whose end of sweep ahead was never seen may
+    /// turn back at any moment, so by time `t` it may be anywhere on `position ± velocity t`
+    /// (its reversed image is added as hypothetical). Planners only make sure the robot could
+    /// still brake to rest before any of those places (the DWA's passive safety); it does not
+    /// make trajectories inadmissible or count in clearances.
+    #[serde(default)]
+    pub hypothetical: bool,
 }
 
 fn never() -> f64 {
@@ -58,6 +65,7 @@ impl DynamicObstacle {
             velocity_m_s,
             appears_at_s: 0.0,
             vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         }
     }
 
@@ -274,6 +282,7 @@ impl<'a> ObstacleView<'a> {
         }
         self.dynamic
             .iter()
+            .filter(|o| !o.hypothetical)
             .map(|o| o.distance_to_point(p, t_s))
             .fold(f64::INFINITY, f64::min)
     }

@@ -107,6 +107,21 @@ impl PatrolTracker {
                 .iter()
                 .find(|t| t.id == o.id)
                 .map_or([None, None], |t| t.turns);
+            let seen_ahead = turns
+                .iter()
+                .flatten()
+                .any(|t| (t.x - o.position.x) * dir.x + (t.y - o.position.y) * dir.y > 0.0);
+            if !seen_ahead {
+                // Where it turns is unknown: it may turn right now.
+                out.push(DynamicObstacle {
+                    shape: o.shape,
+                    position: o.position,
+                    velocity_m_s: Point2::new(-u.x, -u.y),
+                    appears_at_s: 0.0,
+                    vanishes_at_s: f64::INFINITY,
+                    hypothetical: true,
+                });
+            }
             let Some(ahead_m) = end_along(o, dir, reach_m, &turns, known) else {
                 continue;
             };
@@ -130,6 +145,7 @@ impl PatrolTracker {
                 velocity_m_s: Point2::new(-u.x, -u.y),
                 appears_at_s: turn_s,
                 vanishes_at_s: f64::INFINITY,
+                hypothetical: false,
             };
             // After the second turn, at the end behind the obstacle.
             let back = Point2::new(-dir.x, -dir.y);
@@ -154,6 +170,7 @@ impl PatrolTracker {
                     velocity_m_s: u,
                     appears_at_s: (2.0 * ahead_m + behind_m) / speed,
                     vanishes_at_s: f64::INFINITY,
+                    hypothetical: false,
                 });
             }
         }

@@ -345,6 +345,7 @@ impl Navigator {
                 // A tracked obstacle is there now (predicted futures appear later).
                 appears_at_s: 0.0,
                 vanishes_at_s: f64::INFINITY,
+                hypothetical: false,
             }));
 
         let goal_distance = position.distance(self.goal);

@@ -164,9 +164,13 @@ struct Evaluated {
     /// Admissible with the cycle's clearance margin added to the contact threshold (true when
     /// no margin is kept).
     keeps_margin: bool,
+    /// Arc before the margin is entered (m, capped at `D_max`).
+    margin_free_arc_m: f64,
     /// Holding the command one period and then braking to rest along its arc, and resting there
     /// for the rest horizon, meets no moving obstacle (true without passive safety).
     passive_safe: bool,
+    /// When braking (and resting) from it first meets a moving obstacle (s; infinite: never).
+    passive_contact_s: f64,
 }
 
 /// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
@@ -336,7 +340,9 @@ pub(super) fn evaluate_samples(
                 omega_rad_s: w,
                 admissible: e.admissible,
                 keeps_margin: e.keeps_margin,
+                margin_free_arc_m: e.margin_free_arc_m,
                 passive_safe: e.passive_safe,
+                passive_contact_s: e.passive_contact_s,
                 first_contact_step: e.first_contact_step,
                 dynamic_contact: e.dynamic_contact,
                 static_admissible: e.static_admissible,
@@ -462,16 +468,19 @@ fn evaluate(
     let keeps_margin = cfg.admissibility == Admissibility::Literal
         || (brakes_before(static_margin)
             && (cfg.margin_dynamic <= 0.0 || dynamic_margin.is_none()));
-    let passive_safe = !cfg.passive
-        || dynamic.is_empty()
-        || !static_admissible
-        || brakes_safely(dynamic, sc, cfg, &s, v);
-    // `D` of the arc: the arc length driven before the footprint enters the margin (before it
-    // touches when no margin is kept).
+    let passive_contact_s = if !cfg.passive || dynamic.is_empty() || !static_admissible {
+        f64::INFINITY
+    } else {
+        brakes_safely(dynamic, sc, cfg, &s, v)
+    };
+    let passive_safe = passive_contact_s == f64::INFINITY;
     let margin_contact = match (static_margin, dynamic_margin) {
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),
     };
+    let margin_free_arc_m = margin_contact.map_or(cfg.obstacle_cap, |k| {
+        (k as f64 * s.len).min(cfg.obstacle_cap)
+    });
     let touched = |admissible: bool, obstacle_m: f64| Evaluated {
         admissible,
         dynamic_contact,
@@ -479,13 +488,14 @@ fn evaluate(
         first_contact_step: contact,
         obstacle_m,
         keeps_margin,
+        margin_free_arc_m,
         passive_safe,
+        passive_contact_s,
     };
-    let arc_term = || {
-        margin_contact.map_or(cfg.obstacle_cap, |k| {
-            (k as f64 * s.len).min(cfg.obstacle_cap)
-        })
-    };
+    // `D` is the arc driven before the footprint enters the margin (before it touches when no
+    // margin is kept): measured to the contact, nothing kept the robot from driving up to a
+    // wall inside its margin, where standing still then scored best.
+    let arc_term = || margin_free_arc_m;
     match (cfg.admissibility, contact) {
         (Admissibility::Literal, Some(_)) => touched(false, 0.0),
         (Admissibility::BrakingArc, Some(k)) => {
@@ -520,7 +530,7 @@ fn brakes_safely(
     cfg: &EvalConfig,
     s: &Sample,
     v: f64,
-) -> bool {
+) -> f64 {
     let n = cfg.steps;
     let unit = &sc.unit[..=n];
     let va = v.abs();
@@ -554,6 +564,7 @@ fn brakes_safely(
     let arc_total = arc_at(t_stop);
     let rest = at_arc(arc_total);
     let moving_steps = (t_stop / cfg.dt).ceil() as usize;
+    let mut first = f64::INFINITY;
     for o in dynamic {
         let circ = o.shape.bounding_radius_m();
         let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
@@ -568,32 +579,62 @@ fn brakes_safely(
         let mut t0 = 0.0_f64;
         let mut p0 = cfg.start;
         for j in 1..=moving_steps {
+            if t0 >= first {
+                break;
+            }
             let t1 = (j as f64 * cfg.dt).min(t_stop);
             let p1 = at_arc(arc_at(t1));
-            if o.exists_during(t0, t1) {
+            if o.hypothetical {
+                // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`.
+                let r = o.relative(p1, 0.0);
+                let (ux, uy) = (o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
+                if o.shape.centred_segment_within(
+                    Point2::new(r.x - ux, r.y - uy),
+                    Point2::new(r.x + ux, r.y + uy),
+                    s.thr,
+                ) {
+                    first = t0;
+                    break;
+                }
+            } else if o.exists_during(t0, t1) {
                 // The part of the step during which it exists (the robot's end points kept:
                 // conservative for the short step).
                 let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
                 if o.shape
                     .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
                 {
-                    return false;
+                    first = t0;
+                    break;
                 }
             }
             t0 = t1;
             p0 = p1;
         }
-        // At rest: the obstacle sweeps past a fixed point.
-        if o.exists_during(t_stop, t_end) {
+        // At rest: the obstacle sweeps past a fixed point (a hypothetical turn only asks that
+        // the robot can stop before it).
+        if first > t_stop && !o.hypothetical && o.exists_during(t_stop, t_end) {
             let (ta, tb) = (t_stop.max(o.appears_at_s), t_end.min(o.vanishes_at_s));
             if o.shape
                 .centred_segment_within(o.relative(rest, ta), o.relative(rest, tb), s.thr)
             {
-                return false;
+                // When: step through the rest (only for a sample that is hit at all).
+                let mut t = ta;
+                while t < tb && t < first {
+                    let t2 = (t + cfg.dt).min(tb);
+                    if o.shape.centred_segment_within(
+                        o.relative(rest, t),
+                        o.relative(rest, t2),
+                        s.thr,
+                    ) {
+                        first = first.min(t);
+                        break;
+                    }
+                    t = t2;
+                }
             }
         }
     }
-    true
+    first
 }
 
 /// The first step whose segment comes closer to a static obstacle than the threshold, caching
@@ -665,7 +706,7 @@ fn first_dynamic_contact(
     let mut contact = static_contact;
     let mut limit = contact.unwrap_or(n);
     let mut dynamic_contact = false;
-    for o in dynamic {
+    for o in dynamic.iter().filter(|o| !o.hypothetical) {
         let rel_step = relative_step(cfg, o, s.len);
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
@@ -721,7 +762,7 @@ fn clearance_term(
     let (unit, times, exact) = (&sc.unit[..=n], &sc.times, &sc.exact);
     let pt = |k: usize| s.at(cfg, unit, k);
     let mut best = fmin(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
-    for o in dynamic {
+    for o in dynamic.iter().filter(|o| !o.hypothetical) {
         let rel_step = relative_step(cfg, o, s.len);
         let circ = o.shape.bounding_radius_m();
         let mut k = match first_step_existing(o, times, n) {

@@ -27,8 +27,10 @@ use evaluate::{EvalConfig, Scratch};
 use index::StaticIndex;
 use score::Choice;
 
-/// The narrow-gap fallback halves the margin down to this (m), then gives it up.
-const MIN_MARGIN_STEP_M: f64 = 0.005;
+/// How much of the margin one narrow-gap retry gives up (m), and how many retries one cycle
+/// may make.
+const MARGIN_STEP_M: f64 = 0.001;
+const MARGIN_RETRIES: u32 = 6;
 
 /// `min` without NaN handling: one instruction, where `f64::min` adds a NaN test to a latency
 /// chain of the hot path, which never sees NaN (inputs are validated).
@@ -267,8 +269,12 @@ impl LocalPlanner for Dwa {
         );
         let start = state.pose.position();
         let mut cfg = EvalConfig::new(&self.limits, &self.params, self.steps, request.dt_s, start);
+        let mut params_dbg = self.params;
+        if std::env::var_os("SAFENAV_NO_MARGIN").is_some() {
+            params_dbg.keep_margin = false;
+        }
         cfg.set_margin(
-            &self.params,
+            &params_dbg,
             request
                 .clearance_margin_m
                 .unwrap_or(self.limits.clearance_margin_m),
@@ -285,10 +291,13 @@ impl LocalPlanner for Dwa {
             passive: self.params.passive_safety
                 && self.params.admissibility == Admissibility::BrakingArc,
         };
-        // Keep the margin where some forward sample keeps it for a while; where none does
-        // (a gap narrower than the footprint plus two margins), halve it, and at last give it
-        // up, so the robot passes the narrow gap instead of freezing in front of it.
-        loop {
+        // Keep the margin while the best sample keeping it drives on. Where it would stand or
+        // only turn while a forward sample is admissible without the margin (a gap narrower
+        // than the footprint plus two margins, or a corner the robot faces too closely), give
+        // up a millimetre, then twice as much, and so on: the robot eases closer instead of
+        // freezing, and a corner costs it millimetres, not the margin.
+        let mut retries = 0;
+        let (tier, admissible_count, choice) = loop {
             evaluate::evaluate_samples(
                 &query,
                 request,
@@ -298,25 +307,31 @@ impl LocalPlanner for Dwa {
                 &mut self.scratch,
                 &mut self.records,
             )?;
+            let tier = score::best_tier(&self.records, pref);
+            let admissible_count = score::normalise(
+                &mut self.records,
+                &weights,
+                request.global_cost.is_some(),
+                pref,
+                tier,
+            );
+            let choice = score::choose(&self.records, pref, tier, cfg.strict_dynamic);
             let margin = cfg.static_margin();
-            if margin <= 0.0 || score::keeps_going(&self.records, pref) {
-                break;
+            let stalls = match choice {
+                Choice::Selected(i) => tier == Some(0) && self.records[i].v_m_s <= 0.0,
+                _ => false,
+            };
+            if retries == MARGIN_RETRIES
+                || margin <= 0.0
+                || !stalls
+                || !score::forward_without_margin(&self.records)
+            {
+                break (tier, admissible_count, choice);
             }
-            cfg.lower_margin(if margin > 2.0 * MIN_MARGIN_STEP_M {
-                0.5 * margin
-            } else {
-                0.0
-            });
-        }
-        let tier = score::best_tier(&self.records, pref);
-        let admissible_count = score::normalise(
-            &mut self.records,
-            &weights,
-            request.global_cost.is_some(),
-            pref,
-            tier,
-        );
-        let choice = score::choose(&self.records, pref, tier, cfg.strict_dynamic);
+            // 1, 2, 4, ... mm: a millimetre where that frees the robot, all of it at a standstill.
+            cfg.lower_margin(margin - MARGIN_STEP_M * f64::from(1u32 << retries));
+            retries += 1;
+        };
         if std::env::var_os("SAFENAV_DEBUG_DWA").is_some() {
             let mut counts = [0usize; 6];
             for r in &self.records {
@@ -339,6 +354,32 @@ impl LocalPlanner for Dwa {
                 cfg_margin(&cfg),
                 choice
             );
+            if let Choice::Selected(i) | Choice::Evading(i) = choice {
+                let r = &self.records[i];
+                eprintln!(
+                    "    chose v={:.3} w={:.3} passive={} margin={} adm={}",
+                    r.v_m_s, r.omega_rad_s, r.passive_safe, r.keeps_margin, r.admissible
+                );
+            }
+            let ps: Vec<String> = self
+                .records
+                .iter()
+                .filter(|r| r.passive_safe)
+                .map(|r| format!("({:.2},{:.2})", r.v_m_s, r.omega_rad_s))
+                .collect();
+            eprintln!("    passive: {}", ps.join(" "));
+            for o in request.view.dynamic() {
+                eprintln!(
+                    "    obs p=({:.3},{:.3}) u=({:.3},{:.3}) appears={:.2} vanishes={:.2} hyp={}",
+                    o.position.x,
+                    o.position.y,
+                    o.velocity_m_s.x,
+                    o.velocity_m_s.y,
+                    o.appears_at_s,
+                    o.vanishes_at_s,
+                    o.hypothetical
+                );
+            }
         }
         let (v, w, outcome, scores) = match choice {
             Choice::Selected(i) => {

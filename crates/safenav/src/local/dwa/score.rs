@@ -57,9 +57,15 @@ pub struct SampleEvaluation {
     /// Keeps the clearance margin ([`DwaParams::keep_margin`](crate::DwaParams::keep_margin));
     /// true when no margin is kept.
     pub keeps_margin: bool,
+    /// The arc length (m) the sample drives before its footprint comes within the margin of an
+    /// obstacle, capped at `D_max` (`D_max` when it never does within the horizon).
+    pub margin_free_arc_m: f64,
     /// The robot can brake to rest from it and stay there untouched by the moving obstacles
     /// ([`DwaParams::passive_safety`](crate::DwaParams::passive_safety)); true when not checked.
     pub passive_safe: bool,
+    /// When braking from it to rest first meets a moving obstacle (s from now; infinite when
+    /// passively safe or not checked).
+    pub passive_contact_s: f64,
     /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
     /// robot's disc touches an obstacle; with [`Admissibility::Literal`](crate::Admissibility::Literal), on which the clearance
     /// falls below `radius + eq 11's margin`. `None` when none does.
@@ -131,24 +137,12 @@ pub(super) fn tier(s: &SampleEvaluation, pref: Preference) -> Option<u8> {
     }
 }
 
-/// How far (m) a forward sample must drive before it enters the margin for the margin to be
-/// kept: a robot that can only creep a few centimetres keeping it is in a gap too narrow for it.
-pub(super) const PROGRESS_ARC_M: f64 = 0.1;
-
-/// True when a sample of the best class drives forward at least [`PROGRESS_ARC_M`] before it
-/// enters the margin (its `D` is that arc), or when none drives forward in any class (turning
-/// on the spot is all the window allows).
-pub(super) fn keeps_going(records: &[SampleEvaluation], pref: Preference) -> bool {
-    let mut any_forward = false;
-    for s in records {
-        if s.v_m_s > 0.0 && s.static_admissible {
-            any_forward = true;
-            if tier(s, pref) == Some(0) && s.scores.raw.obstacle >= PROGRESS_ARC_M {
-                return true;
-            }
-        }
-    }
-    !any_forward
+/// True when some forward sample is admissible (and passively safe) but does not keep the
+/// margin: giving up some margin would let the robot drive on.
+pub(super) fn forward_without_margin(records: &[SampleEvaluation]) -> bool {
+    records
+        .iter()
+        .any(|s| s.v_m_s > 0.0 && s.admissible && s.passive_safe && !s.keeps_margin)
 }
 
 /// The best class any sample reaches.
@@ -234,6 +228,27 @@ pub(super) fn choose(
     }
     if !evade {
         return Choice::None;
+    }
+    if pref.passive {
+        // Nothing lets the robot brake safely: the statically admissible sample whose braked
+        // stop is met latest (backing off, turning away, or at least coming to rest), so the
+        // robot is never still driving into the obstacle when it arrives.
+        let later = |a: &SampleEvaluation, b: &SampleEvaluation| {
+            if a.passive_contact_s != b.passive_contact_s {
+                a.passive_contact_s > b.passive_contact_s
+            } else {
+                better(a, b)
+            }
+        };
+        let mut pick: Option<usize> = None;
+        for (i, s) in records.iter().enumerate() {
+            if s.static_admissible && pick.is_none_or(|p| later(s, &records[p])) {
+                pick = Some(i);
+            }
+        }
+        if let Some(i) = pick {
+            return Choice::Evading(i);
+        }
     }
     let later = |a: &SampleEvaluation, b: &SampleEvaluation| {
         let (ka, kb) = (a.first_contact_step, b.first_contact_step);
