@@ -124,6 +124,7 @@ pub use nav::{
 };
 pub use profile::Profile;
 pub use shape::ObstacleShape;
+pub use sim::{CollisionKind, CollisionReport, MOVING_INTO_THRESHOLD_M_S};
 pub use sim::{
     CollisionWith, ComputeStats, ControlNote, MAX_SIM_STEPS, MovingObstacle, PredictedTrajectory,
     RandomObstacleParams, SimConfig, SimError, SimOutcome, SimResult, TraceRow, World,

@@ -46,6 +46,12 @@ pub struct SimConfig {
     /// exceed it, every other stored trajectory is dropped and the recording stride doubles,
     /// so the record stays evenly spread over the run. Default 200 000 (about 5 MB).
     pub max_recorded_predicted_poses: usize,
+    /// The safety margin the robot should keep from every obstacle (m), finite and >= 0: a
+    /// control cycle at whose start the footprint's gap to an obstacle is below it counts as a
+    /// near miss ([`SimResult::near_misses`](crate::SimResult::near_misses)). Measurement only:
+    /// the simulation never reads it otherwise. Default 0 (no near misses counted); the scenario
+    /// runner sets it from the robot's `clearance_margin_m`.
+    pub clearance_margin_m: f64,
 }
 
 impl Default for SimConfig {
@@ -62,6 +68,7 @@ impl Default for SimConfig {
             max_speed_m_s: 1.0,
             max_omega_rad_s: 20f64.to_radians(),
             max_recorded_predicted_poses: 200_000,
+            clearance_margin_m: 0.0,
         }
     }
 }
@@ -115,6 +122,12 @@ impl SimConfig {
         positive("stuck_progress_m", self.stuck_progress_m)?;
         positive("max_speed_m_s", self.max_speed_m_s)?;
         positive("max_omega_rad_s", self.max_omega_rad_s)?;
+        if !(self.clearance_margin_m.is_finite() && self.clearance_margin_m >= 0.0) {
+            return Err(invalid(
+                "clearance_margin_m",
+                format!("must be finite and >= 0, got {}", self.clearance_margin_m),
+            ));
+        }
         let steps = steps_for(self.max_time_s, self.dt_s);
         if steps.is_nan() || steps > MAX_SIM_STEPS as f64 {
             return Err(SimError::TooManySteps {

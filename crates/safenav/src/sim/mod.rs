@@ -6,6 +6,7 @@
 pub(crate) mod audit;
 pub(crate) mod collision;
 pub(crate) mod config;
+pub(crate) mod contact;
 pub(crate) mod error;
 pub(crate) mod outcome;
 pub(crate) mod random_obstacles;
@@ -17,6 +18,7 @@ pub(crate) mod world;
 
 pub use audit::audit_result;
 pub use config::{MAX_SIM_STEPS, SimConfig};
+pub use contact::{CollisionKind, CollisionReport, MOVING_INTO_THRESHOLD_M_S};
 pub use error::SimError;
 pub use outcome::{CollisionWith, SimOutcome};
 pub use random_obstacles::{RandomObstacleParams, random_moving_obstacles, sweep_is_free};

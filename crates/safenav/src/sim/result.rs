@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Pose2};
 use crate::grid::Cell;
+use crate::sim::contact::CollisionReport;
 use crate::sim::outcome::SimOutcome;
 
 /// The state of the run at one instant.
@@ -122,6 +123,29 @@ pub struct SimResult {
     /// The exact minimum over the continuous run of the distance from the robot's centre to the
     /// nearest moving obstacle's surface (m); `None` without moving obstacles.
     pub min_dynamic_distance_m: Option<f64>,
+    /// The smallest gap between the robot's footprint (its disc) and a static obstacle (a
+    /// blocked square of the true grid or the map's outside) over the continuous run (m):
+    /// `min_static_clearance_m - robot_radius_m`, exact, and 0 (never negative) once they touch.
+    #[serde(default)]
+    pub min_wall_gap_m: f64,
+    /// Likewise for the moving obstacles (m), exact over the continuous run; `None` without
+    /// moving obstacles.
+    #[serde(default)]
+    pub min_dynamic_gap_m: Option<f64>,
+    /// How the collision happened (who drove into whom, speeds at contact); `None` unless the
+    /// outcome is a collision.
+    #[serde(default)]
+    pub collision: Option<CollisionReport>,
+    /// Control cycles at whose start the footprint's gap to some obstacle (static or moving) was
+    /// below [`SimConfig::clearance_margin_m`](crate::SimConfig::clearance_margin_m).
+    #[serde(default)]
+    pub near_misses: usize,
+    /// Control cycles at whose start the gap to a static obstacle was below the margin.
+    #[serde(default)]
+    pub near_misses_static: usize,
+    /// Control cycles at whose start the gap to a moving obstacle was below the margin.
+    #[serde(default)]
+    pub near_misses_dynamic: usize,
     /// Simulated time of the outcome (s): the travel time when the goal was reached.
     pub travel_time_s: f64,
     /// Every unmapped static cell the sensor discovered, in the order seen.

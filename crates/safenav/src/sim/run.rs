@@ -11,6 +11,7 @@ use crate::sim::collision::{
     static_sweep,
 };
 use crate::sim::config::SimConfig;
+use crate::sim::contact::{self, CollisionReport};
 use crate::sim::error::{SimError, invalid};
 use crate::sim::outcome::{CollisionWith, SimOutcome};
 use crate::sim::result::{
@@ -136,11 +137,23 @@ pub fn simulate<C: Controller + ?Sized>(
     if let Some(outcome) = start_outcome {
         sensor.sense_static(p0, &mut pending_cells);
         rec.row(world, 0.0, pose, v, w);
+        if let SimOutcome::Collision { with, .. } = outcome {
+            // At rest at t = 0: whatever overlaps the start was there first.
+            rec.collision = Some(contact::report(
+                world,
+                with,
+                0.0,
+                p0,
+                Point2::new(0.0, 0.0),
+                radius,
+            ));
+        }
         return Ok(rec.finish(
             outcome,
             path_length_m,
             min_static,
             min_dynamic,
+            radius,
             sensor.seen_cells(),
         ));
     }
@@ -159,6 +172,7 @@ pub fn simulate<C: Controller + ?Sized>(
         sensor.sense_static(a, &mut pending_cells);
 
         if k % plan.control_every == 0 {
+            rec.near_miss_check(world, a, t0, radius, config.clearance_margin_m);
             let moving = sensor.sense_moving(world, a, t0);
             let sensed = Sensed {
                 t_s: t0,
@@ -222,15 +236,22 @@ pub fn simulate<C: Controller + ?Sized>(
             min_static = min_static.min(truth_clearance.segment_clearance_m(a, end));
             let mv_part = moving_sweep(world, a, end, t0, t_end, radius);
             min_dynamic = min_opt(min_dynamic, mv_part.min_distance_m);
+            let yaw0 = pose.yaw;
             let yaw = wrap_angle(pose.yaw + w * dt * s);
             pose = Pose2::new(end.x, end.y, yaw);
             rec.row(world, t_end, pose, v, w);
+            if let SimOutcome::Collision { t_s, with } = ev {
+                // The velocity held during the step, along the heading at its start (eq 8).
+                let velocity = Point2::new(v * yaw0.cos(), v * yaw0.sin());
+                rec.collision = Some(contact::report(world, with, t_s, end, velocity, radius));
+            }
             outcome = ev;
             return Ok(rec.finish(
                 outcome,
                 path_length_m,
                 min_static,
                 min_dynamic,
+                radius,
                 sensor.seen_cells(),
             ));
         }
@@ -268,6 +289,7 @@ pub fn simulate<C: Controller + ?Sized>(
         path_length_m,
         min_static,
         min_dynamic,
+        radius,
         sensor.seen_cells(),
     ))
 }
@@ -294,6 +316,10 @@ struct Recorder {
     violation_count: usize,
     local_goal_index: Option<usize>,
     weight_mode: Option<Cow<'static, str>>,
+    collision: Option<CollisionReport>,
+    near_misses: usize,
+    near_misses_static: usize,
+    near_misses_dynamic: usize,
 }
 
 impl Recorder {
@@ -311,7 +337,23 @@ impl Recorder {
             violation_count: 0,
             local_goal_index: None,
             weight_mode: None,
+            collision: None,
+            near_misses: 0,
+            near_misses_static: 0,
+            near_misses_dynamic: 0,
         }
+    }
+
+    /// Counts a near miss when the footprint at `p` (time `t_s`) is closer than `margin_m` to
+    /// a static or a moving obstacle. Called at the start of every control cycle.
+    fn near_miss_check(&mut self, world: &World, p: Point2, t_s: f64, radius: f64, margin_m: f64) {
+        let static_gap = world.truth_clearance().point_clearance_m(p) - radius;
+        let dynamic_gap = nearest_moving_at(world, p, t_s).map(|(d, _)| d - radius);
+        let near_static = static_gap < margin_m;
+        let near_dynamic = dynamic_gap.is_some_and(|g| g < margin_m);
+        self.near_misses_static += usize::from(near_static);
+        self.near_misses_dynamic += usize::from(near_dynamic);
+        self.near_misses += usize::from(near_static || near_dynamic);
     }
 
     fn violation(&mut self, message: String) {
@@ -402,6 +444,7 @@ impl Recorder {
         path_length_m: f64,
         min_static_clearance_m: f64,
         min_dynamic_distance_m: Option<f64>,
+        radius: f64,
         discovered: &[Cell],
     ) -> SimResult {
         SimResult {
@@ -415,6 +458,12 @@ impl Recorder {
             path_length_m,
             min_static_clearance_m,
             min_dynamic_distance_m,
+            min_wall_gap_m: (min_static_clearance_m - radius).max(0.0),
+            min_dynamic_gap_m: min_dynamic_distance_m.map(|d| (d - radius).max(0.0)),
+            collision: self.collision,
+            near_misses: self.near_misses,
+            near_misses_static: self.near_misses_static,
+            near_misses_dynamic: self.near_misses_dynamic,
             travel_time_s: outcome.t_s(),
             discovered_cells: discovered.to_vec(),
             compute_times: self.compute_times,
