@@ -7,7 +7,7 @@ pub fn run() -> anyhow::Result<()> {
         let s = scenario?;
         let g = &s.map.grid;
         outln!(
-            "builtin:{name:<10} {}x{} cells of {} m, start ({:.2}, {:.2}) m, goal ({:.2}, {:.2}) m",
+            "builtin:{name:<24} {}x{} cells of {} m, start ({:.2}, {:.2}) m, goal ({:.2}, {:.2}) m",
             g.width(),
             g.height(),
             g.resolution_m(),

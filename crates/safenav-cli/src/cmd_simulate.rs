@@ -87,7 +87,28 @@ pub struct SimReport {
     pub collision_with: Option<String>,
     pub path_length_m: f64,
     pub dno_m: f64,
+    /// DNO of the global path the run followed (its last plan), and that minus the radius: the
+    /// gap the plan leaves between the footprint and the walls (null without a global path).
+    pub planned_dno_m: Option<f64>,
+    pub planned_wall_gap_m: Option<f64>,
     pub min_dynamic_distance_m: Option<f64>,
+    /// Smallest gap between the robot's disc and a static obstacle over the continuous run (m):
+    /// `dno_m` minus the radius, 0 at contact.
+    pub min_wall_gap_m: f64,
+    /// Likewise for the moving obstacles (m); null without them.
+    pub min_dynamic_gap_m: Option<f64>,
+    /// `moving_into` or `hit_at_rest` for a collision, else null.
+    pub collision_kind: Option<&'static str>,
+    /// The collision's details (kind, what, time, the robot's and the obstacle's speeds and
+    /// approach speeds at contact), else null.
+    pub collision: Option<safenav::CollisionReport>,
+    /// The safety margin near misses are counted against (m): the robot's clearance_margin_m.
+    pub clearance_margin_m: f64,
+    /// Control cycles that started with the footprint closer than the margin to an obstacle
+    /// (either kind), to a static one, and to a moving one.
+    pub near_misses: usize,
+    pub near_misses_static: usize,
+    pub near_misses_dynamic: usize,
     pub travel_time_s: f64,
     pub global_planning_ms: f64,
     pub local_planning_ms_total: f64,
@@ -140,6 +161,10 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     } else {
         vec![scenario.start.position(), scenario.goal]
     };
+    let planned_dno_m = (out.waypoints.len() >= 2).then(|| {
+        let clearance = safenav::ClearanceMap::new(&scenario.map.grid);
+        safenav::PathMetrics::of_polyline(&out.waypoints, &clearance).dno_m
+    });
     let report = SimReport {
         scenario: args.scenario.clone(),
         algorithm: options.algorithm.name(),
@@ -153,7 +178,17 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         },
         path_length_m: r.path_length_m,
         dno_m: r.min_static_clearance_m,
+        planned_dno_m,
+        planned_wall_gap_m: planned_dno_m.map(|d| d - out.prepared.config.robot_radius_m),
         min_dynamic_distance_m: r.min_dynamic_distance_m,
+        min_wall_gap_m: r.min_wall_gap_m,
+        min_dynamic_gap_m: r.min_dynamic_gap_m,
+        collision_kind: r.collision.map(|c| c.kind.name()),
+        collision: r.collision,
+        clearance_margin_m: out.prepared.config.clearance_margin_m,
+        near_misses: r.near_misses,
+        near_misses_static: r.near_misses_static,
+        near_misses_dynamic: r.near_misses_dynamic,
         travel_time_s: r.travel_time_s,
         global_planning_ms: out.global_planning_ms,
         local_planning_ms_total: ms(r.compute.total),
@@ -215,6 +250,27 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             report.replans
         )?;
         outln!(
+            "  gaps (footprint): wall {:.3} m, moving {}; near misses (< {:.3} m) {} ({} static, {} moving)",
+            report.min_wall_gap_m,
+            report
+                .min_dynamic_gap_m
+                .map_or_else(|| "-".to_string(), |d| format!("{d:.3} m")),
+            report.clearance_margin_m,
+            report.near_misses,
+            report.near_misses_static,
+            report.near_misses_dynamic
+        )?;
+        if let Some(c) = &report.collision {
+            outln!(
+                "  collision {}: robot {:.3} m/s ({:.3} m/s toward it), obstacle {:.3} m/s ({:.3} m/s toward the robot)",
+                c.kind.name(),
+                c.robot_speed_m_s,
+                c.robot_approach_speed_m_s,
+                c.obstacle_speed_m_s,
+                c.obstacle_approach_speed_m_s
+            )?;
+        }
+        outln!(
             "  compute: global {:.2} ms, local {:.1} ms total, cycle p50 {:.3} / p99 {:.3} / max {:.3} ms",
             report.global_planning_ms,
             report.local_planning_ms_total,
@@ -240,16 +296,18 @@ fn braking_distance_m(limits: &safenav::RobotLimits) -> f64 {
     v * v / (2.0 * limits.linear_decel_m_s2)
 }
 
-/// trace.csv: t, x, y, yaw, v, ω, local goal index, clearance, weight mode.
+/// trace.csv: t, x, y, yaw, v, ω, local goal index, clearance (centre), weight mode, then the
+/// footprint's gap to the static and to the moving obstacles (empty without moving ones).
 fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
     create_out_dir(dir)?;
+    let radius = out.prepared.config.robot_radius_m;
     let mut csv = String::from(
-        "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode\n",
+        "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode,wall_gap_m,dynamic_gap_m\n",
     );
     for row in &out.result.trace {
         let _ = writeln!(
             csv,
-            "{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{}",
+            "{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{},{:.4},{}",
             row.t_s,
             row.pose.x,
             row.pose.y,
@@ -259,7 +317,10 @@ fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
             row.local_goal_index
                 .map_or_else(String::new, |i| i.to_string()),
             row.clearance_m,
-            row.weight_mode.as_deref().unwrap_or("")
+            row.weight_mode.as_deref().unwrap_or(""),
+            (row.clearance_m - radius).max(0.0),
+            row.min_dynamic_distance_m
+                .map_or_else(String::new, |d| format!("{:.4}", (d - radius).max(0.0)))
         );
     }
     let path = dir.join("trace.csv");

@@ -70,7 +70,7 @@ fn rows(path: &Path) -> Vec<Vec<String>> {
     read(path).lines().map(fields).collect()
 }
 
-const COLUMNS: &str = "experiment,scenario,profile,algorithm,run,seed,outcome,success,path_length_m,dno_m,turns,travel_time_s,min_dynamic_distance_m,expansions,replans,note";
+const COLUMNS: &str = "experiment,scenario,profile,algorithm,run,seed,outcome,success,path_length_m,dno_m,turns,travel_time_s,min_dynamic_distance_m,expansions,replans,note,min_wall_gap_m,min_dynamic_gap_m,collision_kind,near_misses";
 const TIMING_COLUMNS: &str = "experiment,scenario,profile,algorithm,run,planning_time_ms,global_planning_ms,local_planning_ms";
 
 fn bench_paper(dir: &Path, jobs: &str) {

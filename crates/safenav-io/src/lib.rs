@@ -69,7 +69,10 @@ mod text;
 mod write;
 
 pub use ascii::{AsciiMap, load_ascii_map, parse_ascii_str, to_ascii};
-pub use builtin::{builtin_scenario_names, builtin_scenarios, load_builtin_scenario};
+pub use builtin::{
+    all_builtin_scenario_names, builtin_scenario_names, builtin_scenarios, load_builtin_scenario,
+    safety_scenario_names,
+};
 pub use error::MapError;
 pub use frame::GridFrame;
 pub use load::{LoadedMap, MapFormat, MapLoadOptions, load_map};

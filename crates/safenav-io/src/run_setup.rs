@@ -190,6 +190,12 @@ pub fn prepare_run(s: &Scenario, options: &RunOptions) -> Result<PreparedRun, Ru
     if let Some(v) = s.simulation.stuck_after_s {
         config.stuck_after_s = v;
     }
+    // Near misses are counted against the profile's margin even before the navigator keeps it
+    // (once run_setup applies `with_profile` to the limits, this is `limits.clearance_margin_m`).
+    config.clearance_margin_m = s
+        .robot
+        .clearance_margin_m
+        .unwrap_or_else(|| limits.with_profile(options.profile).clearance_margin_m);
     let mut moving = Vec::new();
     if !options.static_only {
         moving.extend(s.moving_obstacles.iter().copied());

@@ -28,6 +28,11 @@ pub const COLUMNS: &[&str] = &[
     "expansions",
     "replans",
     "note",
+    // Safety measures (issue 10), appended so the columns before them keep their places.
+    "min_wall_gap_m",
+    "min_dynamic_gap_m",
+    "collision_kind",
+    "near_misses",
 ];
 
 pub const TIMING_COLUMNS: &[&str] = &[
@@ -77,7 +82,7 @@ pub fn results_csv(records: &[RunRecord]) -> String {
     for r in records {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             key(r),
             r.seed,
             r.outcome,
@@ -90,6 +95,10 @@ pub fn results_csv(records: &[RunRecord]) -> String {
             count(r.expansions),
             count(r.replans),
             field(&r.note),
+            num(r.min_wall_gap_m),
+            num(r.min_dynamic_gap_m),
+            r.collision_kind.unwrap_or(""),
+            count(r.near_misses),
         );
     }
     out

@@ -60,6 +60,10 @@ pub fn execute(case: &Case<'_>) -> Finished {
         min_dynamic_distance_m: None,
         expansions: None,
         replans: None,
+        min_wall_gap_m: None,
+        min_dynamic_gap_m: None,
+        collision_kind: None,
+        near_misses: None,
         note: String::new(),
         timing: Timing::default(),
     };
@@ -163,6 +167,10 @@ fn simulate(
     record.travel_time_s = Some(r.travel_time_s);
     record.min_dynamic_distance_m = r.min_dynamic_distance_m;
     record.replans = Some(out.replans);
+    record.min_wall_gap_m = Some(r.min_wall_gap_m);
+    record.min_dynamic_gap_m = r.min_dynamic_gap_m;
+    record.collision_kind = r.collision.map(|c| c.kind.name());
+    record.near_misses = Some(r.near_misses);
     let local_ms = r.compute.total.as_secs_f64() * 1e3;
     record.timing = Timing {
         planning_ms: out.global_planning_ms + local_ms,

@@ -39,6 +39,14 @@ pub struct RunRecord {
     pub replans: Option<usize>,
     /// Why the run could not start, or what it collided with.
     pub note: String,
+    /// Smallest gap between the robot's disc and a static obstacle over the run (m, navigators).
+    pub min_wall_gap_m: Option<f64>,
+    /// Smallest gap between the disc and a moving obstacle (m), when there was one.
+    pub min_dynamic_gap_m: Option<f64>,
+    /// `moving_into` or `hit_at_rest` for a collision.
+    pub collision_kind: Option<&'static str>,
+    /// Control cycles that started closer than the robot's clearance margin to an obstacle.
+    pub near_misses: Option<usize>,
     pub timing: Timing,
 }
 

@@ -12,7 +12,10 @@ use rayon::prelude::*;
 use safenav::testing::{
     RandomScenario, RandomScenarioParams, audit_result, random_scenario, run_seed,
 };
-use safenav::{NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig, World, simulate};
+use safenav::{
+    CollisionKind, CollisionReport, NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig,
+    World, simulate,
+};
 use serde::Serialize;
 
 /// Largest `--runs`: a bound on the work one command line can ask for.
@@ -57,6 +60,20 @@ pub struct ProfileCounts {
     pub aborted: usize,
     /// Runs whose navigator or simulation could not be set up (see `first_errors`).
     pub error: usize,
+    /// Collisions by kind: the robot drove into the obstacle (approach speed above
+    /// `MOVING_INTO_THRESHOLD_M_S`), or it was at rest and the obstacle drove into it.
+    pub moving_into: usize,
+    pub hit_at_rest: usize,
+    /// Control cycles over all runs that started with the footprint closer than the profile's
+    /// clearance margin to an obstacle, and how many runs had at least one.
+    pub near_misses: usize,
+    pub runs_with_near_misses: usize,
+    /// Smallest footprint gap to a wall and to a moving obstacle over the runs without a
+    /// collision (m; a collision's gap is 0); null when there was no such run.
+    pub min_wall_gap_m: Option<f64>,
+    pub min_dynamic_gap_m: Option<f64>,
+    /// The first few `moving_into` collisions: run, seed, what, speeds.
+    pub first_moving_into: Vec<String>,
     /// Median over runs of the per-run median control cycle (ms).
     pub cycle_ms_p50_median: f64,
     /// Largest per-run 99th percentile control cycle (ms).
@@ -96,6 +113,10 @@ struct ProfileRun {
     cycle_p50: Duration,
     cycle_p99: Duration,
     cycle_max: Duration,
+    collision: Option<CollisionReport>,
+    near_misses: usize,
+    min_wall_gap_m: f64,
+    min_dynamic_gap_m: Option<f64>,
 }
 
 struct RunRecord {
@@ -159,6 +180,10 @@ fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
         cycle_p50: Duration::ZERO,
         cycle_p99: Duration::ZERO,
         cycle_max: Duration::ZERO,
+        collision: None,
+        near_misses: 0,
+        min_wall_gap_m: f64::INFINITY,
+        min_dynamic_gap_m: None,
     };
     let params = NavigatorParams::paper_simulation(NavAlgorithm::Fusion, profile);
     let config = SimConfig {
@@ -168,6 +193,8 @@ fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
         control_period_s: params.dwa.control_period_s,
         // The soak only needs outcomes and checks: no animation data.
         max_recorded_predicted_poses: 0,
+        // Near misses against the profile's margin, whether or not the navigator keeps it yet.
+        clearance_margin_m: params.limits.with_profile(profile).clearance_margin_m,
         ..SimConfig::default()
     };
     let world = match World::new(s.grid.clone(), s.moving.clone()) {
@@ -185,6 +212,10 @@ fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
             cycle_p50: r.compute.p50,
             cycle_p99: r.compute.p99,
             cycle_max: r.compute.max,
+            collision: r.collision,
+            near_misses: r.near_misses,
+            min_wall_gap_m: r.min_wall_gap_m,
+            min_dynamic_gap_m: r.min_dynamic_gap_m,
         },
         Err(e) => failed(format!("simulate: {e}")),
     }
@@ -240,6 +271,30 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
                     }
                 }
             }
+            if let Some(col) = &pr.collision {
+                match col.kind {
+                    CollisionKind::MovingInto => {
+                        c.moving_into += 1;
+                        if c.first_moving_into.len() < FIRST_MESSAGES {
+                            c.first_moving_into.push(format!(
+                                "{label}: {:?} at {:.1} s, robot {:.2} m/s, obstacle {:.2} m/s",
+                                col.with, col.t_s, col.robot_speed_m_s, col.obstacle_speed_m_s
+                            ));
+                        }
+                    }
+                    CollisionKind::HitAtRest => c.hit_at_rest += 1,
+                }
+            } else if pr.outcome.is_ok() {
+                c.min_wall_gap_m = Some(
+                    c.min_wall_gap_m
+                        .map_or(pr.min_wall_gap_m, |m| m.min(pr.min_wall_gap_m)),
+                );
+                if let Some(g) = pr.min_dynamic_gap_m {
+                    c.min_dynamic_gap_m = Some(c.min_dynamic_gap_m.map_or(g, |m| m.min(g)));
+                }
+            }
+            c.near_misses += pr.near_misses;
+            c.runs_with_near_misses += usize::from(pr.near_misses > 0);
             violations.count += pr.violations.len();
             for v in &pr.violations {
                 if violations.first.len() < FIRST_MESSAGES {
@@ -318,6 +373,32 @@ fn print_table(r: &SoakReport) -> Result<()> {
             c.cycle_ms_p99_max,
             c.cycle_ms_max
         )?;
+    }
+    outln!(
+        "{:<8} {:>11} {:>11} {:>11} {:>14} {:>12} {:>12}",
+        "profile",
+        "moving_into",
+        "hit_at_rest",
+        "near_misses",
+        "runs w/ misses",
+        "min wall gap",
+        "min dyn gap"
+    )?;
+    let gap = |g: Option<f64>| g.map_or_else(|| "-".to_string(), |g| format!("{g:.3}"));
+    for (name, c) in [("safenav", &r.safenav), ("paper", &r.paper)] {
+        outln!(
+            "{:<8} {:>11} {:>11} {:>11} {:>14} {:>12} {:>12}",
+            name,
+            c.moving_into,
+            c.hit_at_rest,
+            c.near_misses,
+            c.runs_with_near_misses,
+            gap(c.min_wall_gap_m),
+            gap(c.min_dynamic_gap_m)
+        )?;
+        for m in &c.first_moving_into {
+            outln!("  moving_into: {m}")?;
+        }
     }
     outln!("invariant violations: {}", r.invariant_violations.count)?;
     for v in &r.invariant_violations.first {
