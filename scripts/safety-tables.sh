@@ -9,15 +9,19 @@
 #      and paper) and A*-DWA (safenav).
 # Runs in a few minutes on 2 cores (release build; JOBS simulations at a time).
 #
-#   scripts/safety-tables.sh                     # SEEDS=20 SOAK_RUNS=200 JOBS=2 scripts/safety-tables.sh
+#   scripts/safety-tables.sh >tables.md       # or: SEEDS=20 SOAK_RUNS=200 JOBS=2 scripts/safety-tables.sh
 set -eu
 cd "$(dirname "$0")/.."
 SEEDS=${SEEDS:-100}
 SOAK_RUNS=${SOAK_RUNS:-1000}
 JOBS=${JOBS:-2}
 MARGIN_M=${MARGIN_M:-0.05} # the safenav profile's clearance_margin_m, for the static target
-cargo build --release -q -p safenav-cli
-bin=$PWD/target/release/safenav
+if [ -n "${SAFENAV_BIN:-}" ]; then
+    bin=$SAFENAV_BIN # a prebuilt binary (skips the build)
+else
+    cargo build --release -q -p safenav-cli
+    bin=$PWD/target/release/safenav
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
@@ -30,9 +34,12 @@ done
 new=""
 for n in $safety; do new="$new $n $n-reverse"; done
 
-# One job per line: "ARGS..." -> one JSON line (or an error line) per job.
+# One job per line: "ARGS..." -> one JSON line (or an error line) per job. Each job writes its
+# own file, so parallel jobs never interleave.
 run_jobs() {
-    xargs -P "$JOBS" -L 1 sh -c '"$0" simulate --json "$@" 2>&1 || true' "$bin"
+    d=$(mktemp -d -p "$tmp")
+    xargs -P "$JOBS" -L 1 sh -c 'f=$(mktemp -p "$1"); shift 2; "$0" simulate --json "$@" >"$f" 2>&1 || true' "$bin" "$d" --
+    cat "$d"/*
 }
 
 for n in $paper; do
@@ -57,9 +64,10 @@ done | run_jobs >"$tmp/new.jsonl"
 
 "$bin" bench soak --runs "$SOAK_RUNS" --seed 1 --threads "$JOBS" --json >"$tmp/soak.json"
 
-python3 - "$tmp" "$SEEDS" "$SOAK_RUNS" "$MARGIN_M" "$paper" <<'PY'
+python3 - "$tmp" "$SEEDS" "$SOAK_RUNS" "$MARGIN_M" "$paper" "$new" <<'PY'
 import json, sys, collections
-tmp, seeds, soak_runs, margin, paper = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), sys.argv[5].split()
+tmp, seeds, soak_runs, margin = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
+paper, new = sys.argv[5].split(), sys.argv[6].split()
 
 def load(name):
     out = []
@@ -100,8 +108,8 @@ for n in paper:
 
 print(f"\n### One random moving obstacle, seeds 1-{seeds} (fusion, safenav)\n")
 print("Targets: >= 97% reached, 0 moving_into, hit_at_rest < 2%.\n")
-print("| scenario | runs | reached | moving_into | hit_at_rest | stuck | timeout | runs with near misses | min wall gap (no collision) | min moving gap (no collision) |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| scenario | runs | reached | moving_into | of which approach >= 0.1 m/s | hit_at_rest | stuck | timeout | runs with near misses | min wall gap (no collision) | min moving gap (no collision) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 mv = load("moving.jsonl")
 tot = collections.Counter()
 bad = []
@@ -112,10 +120,11 @@ for n in paper + ["all"]:
     wall = min((r["min_wall_gap_m"] for r in ok), default=None)
     dyn = min((r["min_dynamic_gap_m"] for r in ok if r["min_dynamic_gap_m"] is not None), default=None)
     nm = sum(1 for r in rs if r["near_misses"] > 0)
+    fast = sum(1 for r in rs if r["collision_kind"] == "moving_into" and r["collision"]["robot_approach_speed_m_s"] >= 0.1)
     pct = lambda k: f"{c[k]} ({100 * c[k] / len(rs):.1f}%)" if n == "all" and rs else str(c[k])
     label = "**all**" if n == "all" else n
-    print(f"| {label} | {len(rs)} | {pct('reached')} | {pct('moving_into')} | {pct('hit_at_rest')} | {pct('stuck')} | {pct('timeout')} | {nm} | {f3(wall)} | {f3(dyn)} |")
-for r in mv:
+    print(f"| {label} | {len(rs)} | {pct('reached')} | {pct('moving_into')} | {fast} | {pct('hit_at_rest')} | {pct('stuck')} | {pct('timeout')} | {nm} | {f3(wall)} | {f3(dyn)} |")
+for r in sorted(mv, key=lambda r: (paper.index(name(r)) if name(r) in paper else 99, r["seed"])):
     if r["collision_kind"] == "moving_into":
         c = r["collision"]
         bad.append(f"{name(r)} seed {r['seed']}: robot {c['robot_speed_m_s']:.2f} m/s ({c['robot_approach_speed_m_s']:.2f} toward), obstacle {c['obstacle_speed_m_s']:.2f} m/s at {c['t_s']:.1f} s")
@@ -141,7 +150,7 @@ print("| scenario | fusion safenav | fusion paper | A*-DWA safenav |")
 print("|---|---|---|---|")
 nw = load("new.jsonl")
 by = {(name(r), r["algorithm"], r["profile"]): r for r in nw}
-for n in dict.fromkeys(name(r) for r in nw):
+for n in new:
     cells = []
     for key in (("fusion", "safenav"), ("fusion", "paper"), ("astar-dwa", "safenav")):
         r = by.get((n,) + key)
