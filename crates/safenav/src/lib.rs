@@ -125,9 +125,10 @@ pub use nav::{
 pub use profile::Profile;
 pub use shape::ObstacleShape;
 pub use sim::{
-    CollisionWith, ComputeStats, ControlNote, MAX_SIM_STEPS, MovingObstacle, PredictedTrajectory,
-    RandomObstacleParams, SimConfig, SimError, SimOutcome, SimResult, TraceRow, World,
-    random_moving_obstacles, simulate, with_unmapped_obstacles,
+    ClutterField, ClutterParams, CollisionWith, ComputeStats, ControlNote, MAX_SIM_STEPS,
+    MovingObstacle, PredictedTrajectory, RandomObstacleParams, SimConfig, SimError, SimOutcome,
+    SimResult, TraceRow, World, clutter_field, random_moving_obstacles, simulate,
+    with_unmapped_obstacles,
 };
 
 /// The types most programs need: `use safenav::prelude::*;`.

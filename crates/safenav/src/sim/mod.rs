@@ -4,6 +4,7 @@
 //! driver would.
 
 pub(crate) mod audit;
+pub(crate) mod clutter;
 pub(crate) mod collision;
 pub(crate) mod config;
 pub(crate) mod error;
@@ -16,6 +17,7 @@ pub(crate) mod sensing;
 pub(crate) mod world;
 
 pub use audit::audit_result;
+pub use clutter::{ClutterField, ClutterParams, MAX_CLUTTER_SIDE_CELLS, clutter_field};
 pub use config::{MAX_SIM_STEPS, SimConfig};
 pub use error::SimError;
 pub use outcome::{CollisionWith, SimOutcome};
