@@ -17,7 +17,9 @@ macro_rules! out {
     }};
 }
 
+mod clutter_scenario;
 mod cmd_bench;
+mod cmd_clutter;
 mod cmd_demo;
 mod cmd_export_map;
 mod cmd_movingai;
@@ -68,6 +70,9 @@ enum Command {
     Bench(cmd_bench::BenchCommand),
     /// Write a map or built-in scenario as a ROS map_server map (YAML + PGM) and its task (JSON).
     ExportMap(cmd_export_map::ExportMapArgs),
+    /// Write a seeded cluttered field as scenarios (map given, and no prior map) that
+    /// `simulate --scenario` runs: replays a `bench clutter` run.
+    Clutter(cmd_clutter::ClutterArgs),
 }
 
 fn main() -> ExitCode {
@@ -84,6 +89,7 @@ fn main() -> ExitCode {
         Command::Scenarios => cmd_scenarios::run(),
         Command::Bench(command) => cmd_bench::run(&command),
         Command::ExportMap(args) => cmd_export_map::run(&args),
+        Command::Clutter(args) => cmd_clutter::run(&args),
     };
     let result = result.and_then(|()| {
         use std::io::Write as _;

@@ -125,9 +125,9 @@ pub use nav::{
 pub use profile::Profile;
 pub use shape::ObstacleShape;
 pub use sim::{
-    ClutterField, ClutterParams, CollisionWith, ComputeStats, ControlNote, MAX_SIM_STEPS,
-    MovingObstacle, PredictedTrajectory, RandomObstacleParams, SimConfig, SimError, SimOutcome,
-    SimResult, TraceRow, World, clutter_field, random_moving_obstacles, simulate,
+    ClutterField, ClutterParams, CollisionWith, ComputeStats, ControlNote, MAX_CLUTTER_SIDE_CELLS,
+    MAX_SIM_STEPS, MovingObstacle, PredictedTrajectory, RandomObstacleParams, SimConfig, SimError,
+    SimOutcome, SimResult, TraceRow, World, clutter_field, random_moving_obstacles, simulate,
     with_unmapped_obstacles,
 };
 

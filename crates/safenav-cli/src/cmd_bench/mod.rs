@@ -1,7 +1,8 @@
 //! `safenav bench`: the benchmark suite. `bench paper` runs every experiment of the paper on the
 //! built-in scenarios (`paper.rs`); `bench maps` runs every planner on random start/goal pairs of
 //! real maps (`maps.rs`). Both write `report.md`, one CSV per experiment and figures. `bench soak`
-//! runs many random scenarios through the fusion with invariant checks (`soak.rs`).
+//! runs many random scenarios through the fusion with invariant checks (`soak.rs`); `bench
+//! clutter` drives seeded cluttered fields with and without a prior map (`clutter.rs`).
 //!
 //! Determinism: every run is a pure function of (scenario, profile, algorithm, run index, base
 //! seed); runs go through a local rayon pool whose `collect` keeps task order, and rows are then
@@ -11,6 +12,7 @@
 
 mod algorithms;
 mod claims;
+mod clutter;
 mod csv;
 mod execute;
 mod figures;
@@ -35,6 +37,10 @@ pub enum BenchCommand {
     /// Many random scenarios through the fusion in both profiles: outcome counts and invariant
     /// checks at every step.
     Soak(soak::SoakArgs),
+    /// Seeded cluttered fields (small blocks, narrow gaps) driven by the fusion and A*-DWA with
+    /// the map given and with no prior map: outcome counts per algorithm and mode, one CSV row
+    /// per run.
+    Clutter(clutter::ClutterArgs),
 }
 
 pub fn run(command: &BenchCommand) -> Result<()> {
@@ -42,5 +48,6 @@ pub fn run(command: &BenchCommand) -> Result<()> {
         BenchCommand::Paper(args) => paper::run(args),
         BenchCommand::Maps(args) => maps::run(args),
         BenchCommand::Soak(args) => soak::run(args),
+        BenchCommand::Clutter(args) => clutter::run(args),
     }
 }

@@ -1,0 +1,502 @@
+//! `safenav bench clutter`: N seeded cluttered fields (`safenav::clutter_field`), each driven by
+//! the fusion and A*-DWA with the map given and with no prior map (issue 15), counting outcomes
+//! per (algorithm, mode), auditing every run, and writing one CSV row per run so that a stuck
+//! run can be replayed: `safenav clutter --seed FIELD_SEED --out DIR` writes the scenario.
+//!
+//! Field i uses the seed `run_seed(base seed, i)`; runs go through a rayon pool and are
+//! collected in job order, so the CSV is byte-identical whatever `--jobs` (cycle times, which
+//! vary, are only in the printed summary).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Result, bail};
+use clap::Args;
+use safenav::testing::{audit_result, run_seed};
+use safenav::{ClutterParams, CollisionWith, NavAlgorithm, Profile, SimOutcome, clutter_field};
+use safenav_io::{RunOptions, run_scenario};
+use serde::Serialize;
+
+use super::jobs::{default_jobs, run_parallel};
+use crate::clutter_scenario::{PriorMap, field_params, scenario_files};
+use crate::cmd_simulate::AlgorithmArg;
+use crate::planner_args::ProfileArg;
+
+/// Largest `--fields`: a bound on the work one command line can ask for.
+const MAX_FIELDS: usize = 100_000;
+
+/// How many error, violation and stuck-run messages the report keeps.
+const FIRST_MESSAGES: usize = 10;
+
+#[derive(Debug, Args)]
+#[command(after_help = "Examples:\n  \
+    safenav bench clutter --fields 200 --seed 1\n  \
+    safenav bench clutter --fields 20 --mode no-map --algorithm fusion --json\n\
+    Replay a run of the CSV (field_seed column):\n  \
+    safenav clutter --seed FIELD_SEED --out out/field\n  \
+    safenav simulate --scenario out/field/clutter-FIELD_SEED-no-map.toml --out out/field/run")]
+pub struct ClutterArgs {
+    /// How many fields.
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    pub fields: usize,
+    /// Base seed; field i uses a seed derived from (seed, i).
+    #[arg(long, default_value_t = 1, value_name = "S")]
+    pub seed: u64,
+    /// Fraction of the field's cells that are occupied, in [0, 0.5].
+    #[arg(long, default_value_t = 0.15, value_name = "D")]
+    pub density: f64,
+    /// Modes to run: `map` (the map shows every block) and/or `no-map` (no prior map: every
+    /// block unmapped, sensed within 2.5 m) [default: both].
+    #[arg(long = "mode", value_enum, value_name = "MODE")]
+    pub modes: Vec<PriorMap>,
+    /// Algorithms to run [default: fusion and astar-dwa].
+    #[arg(long = "algorithm", value_enum, value_name = "ALG")]
+    pub algorithms: Vec<AlgorithmArg>,
+    /// Which reading of the paper.
+    #[arg(long, value_enum, default_value = "safenav")]
+    pub profile: ProfileArg,
+    /// Worker threads [default: the available cores]. Results do not depend on it.
+    #[arg(long, value_name = "T")]
+    pub jobs: Option<usize>,
+    /// Output directory of clutter-runs.csv (one row per run).
+    #[arg(long, value_name = "DIR", default_value = "out/bench-clutter")]
+    pub out: PathBuf,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One run to do.
+#[derive(Clone, Copy)]
+struct Job {
+    field: usize,
+    field_seed: u64,
+    mode: PriorMap,
+    algorithm: NavAlgorithm,
+}
+
+/// What one run did.
+struct Row {
+    job: Job,
+    /// Density and redraws of the field (0 when it could not be drawn).
+    density: f64,
+    rejected_fields: usize,
+    outcome: String,
+    outcome_time_s: f64,
+    path_length_m: f64,
+    min_clearance_m: f64,
+    distance_to_goal_m: f64,
+    replans: usize,
+    violations: Vec<String>,
+    note: String,
+    cycle_p50: Duration,
+    cycle_p99: Duration,
+    cycle_max: Duration,
+}
+
+/// The counts of one (algorithm, mode).
+#[derive(Debug, Serialize)]
+pub struct GroupCounts {
+    pub algorithm: &'static str,
+    pub mode: &'static str,
+    pub runs: usize,
+    pub reached: usize,
+    pub collision: usize,
+    pub stuck: usize,
+    pub timeout: usize,
+    pub aborted: usize,
+    /// Runs that could not be set up (field, scenario or navigator; see `first_errors`).
+    pub error: usize,
+    /// `reached / runs`, in percent.
+    pub reached_pct: f64,
+    pub invariant_violations: usize,
+    /// Median over runs of the per-run median control cycle (ms).
+    pub cycle_ms_p50_median: f64,
+    /// Largest per-run 99th percentile control cycle (ms).
+    pub cycle_ms_p99_max: f64,
+    /// Largest control cycle of all runs (ms).
+    pub cycle_ms_max: f64,
+    /// Field seeds of the first runs that did not reach the goal, for `safenav clutter --seed`.
+    pub first_failed_field_seeds: Vec<u64>,
+}
+
+/// What `bench clutter --json` prints.
+#[derive(Debug, Serialize)]
+pub struct ClutterReport {
+    pub fields: usize,
+    pub seed: u64,
+    pub density: f64,
+    pub profile: Profile,
+    pub params: ClutterParams,
+    pub groups: Vec<GroupCounts>,
+    pub first_errors: Vec<String>,
+    pub first_violations: Vec<String>,
+    /// Mean number of impassable fields redrawn per accepted field.
+    pub mean_rejected_fields: f64,
+    pub csv: PathBuf,
+    pub elapsed_s: f64,
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+pub fn run(args: &ClutterArgs) -> Result<()> {
+    if args.fields == 0 || args.fields > MAX_FIELDS {
+        bail!("--fields must be in 1..={MAX_FIELDS}, got {}", args.fields);
+    }
+    if args.jobs == Some(0) {
+        bail!("--jobs 0: must be at least 1");
+    }
+    let params = field_params(args.density);
+    // Refuse bad field parameters once, naming the flag, rather than in every row.
+    if let Err(e) = params.validate() {
+        bail!("--density {}: {e}", args.density);
+    }
+    let modes = if args.modes.is_empty() {
+        PriorMap::ALL.to_vec()
+    } else {
+        dedup(&args.modes)
+    };
+    let algorithms: Vec<NavAlgorithm> = if args.algorithms.is_empty() {
+        vec![NavAlgorithm::Fusion, NavAlgorithm::AstarDwa]
+    } else {
+        dedup(&args.algorithms)
+            .into_iter()
+            .map(Into::into)
+            .collect()
+    };
+    let profile: Profile = args.profile.into();
+    let t0 = Instant::now();
+    let mut jobs = Vec::new();
+    for field in 0..args.fields {
+        for &algorithm in &algorithms {
+            for &mode in &modes {
+                jobs.push(Job {
+                    field,
+                    field_seed: run_seed(args.seed, field as u64),
+                    mode,
+                    algorithm,
+                });
+            }
+        }
+    }
+    let threads = args.jobs.unwrap_or_else(default_jobs);
+    let rows = run_parallel(&jobs, threads, "bench clutter", |j| {
+        one_run(j, &params, profile)
+    })?;
+    crate::output::create_out_dir(&args.out)?;
+    let csv = args.out.join("clutter-runs.csv");
+    crate::output::write_output(&csv, csv_text(&rows))?;
+    let report = summarise(
+        args,
+        params,
+        profile,
+        &algorithms,
+        &modes,
+        &rows,
+        csv,
+        t0.elapsed(),
+    );
+    if args.json {
+        outln!("{}", serde_json::to_string(&report)?)?;
+    } else {
+        print_table(&report)?;
+    }
+    Ok(())
+}
+
+fn dedup<T: Copy + PartialEq>(items: &[T]) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for &i in items {
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    out
+}
+
+fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
+    let mut row = Row {
+        job: *job,
+        density: 0.0,
+        rejected_fields: 0,
+        outcome: "error".into(),
+        outcome_time_s: 0.0,
+        path_length_m: 0.0,
+        min_clearance_m: 0.0,
+        distance_to_goal_m: 0.0,
+        replans: 0,
+        violations: Vec::new(),
+        note: String::new(),
+        cycle_p50: Duration::ZERO,
+        cycle_p99: Duration::ZERO,
+        cycle_max: Duration::ZERO,
+    };
+    let field = match clutter_field(job.field_seed, params) {
+        Ok(f) => f,
+        Err(e) => {
+            row.note = format!("field: {e}");
+            return row;
+        }
+    };
+    row.density = field.density;
+    row.rejected_fields = field.rejected_fields;
+    let files = scenario_files(&field, params, job.mode);
+    let scenario = match files.scenario(Path::new(".")) {
+        Ok(s) => s,
+        Err(e) => {
+            row.note = format!("{e:#}");
+            return row;
+        }
+    };
+    let options = RunOptions {
+        algorithm: job.algorithm,
+        profile,
+        seed: job.field_seed,
+        static_only: true,
+    };
+    let out = match run_scenario(&scenario, &options) {
+        Ok(o) => o,
+        Err(e) => {
+            row.note = e.to_string();
+            return row;
+        }
+    };
+    let r = &out.result;
+    row.outcome = r.outcome.name().into();
+    row.outcome_time_s = r.outcome.t_s();
+    row.path_length_m = r.path_length_m;
+    row.min_clearance_m = r.min_static_clearance_m;
+    let end = r
+        .trace
+        .last()
+        .map_or(scenario.start.position(), |t| t.pose.position());
+    row.distance_to_goal_m = end.distance(scenario.goal);
+    row.replans = out.replans;
+    row.violations = audit_result(r, &out.prepared.config, scenario.goal);
+    if let SimOutcome::Collision { with, .. } = &r.outcome {
+        row.note = match with {
+            CollisionWith::Static { cell } => {
+                format!("hit the static obstacle at cell ({} {})", cell.x, cell.y)
+            }
+            CollisionWith::Moving { index } => format!("hit moving obstacle {index}"),
+            CollisionWith::OutsideMap => "left the map".into(),
+        };
+    }
+    row.cycle_p50 = r.compute.p50;
+    row.cycle_p99 = r.compute.p99;
+    row.cycle_max = r.compute.max;
+    row
+}
+
+/// The per-run CSV: deterministic (no wall-clock column), rows in job order.
+fn csv_text(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "field,field_seed,density,rejected_fields,mode,algorithm,outcome,outcome_time_s,\
+         path_length_m,min_clearance_m,distance_to_goal_m,replans,violations,note\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{},{},{:.4},{},{},{},{},{:.1},{:.3},{:.4},{:.3},{},{},{}",
+            r.job.field,
+            r.job.field_seed,
+            r.density,
+            r.rejected_fields,
+            r.job.mode.name(),
+            r.job.algorithm.name(),
+            r.outcome,
+            r.outcome_time_s,
+            r.path_length_m,
+            r.min_clearance_m,
+            r.distance_to_goal_m,
+            r.replans,
+            r.violations.len(),
+            r.note.replace([',', '\n', '"'], " ")
+        );
+    }
+    s
+}
+
+#[allow(clippy::too_many_arguments)]
+fn summarise(
+    args: &ClutterArgs,
+    params: ClutterParams,
+    profile: Profile,
+    algorithms: &[NavAlgorithm],
+    modes: &[PriorMap],
+    rows: &[Row],
+    csv: PathBuf,
+    elapsed: Duration,
+) -> ClutterReport {
+    let mut first_errors = Vec::new();
+    let mut first_violations = Vec::new();
+    let mut groups = Vec::new();
+    for &algorithm in algorithms {
+        for &mode in modes {
+            let mut g = GroupCounts {
+                algorithm: algorithm.name(),
+                mode: mode.name(),
+                runs: 0,
+                reached: 0,
+                collision: 0,
+                stuck: 0,
+                timeout: 0,
+                aborted: 0,
+                error: 0,
+                reached_pct: 0.0,
+                invariant_violations: 0,
+                cycle_ms_p50_median: 0.0,
+                cycle_ms_p99_max: 0.0,
+                cycle_ms_max: 0.0,
+                first_failed_field_seeds: Vec::new(),
+            };
+            let mut p50s = Vec::new();
+            for r in rows
+                .iter()
+                .filter(|r| r.job.algorithm == algorithm && r.job.mode == mode)
+            {
+                g.runs += 1;
+                let label = format!(
+                    "field {} (seed {}, {}, {})",
+                    r.job.field,
+                    r.job.field_seed,
+                    algorithm.name(),
+                    mode.name()
+                );
+                match r.outcome.as_str() {
+                    "reached" => g.reached += 1,
+                    "collision" => g.collision += 1,
+                    "stuck" => g.stuck += 1,
+                    "timeout" => g.timeout += 1,
+                    "aborted" => g.aborted += 1,
+                    _ => {
+                        g.error += 1;
+                        if first_errors.len() < FIRST_MESSAGES {
+                            first_errors.push(format!("{label}: {}", r.note));
+                        }
+                    }
+                }
+                if r.outcome != "reached" && g.first_failed_field_seeds.len() < FIRST_MESSAGES {
+                    g.first_failed_field_seeds.push(r.job.field_seed);
+                }
+                g.invariant_violations += r.violations.len();
+                for v in &r.violations {
+                    if first_violations.len() < FIRST_MESSAGES {
+                        first_violations.push(format!("{label}: {v}"));
+                    }
+                }
+                if r.outcome != "error" {
+                    p50s.push(r.cycle_p50);
+                    g.cycle_ms_p99_max = g.cycle_ms_p99_max.max(ms(r.cycle_p99));
+                    g.cycle_ms_max = g.cycle_ms_max.max(ms(r.cycle_max));
+                }
+            }
+            p50s.sort_unstable();
+            g.cycle_ms_p50_median = p50s.get(p50s.len() / 2).map_or(0.0, |&d| ms(d));
+            g.reached_pct = if g.runs == 0 {
+                0.0
+            } else {
+                100.0 * g.reached as f64 / g.runs as f64
+            };
+            groups.push(g);
+        }
+    }
+    // Every field appears once per (algorithm, mode): average over one group's rows.
+    let per_field: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.job.algorithm == algorithms[0] && r.job.mode == modes[0])
+        .collect();
+    let mean_rejected_fields = if per_field.is_empty() {
+        0.0
+    } else {
+        per_field.iter().map(|r| r.rejected_fields).sum::<usize>() as f64 / per_field.len() as f64
+    };
+    ClutterReport {
+        fields: args.fields,
+        seed: args.seed,
+        density: args.density,
+        profile,
+        params,
+        groups,
+        first_errors,
+        first_violations,
+        mean_rejected_fields,
+        csv,
+        elapsed_s: elapsed.as_secs_f64(),
+    }
+}
+
+fn print_table(r: &ClutterReport) -> Result<()> {
+    outln!(
+        "clutter: {} fields (seed {}, density {}, {} x {} m, {} m cells, robot radius {} m), {} profile, {:.1} s",
+        r.fields,
+        r.seed,
+        r.density,
+        r.params.width_m,
+        r.params.height_m,
+        r.params.resolution_m,
+        r.params.robot_radius_m,
+        r.profile,
+        r.elapsed_s
+    )?;
+    outln!(
+        "{:<10} {:<7} {:>8} {:>7} {:>9} {:>6} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
+        "algorithm",
+        "mode",
+        "reached",
+        "%",
+        "collision",
+        "stuck",
+        "timeout",
+        "aborted",
+        "error",
+        "viol",
+        "p50 ms",
+        "p99 max",
+        "max ms"
+    )?;
+    for g in &r.groups {
+        outln!(
+            "{:<10} {:<7} {:>8} {:>7.1} {:>9} {:>6} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
+            g.algorithm,
+            g.mode,
+            g.reached,
+            g.reached_pct,
+            g.collision,
+            g.stuck,
+            g.timeout,
+            g.aborted,
+            g.error,
+            g.invariant_violations,
+            g.cycle_ms_p50_median,
+            g.cycle_ms_p99_max,
+            g.cycle_ms_max
+        )?;
+    }
+    for g in &r.groups {
+        if !g.first_failed_field_seeds.is_empty() {
+            let seeds: Vec<String> = g
+                .first_failed_field_seeds
+                .iter()
+                .map(u64::to_string)
+                .collect();
+            outln!(
+                "not reached ({} {}): field seeds {}",
+                g.algorithm,
+                g.mode,
+                seeds.join(" ")
+            )?;
+        }
+    }
+    for v in &r.first_violations {
+        outln!("  violation: {v}")?;
+    }
+    for e in &r.first_errors {
+        outln!("  error: {e}")?;
+    }
+    outln!("runs: {}", r.csv.display())?;
+    Ok(())
+}
