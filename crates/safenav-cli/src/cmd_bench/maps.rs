@@ -16,7 +16,7 @@ use safenav_io::{
 };
 
 use super::algorithms::Algorithm;
-use super::claims::{self, Claim, Relation};
+use super::claims::{self, Check, Claim, Relation};
 use super::csv::write_csvs;
 use super::execute::{Case, Detail, execute};
 use super::figures::{plan_panels, run_panels};
@@ -65,11 +65,19 @@ pub struct MapsArgs {
     /// Simulated time limit of a navigator run (s); past it the run is a timeout.
     #[arg(long, value_name = "S", default_value_t = 60.0)]
     pub max_sim_time: f64,
+    /// Hand the navigators an empty map of the same size: every occupied or unknown cell of
+    /// the map is an unmapped obstacle, learnt only by sensing (2 m sensor range). Only the
+    /// navigators run (a global planner alone has nothing to plan around).
+    #[arg(long)]
+    pub no_prior_map: bool,
 }
 
-/// The algorithms of `bench maps`, in table order.
-fn algorithms() -> Vec<Algorithm> {
+/// The algorithms of `bench maps`, in table order: the navigators only with no prior map.
+fn algorithms(no_prior_map: bool) -> Vec<Algorithm> {
     use Algorithm::*;
+    if no_prior_map {
+        return vec![AstarDwa, AcApf, Fusion];
+    }
     vec![
         TraditionalAstar,
         ImprovedAstar,
@@ -190,10 +198,25 @@ fn pair_scenario(
     let grid = &map.grid;
     let s = grid.world_from_cell(start);
     let g = grid.world_from_cell(goal);
+    // --no-prior-map: the navigator's map is all free; the world is the map's obstacles.
+    let (prior, unmapped_cells) = if args.no_prior_map {
+        let mut empty = map.clone();
+        let blocked: Vec<Cell> = (0..grid.len())
+            .map(|i| grid.cell_at(i))
+            .filter(|&c| grid.is_blocked(c))
+            .collect();
+        for &c in &blocked {
+            // In bounds: the cells come from this grid.
+            let _ = empty.grid.set(c, safenav::CellState::Free);
+        }
+        (empty, blocked)
+    } else {
+        (map.clone(), Vec::new())
+    };
     Scenario {
         name: name.to_string(),
         description: format!("random pair on {name}"),
-        map: map.clone(),
+        map: prior,
         // Facing the goal: the benchmark measures planning, not an initial turn on the spot.
         start: Pose2::new(s.x, s.y, (g.y - s.y).atan2(g.x - s.x)),
         start_cell: start,
@@ -209,7 +232,7 @@ fn pair_scenario(
         },
         moving_obstacles: Vec::new(),
         random_moving_obstacles: 0,
-        unmapped_cells: Vec::new(),
+        unmapped_cells,
         source: map.source.clone(),
     }
 }
@@ -254,7 +277,7 @@ pub fn run(args: &MapsArgs) -> Result<()> {
             pairs,
         });
     }
-    let algorithms = algorithms();
+    let algorithms = algorithms(args.no_prior_map);
     let mut cases = Vec::new();
     for (m, data) in maps.iter().enumerate() {
         for profile in Profile::ALL {
@@ -334,18 +357,23 @@ pub fn run(args: &MapsArgs) -> Result<()> {
         .map_or_else(String::new, |j| format!(" --jobs {j}"));
     let mut page = format!(
         "# safenav benchmark: real maps\n\n\
-         - command: `safenav bench maps{map_flags} --pairs {} --seed {}{jobs_flag} --out {}`\n\
+         - command: `safenav bench maps{map_flags} --pairs {} --seed {}{jobs_flag}{} --out {}`\n\
          - date: {}\n\
          - machine: {jobs} worker thread(s) on {} available core(s), {}/{}\n\
          - wall time: {elapsed_s:.1} s for {} runs\n\n\
          Each map gets {} random start/goal pairs (connected free cells with clearance >= {} m, \
          {}-{} m apart, seeded); every algorithm in both profiles plans or drives each pair. \
          Navigators drive on the map as the world, without moving obstacles, for at most {} s \
-         of simulated time; robot radius {} m, safety distance {} m, cells of {} m where the \
+         of simulated time{}; robot radius {} m, safety distance {} m, cells of {} m where the \
          map gives none. `maps.csv` is byte-identical whatever `--jobs`; times are in \
          `maps-timing.csv`.\n\n",
         args.pairs,
         args.seed,
+        if args.no_prior_map {
+            " --no-prior-map"
+        } else {
+            ""
+        },
         args.out.display(),
         report::utc_now(),
         default_jobs(),
@@ -357,6 +385,12 @@ pub fn run(args: &MapsArgs) -> Result<()> {
         args.min_distance,
         args.max_distance,
         args.max_sim_time,
+        if args.no_prior_map {
+            " (`--no-prior-map`: the navigators start from an empty map and learn every \
+             obstacle by sensing; only navigators run)"
+        } else {
+            ""
+        },
         args.robot_radius,
         args.safety_distance,
         args.resolution,
@@ -365,7 +399,15 @@ pub fn run(args: &MapsArgs) -> Result<()> {
     page.push('\n');
     page += report::COLUMNS_NOTE;
     page += "\n\n";
-    page += &claims::markdown(&map_claims(), &rows);
+    // Only the claims whose algorithms ran (the navigators, with no prior map).
+    let claims: Vec<Claim> = map_claims()
+        .into_iter()
+        .filter(|c| match &c.check {
+            Check::Compare { a, b, .. } => algorithms.contains(a) && algorithms.contains(b),
+            Check::AllSucceed(list) => list.iter().all(|x| algorithms.contains(x)),
+        })
+        .collect();
+    page += &claims::markdown(&claims, &rows);
     let _ = writeln!(
         page,
         "\nEvery run: [maps.csv](maps.csv); wall-clock times: [maps-timing.csv](maps-timing.csv).\n"

@@ -12,7 +12,9 @@ use rayon::prelude::*;
 use safenav::testing::{
     RandomScenario, RandomScenarioParams, audit_result, random_scenario, run_seed,
 };
-use safenav::{NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig, World, simulate};
+use safenav::{
+    NavAlgorithm, Navigator, NavigatorParams, OccupancyGrid, Profile, SimConfig, World, simulate,
+};
 use serde::Serialize;
 
 /// Largest `--runs`: a bound on the work one command line can ask for.
@@ -30,7 +32,8 @@ const FIRST_MESSAGES: usize = 5;
     allow_negative_numbers = true,
     after_help = "Examples:\n  \
     safenav bench soak --runs 10 --json\n  \
-    safenav bench soak --runs 1000 --seed 7"
+    safenav bench soak --runs 1000 --seed 7\n  \
+    safenav bench soak --runs 200 --no-prior-map"
 )]
 pub struct SoakArgs {
     /// How many random scenarios (each run in both profiles).
@@ -45,6 +48,10 @@ pub struct SoakArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Hand the navigator an empty map of the same size: every obstacle of the scenario is
+    /// unmapped, learnt only by sensing (within the simulator's 2 m sensor range).
+    #[arg(long)]
+    pub no_prior_map: bool,
 }
 
 /// What one profile did over all runs.
@@ -79,6 +86,8 @@ pub struct SoakReport {
     pub runs: usize,
     pub seed: u64,
     pub algorithm: &'static str,
+    /// `false` with `--no-prior-map`: the navigator started from an empty map.
+    pub prior_map: bool,
     pub safenav: ProfileCounts,
     pub paper: ProfileCounts,
     pub invariant_violations: Violations,
@@ -114,7 +123,7 @@ pub fn run(args: &SoakArgs) -> Result<()> {
     let work = || -> Vec<RunRecord> {
         (0..args.runs)
             .into_par_iter()
-            .map(|i| one_run(i, run_seed(args.seed, i as u64)))
+            .map(|i| one_run(i, run_seed(args.seed, i as u64), args.no_prior_map))
             .collect()
     };
     let records = match args.threads {
@@ -137,11 +146,14 @@ pub fn run(args: &SoakArgs) -> Result<()> {
     Ok(())
 }
 
-fn one_run(index: usize, seed: u64) -> RunRecord {
+fn one_run(index: usize, seed: u64, no_prior_map: bool) -> RunRecord {
     let scenario =
         random_scenario(seed, &RandomScenarioParams::default()).map_err(|e| e.to_string());
     let profiles = match &scenario {
-        Ok(s) => Profile::ALL.iter().map(|&p| run_profile(s, p)).collect(),
+        Ok(s) => Profile::ALL
+            .iter()
+            .map(|&p| run_profile(s, p, no_prior_map))
+            .collect(),
         Err(_) => Vec::new(),
     };
     RunRecord {
@@ -152,7 +164,7 @@ fn one_run(index: usize, seed: u64) -> RunRecord {
     }
 }
 
-fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
+fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> ProfileRun {
     let failed = |e: String| ProfileRun {
         outcome: Err(e),
         violations: Vec::new(),
@@ -174,11 +186,21 @@ fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
         Ok(w) => w,
         Err(e) => return failed(format!("world: {e}")),
     };
-    let mut nav = match Navigator::new(&s.grid, s.start, s.goal, params) {
+    // --no-prior-map: the same grid with every cell free; the world keeps the obstacles.
+    let map = if no_prior_map {
+        let g = &s.grid;
+        match OccupancyGrid::new(g.width(), g.height(), g.resolution_m(), g.origin()) {
+            Ok(m) => m,
+            Err(e) => return failed(format!("empty map: {e}")),
+        }
+    } else {
+        s.grid.clone()
+    };
+    let mut nav = match Navigator::new(&map, s.start, s.goal, params) {
         Ok(n) => n,
         Err(e) => return failed(format!("navigator: {e}")),
     };
-    match simulate(&world, &s.grid, s.start, s.goal, &config, &mut nav) {
+    match simulate(&world, &map, s.start, s.goal, &config, &mut nav) {
         Ok(r) => ProfileRun {
             outcome: Ok(r.outcome.name()),
             violations: audit_result(&r, &config, s.goal),
@@ -267,6 +289,7 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
         runs: args.runs,
         seed: args.seed,
         algorithm: NavAlgorithm::Fusion.name(),
+        prior_map: !args.no_prior_map,
         safenav,
         paper,
         invariant_violations: violations,
@@ -279,9 +302,14 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
 
 fn print_table(r: &SoakReport) -> Result<()> {
     outln!(
-        "soak: {} random scenarios (seed {}), fusion in both profiles, {:.1} s",
+        "soak: {} random scenarios (seed {}){}, fusion in both profiles, {:.1} s",
         r.runs,
         r.seed,
+        if r.prior_map {
+            ""
+        } else {
+            ", no prior map (every obstacle unmapped)"
+        },
         r.elapsed_s
     )?;
     outln!(
