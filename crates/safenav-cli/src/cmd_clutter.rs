@@ -21,7 +21,7 @@ pub struct ClutterArgs {
     pub seed: u64,
     /// Fraction of the field's cells that are occupied, in [0, 0.5] (as given to `bench
     /// clutter`).
-    #[arg(long, default_value_t = 0.15, value_name = "D")]
+    #[arg(long, default_value_t = safenav::ClutterParams::default().density, value_name = "D")]
     pub density: f64,
     /// Output directory: the ASCII maps and both scenario TOMLs.
     #[arg(long, value_name = "DIR")]

@@ -44,7 +44,7 @@ pub struct ClutterArgs {
     #[arg(long, default_value_t = 1, value_name = "S")]
     pub seed: u64,
     /// Fraction of the field's cells that are occupied, in [0, 0.5].
-    #[arg(long, default_value_t = 0.15, value_name = "D")]
+    #[arg(long, default_value_t = safenav::ClutterParams::default().density, value_name = "D")]
     pub density: f64,
     /// Modes to run: `map` (the map shows every block) and/or `no-map` (no prior map: every
     /// block unmapped, sensed within 2.5 m) [default: both].

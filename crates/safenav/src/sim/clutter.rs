@@ -46,7 +46,9 @@ pub struct ClutterParams {
     /// Block side range in cells `(min, max)`, inclusive, each side drawn independently,
     /// `1 <= min <= max <= 64`. Default (1, 3): blocks of 0.15-0.45 m.
     pub block_cells: (usize, usize),
-    /// Fraction of the field's cells that are occupied, in `[0, 0.5]`. Default 0.15.
+    /// Fraction of the field's cells that are occupied, in `[0, 0.5]`. Default 0.12: dense
+    /// enough that the disc meets many gaps it can just pass (about 7 % of the fields drawn
+    /// at 0.12 are closed for it and redrawn; 40 % at 0.15, none at 0.10).
     pub density: f64,
     /// Depth (m) of the start zone (from the left edge) and of the goal zone (from the right
     /// edge), finite, `>= endpoint_clear_m`, at most half the width. The start's and the goal's
@@ -72,7 +74,7 @@ impl Default for ClutterParams {
             height_m: 8.0,
             resolution_m: 0.15,
             block_cells: (1, 3),
-            density: 0.15,
+            density: 0.12,
             zone_depth_m: 1.2,
             endpoint_clear_m: 0.5,
             robot_radius_m: 0.2,
