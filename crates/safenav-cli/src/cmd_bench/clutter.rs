@@ -491,6 +491,23 @@ fn print_table(r: &ClutterReport) -> Result<()> {
             )?;
         }
     }
+    if let Some(g) = r
+        .groups
+        .iter()
+        .find(|g| !g.first_failed_field_seeds.is_empty())
+    {
+        let seed = g.first_failed_field_seeds[0];
+        let density = if r.density == ClutterParams::default().density {
+            String::new()
+        } else {
+            format!(" --density {}", r.density)
+        };
+        outln!(
+            "replay: safenav clutter --seed {seed}{density} --out out/field-{seed} && safenav simulate --scenario out/field-{seed}/clutter-{seed}-{}.toml --algorithm {} --seed {seed} --out out/field-{seed}/run",
+            g.mode,
+            g.algorithm
+        )?;
+    }
     for v in &r.first_violations {
         outln!("  violation: {v}")?;
     }
