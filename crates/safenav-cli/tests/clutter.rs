@@ -86,6 +86,10 @@ fn bench_clutter_counts_every_run_per_algorithm_and_mode() {
         let total: u64 = OUTCOMES.iter().map(|k| g[k].as_u64().unwrap()).sum();
         assert_eq!(total, 3, "{g}");
         assert_eq!(g["runs"], 3, "{g}");
+        assert!(
+            g["stuck_within_20mm"].as_u64().unwrap() <= g["stuck"].as_u64().unwrap(),
+            "{g}"
+        );
         assert_eq!(g["error"], 0, "{r}");
         assert_eq!(g["invariant_violations"], 0, "{r}");
         let pct = g["reached_pct"].as_f64().unwrap();
@@ -112,6 +116,11 @@ fn bench_clutter_counts_every_run_per_algorithm_and_mode() {
     assert_eq!(rows.len(), 12);
     for row in &rows {
         assert!(OUTCOMES.contains(&row["outcome"].as_str()), "{row:?}");
+        let gap: f64 = row["end_gap_m"].parse().unwrap();
+        // No collision: the footprint ends off every block.
+        if row["outcome"] != "collision" {
+            assert!(gap >= 0.0, "{row:?}");
+        }
         let d: f64 = row["density"].parse().unwrap();
         assert!((d - 0.12).abs() < 0.01, "{row:?}");
     }

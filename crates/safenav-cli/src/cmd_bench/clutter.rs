@@ -26,6 +26,10 @@ use crate::planner_args::ProfileArg;
 /// Largest `--fields`: a bound on the work one command line can ask for.
 const MAX_FIELDS: usize = 100_000;
 
+/// A stuck run that ended with its footprint at most this far from a block (m) is counted in
+/// `stuck_within_20mm`.
+const STUCK_GAP_M: f64 = 0.02;
+
 /// How many error, violation and stuck-run messages the report keeps.
 const FIRST_MESSAGES: usize = 10;
 
@@ -87,6 +91,9 @@ struct Row {
     path_length_m: f64,
     min_clearance_m: f64,
     distance_to_goal_m: f64,
+    /// Gap between the footprint and the nearest true obstacle where the run ended (m): a
+    /// stuck run that stopped against a block shows 0-0.02.
+    end_gap_m: f64,
     replans: usize,
     violations: Vec<String>,
     note: String,
@@ -106,6 +113,9 @@ pub struct GroupCounts {
     pub stuck: usize,
     pub timeout: usize,
     pub aborted: usize,
+    /// Of the `stuck` runs, those that ended with the footprint within 20 mm of a block (the
+    /// symptom of issue 15).
+    pub stuck_within_20mm: usize,
     /// Runs that could not be set up (field, scenario or navigator; see `first_errors`).
     pub error: usize,
     /// `reached / runs`, in percent.
@@ -227,6 +237,7 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
         path_length_m: 0.0,
         min_clearance_m: 0.0,
         distance_to_goal_m: 0.0,
+        end_gap_m: 0.0,
         replans: 0,
         violations: Vec::new(),
         note: String::new(),
@@ -269,11 +280,12 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
     row.outcome_time_s = r.outcome.t_s();
     row.path_length_m = r.path_length_m;
     row.min_clearance_m = r.min_static_clearance_m;
-    let end = r
-        .trace
-        .last()
-        .map_or(scenario.start.position(), |t| t.pose.position());
-    row.distance_to_goal_m = end.distance(scenario.goal);
+    if let Some(last) = r.trace.last() {
+        row.distance_to_goal_m = last.pose.position().distance(scenario.goal);
+        row.end_gap_m = last.clearance_m - scenario.robot_radius_m;
+    } else {
+        row.distance_to_goal_m = scenario.start.position().distance(scenario.goal);
+    }
     row.replans = out.replans;
     row.violations = audit_result(r, &out.prepared.config, scenario.goal);
     if let SimOutcome::Collision { with, .. } = &r.outcome {
@@ -295,12 +307,12 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
 fn csv_text(rows: &[Row]) -> String {
     let mut s = String::from(
         "field,field_seed,density,rejected_fields,mode,algorithm,outcome,outcome_time_s,\
-         path_length_m,min_clearance_m,distance_to_goal_m,replans,violations,note\n",
+         path_length_m,min_clearance_m,distance_to_goal_m,end_gap_m,replans,violations,note\n",
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{:.4},{},{},{},{},{:.1},{:.3},{:.4},{:.3},{},{},{}",
+            "{},{},{:.4},{},{},{},{},{:.1},{:.3},{:.4},{:.3},{:.4},{},{},{}",
             r.job.field,
             r.job.field_seed,
             r.density,
@@ -312,6 +324,7 @@ fn csv_text(rows: &[Row]) -> String {
             r.path_length_m,
             r.min_clearance_m,
             r.distance_to_goal_m,
+            r.end_gap_m,
             r.replans,
             r.violations.len(),
             r.note.replace([',', '\n', '"'], " ")
@@ -345,6 +358,7 @@ fn summarise(
                 stuck: 0,
                 timeout: 0,
                 aborted: 0,
+                stuck_within_20mm: 0,
                 error: 0,
                 reached_pct: 0.0,
                 invariant_violations: 0,
@@ -369,7 +383,10 @@ fn summarise(
                 match r.outcome.as_str() {
                     "reached" => g.reached += 1,
                     "collision" => g.collision += 1,
-                    "stuck" => g.stuck += 1,
+                    "stuck" => {
+                        g.stuck += 1;
+                        g.stuck_within_20mm += usize::from(r.end_gap_m <= STUCK_GAP_M);
+                    }
                     "timeout" => g.timeout += 1,
                     "aborted" => g.aborted += 1,
                     _ => {
@@ -443,13 +460,14 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         r.elapsed_s
     )?;
     outln!(
-        "{:<10} {:<7} {:>8} {:>7} {:>9} {:>6} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
+        "{:<10} {:<7} {:>8} {:>7} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
         "algorithm",
         "mode",
         "reached",
         "%",
         "collision",
         "stuck",
+        "<=20mm",
         "timeout",
         "aborted",
         "error",
@@ -460,13 +478,14 @@ fn print_table(r: &ClutterReport) -> Result<()> {
     )?;
     for g in &r.groups {
         outln!(
-            "{:<10} {:<7} {:>8} {:>7.1} {:>9} {:>6} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
+            "{:<10} {:<7} {:>8} {:>7.1} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
             g.algorithm,
             g.mode,
             g.reached,
             g.reached_pct,
             g.collision,
             g.stuck,
+            g.stuck_within_20mm,
             g.timeout,
             g.aborted,
             g.error,

@@ -120,9 +120,9 @@ fn density_and_size_are_as_asked() {
 }
 
 #[test]
-fn blocks_have_the_asked_sizes() {
-    // Single-cell blocks only: no two occupied cells can form anything but what was drawn,
-    // so every occupied cell count equals the target exactly.
+fn single_cell_blocks_hit_the_density_exactly() {
+    // Single-cell blocks only: each accepted block adds at most one cell, so the count stops
+    // exactly at the target.
     let p = ClutterParams {
         block_cells: (1, 1),
         density: 0.1,
@@ -213,4 +213,52 @@ fn impassable_clutter_is_an_error_naming_the_density() {
     };
     let e = clutter_field(1, &p).unwrap_err().to_string();
     assert!(e.contains("`density`"), "{e}");
+}
+
+mod properties {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// Any accepted field, whatever its parameters: passable for the disc by the exact
+        /// segment clearance, endpoints clear, at least the asked density, reproducible.
+        #[test]
+        fn accepted_fields_keep_their_promises(
+            seed in any::<u64>(),
+            density in 0.0f64..0.18,
+            lo in 1usize..=3,
+            extra in 0usize..=2,
+            radius in 0.1f64..0.25,
+            resolution in prop::sample::select(vec![0.1, 0.15, 0.2]),
+        ) {
+            let p = ClutterParams {
+                density,
+                block_cells: (lo, lo + extra),
+                robot_radius_m: radius,
+                resolution_m: resolution,
+                endpoint_clear_m: radius + 0.01 + resolution + 0.05,
+                ..ClutterParams::default()
+            };
+            let f = match clutter_field(seed, &p) {
+                Ok(f) => f,
+                // Dense big blocks may find no passable field: an error naming the density,
+                // never an unchecked field.
+                Err(e) => {
+                    prop_assert!(e.to_string().contains("`density`"), "{}", e);
+                    return Ok(());
+                }
+            };
+            prop_assert!(segment_chain_exists(&f, radius + p.safety_m));
+            prop_assert!(f.density >= density - 0.5 / f.grid.len() as f64);
+            let cm = ClearanceMap::new(&f.grid);
+            for cell in [f.start_cell, f.goal_cell] {
+                let c = cm.point_clearance_m(f.grid.world_from_cell(cell));
+                prop_assert!(c >= p.endpoint_clear_m - 1e-9, "clearance {}", c);
+            }
+            prop_assert_eq!(&f, &clutter_field(seed, &p).unwrap());
+        }
+    }
 }
