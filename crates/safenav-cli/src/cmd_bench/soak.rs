@@ -187,20 +187,22 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
         Err(e) => return failed(format!("world: {e}")),
     };
     // --no-prior-map: the same grid with every cell free; the world keeps the obstacles.
+    let empty;
     let map = if no_prior_map {
         let g = &s.grid;
-        match OccupancyGrid::new(g.width(), g.height(), g.resolution_m(), g.origin()) {
+        empty = match OccupancyGrid::new(g.width(), g.height(), g.resolution_m(), g.origin()) {
             Ok(m) => m,
             Err(e) => return failed(format!("empty map: {e}")),
-        }
+        };
+        &empty
     } else {
-        s.grid.clone()
+        &s.grid
     };
-    let mut nav = match Navigator::new(&map, s.start, s.goal, params) {
+    let mut nav = match Navigator::new(map, s.start, s.goal, params) {
         Ok(n) => n,
         Err(e) => return failed(format!("navigator: {e}")),
     };
-    match simulate(&world, &map, s.start, s.goal, &config, &mut nav) {
+    match simulate(&world, map, s.start, s.goal, &config, &mut nav) {
         Ok(r) => ProfileRun {
             outcome: Ok(r.outcome.name()),
             violations: audit_result(&r, &config, s.goal),
