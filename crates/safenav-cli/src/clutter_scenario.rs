@@ -5,8 +5,8 @@
 //! writes and `safenav simulate --scenario DIR/...toml` replays.
 //!
 //! The clutter robot (issue 15): a 0.2 m radius disc, v_max 0.5 m/s, ω_max 90°/s, linear
-//! acceleration and braking 0.5 m/s² (a small indoor base: from v_max to rest in 0.5 m, a
-//! fifth of the sensor range), angular acceleration 180°/s² (full turn rate within 0.5 s), a
+//! acceleration and braking 0.5 m/s² (a small indoor base: from v_max to rest in 1 s over
+//! 0.25 m, a tenth of the sensor range), angular acceleration 180°/s² (full turn rate within 0.5 s), a
 //! 2.5 m sensor, safety distance L = the radius. The DWA samples of the paper's simulation
 //! preset (0.01 m/s x 1°/s, 3 s horizon). Time limit 120 s (about five times the 24 s a
 //! straight 12 m crossing takes at v_max), the simulator's default 10 s stuck rule.
