@@ -120,6 +120,9 @@ pub struct GroupCounts {
     pub error: usize,
     /// `reached / runs`, in percent.
     pub reached_pct: f64,
+    /// Median arrival time of the reached runs (s; 0 when none): a 12 m crossing takes 24 s
+    /// at v_max.
+    pub reached_time_s_median: f64,
     pub invariant_violations: usize,
     /// Median over runs of the per-run median control cycle (ms).
     pub cycle_ms_p50_median: f64,
@@ -361,6 +364,7 @@ fn summarise(
                 stuck_within_20mm: 0,
                 error: 0,
                 reached_pct: 0.0,
+                reached_time_s_median: 0.0,
                 invariant_violations: 0,
                 cycle_ms_p50_median: 0.0,
                 cycle_ms_p99_max: 0.0,
@@ -368,6 +372,7 @@ fn summarise(
                 first_failed_field_seeds: Vec::new(),
             };
             let mut p50s = Vec::new();
+            let mut arrivals = Vec::new();
             for r in rows
                 .iter()
                 .filter(|r| r.job.algorithm == algorithm && r.job.mode == mode)
@@ -381,7 +386,10 @@ fn summarise(
                     mode.name()
                 );
                 match r.outcome.as_str() {
-                    "reached" => g.reached += 1,
+                    "reached" => {
+                        g.reached += 1;
+                        arrivals.push(r.outcome_time_s);
+                    }
                     "collision" => g.collision += 1,
                     "stuck" => {
                         g.stuck += 1;
@@ -411,6 +419,8 @@ fn summarise(
                     g.cycle_ms_max = g.cycle_ms_max.max(ms(r.cycle_max));
                 }
             }
+            arrivals.sort_by(f64::total_cmp);
+            g.reached_time_s_median = arrivals.get(arrivals.len() / 2).copied().unwrap_or(0.0);
             p50s.sort_unstable();
             g.cycle_ms_p50_median = p50s.get(p50s.len() / 2).map_or(0.0, |&d| ms(d));
             g.reached_pct = if g.runs == 0 {
@@ -460,11 +470,12 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         r.elapsed_s
     )?;
     outln!(
-        "{:<10} {:<7} {:>8} {:>7} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
+        "{:<10} {:<7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
         "algorithm",
         "mode",
         "reached",
         "%",
+        "t50 s",
         "collision",
         "stuck",
         "<=20mm",
@@ -478,11 +489,12 @@ fn print_table(r: &ClutterReport) -> Result<()> {
     )?;
     for g in &r.groups {
         outln!(
-            "{:<10} {:<7} {:>8} {:>7.1} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
+            "{:<10} {:<7} {:>8} {:>7.1} {:>6.1} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
             g.algorithm,
             g.mode,
             g.reached,
             g.reached_pct,
+            g.reached_time_s_median,
             g.collision,
             g.stuck,
             g.stuck_within_20mm,
