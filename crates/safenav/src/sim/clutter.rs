@@ -319,9 +319,10 @@ fn scatter_blocks(
     let centres: Vec<Point2> = endpoints.iter().map(|&c| grid.world_from_cell(c)).collect();
     let (lo, hi) = p.block_cells;
     let mut occupied = 0usize;
-    // Bounded: a block is accepted with a fair chance unless the density is near what the
-    // endpoint discs leave; 50 draws per cell is far beyond what an accepted field needs.
-    for _ in 0..50 * grid.len() {
+    // Bounded: filling a fraction d of the cells with uniform draws takes about -ln(1 - d)
+    // draws per cell (0.7 at the largest density, 0.5), plus the few that fall near an
+    // endpoint; 8 draws per cell only runs out when the endpoint discs leave too little room.
+    for _ in 0..8 * grid.len() {
         if occupied >= target {
             return Some(grid);
         }

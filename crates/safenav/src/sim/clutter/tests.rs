@@ -220,6 +220,64 @@ mod properties {
 
     use super::*;
 
+    fn hostile_f64() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            prop::sample::select(vec![
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                -1.0,
+                0.0,
+                1e-300,
+                1e300,
+                f64::MAX,
+            ]),
+            -1.0f64..20.0,
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Hostile parameters: an error naming the parameter, never a panic, and any
+        /// field returned keeps its start and goal free.
+        #[test]
+        fn hostile_params_never_panic(
+            width_m in hostile_f64(),
+            height_m in hostile_f64(),
+            resolution_m in hostile_f64(),
+            density in hostile_f64(),
+            zone_depth_m in hostile_f64(),
+            endpoint_clear_m in hostile_f64(),
+            robot_radius_m in hostile_f64(),
+            safety_m in hostile_f64(),
+            block_cells in (0usize..100, 0usize..100),
+            max_attempts in prop::sample::select(vec![0usize, 1, 3, 20_000]),
+            seed in any::<u64>(),
+        ) {
+            let p = ClutterParams {
+                width_m,
+                height_m,
+                resolution_m,
+                block_cells,
+                density,
+                zone_depth_m,
+                endpoint_clear_m,
+                robot_radius_m,
+                safety_m,
+                max_attempts,
+            };
+            match clutter_field(seed, &p) {
+                Ok(f) => {
+                    prop_assert!(!f.grid.is_blocked(f.start_cell));
+                    prop_assert!(!f.grid.is_blocked(f.goal_cell));
+                }
+                Err(SimError::InvalidParameter { name, .. }) => prop_assert!(!name.is_empty()),
+                Err(e) => prop_assert!(false, "unexpected error {}", e),
+            }
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
 
