@@ -14,10 +14,11 @@ use std::time::{Duration, Instant};
 use anyhow::{Result, bail};
 use clap::Args;
 use safenav::testing::{audit_result, run_seed};
-use safenav::{ClutterParams, CollisionWith, NavAlgorithm, Profile, SimOutcome, clutter_field};
+use safenav::{ClutterParams, NavAlgorithm, Profile, SimOutcome, clutter_field};
 use safenav_io::{RunOptions, run_scenario};
 use serde::Serialize;
 
+use super::execute::collision_note;
 use super::jobs::{default_jobs, run_parallel};
 use crate::clutter_scenario::{PriorMap, field_params, scenario_files};
 use crate::cmd_simulate::AlgorithmArg;
@@ -292,13 +293,7 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
     row.replans = out.replans;
     row.violations = audit_result(r, &out.prepared.config, scenario.goal);
     if let SimOutcome::Collision { with, .. } = &r.outcome {
-        row.note = match with {
-            CollisionWith::Static { cell } => {
-                format!("hit the static obstacle at cell ({} {})", cell.x, cell.y)
-            }
-            CollisionWith::Moving { index } => format!("hit moving obstacle {index}"),
-            CollisionWith::OutsideMap => "left the map".into(),
-        };
+        row.note = collision_note(with);
     }
     row.cycle_p50 = r.compute.p50;
     row.cycle_p99 = r.compute.p99;
@@ -330,7 +325,7 @@ fn csv_text(rows: &[Row]) -> String {
             r.end_gap_m,
             r.replans,
             r.violations.len(),
-            r.note.replace([',', '\n', '"'], " ")
+            r.note.replace(", ", " ").replace([',', '\n', '"'], " ")
         );
     }
     s

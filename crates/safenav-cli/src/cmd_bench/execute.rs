@@ -147,13 +147,7 @@ fn simulate(
     record.outcome = r.outcome.name().into();
     record.success = r.outcome.is_reached();
     if let SimOutcome::Collision { with, .. } = &r.outcome {
-        record.note = match with {
-            CollisionWith::Static { cell } => {
-                format!("hit the static obstacle at cell ({}, {})", cell.x, cell.y)
-            }
-            CollisionWith::Moving { index } => format!("hit moving obstacle {index}"),
-            CollisionWith::OutsideMap => "left the map".into(),
-        };
+        record.note = collision_note(with);
     }
     record.path_length_m = Some(r.path_length_m);
     record.dno_m = Some(r.min_static_clearance_m);
@@ -170,4 +164,15 @@ fn simulate(
         local_planning_ms: local_ms,
     };
     Some(Detail::Run(Box::new(out)))
+}
+
+/// What a run hit, for a CSV's `note` column.
+pub fn collision_note(with: &CollisionWith) -> String {
+    match with {
+        CollisionWith::Static { cell } => {
+            format!("hit the static obstacle at cell ({}, {})", cell.x, cell.y)
+        }
+        CollisionWith::Moving { index } => format!("hit moving obstacle {index}"),
+        CollisionWith::OutsideMap => "left the map".into(),
+    }
 }
