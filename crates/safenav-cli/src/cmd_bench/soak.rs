@@ -13,8 +13,8 @@ use safenav::testing::{
     RandomScenario, RandomScenarioParams, audit_result, random_scenario, run_seed,
 };
 use safenav::{
-    CollisionKind, CollisionReport, NavAlgorithm, Navigator, NavigatorParams, Profile, SimConfig,
-    World, simulate,
+    CollisionKind, CollisionReport, NavAlgorithm, Navigator, NavigatorParams, OccupancyGrid,
+    Profile, SimConfig, World, simulate,
 };
 use serde::Serialize;
 
@@ -33,7 +33,8 @@ const FIRST_MESSAGES: usize = 5;
     allow_negative_numbers = true,
     after_help = "Examples:\n  \
     safenav bench soak --runs 10 --json\n  \
-    safenav bench soak --runs 1000 --seed 7"
+    safenav bench soak --runs 1000 --seed 7\n  \
+    safenav bench soak --runs 200 --no-prior-map"
 )]
 pub struct SoakArgs {
     /// How many random scenarios (each run in both profiles).
@@ -48,6 +49,10 @@ pub struct SoakArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Hand the navigator an empty map of the same size: every obstacle of the scenario is
+    /// unmapped, learnt only by sensing (within the simulator's 2 m sensor range).
+    #[arg(long)]
+    pub no_prior_map: bool,
 }
 
 /// What one profile did over all runs.
@@ -96,6 +101,8 @@ pub struct SoakReport {
     pub runs: usize,
     pub seed: u64,
     pub algorithm: &'static str,
+    /// `false` with `--no-prior-map`: the navigator started from an empty map.
+    pub prior_map: bool,
     pub safenav: ProfileCounts,
     pub paper: ProfileCounts,
     pub invariant_violations: Violations,
@@ -135,7 +142,7 @@ pub fn run(args: &SoakArgs) -> Result<()> {
     let work = || -> Vec<RunRecord> {
         (0..args.runs)
             .into_par_iter()
-            .map(|i| one_run(i, run_seed(args.seed, i as u64)))
+            .map(|i| one_run(i, run_seed(args.seed, i as u64), args.no_prior_map))
             .collect()
     };
     let records = match args.threads {
@@ -158,11 +165,14 @@ pub fn run(args: &SoakArgs) -> Result<()> {
     Ok(())
 }
 
-fn one_run(index: usize, seed: u64) -> RunRecord {
+fn one_run(index: usize, seed: u64, no_prior_map: bool) -> RunRecord {
     let scenario =
         random_scenario(seed, &RandomScenarioParams::default()).map_err(|e| e.to_string());
     let profiles = match &scenario {
-        Ok(s) => Profile::ALL.iter().map(|&p| run_profile(s, p)).collect(),
+        Ok(s) => Profile::ALL
+            .iter()
+            .map(|&p| run_profile(s, p, no_prior_map))
+            .collect(),
         Err(_) => Vec::new(),
     };
     RunRecord {
@@ -173,7 +183,7 @@ fn one_run(index: usize, seed: u64) -> RunRecord {
     }
 }
 
-fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
+fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> ProfileRun {
     let failed = |e: String| ProfileRun {
         outcome: Err(e),
         violations: Vec::new(),
@@ -194,18 +204,30 @@ fn run_profile(s: &RandomScenario, profile: Profile) -> ProfileRun {
         // The soak only needs outcomes and checks: no animation data.
         max_recorded_predicted_poses: 0,
         // Near misses against the profile's margin, whether or not the navigator keeps it yet.
-        clearance_margin_m: params.limits.with_profile(profile).clearance_margin_m,
+        clearance_margin_m: params.limits.clearance_margin_m,
         ..SimConfig::default()
     };
     let world = match World::new(s.grid.clone(), s.moving.clone()) {
         Ok(w) => w,
         Err(e) => return failed(format!("world: {e}")),
     };
-    let mut nav = match Navigator::new(&s.grid, s.start, s.goal, params) {
+    // --no-prior-map: the same grid with every cell free; the world keeps the obstacles.
+    let empty;
+    let map = if no_prior_map {
+        let g = &s.grid;
+        empty = match OccupancyGrid::new(g.width(), g.height(), g.resolution_m(), g.origin()) {
+            Ok(m) => m,
+            Err(e) => return failed(format!("empty map: {e}")),
+        };
+        &empty
+    } else {
+        &s.grid
+    };
+    let mut nav = match Navigator::new(map, s.start, s.goal, params) {
         Ok(n) => n,
         Err(e) => return failed(format!("navigator: {e}")),
     };
-    match simulate(&world, &s.grid, s.start, s.goal, &config, &mut nav) {
+    match simulate(&world, map, s.start, s.goal, &config, &mut nav) {
         Ok(r) => ProfileRun {
             outcome: Ok(r.outcome.name()),
             violations: audit_result(&r, &config, s.goal),
@@ -322,6 +344,7 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
         runs: args.runs,
         seed: args.seed,
         algorithm: NavAlgorithm::Fusion.name(),
+        prior_map: !args.no_prior_map,
         safenav,
         paper,
         invariant_violations: violations,
@@ -334,9 +357,14 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
 
 fn print_table(r: &SoakReport) -> Result<()> {
     outln!(
-        "soak: {} random scenarios (seed {}), fusion in both profiles, {:.1} s",
+        "soak: {} random scenarios (seed {}){}, fusion in both profiles, {:.1} s",
         r.runs,
         r.seed,
+        if r.prior_map {
+            ""
+        } else {
+            ", no prior map (every obstacle unmapped)"
+        },
         r.elapsed_s
     )?;
     outln!(

@@ -4,6 +4,7 @@
 //! driver would.
 
 pub(crate) mod audit;
+pub(crate) mod clutter;
 pub(crate) mod collision;
 pub(crate) mod config;
 pub(crate) mod contact;
@@ -17,6 +18,7 @@ pub(crate) mod sensing;
 pub(crate) mod world;
 
 pub use audit::audit_result;
+pub use clutter::{ClutterField, ClutterParams, MAX_CLUTTER_SIDE_CELLS, clutter_field};
 pub use config::{MAX_SIM_STEPS, SimConfig};
 pub use contact::{CollisionKind, CollisionReport, MOVING_INTO_THRESHOLD_M_S};
 pub use error::SimError;
