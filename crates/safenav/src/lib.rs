@@ -124,13 +124,13 @@ pub use nav::{
 };
 pub use profile::Profile;
 pub use shape::ObstacleShape;
-pub use sim::{CollisionKind, CollisionReport, MOVING_INTO_THRESHOLD_M_S};
 pub use sim::{
     ClutterField, ClutterParams, CollisionWith, ComputeStats, ControlNote, MAX_CLUTTER_SIDE_CELLS,
     MAX_SIM_STEPS, MovingObstacle, PredictedTrajectory, RandomObstacleParams, SimConfig, SimError,
     SimOutcome, SimResult, TraceRow, World, clutter_field, random_moving_obstacles, simulate,
     with_unmapped_obstacles,
 };
+pub use sim::{CollisionKind, CollisionReport, MOVING_INTO_THRESHOLD_M_S};
 
 /// The types most programs need: `use safenav::prelude::*;`.
 pub mod prelude {

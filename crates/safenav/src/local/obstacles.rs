@@ -416,6 +416,8 @@ mod tests {
             position: Point2::new(1.0, 1.0),
             velocity_m_s: Point2::new(1.0, 0.0),
             appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         };
         assert!((sq.distance_to_point(Point2::new(1.5, 1.0), 0.0) - 0.4).abs() < 1e-12);
         assert!((sq.distance_to_point(Point2::new(1.5, 1.0), 0.3) - 0.1).abs() < 1e-12);
@@ -427,6 +429,8 @@ mod tests {
             position: Point2::new(0.0, 0.0),
             velocity_m_s: Point2::new(0.0, 1.0),
             appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         };
         // The robot moves from (1, 0) to (1, 2) over [0, 2] s while the disc moves up with it:
         // their relative position stays (1, 0).
@@ -453,6 +457,8 @@ mod tests {
             position: Point2::default(),
             velocity_m_s: Point2::default(),
             appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
+            hypothetical: false,
         }];
         assert!(matches!(
             ObstacleView::new(&g, &cl, &bad),

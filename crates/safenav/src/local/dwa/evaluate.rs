@@ -104,10 +104,6 @@ impl EvalConfig {
         }
     }
 
-    pub(super) fn debug_margin(&self) -> f64 {
-        self.margin_static
-    }
-
     /// The static margin of this cycle (m).
     pub(super) fn static_margin(&self) -> f64 {
         self.margin_static

@@ -236,10 +236,6 @@ impl Dwa {
     }
 }
 
-fn cfg_margin(c: &EvalConfig) -> f64 {
-    c.debug_margin()
-}
-
 impl LocalPlanner for Dwa {
     fn name(&self) -> &str {
         "dwa"
@@ -269,12 +265,8 @@ impl LocalPlanner for Dwa {
         );
         let start = state.pose.position();
         let mut cfg = EvalConfig::new(&self.limits, &self.params, self.steps, request.dt_s, start);
-        let mut params_dbg = self.params;
-        if std::env::var_os("SAFENAV_NO_MARGIN").is_some() {
-            params_dbg.keep_margin = false;
-        }
         cfg.set_margin(
-            &params_dbg,
+            &self.params,
             request
                 .clearance_margin_m
                 .unwrap_or(self.limits.clearance_margin_m),
@@ -332,55 +324,6 @@ impl LocalPlanner for Dwa {
             cfg.lower_margin(margin - MARGIN_STEP_M * f64::from(1u32 << retries));
             retries += 1;
         };
-        if std::env::var_os("SAFENAV_DEBUG_DWA").is_some() {
-            let mut counts = [0usize; 6];
-            for r in &self.records {
-                counts[score::tier(r, pref).map_or(5, usize::from)] += 1;
-            }
-            let stat = self.records.iter().filter(|r| r.static_admissible).count();
-            let dynp = self.records.iter().filter(|r| r.passive_safe).count();
-            eprintln!(
-                "DWA p=({:.3},{:.3}) yaw={:.2} v={:.2} w={:.2} n={} tiers={:?} static_adm={} passive={} dyn={} margin={:.3} choice={:?}",
-                state.pose.x,
-                state.pose.y,
-                state.pose.yaw,
-                state.v_m_s,
-                state.omega_rad_s,
-                self.records.len(),
-                counts,
-                stat,
-                dynp,
-                request.view.dynamic().len(),
-                cfg_margin(&cfg),
-                choice
-            );
-            if let Choice::Selected(i) | Choice::Evading(i) = choice {
-                let r = &self.records[i];
-                eprintln!(
-                    "    chose v={:.3} w={:.3} passive={} margin={} adm={}",
-                    r.v_m_s, r.omega_rad_s, r.passive_safe, r.keeps_margin, r.admissible
-                );
-            }
-            let ps: Vec<String> = self
-                .records
-                .iter()
-                .filter(|r| r.passive_safe)
-                .map(|r| format!("({:.2},{:.2})", r.v_m_s, r.omega_rad_s))
-                .collect();
-            eprintln!("    passive: {}", ps.join(" "));
-            for o in request.view.dynamic() {
-                eprintln!(
-                    "    obs p=({:.3},{:.3}) u=({:.3},{:.3}) appears={:.2} vanishes={:.2} hyp={}",
-                    o.position.x,
-                    o.position.y,
-                    o.velocity_m_s.x,
-                    o.velocity_m_s.y,
-                    o.appears_at_s,
-                    o.vanishes_at_s,
-                    o.hypothetical
-                );
-            }
-        }
         let (v, w, outcome, scores) = match choice {
             Choice::Selected(i) => {
                 let s = &self.records[i];
