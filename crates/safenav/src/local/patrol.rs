@@ -253,8 +253,11 @@ mod tests {
         let o = sensed(Point2::new(1.5, 0.5), Point2::new(0.2, 0.0));
         let mut out = Vec::new();
         PatrolTracker::new().mirrors(&[o], &g, 3.0, &mut out);
-        assert!(!out.is_empty());
-        let m = out[0];
+        // The wall's end was never seen turning it back: it may also turn right now.
+        assert!(out.iter().any(|d| d.hypothetical
+            && d.position == o.position
+            && d.velocity_m_s == Point2::new(-0.2, 0.0)));
+        let m = *out.iter().find(|d| !d.hypothetical).unwrap();
         // The square touches the wall when its centre is at 1.9 m (within a quarter cell).
         let end = 0.5 * (o.position.x + m.position.x);
         assert!((1.85..=1.9 + 1e-9).contains(&end), "end {end}");
@@ -271,8 +274,10 @@ mod tests {
         let o = sensed(Point2::new(0.5, 0.5), Point2::new(0.1, 0.0));
         let mut out = Vec::new();
         PatrolTracker::new().mirrors(&[o], &g, 3.0, &mut out);
-        assert!(out.is_empty(), "{out:?}");
+        // Only the possibility that it turns back at any moment.
+        assert!(out.len() == 1 && out[0].hypothetical, "{out:?}");
         // A standing obstacle has nothing to mirror.
+        out.clear();
         PatrolTracker::new().mirrors(&[sensed(o.position, Point2::default())], &g, 3.0, &mut out);
         assert!(out.is_empty());
     }
@@ -294,6 +299,7 @@ mod tests {
             10.0,
             &mut out,
         );
+        out.retain(|d| !d.hypothetical);
         assert_eq!(out.len(), 2, "{out:?}");
         assert!((out[0].position.x - (0.8 - 1.4)).abs() < 1e-9, "{out:?}");
         // Second turn at 1.3 m: the real obstacle is back at 0.1 m at t = 3.5 s, at 1.3 m at
@@ -312,5 +318,33 @@ mod tests {
             (0.5 * (0.9 + out[0].position.x) - 1.3).abs() < 1e-9,
             "{out:?}"
         );
+    }
+
+    #[test]
+    fn a_listed_obstacle_vanishes_at_its_turn_and_its_mirror_takes_over() {
+        let g = corridor_with_wall_at_x(10);
+        let o = sensed(Point2::new(1.5, 0.5), Point2::new(0.2, 0.0));
+        let mut out = vec![DynamicObstacle::new(o.shape, o.position, o.velocity_m_s)];
+        let mut tracker = PatrolTracker::new();
+        tracker.observe(&[o]);
+        tracker.mirrors(&[o], &g, 10.0, &mut out);
+        let turn = out[0].vanishes_at_s;
+        assert!(turn.is_finite() && turn > 0.0, "{out:?}");
+        let mirror = out
+            .iter()
+            .find(|d| !d.hypothetical && d.appears_at_s > 0.0)
+            .unwrap();
+        assert_eq!(mirror.appears_at_s, turn);
+        // Before the turn only the obstacle exists, after it only the mirror.
+        assert!(out[0].exists_at(turn - 1e-9) && !out[0].exists_at(turn));
+        assert!(!mirror.exists_at(turn - 1e-9) && mirror.exists_at(turn));
+        // An observed turn ahead means it is known where it turns: no hypothetical image.
+        let mut seen = PatrolTracker::new();
+        seen.observe(&[sensed(Point2::new(1.7, 0.5), Point2::new(0.2, 0.0))]);
+        seen.observe(&[sensed(Point2::new(1.8, 0.5), Point2::new(-0.2, 0.0))]);
+        seen.observe(&[sensed(Point2::new(1.5, 0.5), Point2::new(0.2, 0.0))]);
+        let mut out2 = Vec::new();
+        seen.mirrors(&[o], &g, 3.0, &mut out2);
+        assert!(out2.iter().all(|d| !d.hypothetical), "{out2:?}");
     }
 }

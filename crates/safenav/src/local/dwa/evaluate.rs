@@ -559,7 +559,10 @@ fn brakes_safely(
     };
     let arc_total = arc_at(t_stop);
     let rest = at_arc(arc_total);
-    let moving_steps = (t_stop / cfg.dt).ceil() as usize;
+    // Bounded work for any input: a stop that takes longer than four horizons (an absurd control
+    // period or speed) is checked over that long only, and then as if at rest.
+    let max_steps = 4 * n.max(1);
+    let moving_steps = ((t_stop / cfg.dt).ceil().min(max_steps as f64)) as usize;
     let mut first = f64::INFINITY;
     for o in dynamic {
         let circ = o.shape.bounding_radius_m();
@@ -615,7 +618,9 @@ fn brakes_safely(
             {
                 // When: step through the rest (only for a sample that is hit at all).
                 let mut t = ta;
-                while t < tb && t < first {
+                let mut left = max_steps;
+                while t < tb && t < first && left > 0 {
+                    left -= 1;
                     let t2 = (t + cfg.dt).min(tb);
                     if o.shape.centred_segment_within(
                         o.relative(rest, t),

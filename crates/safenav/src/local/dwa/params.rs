@@ -20,6 +20,9 @@ pub const MAX_TRAJECTORY_STEPS: usize = 2_000_000;
 /// (0.2 m/s²) to get clear of a lane once an obstacle coming down it is predicted to arrive.
 pub const SAFENAV_REST_HORIZON_S: f64 = 4.0;
 
+/// The longest [`DwaParams::rest_horizon_s`] (s): an hour.
+pub const MAX_REST_HORIZON_S: f64 = 3600.0;
+
 /// How the velocity window is sampled (see [`Dwa`](crate::Dwa), step 2, for the exact lattice).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Sampling {
@@ -268,6 +271,13 @@ impl DwaParams {
         positive("control_period_s", self.control_period_s)?;
         positive("obstacle_cap_m", self.obstacle_cap_m)?;
         non_negative("rest_horizon_s", self.rest_horizon_s)?;
+        if self.rest_horizon_s > MAX_REST_HORIZON_S {
+            return Err(LocalError::InvalidParameter {
+                name: "rest_horizon_s",
+                value: self.rest_horizon_s,
+                reason: "must be at most 3600 s",
+            });
+        }
         self.weights.validate()?;
         let steps = self.steps();
         if steps > MAX_STEPS {
