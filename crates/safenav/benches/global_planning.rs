@@ -1,6 +1,7 @@
 //! Speed of the global planning core, each measured beside a peer in the same run:
 //! - traditional A* vs the `pathfinding` crate's `astar` (same grid, moves, costs, heuristic and
-//!   path cost) on the 512 x 512 Moving AI maps and on 1024 x 1024 random grids;
+//!   path cost) on every Moving AI map in `../shared/data/movingai` and on 1024 x 1024 random
+//!   grids;
 //! - improved A* vs traditional A* per expansion (throughput = expansions);
 //! - jump point search in the same group (same problems, same optimal cost), and the warehouse
 //!   ROS map (1006 x 1674 cells of 3 cm, issue 13's problem) as one more case;
@@ -8,15 +9,16 @@
 //! - the exact distance transform of a 1024 x 1024 grid (throughput = cells).
 
 use std::hint::black_box;
-use std::path::Path;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use ordered_float::OrderedFloat;
 use safenav::{
-    Cell, CellState, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, Heuristic,
-    JumpPointSearch, OccupancyGrid, Point2, Profile,
+    Cell, ClearanceMap, GlobalPlanner, GridPlanner, GridPlannerParams, Heuristic, JumpPointSearch,
+    OccupancyGrid, Profile,
 };
 
+#[path = "common/maps.rs"]
+mod maps;
 #[path = "common/ros_pgm.rs"]
 mod ros_pgm;
 
@@ -27,89 +29,13 @@ fn warehouse_problem(grid: &OccupancyGrid) -> (Cell, Cell) {
     (Cell::new(100, h - 1 - 100), Cell::new(900, h - 1 - 1500))
 }
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/movingai");
-
-/// Minimal Moving AI reader for the benchmark only (the real loader lives in safenav-io, which
-/// this crate cannot depend on). Returns the grid (row 0 at the bottom) and scen problems as
-/// (start, goal, optimal length) cells.
+/// The map `rel` and its `problems` longest `.scen` problems.
 fn load_movingai(rel: &str, problems: usize) -> (OccupancyGrid, Vec<(Cell, Cell, f64)>) {
-    let text = std::fs::read_to_string(Path::new(DATA).join(rel)).expect("benchmark map");
-    let mut lines = text.lines().map(|l| l.trim_end_matches('\r'));
-    let mut height = 0;
-    let mut width = 0;
-    for line in lines.by_ref() {
-        let mut it = line.split_whitespace();
-        match (it.next(), it.next()) {
-            (Some("height"), Some(v)) => height = v.parse().unwrap(),
-            (Some("width"), Some(v)) => width = v.parse().unwrap(),
-            (Some("map"), None) => break,
-            _ => {}
-        }
-    }
-    let mut cells = vec![CellState::Free; width * height];
-    for (row, line) in lines.take(height).enumerate() {
-        for (x, ch) in line.chars().enumerate() {
-            if !matches!(ch, '.' | 'G' | 'S') {
-                cells[(height - 1 - row) * width + x] = CellState::Occupied;
-            }
-        }
-    }
-    let grid = OccupancyGrid::from_cells(width, height, 1.0, Point2::default(), cells).unwrap();
-    let scen = std::fs::read_to_string(Path::new(DATA).join(format!("{rel}.scen"))).unwrap();
-    let mut all: Vec<(Cell, Cell, f64)> = scen
-        .lines()
-        .skip(1)
-        .filter_map(|l| {
-            let f: Vec<&str> = l.split_whitespace().collect();
-            if f.len() < 9 {
-                return None;
-            }
-            let p = |i: usize| f[i].parse::<usize>().unwrap();
-            let len: f64 = f[8].parse().unwrap();
-            Some((
-                Cell::new(p(4), height - 1 - p(5)),
-                Cell::new(p(6), height - 1 - p(7)),
-                len,
-            ))
-        })
-        .filter(|p| p.2 > 0.0)
-        .collect();
-    // The longest problems (last buckets), where search speed matters.
-    all.sort_by(|a, b| b.2.total_cmp(&a.2));
-    all.truncate(problems);
-    (grid, all)
+    let (grid, all) = maps::load_movingai(rel);
+    (grid, maps::longest(all, problems))
 }
 
-/// A random grid with `density` percent occupied cells (xorshift, fixed seed), plus problems
-/// between random free cells far apart.
-fn random_grid(size: usize, density: u64, problems: usize) -> (OccupancyGrid, Vec<(Cell, Cell)>) {
-    let mut state = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state
-    };
-    let cells = (0..size * size)
-        .map(|_| {
-            if next() % 100 < density {
-                CellState::Occupied
-            } else {
-                CellState::Free
-            }
-        })
-        .collect();
-    let grid = OccupancyGrid::from_cells(size, size, 1.0, Point2::default(), cells).unwrap();
-    let mut out = Vec::new();
-    while out.len() < problems {
-        let s = Cell::new((next() % 64) as usize, (next() as usize) % size);
-        let t = Cell::new(size - 1 - (next() % 64) as usize, (next() as usize) % size);
-        if !grid.is_blocked(s) && !grid.is_blocked(t) {
-            out.push((s, t));
-        }
-    }
-    (grid, out)
-}
+use maps::random_grid;
 
 /// The peer: `pathfinding::directed::astar::astar` with the same 8-connected moves, no corner
 /// cutting, costs 1 / sqrt 2 and the octile heuristic.
@@ -173,6 +99,10 @@ fn bench_vs_peer(c: &mut Criterion) {
         "random/random512-10-0.map",
         "room/8room_000.map",
         "street/Berlin_0_512.map",
+        "dao/arena.map",
+        "dao/arena2.map",
+        "dao/rmtst01.map",
+        "sc1/AcrosstheCape.map",
     ] {
         let (grid, problems) = load_movingai(rel, 10);
         let name = rel

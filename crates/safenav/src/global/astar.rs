@@ -14,7 +14,8 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use crate::global::open_list::{OpenEntry, OpenList};
+use crate::global::bucket_queue::BucketQueue;
+use crate::global::open_list::OpenEntry;
 use crate::grid::{Cell, CellRect};
 
 /// The heuristic `H(n)`.
@@ -242,22 +243,29 @@ pub(crate) struct SearchResult {
     pub expansions: usize,
 }
 
-/// Per-cell search state, kept together so a neighbour costs one cache line.
+/// Per-cell search values, kept together so that relaxing a neighbour writes one cache line.
+/// Valid only where the cell's stamp says opened or closed in the current query.
 #[derive(Debug, Clone, Copy)]
 struct NodeState {
     g: f64,
     parent: u32,
-    /// `generation` when opened in the current query, `generation + 1` once closed; anything
-    /// else means untouched in this query.
-    stamp: u32,
 }
 
 /// Search buffers reused across queries: no per-query clearing, thanks to a generation stamp.
+///
+/// The stamps are a byte per cell apart from the node values: the test that dominates an
+/// expansion ("is this neighbour closed / seen in this query?") then reads a dense array that
+/// stays in cache (the 3 rows around a cell are 3 short runs of bytes), and the 16-byte node
+/// values are read only for neighbours already open. On a maze, where most neighbours are
+/// new or the parent, that removes most cache misses of the search.
 #[derive(Debug, Clone, Default)]
 pub struct SearchWorkspace {
-    generation: u32,
+    /// Even; a cell's stamp is `generation` when opened in the current query, `generation + 1`
+    /// once closed; anything else means untouched in this query.
+    generation: u8,
+    stamps: Vec<u8>,
     nodes: Vec<NodeState>,
-    open: OpenList,
+    open: BucketQueue,
     ties: Vec<u32>,
 }
 
@@ -275,25 +283,20 @@ impl SearchWorkspace {
                 NodeState {
                     g: f64::INFINITY,
                     parent: u32::MAX,
-                    stamp: 0,
                 };
                 cells
             ];
+            self.stamps = vec![0; cells];
             self.generation = 0;
         }
     }
 
     fn prepare(&mut self, cells: usize) {
-        let fresh = NodeState {
-            g: f64::INFINITY,
-            parent: u32::MAX,
-            stamp: 0,
-        };
         self.size_for(cells);
-        // Two stamps per query (open, closed); on wrap-around, clear once.
+        // Two stamps per query (open, closed); on wrap-around (every 127 queries), clear once.
         self.generation = self.generation.wrapping_add(2);
         if self.generation < 2 {
-            self.nodes.fill(fresh);
+            self.stamps.fill(0);
             self.generation = 2;
         }
         self.open.clear();
@@ -325,6 +328,31 @@ fn heuristic(h: Heuristic, dx: f64, dy: f64) -> f64 {
             let (a, b) = (dx.abs(), dy.abs());
             a.max(b) + (SQRT_2 - 1.0) * a.min(b)
         }
+    }
+}
+
+/// Exact `i / pw` for `i, pw < 2^32` by one multiply-high: an integer division is the slowest
+/// instruction of an expansion, and a float reciprocal needs a saturating conversion and a
+/// correction step.
+#[derive(Debug, Clone, Copy)]
+struct RowDivisor {
+    /// `floor(2^64 / pw) + 1`.
+    magic: u64,
+}
+
+impl RowDivisor {
+    fn new(pw: usize) -> Self {
+        debug_assert!(pw > 1 && (pw as u64) < 1 << 32);
+        Self {
+            magic: (u64::MAX / pw as u64).wrapping_add(1),
+        }
+    }
+
+    /// `floor(i / pw)`: with `m = 2^64 / pw + e` (0 < e <= 1), `i * m / 2^64 = i / pw + i e /
+    /// 2^64`, and the excess `i e / 2^64 < 2^-32 <= 1 / pw` cannot reach the next integer.
+    #[inline]
+    fn row(self, i: usize) -> usize {
+        ((i as u128 * self.magic as u128) >> 64) as usize
     }
 }
 
@@ -367,6 +395,7 @@ fn search_mode<const MODE: u8>(
     let open_stamp = ws.generation;
     let closed_stamp = open_stamp + 1;
     let nodes = &mut ws.nodes[..];
+    let stamps = &mut ws.stamps[..];
     let open = &mut ws.open;
     let max_expansions = budget.max_expansions.unwrap_or(usize::MAX);
 
@@ -374,13 +403,14 @@ fn search_mode<const MODE: u8>(
     let t = graph.padded_index(goal.0, goal.1);
     let (gx, gy) = ((goal.0 + 1) as f64, (goal.1 + 1) as f64);
     let kind = graph.heuristic;
-    let h = |x: usize, y: usize| heuristic(kind, x as f64 - gx, y as f64 - gy);
+    // Through u32 (padded coordinates are < 2^32): one conversion instruction, the same value.
+    let h = |x: usize, y: usize| heuristic(kind, x as u32 as f64 - gx, y as u32 as f64 - gy);
 
     nodes[s] = NodeState {
         g: 0.0,
         parent: u32::MAX,
-        stamp: open_stamp,
     };
+    stamps[s] = open_stamp;
     let (sx, sy) = (start.0 + 1, start.1 + 1);
     open.push(OpenEntry::new(
         h(sx, sy) + if MODE == 1 { penalty[s] } else { 0.0 },
@@ -389,7 +419,7 @@ fn search_mode<const MODE: u8>(
     ));
 
     let pwi = pw as isize;
-    let inv_pw = 1.0 / pw as f64;
+    let rows = RowDivisor::new(pw);
     let offsets: [isize; 8] = MOVES.map(|(dx, dy)| dx + dy * pwi);
     let moves = &graph.moves[..];
 
@@ -402,14 +432,13 @@ fn search_mode<const MODE: u8>(
     loop {
         let i = if let Some(j) = ties.pop() {
             j as usize
-        } else if let Some(entry) = open.pop() {
+        } else if let Some(entry) = open.pop_live(|j| stamps[j as usize] == closed_stamp) {
             tie_limit = entry.f() * (1.0 + 1e-12);
             entry.index() as usize
         } else {
             break;
         };
-        let node = nodes[i];
-        if node.stamp == closed_stamp {
+        if stamps[i] == closed_stamp {
             continue; // a stale duplicate
         }
         if i == t {
@@ -428,16 +457,10 @@ fn search_mode<const MODE: u8>(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        nodes[i].stamp = closed_stamp;
+        stamps[i] = closed_stamp;
         expansions += 1;
-        let g = node.g;
-        // Row by a float reciprocal and one correction step: cheaper than an integer division.
-        let mut y = (i as f64 * inv_pw) as usize;
-        if y * pw > i {
-            y -= 1;
-        } else if (y + 1) * pw <= i {
-            y += 1;
-        }
+        let g = nodes[i].g;
+        let y = rows.row(i);
         let x = i - y * pw;
 
         let mut m = moves[i];
@@ -445,17 +468,17 @@ fn search_mode<const MODE: u8>(
             let k = m.trailing_zeros() as usize;
             m &= m - 1;
             let j = (i as isize + offsets[k]) as usize;
-            let n = nodes[j];
-            if n.stamp == closed_stamp {
+            let sj = stamps[j];
+            if sj == closed_stamp {
                 continue;
             }
             let ng = g + MOVE_COST[k] + if MODE == 2 { penalty[j] } else { 0.0 };
-            if n.stamp != open_stamp || ng < n.g {
+            if sj != open_stamp || ng < nodes[j].g {
                 nodes[j] = NodeState {
                     g: ng,
                     parent: i as u32,
-                    stamp: open_stamp,
                 };
+                stamps[j] = open_stamp;
                 let (dx, dy) = MOVES[k];
                 let hj = h(x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
                 let fj = ng + hj + if MODE == 1 { penalty[j] } else { 0.0 };
@@ -504,6 +527,12 @@ mod tests {
     use super::*;
 
     proptest! {
+        /// The multiply-high row equals the integer division.
+        #[test]
+        fn row_divisor_is_exact(pw in 2usize..1 << 20, i in 0usize..u32::MAX as usize) {
+            prop_assert_eq!(RowDivisor::new(pw).row(i), i / pw);
+        }
+
         /// The row pass builds the same move masks as the cell-by-cell rule.
         #[test]
         fn row_moves_equal_cell_moves(

@@ -3,6 +3,7 @@
 pub(crate) mod aco;
 pub(crate) mod astar;
 pub(crate) mod bit_rows;
+pub(crate) mod bucket_queue;
 pub(crate) mod endpoint;
 pub(crate) mod exact_endpoints;
 pub(crate) mod grid_planner;

@@ -65,6 +65,16 @@ impl OpenList {
         self.len = 0;
     }
 
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The smallest entry, if any.
+    #[inline]
+    pub fn peek(&self) -> Option<OpenEntry> {
+        (self.len > 0).then(|| self.get(0))
+    }
+
     #[inline]
     fn get(&self, i: usize) -> OpenEntry {
         let s = i + ROOT_SLOT;
