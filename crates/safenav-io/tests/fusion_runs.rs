@@ -41,18 +41,17 @@ fn outcome(
     }
 }
 
-/// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish.
-const KNOWN_FAILURES: [(&str, u64, &str); 10] = [
-    ("paper-20", 8, "stuck"),
-    ("paper-20", 10, "collision"),
+/// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish:
+/// the outcome, or for a collision its kind (`moving_into` / `hit_at_rest`, issue 10).
+const KNOWN_FAILURES: [(&str, u64, &str); 8] = [
     ("paper-20-open", 4, "stuck"),
-    ("paper-20-open", 7, "collision"),
-    ("paper-20-open", 8, "collision"),
-    ("paper-30a", 2, "collision"),
-    ("paper-30a", 7, "collision"),
-    ("paper-30b", 6, "collision"),
-    ("paper-30b", 9, "collision"),
-    ("paper-40", 5, "collision"),
+    ("paper-20-open", 10, "hit_at_rest"),
+    ("paper-30a", 8, "timeout"),
+    ("paper-30b", 7, "timeout"),
+    ("paper-30c", 3, "hit_at_rest"),
+    ("paper-30c", 7, "stuck"),
+    ("paper-30c", 9, "moving_into"),
+    ("paper-40", 5, "timeout"),
 ];
 
 #[test]
@@ -86,6 +85,19 @@ fn safenav_fusion_reaches_every_builtin_goal_for_seeds_1_to_10() {
                 "{name} seed {seed}: hit a wall: {:?}",
                 r.outcome
             );
+            if static_only {
+                // Issue 10: the driven path keeps the margin wherever the plan has room for it.
+                let clearance = safenav::ClearanceMap::new(&s.map.grid);
+                let planned_gap = safenav::PathMetrics::of_polyline(&out.waypoints, &clearance)
+                    .dno_m
+                    - s.robot_radius_m;
+                let margin = out.prepared.config.clearance_margin_m;
+                assert!(
+                    r.min_wall_gap_m >= margin.min(planned_gap) - 0.005,
+                    "{name}: wall gap {} below min(margin {margin}, planned {planned_gap}) - 5 mm",
+                    r.min_wall_gap_m
+                );
+            }
             if r.outcome.is_reached() {
                 reached += 1;
                 assert!(r.travel_time_s > 0.0 && r.path_length_m > 0.0);
@@ -95,7 +107,8 @@ fn safenav_fusion_reaches_every_builtin_goal_for_seeds_1_to_10() {
                     "{name} without moving obstacles: {:?}",
                     r.outcome
                 );
-                failures.push((name, seed, r.outcome.name()));
+                let kind = r.collision.map_or(r.outcome.name(), |c| c.kind.name());
+                failures.push((name, seed, kind));
             }
         }
     }

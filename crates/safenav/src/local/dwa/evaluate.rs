@@ -61,7 +61,7 @@ pub(super) struct EvalConfig {
     /// upper bound of the two below, used to size the exact queries.
     margin_request: f64,
     /// The static margin of this cycle (m): the requested one, but never more than the robot's
-    /// gap now (less 0.1 mm), so that a robot already inside the margin may keep its distance
+    /// gap now (less 0.01 mm), so that a robot already inside the margin may keep its distance
     /// without being asked to get out first. 0: no margin test.
     margin_static: f64,
     /// The margin from moving obstacles (m); 0: no margin test.
@@ -283,7 +283,7 @@ pub(super) fn prepare_query<'a>(
     cfg.start_clearance = query.exact(cfg.start, largest_cap(cfg, v_abs, w_abs));
     cfg.margin_static = cfg
         .margin_request
-        .min(cfg.start_clearance - cfg.radius - 1e-4)
+        .min(cfg.start_clearance - cfg.radius - 1e-5)
         .max(0.0);
     query
 }

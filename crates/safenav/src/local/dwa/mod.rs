@@ -138,6 +138,7 @@ pub struct DwaCycle {
 ///     global_cost: None,
 ///     braking_room_m: Some(2.0),
 ///     dt_s: 0.1,
+///     clearance_margin_m: None,
 /// };
 /// let c = dwa.command(&request).unwrap();
 /// assert_eq!(c.outcome, LocalOutcome::Selected);
