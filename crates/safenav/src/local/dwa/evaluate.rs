@@ -575,13 +575,30 @@ fn brakes_safely(
         if gap > arc_total + speed * t_end {
             continue;
         }
+        // Steps certified clear by a distance bound are skipped: the robot's point and the
+        // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
+        let rel_step = (va + speed) * cfg.dt;
+        let mut j = 0usize;
         let mut t0 = 0.0_f64;
         let mut p0 = cfg.start;
-        for j in 1..=moving_steps {
+        while j < moving_steps {
             if t0 >= first {
                 break;
             }
-            let t1 = (j as f64 * cfg.dt).min(t_stop);
+            let c0 = if o.hypothetical {
+                o.position
+            } else {
+                o.position_at(t0)
+            };
+            let reach = if o.hypothetical { speed * t0 } else { 0.0 };
+            let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
+            if rel_step > 0.0 && bound > rel_step {
+                j = (j + steps_within(bound, rel_step)).min(moving_steps);
+                t0 = (j as f64 * cfg.dt).min(t_stop);
+                p0 = at_arc(arc_at(t0));
+                continue;
+            }
+            let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
             let p1 = at_arc(arc_at(t1));
             if o.hypothetical {
                 // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`.
@@ -606,6 +623,7 @@ fn brakes_safely(
                     break;
                 }
             }
+            j += 1;
             t0 = t1;
             p0 = p1;
         }
