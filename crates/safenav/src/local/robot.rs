@@ -84,8 +84,8 @@ impl RobotLimits {
 
     /// These limits with the profile's defaults for the fields the paper leaves open: the paper
     /// profile keeps `min_speed_m_s` and `clearance_margin_m` as they are; the safenav profile
-    /// keeps a [`SAFENAV_CLEARANCE_MARGIN_M`] margin and lets a robot that was set never to
-    /// reverse back up at a quarter of its top speed ([`SAFENAV_REVERSE_FRACTION`]), which a
+    /// keeps a 5 cm margin and lets a robot that was set never to
+    /// reverse back up at a quarter of its top speed (`SAFENAV_REVERSE_FRACTION`), which a
     /// differential-drive robot can do and which is its way out when a moving obstacle comes at
     /// it or a sensed obstacle closes the way ahead.
     pub fn with_profile(mut self, profile: crate::profile::Profile) -> Self {

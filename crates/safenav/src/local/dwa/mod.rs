@@ -105,6 +105,18 @@ pub struct DwaCycle {
 ///    while the window does not allow `v = 0` yet, `ω` keeps the current curvature instead
 ///    (braking along the arc the previous cycle checked).
 ///
+/// **Safe driving** (safenav switches, all off in the paper profile; issue 10): with
+/// [`DwaParams::keep_margin`] each sample is also traced with the clearance margin added to the
+/// contact threshold, with [`DwaParams::passive_safety`] it is checked for a safe braked stop
+/// among the moving obstacles, and the command comes from the best non-empty preference class
+/// ([`DwaCycle::tier`]: keeps the margin and can brake safely, then without the margin, then
+/// reversing ([`DwaParams::reverse_only_to_escape`]), then not safe to brake from, then safe to
+/// brake from though it would meet a moving obstacle if held), the scores normalised over that
+/// class; where the best margin-keeping sample would stand still while a forward sample is
+/// admissible without the margin, the margin is lowered by 1, 2, 4, ... mm and the cycle
+/// re-evaluated (at most seven passes). With no class, the robot evades with the statically
+/// admissible sample whose braked stop is met latest.
+///
 /// **Accuracy.** Every decision above is exact up to floating-point rounding, never optimistic:
 /// static clearances are first bounded from below in O(1) (`clearance(cell) - |p - centre|`,
 /// valid because clearance is 1-Lipschitz), and a bound `c` at pose k certifies every pose and step within arc length `c - threshold`
