@@ -85,8 +85,14 @@ pub(super) fn brakes_safely(
             };
             let reach = if o.hypothetical { speed * t0 } else { 0.0 };
             let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
-            if rel_step > 0.0 && bound > rel_step {
-                j = (j + steps_within(bound, rel_step)).min(moving_steps);
+            // (A bound barely above one step may certify none: rounding; then step normally.)
+            let skip = if rel_step > 0.0 {
+                steps_within(bound, rel_step)
+            } else {
+                0
+            };
+            if skip > 0 {
+                j = (j + skip).min(moving_steps);
                 t0 = (j as f64 * cfg.dt).min(t_stop);
                 p0 = at_arc(arc_at(t0));
                 continue;
