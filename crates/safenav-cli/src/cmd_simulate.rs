@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};
-use safenav::{GlobalChoice, NavAlgorithm, SimOutcome};
+use safenav::{GlobalChoice, NavAlgorithm, Recovery, SimOutcome};
 use safenav_io::{
     AnimationOptions, FigurePath, RenderOptions, RunFigure, RunOptions, RunOutput, RunTrack,
     Scenario, TimeLimit, apply_time_limit, load_builtin_scenario, load_scenario_with_limits,
@@ -297,17 +297,18 @@ fn braking_distance_m(limits: &safenav::RobotLimits) -> f64 {
 }
 
 /// trace.csv: t, x, y, yaw, v, ω, local goal index, clearance (centre), weight mode, then the
-/// footprint's gap to the static and to the moving obstacles (empty without moving ones).
+/// footprint's gap to the static and to the moving obstacles (empty without moving ones), the
+/// recovery behaviour in force (empty while driving).
 fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
     create_out_dir(dir)?;
     let radius = out.prepared.config.robot_radius_m;
     let mut csv = String::from(
-        "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode,wall_gap_m,dynamic_gap_m\n",
+        "t_s,x_m,y_m,yaw_rad,v_m_s,omega_rad_s,local_goal_index,clearance_m,weight_mode,wall_gap_m,dynamic_gap_m,recovery\n",
     );
     for row in &out.result.trace {
         let _ = writeln!(
             csv,
-            "{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{},{:.4},{}",
+            "{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{},{:.4},{},{}",
             row.t_s,
             row.pose.x,
             row.pose.y,
@@ -320,7 +321,8 @@ fn write_trace(dir: &Path, out: &RunOutput) -> Result<PathBuf> {
             row.weight_mode.as_deref().unwrap_or(""),
             (row.clearance_m - radius).max(0.0),
             row.min_dynamic_distance_m
-                .map_or_else(String::new, |d| format!("{:.4}", (d - radius).max(0.0)))
+                .map_or_else(String::new, |d| format!("{:.4}", (d - radius).max(0.0))),
+            row.recovery.map_or("", Recovery::name)
         );
     }
     let path = dir.join("trace.csv");

@@ -120,7 +120,8 @@ pub use local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalReque
 pub use metrics::{PathMetrics, path_length_m, turns};
 pub use nav::{
     ControlCommand, Controller, GlobalChoice, LocalChoice, NavAlgorithm, NavError, NavStatus,
-    Navigator, NavigatorParams, Sensed, StepInfo,
+    Navigator, NavigatorParams, Recovery, RecoveryCounts, RecoveryList, RecoveryParams, Sensed,
+    StepInfo,
 };
 pub use profile::Profile;
 pub use shape::ObstacleShape;

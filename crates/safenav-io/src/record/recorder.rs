@@ -144,6 +144,10 @@ impl<'a> Recorder<'a> {
             NavStatus::NoAdmissibleCommand if entered => {
                 self.rec.log(t_s, Level::Warning, note.to_string());
             }
+            NavStatus::Recovering if !note.is_empty() => {
+                self.rec.log(t_s, Level::Warning, note.to_string());
+            }
+            NavStatus::Stuck if entered => self.rec.log(t_s, Level::Error, note.to_string()),
             NavStatus::Stopped if entered => self.rec.log(t_s, Level::Error, note.to_string()),
             NavStatus::Arrived if entered => self.rec.log(t_s, Level::Info, "arrived at the goal"),
             _ => {}

@@ -591,6 +591,7 @@ mod tests {
             clearance_m: 1.0,
             min_dynamic_distance_m: None,
             weight_mode: Some("heading-first".into()),
+            recovery: None,
         };
         assert_eq!(
             caption(&row),

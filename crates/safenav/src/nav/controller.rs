@@ -12,6 +12,7 @@ use crate::grid::Cell;
 use crate::local::dwa::Weights;
 use crate::local::robot::RobotState;
 use crate::local::tracked::TrackedObstacle;
+use crate::nav::recovery::Recovery;
 
 /// What the robot senses, handed to the controller once per control cycle.
 #[derive(Debug, Clone, Copy)]
@@ -45,6 +46,11 @@ pub enum NavStatus {
     NoAdmissibleCommand,
     /// Every command meets a moving obstacle: the one whose contact comes latest.
     Evading,
+    /// No progress was made: a recovery behaviour is running ([`StepInfo::recovery`] says which).
+    Recovering,
+    /// No progress, and every recovery behaviour was tried: the navigator gave up on this goal
+    /// and commands a stop (until a new goal or map).
+    Stuck,
     /// The navigator refused this cycle's input ([`crate::nav::NavError`]) and commands a stop;
     /// only reported through [`Controller::control`], whose note says why.
     Stopped,
@@ -60,6 +66,8 @@ impl NavStatus {
             NavStatus::Blocked => "blocked",
             NavStatus::NoAdmissibleCommand => "no-admissible-command",
             NavStatus::Evading => "evading",
+            NavStatus::Recovering => "recovering",
+            NavStatus::Stuck => "stuck",
             NavStatus::Stopped => "stopped",
         }
     }
@@ -91,6 +99,9 @@ pub struct StepInfo {
     pub predicted: Vec<Pose2>,
     /// A remark for the log ("replanned (4 waypoints)").
     pub note: Option<String>,
+    /// The recovery behaviour in force this cycle (a replan is in force for the cycle it runs).
+    #[serde(default)]
+    pub recovery: Option<Recovery>,
 }
 
 impl Default for StepInfo {
@@ -106,6 +117,7 @@ impl Default for StepInfo {
             compute_time: Duration::ZERO,
             predicted: Vec::new(),
             note: None,
+            recovery: None,
         }
     }
 }

@@ -22,15 +22,19 @@
 //!   paper's algorithms are presets, the profile is expanded there once.
 //! - `route.rs`: waypoints as local goals, corner speeds, braking room.
 //! - `path_term.rs`: eq 21's `F(p) = |p - P_prev| + |p - P_next| + a S(p)`.
+//! - `recovery.rs`: rotate / back up / replan when no progress is made, then stuck.
+//! - `inputs.rs`: every input checked finite before use.
 //! - `navigator.rs`: the shell that ties them together.
 
 pub(crate) mod controller;
 pub(crate) mod error;
 pub(crate) mod global_plan;
+pub(crate) mod inputs;
 pub(crate) mod navigator;
 pub(crate) mod params;
 pub(crate) mod path_term;
 pub(crate) mod presets;
+pub(crate) mod recovery;
 pub(crate) mod route;
 
 pub use controller::{ControlCommand, Controller, NavStatus, Sensed, StepInfo};
@@ -38,3 +42,4 @@ pub use error::NavError;
 pub use navigator::Navigator;
 pub use params::{GlobalChoice, LocalChoice, NavigatorParams};
 pub use presets::NavAlgorithm;
+pub use recovery::{Recovery, RecoveryCounts, RecoveryList, RecoveryParams};

@@ -17,8 +17,10 @@ use crate::local::{LocalOutcome, LocalPlanner, LocalRequest};
 use crate::nav::controller::{ControlCommand, Controller, NavStatus, Sensed, StepInfo};
 use crate::nav::error::NavError;
 use crate::nav::global_plan;
+use crate::nav::inputs::{check_inputs, check_point};
 use crate::nav::params::{GlobalChoice, LocalChoice, NavigatorParams};
 use crate::nav::path_term::PathTerm;
+use crate::nav::recovery::{Decision, Recoveries, Recovery, RecoveryCounts, Situation};
 use crate::nav::route::{Route, corner_speeds};
 
 /// How much of the route's room the clearance margin leaves the DWA's constant-curvature arcs
@@ -89,6 +91,8 @@ pub struct Navigator {
     last_progress_t_s: f64,
     /// When the last detour around a patrol was tried (s; -inf: never).
     last_detour_t_s: f64,
+    /// The recovery behaviours' state (`None` without [`NavigatorParams::recovery`]).
+    recoveries: Option<Recoveries>,
     /// False after [`Navigator::update_map`] failed to plan on the new map: the old route no
     /// longer describes the world, and `step` refuses to drive on it.
     route_valid: bool,
@@ -134,6 +138,7 @@ impl Navigator {
             best_goal_distance_m: f64::INFINITY,
             last_progress_t_s: 0.0,
             last_detour_t_s: f64::NEG_INFINITY,
+            recoveries: params.recovery.map(Recoveries::new),
             route_valid: true,
         };
         nav.set_goal(start, goal)?;
@@ -153,6 +158,9 @@ impl Navigator {
             return Err(e);
         }
         self.best_goal_distance_m = f64::INFINITY;
+        if let Some(r) = &mut self.recoveries {
+            r.reset();
+        }
         Ok(())
     }
 
@@ -165,6 +173,9 @@ impl Navigator {
         self.clearance = ClearanceMap::new(map);
         let planned = self.plan_global(from.position());
         self.route_valid = planned.is_ok();
+        if let Some(r) = &mut self.recoveries {
+            r.reset();
+        }
         planned
     }
 
@@ -216,6 +227,9 @@ impl Navigator {
         let Some(path) = planned else {
             self.route = Route::straight(from, self.goal);
             self.route_valid = true;
+            if let Some(r) = &mut self.recoveries {
+                r.route_changed();
+            }
             return Ok(());
         };
         self.adopt(path);
@@ -226,6 +240,12 @@ impl Navigator {
 
     /// Follows `path` (planned on the known map, or on a copy with more obstacles).
     fn adopt(&mut self, path: global_plan::GlobalPath) {
+        self.adopt_as(path, true);
+    }
+
+    /// [`Navigator::adopt`]; `world_changed`: the route changed because the world did (not a
+    /// recovery's own replan), so the recoveries measure its length afresh.
+    fn adopt_as(&mut self, path: global_plan::GlobalPath, world_changed: bool) {
         self.path_term.set_plan(
             path.risk,
             &path.waypoint_cells,
@@ -244,6 +264,11 @@ impl Navigator {
         };
         self.route = Route::along(path.waypoints, speeds);
         self.route_valid = true;
+        if let Some(r) = &mut self.recoveries
+            && world_changed
+        {
+            r.route_changed();
+        }
     }
 
     /// How far ahead (s) moving obstacles are predicted, their turns included: the DWA's horizon,
@@ -278,6 +303,14 @@ impl Navigator {
     /// How many times the navigator replanned (a new goal does not count).
     pub fn replans(&self) -> usize {
         self.replans
+    }
+
+    /// How many times each recovery behaviour ran (all zero without
+    /// [`NavigatorParams::recovery`]).
+    pub fn recovery_counts(&self) -> RecoveryCounts {
+        self.recoveries
+            .as_ref()
+            .map_or_else(RecoveryCounts::default, Recoveries::counts)
     }
 
     /// The parameters.
@@ -360,7 +393,33 @@ impl Navigator {
             note = Some(n);
         }
         self.route.advance(position, self.params.waypoint_radius_m);
-        let local_goal = self.route.local_goal();
+        let mut recovery = None;
+        match self.recovery_decision(state, sensed, dt_s, position) {
+            Decision::Drive => {}
+            Decision::Command {
+                recovery,
+                started,
+                v_m_s,
+                omega_rad_s,
+            } => return Ok(self.recovery_command(recovery, started, v_m_s, omega_rad_s)),
+            Decision::Replan => {
+                recovery = Some(Recovery::Replan);
+                status = NavStatus::Replanned;
+                note = Some(self.recovery_replan(position));
+                self.route.advance(position, self.params.waypoint_radius_m);
+            }
+            Decision::GiveUp => return Ok(self.give_up(state, dt_s)),
+        }
+        let has_global = !matches!(self.params.global, GlobalChoice::None);
+        // Head for a point on the leg rather than its end (see the switch's documentation).
+        let local_goal = match self.params.lookahead_turn_radii {
+            Some(k) if has_global => {
+                let l = &self.params.limits;
+                self.route
+                    .carrot(position, k * l.max_speed_m_s / l.max_angular_speed_rad_s)
+            }
+            _ => self.route.local_goal(),
+        };
 
         let view = ObstacleView::new(&self.known, &self.clearance, &self.dynamic)?;
         let base = self.params.dwa.weights;
@@ -380,7 +439,6 @@ impl Navigator {
         let known = &self.known;
         let path_term = &self.path_term;
         let global_term = |p: Point2| path_term.cost(known, prev, next, p);
-        let has_global = !matches!(self.params.global, GlobalChoice::None);
         let braking_room_m = self.route.braking_room_m(
             position,
             self.params.limits.linear_decel_m_s2,
@@ -445,8 +503,110 @@ impl Navigator {
                 compute_time: Duration::ZERO,
                 predicted: self.local.predicted_trajectory().to_vec(),
                 note,
+                recovery,
             },
         })
+    }
+
+    /// What the recovery behaviours decide this cycle ([`Decision::Drive`] without them).
+    fn recovery_decision(
+        &mut self,
+        state: &RobotState,
+        sensed: &Sensed<'_>,
+        dt_s: f64,
+        position: Point2,
+    ) -> Decision {
+        let Some(rec) = &mut self.recoveries else {
+            return Decision::Drive;
+        };
+        rec.decide(&Situation {
+            t_s: sensed.t_s,
+            state,
+            dt_s,
+            remaining_m: self.route.remaining_m(position),
+            toward: self.route.local_goal(),
+            clearance: &self.clearance,
+            limits: &self.params.limits,
+            moving: sensed.moving,
+        })
+    }
+
+    /// A running rotation or back-up's command.
+    fn recovery_command(
+        &self,
+        r: Recovery,
+        started: bool,
+        v_m_s: f64,
+        omega_rad_s: f64,
+    ) -> ControlCommand {
+        let mut c = ControlCommand::new(v_m_s, omega_rad_s);
+        c.info.status = NavStatus::Recovering;
+        c.info.recovery = Some(r);
+        c.info.local_goal_index = Some(self.route.goal_index());
+        c.info.local_goal = Some(self.route.local_goal());
+        c.info.replans = self.replans;
+        if started {
+            c.info.note = Some(format!("recovery: {}", r.name()));
+        }
+        c
+    }
+
+    /// The replanning recovery: plan again from `position` on what was sensed; if that fails,
+    /// without the safety distance's cost. The note says what happened.
+    fn recovery_replan(&mut self, position: Point2) -> String {
+        let t0 = Instant::now();
+        let planned = global_plan::plan(
+            &self.params,
+            &self.known,
+            &self.clearance,
+            position,
+            self.goal,
+        );
+        self.global_planning_time += t0.elapsed();
+        match planned {
+            Ok(None) => "recovery: replan: no global planner".into(),
+            Ok(Some(path)) => {
+                self.adopt_as(path, false);
+                self.learned_since_plan = false;
+                self.replans += 1;
+                format!(
+                    "recovery: replan ({} waypoints)",
+                    self.route.waypoints().len()
+                )
+            }
+            Err(e) => {
+                let GlobalChoice::Grid(mut g) = self.params.global else {
+                    return format!("recovery: replan failed: {e}");
+                };
+                g.safety_matrix = None;
+                let mut relaxed = self.params;
+                relaxed.global = GlobalChoice::Grid(g);
+                match global_plan::plan(&relaxed, &self.known, &self.clearance, position, self.goal)
+                {
+                    Ok(Some(path)) => {
+                        self.adopt_as(path, false);
+                        self.replans += 1;
+                        format!(
+                            "recovery: replan without the safety cost ({} waypoints; {e} with it)",
+                            self.route.waypoints().len()
+                        )
+                    }
+                    Ok(None) => format!("recovery: replan failed: {e}"),
+                    Err(e2) => {
+                        format!("recovery: replan failed: {e}; without the safety cost: {e2}")
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every recovery was tried without progress: brake to rest and report [`NavStatus::Stuck`].
+    fn give_up(&self, state: &RobotState, dt_s: f64) -> ControlCommand {
+        let mut c = self.arrived(state, dt_s);
+        c.info.status = NavStatus::Stuck;
+        c.info.local_goal = Some(self.route.local_goal());
+        c.info.note = Some("stuck: no progress after every recovery behaviour".into());
+        c
     }
 
     /// At the goal: brake toward rest as fast as the limits allow over `dt_s` (a robot that
@@ -544,7 +704,7 @@ impl Navigator {
         };
         if matches!(self.params.global, GlobalChoice::None)
             || !self.learned_since_plan
-            || t_s - self.last_progress_t_s < after
+            || (t_s - self.last_progress_t_s < after && !self.params.replan_when_blocked)
             || !self
                 .route
                 .blocked(&self.clearance, position, self.params.limits.radius_m)
@@ -593,59 +753,4 @@ impl Controller for Navigator {
         command.info.compute_time = t0.elapsed();
         command
     }
-}
-
-/// A finite point, or [`NavError::InvalidInput`] naming it.
-fn check_point(name: &'static str, p: Point2) -> Result<(), NavError> {
-    for (axis, v) in [("x", p.x), ("y", p.y)] {
-        if !v.is_finite() {
-            return Err(NavError::InvalidInput {
-                name: format!("{name}.{axis}"),
-                value: v,
-                reason: "must be a finite number",
-            });
-        }
-    }
-    Ok(())
-}
-
-/// Every per-cycle number finite, `dt_s` positive.
-fn check_inputs(state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> Result<(), NavError> {
-    let invalid = |name: String, value: f64, reason| NavError::InvalidInput {
-        name,
-        value,
-        reason,
-    };
-    if !(dt_s.is_finite() && dt_s > 0.0) {
-        return Err(invalid("dt_s".into(), dt_s, "must be a finite number > 0"));
-    }
-    for (name, v) in [
-        ("t_s", sensed.t_s),
-        ("state.pose.x", state.pose.x),
-        ("state.pose.y", state.pose.y),
-        ("state.pose.yaw", state.pose.yaw),
-        ("state.v_m_s", state.v_m_s),
-        ("state.omega_rad_s", state.omega_rad_s),
-    ] {
-        if !v.is_finite() {
-            return Err(invalid(name.into(), v, "must be a finite number"));
-        }
-    }
-    for (i, o) in sensed.moving.iter().enumerate() {
-        for (field, v) in [
-            ("position_m.x", o.position.x),
-            ("position_m.y", o.position.y),
-            ("velocity_m_s.x", o.velocity_m_s.x),
-            ("velocity_m_s.y", o.velocity_m_s.y),
-        ] {
-            if !v.is_finite() {
-                return Err(invalid(
-                    format!("moving[{i}].{field}"),
-                    v,
-                    "must be a finite number",
-                ));
-            }
-        }
-    }
-    Ok(())
 }

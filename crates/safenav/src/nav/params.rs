@@ -10,6 +10,7 @@ use crate::local::dwa::DwaParams;
 use crate::local::robot::RobotLimits;
 use crate::nav::error::NavError;
 use crate::nav::presets::NavAlgorithm;
+use crate::nav::recovery::RecoveryParams;
 use crate::profile::Profile;
 
 /// The global planner of a navigator. Its key turning nodes (or every cell centre) after the
@@ -83,6 +84,26 @@ pub struct NavigatorParams {
     /// `None` never detours (the paper). safenav: 4 s.
     #[serde(default)]
     pub detour_patrols_after_s: Option<f64>,
+    /// Replan as soon as obstacles learned since the last plan block the remaining route, not
+    /// only after [`NavigatorParams::replan_after_s`] without progress (safenav): a robot without
+    /// a prior map learns its obstacles as it drives, and driving on toward a leg it knows to be
+    /// blocked only brings it to a stop against it. Needs `replan_after_s`.
+    #[serde(default)]
+    pub replan_when_blocked: bool,
+    /// Head for a point on the current leg this many full-speed turning radii (`v_max / ω_max`)
+    /// ahead of the robot's projection onto the leg (the leg's end when that is nearer), instead
+    /// of for the leg's end (safenav: 2; `None`: the leg's end, the paper). A robot that drifted
+    /// off its leg (after a wide corner, around an obstacle) then steers back onto the leg, which
+    /// the global plan keeps clear, instead of cutting toward the next key node past whatever lies
+    /// between: in cluttered fields with narrow gaps this is what brings it into a gap aligned.
+    /// A slow-turning robot (the paper's 20°/s at 0.5 m/s: 2.9 m) is barely affected.
+    #[serde(default)]
+    pub lookahead_turn_radii: Option<f64>,
+    /// Recovery behaviours when no progress is made (rotate, back up, replan, then
+    /// [`crate::NavStatus::Stuck`]; see [`RecoveryParams`]). `None`: none, the robot keeps
+    /// trying (the paper). safenav: [`RecoveryParams::default`].
+    #[serde(default)]
+    pub recovery: Option<RecoveryParams>,
 }
 
 impl Default for NavigatorParams {
@@ -125,6 +146,14 @@ impl NavigatorParams {
             && !(r.is_finite() && r > 0.0)
         {
             return bad("detour_patrols_after_s", r);
+        }
+        if let Some(k) = self.lookahead_turn_radii
+            && !(k.is_finite() && k > 0.0)
+        {
+            return bad("lookahead_turn_radii", k);
+        }
+        if let Some(r) = &self.recovery {
+            r.validate()?;
         }
         Ok(())
     }

@@ -10,6 +10,7 @@ use crate::local::apf::ApfParams;
 use crate::local::dwa::DwaParams;
 use crate::local::robot::RobotLimits;
 use crate::nav::params::{GlobalChoice, LocalChoice, NavigatorParams};
+use crate::nav::recovery::RecoveryParams;
 use crate::profile::Profile;
 
 /// The navigation algorithms of the paper, as presets.
@@ -62,7 +63,9 @@ impl NavigatorParams {
     /// | ac-apf | ant colony | APF | no | stop at goal only |
     ///
     /// The safenav switches: replanning after 2 s without progress, corner speeds, accepted
-    /// risk not charged again, patrol turns predicted, stopping at the goal.
+    /// risk not charged again, patrol turns predicted, stopping at the goal, detours around
+    /// patrols, replanning as soon as a learned obstacle blocks the route, a look-ahead point on
+    /// the leg and recovery behaviours (not for ac-apf, the paper's plan-once baseline).
     pub fn preset(algorithm: NavAlgorithm, profile: Profile) -> Self {
         let safenav = profile == Profile::Safenav;
         let global = match algorithm {
@@ -100,6 +103,9 @@ impl NavigatorParams {
             charge_accepted_risk: !safenav,
             predict_turns: safenav && !ac_apf,
             detour_patrols_after_s: (safenav && !ac_apf).then_some(4.0),
+            replan_when_blocked: safenav && !ac_apf,
+            lookahead_turn_radii: (safenav && !ac_apf).then_some(2.0),
+            recovery: (safenav && !ac_apf).then(RecoveryParams::default),
         }
     }
 }

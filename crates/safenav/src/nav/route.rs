@@ -57,6 +57,30 @@ impl Route {
         self.waypoints[self.goal_index]
     }
 
+    /// A point on the current leg `lookahead_m` ahead of `position`'s projection onto it (the
+    /// leg's end when that is nearer).
+    pub(crate) fn carrot(&self, position: Point2, lookahead_m: f64) -> Point2 {
+        let (a, b) = self.leg();
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let len = dx.hypot(dy);
+        if len <= 1e-9 {
+            return b;
+        }
+        let along = (((position.x - a.x) * dx + (position.y - a.y) * dy) / len).clamp(0.0, len);
+        let s = along + lookahead_m;
+        if s >= len {
+            return b;
+        }
+        Point2::new(a.x + dx * s / len, a.y + dy * s / len)
+    }
+
+    /// The length (m) of the route still to drive from `position`: to the local goal, then along
+    /// the remaining legs.
+    pub(crate) fn remaining_m(&self, position: Point2) -> f64 {
+        let ahead = &self.waypoints[self.goal_index..];
+        position.distance(ahead[0]) + ahead.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>()
+    }
+
     /// The current leg `(P_prev, P_next)` for eq 21's path term.
     pub(crate) fn leg(&self) -> (Point2, Point2) {
         let i = self.goal_index;

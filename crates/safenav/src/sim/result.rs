@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::{Point2, Pose2};
 use crate::grid::Cell;
+use crate::nav::{Recovery, RecoveryCounts};
 use crate::sim::contact::CollisionReport;
 use crate::sim::outcome::SimOutcome;
 
@@ -35,6 +36,9 @@ pub struct TraceRow {
     pub min_dynamic_distance_m: Option<f64>,
     /// The controller's last reported mode label.
     pub weight_mode: Option<Cow<'static, str>>,
+    /// The recovery behaviour the controller reported in force at its last call.
+    #[serde(default)]
+    pub recovery: Option<Recovery>,
 }
 
 /// A predicted trajectory the controller reported, kept for animations.
@@ -146,6 +150,14 @@ pub struct SimResult {
     /// Control cycles at whose start the gap to a moving obstacle was below the margin.
     #[serde(default)]
     pub near_misses_dynamic: usize,
+    /// How many times the controller started each recovery behaviour.
+    #[serde(default)]
+    pub recoveries: RecoveryCounts,
+    /// True when the run ended because the controller declared itself stuck
+    /// ([`NavStatus::Stuck`](crate::NavStatus::Stuck): every recovery tried); false for a stuck
+    /// outcome of the simulator's own no-motion rule.
+    #[serde(default)]
+    pub gave_up: bool,
     /// Simulated time of the outcome (s): the travel time when the goal was reached.
     pub travel_time_s: f64,
     /// Every unmapped static cell the sensor discovered, in the order seen.

@@ -5,7 +5,7 @@ use std::borrow::Cow;
 use crate::geometry::{Point2, Pose2, wrap_angle};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::local::robot::RobotState;
-use crate::nav::{Controller, Sensed};
+use crate::nav::{Controller, NavStatus, Recovery, RecoveryCounts, Sensed};
 use crate::sim::collision::{
     centre_crosses_wall, goal_crossing, moving_sweep, nearest_moving_at, nearest_static,
     static_sweep,
@@ -186,8 +186,30 @@ pub fn simulate<C: Controller + ?Sized>(
             };
             let cmd = controller.control(&state, &sensed, config.control_period_s);
             pending_cells.clear();
+            if cmd.info.status == NavStatus::Stuck {
+                // The controller gave up (every recovery tried): the run ends here, at rest.
+                rec.gave_up = true;
+                rec.control_info(control_index, t0, cmd.info);
+                v = 0.0;
+                w = 0.0;
+                rec.row(world, t0, pose, v, w);
+                outcome = SimOutcome::Stuck { t_s: t0 };
+                return Ok(rec.finish(
+                    outcome,
+                    path_length_m,
+                    min_static,
+                    min_dynamic,
+                    radius,
+                    sensor.seen_cells(),
+                ));
+            }
             v = rec.sanitise(t0, "v_m_s", cmd.v_m_s, config.max_speed_m_s);
             w = rec.sanitise(t0, "omega_rad_s", cmd.omega_rad_s, config.max_omega_rad_s);
+            // A controller running a recovery behaviour is not stuck: it says when it gives up.
+            if cmd.info.recovery.is_some() {
+                last_progress_step = k;
+                progress_anchor = a;
+            }
             rec.control_info(control_index, t0, cmd.info);
             control_index += 1;
         }
@@ -320,6 +342,9 @@ struct Recorder {
     near_misses: usize,
     near_misses_static: usize,
     near_misses_dynamic: usize,
+    recovery: Option<Recovery>,
+    recoveries: RecoveryCounts,
+    gave_up: bool,
 }
 
 impl Recorder {
@@ -341,6 +366,9 @@ impl Recorder {
             near_misses: 0,
             near_misses_static: 0,
             near_misses_dynamic: 0,
+            recovery: None,
+            recoveries: RecoveryCounts::default(),
+            gave_up: false,
         }
     }
 
@@ -383,6 +411,12 @@ impl Recorder {
 
     fn control_info(&mut self, control_index: usize, t_s: f64, info: crate::nav::StepInfo) {
         self.local_goal_index = info.local_goal_index;
+        if let Some(r) = info.recovery
+            && self.recovery != Some(r)
+        {
+            self.recoveries.add(r);
+        }
+        self.recovery = info.recovery;
         self.weight_mode = info.weight_mode;
         self.compute_times.push(info.compute_time);
         if let Some(note) = info.note
@@ -433,6 +467,7 @@ impl Recorder {
             clearance_m: world.truth_clearance().point_clearance_m(p),
             min_dynamic_distance_m: nearest_moving_at(world, p, t_s).map(|(d, _)| d),
             weight_mode: self.weight_mode.clone(),
+            recovery: self.recovery,
         });
         self.obstacle_positions
             .push(world.obstacle_positions_at(t_s));
@@ -464,6 +499,8 @@ impl Recorder {
             near_misses: self.near_misses,
             near_misses_static: self.near_misses_static,
             near_misses_dynamic: self.near_misses_dynamic,
+            recoveries: self.recoveries,
+            gave_up: self.gave_up,
             travel_time_s: outcome.t_s(),
             discovered_cells: discovered.to_vec(),
             compute_times: self.compute_times,
