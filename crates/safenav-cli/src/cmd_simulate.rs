@@ -117,6 +117,11 @@ pub struct SimReport {
     pub cycle_ms_max: f64,
     pub control_cycles: usize,
     pub replans: usize,
+    /// How many times each recovery behaviour ran (rotate, back_up, replan), and whether the
+    /// run ended because the navigator gave up after all of them (a `stuck` outcome with
+    /// `gave_up` false is the simulator's own no-motion rule).
+    pub recoveries: safenav::RecoveryCounts,
+    pub gave_up: bool,
     pub moving_obstacles: usize,
     pub invariant_violations: usize,
     /// The time limit (s) and where it came from (the scenario, or derived from the route).
@@ -197,6 +202,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         cycle_ms_max: ms(r.compute.max),
         control_cycles: r.compute.cycles,
         replans: out.replans,
+        recoveries: r.recoveries,
+        gave_up: r.gave_up,
         moving_obstacles: out.prepared.moving.len(),
         invariant_violations: r.invariant_violation_count,
         time_limit,
@@ -249,6 +256,20 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
                 .map_or_else(|| "-".to_string(), |d| format!("{d:.3} m")),
             report.replans
         )?;
+        let rc = report.recoveries;
+        if rc.total() > 0 || report.gave_up {
+            outln!(
+                "  recoveries: back-up {}, rotate {}, replan {}{}",
+                rc.back_up,
+                rc.rotate,
+                rc.replan,
+                if report.gave_up {
+                    "; gave up after all of them"
+                } else {
+                    ""
+                }
+            )?;
+        }
         outln!(
             "  gaps (footprint): wall {:.3} m, moving {}; near misses (< {:.3} m) {} ({} static, {} moving)",
             report.min_wall_gap_m,

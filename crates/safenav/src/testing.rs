@@ -4,5 +4,5 @@
 pub use crate::rng::run_seed;
 pub use crate::sim::{
     MAX_NOTES, MAX_VIOLATIONS, MapLayout, RandomScenario, RandomScenarioParams, Sensor,
-    audit_result, random_scenario, sweep_is_free,
+    audit_result, audit_stuck, random_scenario, sweep_is_free,
 };

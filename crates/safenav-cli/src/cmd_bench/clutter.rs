@@ -13,8 +13,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Result, bail};
 use clap::Args;
-use safenav::testing::{audit_result, run_seed};
-use safenav::{ClutterParams, NavAlgorithm, Profile, SimOutcome, clutter_field};
+use safenav::testing::{audit_result, audit_stuck, run_seed};
+use safenav::{ClutterParams, NavAlgorithm, Profile, RecoveryCounts, SimOutcome, clutter_field};
 use safenav_io::{RunOptions, run_scenario};
 use serde::Serialize;
 
@@ -96,6 +96,9 @@ struct Row {
     /// stuck run that stopped against a block shows 0-0.02.
     end_gap_m: f64,
     replans: usize,
+    recoveries: RecoveryCounts,
+    /// The navigator declared itself stuck after every recovery behaviour.
+    gave_up: bool,
     violations: Vec<String>,
     note: String,
     cycle_p50: Duration,
@@ -117,6 +120,13 @@ pub struct GroupCounts {
     /// Of the `stuck` runs, those that ended with the footprint within 20 mm of a block (the
     /// symptom of issue 15).
     pub stuck_within_20mm: usize,
+    /// Of the `stuck` runs, those the navigator itself ended after trying every recovery
+    /// behaviour (the rest were ended by the simulator's no-motion rule: an audit violation for
+    /// a navigator with recoveries).
+    pub stuck_gave_up: usize,
+    /// Recovery behaviours run over all runs of the group, and runs with at least one.
+    pub recoveries: RecoveryCounts,
+    pub runs_with_recoveries: usize,
     /// Runs that could not be set up (field, scenario or navigator; see `first_errors`).
     pub error: usize,
     /// `reached / runs`, in percent.
@@ -243,6 +253,8 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
         distance_to_goal_m: 0.0,
         end_gap_m: 0.0,
         replans: 0,
+        recoveries: RecoveryCounts::default(),
+        gave_up: false,
         violations: Vec::new(),
         note: String::new(),
         cycle_p50: Duration::ZERO,
@@ -291,7 +303,11 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
         row.distance_to_goal_m = scenario.start.position().distance(scenario.goal);
     }
     row.replans = out.replans;
+    row.recoveries = r.recoveries;
+    row.gave_up = r.gave_up;
     row.violations = audit_result(r, &out.prepared.config, scenario.goal);
+    row.violations
+        .extend(audit_stuck(r, out.prepared.params.recovery.is_some()));
     if let SimOutcome::Collision { with, .. } = &r.outcome {
         row.note = collision_note(with);
     }
@@ -305,12 +321,13 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
 fn csv_text(rows: &[Row]) -> String {
     let mut s = String::from(
         "field,field_seed,density,rejected_fields,mode,algorithm,outcome,outcome_time_s,\
-         path_length_m,min_clearance_m,distance_to_goal_m,end_gap_m,replans,violations,note\n",
+         path_length_m,min_clearance_m,distance_to_goal_m,end_gap_m,replans,back_ups,rotations,\
+         recovery_replans,gave_up,violations,note\n",
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{:.4},{},{},{},{},{:.1},{:.3},{:.4},{:.3},{:.4},{},{},{}",
+            "{},{},{:.4},{},{},{},{},{:.1},{:.3},{:.4},{:.3},{:.4},{},{},{},{},{},{},{}",
             r.job.field,
             r.job.field_seed,
             r.density,
@@ -324,6 +341,10 @@ fn csv_text(rows: &[Row]) -> String {
             r.distance_to_goal_m,
             r.end_gap_m,
             r.replans,
+            r.recoveries.back_up,
+            r.recoveries.rotate,
+            r.recoveries.replan,
+            r.gave_up,
             r.violations.len(),
             r.note.replace(", ", " ").replace([',', '\n', '"'], " ")
         );
@@ -357,6 +378,9 @@ fn summarise(
                 timeout: 0,
                 aborted: 0,
                 stuck_within_20mm: 0,
+                stuck_gave_up: 0,
+                recoveries: RecoveryCounts::default(),
+                runs_with_recoveries: 0,
                 error: 0,
                 reached_pct: 0.0,
                 reached_time_s_median: 0.0,
@@ -389,6 +413,7 @@ fn summarise(
                     "stuck" => {
                         g.stuck += 1;
                         g.stuck_within_20mm += usize::from(r.end_gap_m <= STUCK_GAP_M);
+                        g.stuck_gave_up += usize::from(r.gave_up);
                     }
                     "timeout" => g.timeout += 1,
                     "aborted" => g.aborted += 1,
@@ -402,6 +427,10 @@ fn summarise(
                 if r.outcome != "reached" && g.first_failed_field_seeds.len() < FIRST_MESSAGES {
                     g.first_failed_field_seeds.push(r.job.field_seed);
                 }
+                g.recoveries.back_up += r.recoveries.back_up;
+                g.recoveries.rotate += r.recoveries.rotate;
+                g.recoveries.replan += r.recoveries.replan;
+                g.runs_with_recoveries += usize::from(r.recoveries.total() > 0);
                 g.invariant_violations += r.violations.len();
                 for v in &r.violations {
                     if first_violations.len() < FIRST_MESSAGES {
@@ -465,7 +494,7 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         r.elapsed_s
     )?;
     outln!(
-        "{:<10} {:<7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
+        "{:<10} {:<7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
         "algorithm",
         "mode",
         "reached",
@@ -474,6 +503,7 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         "collision",
         "stuck",
         "<=20mm",
+        "gave-up",
         "timeout",
         "aborted",
         "error",
@@ -484,7 +514,7 @@ fn print_table(r: &ClutterReport) -> Result<()> {
     )?;
     for g in &r.groups {
         outln!(
-            "{:<10} {:<7} {:>8} {:>7.1} {:>6.1} {:>9} {:>6} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
+            "{:<10} {:<7} {:>8} {:>7.1} {:>6.1} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
             g.algorithm,
             g.mode,
             g.reached,
@@ -493,6 +523,7 @@ fn print_table(r: &ClutterReport) -> Result<()> {
             g.collision,
             g.stuck,
             g.stuck_within_20mm,
+            g.stuck_gave_up,
             g.timeout,
             g.aborted,
             g.error,
@@ -500,6 +531,18 @@ fn print_table(r: &ClutterReport) -> Result<()> {
             g.cycle_ms_p50_median,
             g.cycle_ms_p99_max,
             g.cycle_ms_max
+        )?;
+    }
+    for g in &r.groups {
+        let c = g.recoveries;
+        outln!(
+            "recoveries ({} {}): {} runs with any; back-up {}, rotate {}, replan {}",
+            g.algorithm,
+            g.mode,
+            g.runs_with_recoveries,
+            c.back_up,
+            c.rotate,
+            c.replan
         )?;
     }
     for g in &r.groups {

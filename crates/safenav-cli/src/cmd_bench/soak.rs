@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use rayon::prelude::*;
 use safenav::testing::{
-    RandomScenario, RandomScenarioParams, audit_result, random_scenario, run_seed,
+    RandomScenario, RandomScenarioParams, audit_result, audit_stuck, random_scenario, run_seed,
 };
 use safenav::{
     CollisionKind, CollisionReport, NavAlgorithm, Navigator, NavigatorParams, OccupancyGrid,
@@ -77,6 +77,12 @@ pub struct ProfileCounts {
     /// collision (m; a collision's gap is 0); null when there was no such run.
     pub min_wall_gap_m: Option<f64>,
     pub min_dynamic_gap_m: Option<f64>,
+    /// Of the `stuck` runs, those the navigator ended itself after every recovery behaviour
+    /// (any other stuck run is an audit violation for a profile with recoveries).
+    pub stuck_gave_up: usize,
+    /// Recovery behaviours run over all runs, and runs with at least one.
+    pub recoveries: safenav::RecoveryCounts,
+    pub runs_with_recoveries: usize,
     /// The first few `moving_into` collisions: run, seed, what, speeds.
     pub first_moving_into: Vec<String>,
     /// Median over runs of the per-run median control cycle (ms).
@@ -124,6 +130,8 @@ struct ProfileRun {
     near_misses: usize,
     min_wall_gap_m: f64,
     min_dynamic_gap_m: Option<f64>,
+    recoveries: safenav::RecoveryCounts,
+    gave_up: bool,
 }
 
 struct RunRecord {
@@ -194,6 +202,8 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
         near_misses: 0,
         min_wall_gap_m: f64::INFINITY,
         min_dynamic_gap_m: None,
+        recoveries: safenav::RecoveryCounts::default(),
+        gave_up: false,
     };
     let params = NavigatorParams::paper_simulation(NavAlgorithm::Fusion, profile);
     let config = SimConfig {
@@ -230,7 +240,12 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
     match simulate(&world, map, s.start, s.goal, &config, &mut nav) {
         Ok(r) => ProfileRun {
             outcome: Ok(r.outcome.name()),
-            violations: audit_result(&r, &config, s.goal),
+            violations: audit_result(&r, &config, s.goal)
+                .into_iter()
+                .chain(audit_stuck(&r, params.recovery.is_some()))
+                .collect(),
+            recoveries: r.recoveries,
+            gave_up: r.gave_up,
             cycle_p50: r.compute.p50,
             cycle_p99: r.compute.p99,
             cycle_max: r.compute.max,
@@ -283,7 +298,10 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
             match &pr.outcome {
                 Ok("reached") => c.reached += 1,
                 Ok("collision") => c.collision += 1,
-                Ok("stuck") => c.stuck += 1,
+                Ok("stuck") => {
+                    c.stuck += 1;
+                    c.stuck_gave_up += usize::from(pr.gave_up);
+                }
                 Ok("timeout") => c.timeout += 1,
                 Ok(_) => c.aborted += 1,
                 Err(e) => {
@@ -317,6 +335,10 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
             }
             c.near_misses += pr.near_misses;
             c.runs_with_near_misses += usize::from(pr.near_misses > 0);
+            c.recoveries.back_up += pr.recoveries.back_up;
+            c.recoveries.rotate += pr.recoveries.rotate;
+            c.recoveries.replan += pr.recoveries.replan;
+            c.runs_with_recoveries += usize::from(pr.recoveries.total() > 0);
             violations.count += pr.violations.len();
             for v in &pr.violations {
                 if violations.first.len() < FIRST_MESSAGES {
@@ -426,6 +448,20 @@ fn print_table(r: &SoakReport) -> Result<()> {
         )?;
         for m in &c.first_moving_into {
             outln!("  moving_into: {m}")?;
+        }
+    }
+    for (name, c) in [("safenav", &r.safenav), ("paper", &r.paper)] {
+        let k = c.recoveries;
+        if c.stuck > 0 || k.total() > 0 {
+            outln!(
+                "{name}: stuck {} (navigator gave up after every recovery: {}); recoveries in {} runs: back-up {}, rotate {}, replan {}",
+                c.stuck,
+                c.stuck_gave_up,
+                c.runs_with_recoveries,
+                k.back_up,
+                k.rotate,
+                k.replan
+            )?;
         }
     }
     outln!("invariant violations: {}", r.invariant_violations.count)?;

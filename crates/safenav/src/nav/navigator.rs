@@ -20,8 +20,11 @@ use crate::nav::global_plan;
 use crate::nav::inputs::{check_inputs, check_point};
 use crate::nav::params::{GlobalChoice, LocalChoice, NavigatorParams};
 use crate::nav::path_term::PathTerm;
-use crate::nav::recovery::{Decision, Recoveries, Recovery, RecoveryCounts, Situation};
+use crate::nav::recovery::{Decision, Recoveries, Recovery, RecoveryCounts};
 use crate::nav::route::{Route, corner_speeds};
+
+mod detour;
+mod recovering;
 
 /// How much of the route's room the clearance margin leaves the DWA's constant-curvature arcs
 /// to follow a leg whose room is exactly the margin (m).
@@ -508,107 +511,6 @@ impl Navigator {
         })
     }
 
-    /// What the recovery behaviours decide this cycle ([`Decision::Drive`] without them).
-    fn recovery_decision(
-        &mut self,
-        state: &RobotState,
-        sensed: &Sensed<'_>,
-        dt_s: f64,
-        position: Point2,
-    ) -> Decision {
-        let Some(rec) = &mut self.recoveries else {
-            return Decision::Drive;
-        };
-        rec.decide(&Situation {
-            t_s: sensed.t_s,
-            state,
-            dt_s,
-            remaining_m: self.route.remaining_m(position),
-            toward: self.route.local_goal(),
-            clearance: &self.clearance,
-            limits: &self.params.limits,
-            moving: sensed.moving,
-        })
-    }
-
-    /// A running rotation or back-up's command.
-    fn recovery_command(
-        &self,
-        r: Recovery,
-        started: bool,
-        v_m_s: f64,
-        omega_rad_s: f64,
-    ) -> ControlCommand {
-        let mut c = ControlCommand::new(v_m_s, omega_rad_s);
-        c.info.status = NavStatus::Recovering;
-        c.info.recovery = Some(r);
-        c.info.local_goal_index = Some(self.route.goal_index());
-        c.info.local_goal = Some(self.route.local_goal());
-        c.info.replans = self.replans;
-        if started {
-            c.info.note = Some(format!("recovery: {}", r.name()));
-        }
-        c
-    }
-
-    /// The replanning recovery: plan again from `position` on what was sensed; if that fails,
-    /// without the safety distance's cost. The note says what happened.
-    fn recovery_replan(&mut self, position: Point2) -> String {
-        let t0 = Instant::now();
-        let planned = global_plan::plan(
-            &self.params,
-            &self.known,
-            &self.clearance,
-            position,
-            self.goal,
-        );
-        self.global_planning_time += t0.elapsed();
-        match planned {
-            Ok(None) => "recovery: replan: no global planner".into(),
-            Ok(Some(path)) => {
-                self.adopt_as(path, false);
-                self.learned_since_plan = false;
-                self.replans += 1;
-                format!(
-                    "recovery: replan ({} waypoints)",
-                    self.route.waypoints().len()
-                )
-            }
-            Err(e) => {
-                let GlobalChoice::Grid(mut g) = self.params.global else {
-                    return format!("recovery: replan failed: {e}");
-                };
-                g.safety_matrix = None;
-                let mut relaxed = self.params;
-                relaxed.global = GlobalChoice::Grid(g);
-                match global_plan::plan(&relaxed, &self.known, &self.clearance, position, self.goal)
-                {
-                    Ok(Some(path)) => {
-                        self.adopt_as(path, false);
-                        self.replans += 1;
-                        format!(
-                            "recovery: replan without the safety cost ({} waypoints; {e} with it)",
-                            self.route.waypoints().len()
-                        )
-                    }
-                    Ok(None) => format!("recovery: replan failed: {e}"),
-                    Err(e2) => {
-                        format!("recovery: replan failed: {e}; without the safety cost: {e2}")
-                    }
-                }
-            }
-        }
-    }
-
-    /// Every recovery was tried without progress: brake to rest and report [`NavStatus::Stuck`].
-    fn give_up(&self, state: &RobotState, dt_s: f64) -> ControlCommand {
-        let mut c = self.arrived(state, dt_s);
-        c.info.status = NavStatus::Stuck;
-        c.info.local_goal = Some(self.route.local_goal());
-        c.info.note = Some("stuck: no progress after every recovery behaviour".into());
-        c
-    }
-
     /// At the goal: brake toward rest as fast as the limits allow over `dt_s` (a robot that
     /// arrives moving is not stopped dead in one cycle).
     fn arrived(&self, state: &RobotState, dt_s: f64) -> ControlCommand {
@@ -626,69 +528,8 @@ impl Navigator {
     }
 
     /// Progress bookkeeping, and a replan from `position` when obstacles the map did not show
-    /// block the route and the robot made no progress for [`NavigatorParams::replan_after_s`].
-    /// After [`NavigatorParams::detour_patrols_after_s`] without progress, plans around the
-    /// sweeps of patrolling obstacles that cross the route (see there); the note when it did.
-    fn detour_if_waiting(
-        &mut self,
-        sensed: &Sensed<'_>,
-        position: Point2,
-        goal_distance_m: f64,
-    ) -> Option<String> {
-        let after = self.params.detour_patrols_after_s?;
-        let t = sensed.t_s;
-        if matches!(self.params.global, GlobalChoice::None)
-            || t - self.last_progress_t_s < after
-            || t - self.last_detour_t_s < after
-        {
-            return None;
-        }
-        let sweeps = self.patrol.sweeps(sensed.moving);
-        if sweeps.is_empty() {
-            return None;
-        }
-        self.last_detour_t_s = t;
-        let radius = self.params.limits.radius_m;
-        let mut grid = self.known.clone();
-        let res = grid.resolution_m();
-        let keep_free = radius + res;
-        for (a, b, shape) in sweeps {
-            let reach = shape.bounding_radius_m() + 0.5 * res;
-            let lo = Point2::new(a.x.min(b.x) - reach, a.y.min(b.y) - reach);
-            let hi = Point2::new(a.x.max(b.x) + reach, a.y.max(b.y) + reach);
-            let (Some(c0), Some(c1)) = (clamped_cell(&grid, lo), clamped_cell(&grid, hi)) else {
-                continue;
-            };
-            for y in c0.y..=c1.y {
-                for x in c0.x..=c1.x {
-                    let cell = Cell::new(x, y);
-                    let c = grid.world_from_cell(cell);
-                    if crate::geometry::point_segment_distance(c, a, b) <= reach
-                        && c.distance(position) > keep_free
-                    {
-                        let _ = grid.set(cell, CellState::Occupied);
-                    }
-                }
-            }
-        }
-        let clearance = ClearanceMap::new(&grid);
-        // Only when a sweep closes the route does going around it help.
-        if !self.route.blocked(&clearance, position, radius) {
-            return None;
-        }
-        let path = global_plan::plan(&self.params, &grid, &clearance, position, self.goal)
-            .ok()
-            .flatten()?;
-        self.adopt(path);
-        self.replans += 1;
-        self.last_progress_t_s = t;
-        self.best_goal_distance_m = goal_distance_m;
-        Some(format!(
-            "detour around a patrolling obstacle ({} waypoints)",
-            self.route.waypoints().len()
-        ))
-    }
-
+    /// block the route and the robot made no progress for [`NavigatorParams::replan_after_s`]
+    /// (at once with [`NavigatorParams::replan_when_blocked`]).
     fn replan_if_blocked(
         &mut self,
         t_s: f64,

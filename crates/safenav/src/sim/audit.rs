@@ -8,6 +8,21 @@ use crate::sim::config::SimConfig;
 use crate::sim::outcome::SimOutcome;
 use crate::sim::result::SimResult;
 
+/// For a controller with recovery behaviours (`recovers`): a `Stuck` outcome must be the
+/// controller's own, after every behaviour was tried ([`SimResult::gave_up`]); a stuck run of
+/// the simulator's no-motion rule means the robot stood still while a behaviour that might have
+/// freed it (turning in place, backing up) was never tried. The message, or `None`.
+pub fn audit_stuck(result: &SimResult, recovers: bool) -> Option<String> {
+    match result.outcome {
+        SimOutcome::Stuck { t_s } if recovers && !result.gave_up => Some(format!(
+            "t = {t_s:.3} s: stuck by the no-motion rule with recoveries left untried \
+             (back-up {}, rotate {}, replan {} so far)",
+            result.recoveries.back_up, result.recoveries.rotate, result.recoveries.replan
+        )),
+        _ => None,
+    }
+}
+
 /// Slack for float comparisons against limits (relative) and distances (m).
 const EPS: f64 = 1e-9;
 

@@ -17,7 +17,7 @@ pub(crate) mod scenario_gen;
 pub(crate) mod sensing;
 pub(crate) mod world;
 
-pub use audit::audit_result;
+pub use audit::{audit_result, audit_stuck};
 pub use clutter::{ClutterField, ClutterParams, MAX_CLUTTER_SIDE_CELLS, clutter_field};
 pub use config::{MAX_SIM_STEPS, SimConfig};
 pub use contact::{CollisionKind, CollisionReport, MOVING_INTO_THRESHOLD_M_S};
