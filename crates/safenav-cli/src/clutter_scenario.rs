@@ -101,7 +101,7 @@ pub fn scenario_files(
     let mut toml = format!(
         "name = \"{name}\"\n\
          description = \"cluttered field, seed {seed}: {w} x {h} cells of {res:?} m, blocks of {blo}-{bhi} cells at density {density:.4} (asked {asked:?}); {prior}\"\n\n\
-         [map]\nfile = \"{map_file}\"\nresolution_m = {res:?}\n\n\
+         [map]\nfile = \"{map_file}\"\nresolution_m = {res:?}\n{blank}\n\
          [start]\ncell = {start}\nyaw_deg = {yaw:?}\n\n\
          [goal]\ncell = {goal}\n\n\
          [robot]\npreset = \"paper-simulation\"\nradius_m = {radius:?}\nsafety_distance_m = {radius:?}\n\
@@ -123,6 +123,10 @@ pub fn scenario_files(
         yaw = field.start.yaw.to_degrees(),
         goal = file_cell(g, field.goal_cell),
         radius = params.robot_radius_m,
+        blank = match mode {
+            PriorMap::Given => "",
+            PriorMap::None => "blank = true\n",
+        },
     );
     if mode == PriorMap::None && !field.obstacle_cells.is_empty() {
         toml.push_str("\n[[unmapped_obstacles]]\ncells = [\n");

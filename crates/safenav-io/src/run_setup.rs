@@ -162,6 +162,9 @@ pub fn prepare_run(s: &Scenario, options: &RunOptions) -> Result<PreparedRun, Ru
     }
     params.dwa = dwa;
     params.safety_distance_m = s.safety_distance_m;
+    if let Some(u) = &mut params.unknown_space {
+        u.blank_map = s.map_blank;
+    }
     if let Some(r) = s.simulation.waypoint_radius_m {
         params.waypoint_radius_m = r;
     }

@@ -8,6 +8,8 @@
 //! file = "paper-20.txt"     # relative to the scenario file
 //! resolution_m = 0.2        # for formats without their own (ASCII, Moving AI, PNG, PGM)
 //! origin_m = [0.0, 0.0]     # optional, world position of the map's lower-left corner
+//! # blank = true             # optional: the robot has seen none of the map (no prior map;
+//! #                         # with the safenav profile its free cells start unknown)
 //!
 //! [start]                   # optional: defaults to the map's `S` marker
 //! cell = [1, 18]            # column, row in the map file's own convention (row 0 = top line)
@@ -65,6 +67,9 @@ pub struct Scenario {
     pub description: String,
     /// The map.
     pub map: LoadedMap,
+    /// `[map] blank`: the robot has seen none of the map (it starts without one); a navigator
+    /// that tracks unknown space ([`safenav::UnknownSpace`]) starts with its free cells unknown.
+    pub map_blank: bool,
     /// Start pose (world metres, radians).
     pub start: Pose2,
     /// The start's cell.
@@ -267,6 +272,8 @@ struct MapSection {
     file: String,
     resolution_m: Option<f64>,
     origin_m: Option<[f64; 2]>,
+    #[serde(default)]
+    blank: bool,
 }
 
 #[derive(Debug, Deserialize)]
@@ -655,6 +662,7 @@ pub fn parse_scenario_str(
         moving_obstacles,
         random_moving_obstacles: file.random_moving_obstacles,
         unmapped_cells,
+        map_blank: file.map.blank,
         name: file.name,
         description: file.description,
         start: Pose2::new(start_p.x, start_p.y, start_yaw),

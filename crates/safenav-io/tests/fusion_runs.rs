@@ -3,7 +3,7 @@
 //!
 //! Issue 3 asks that the fusion reach the goal without collision on every built-in scenario,
 //! with and without moving obstacles, for seeds 1..10. In the safenav profile it does on every
-//! scenario without moving obstacles and in 50 of the 60 runs with one: the ten failures are
+//! scenario without moving obstacles and in 54 of the 60 runs with one: the six failures are
 //! listed in `KNOWN_FAILURES` and docs/paper-notes.md, so that a regression and an improvement
 //! both make this test fail until the list is updated.
 
@@ -43,14 +43,13 @@ fn outcome(
 
 /// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish:
 /// the outcome, or for a collision its kind (`moving_into` / `hit_at_rest`, issue 10).
-const KNOWN_FAILURES: [(&str, u64, &str); 7] = [
+const KNOWN_FAILURES: [(&str, u64, &str); 6] = [
     ("paper-20-open", 4, "stuck"),
     ("paper-20-open", 10, "hit_at_rest"),
     ("paper-30a", 8, "timeout"),
     ("paper-30b", 7, "timeout"),
     ("paper-30c", 3, "hit_at_rest"),
     ("paper-30c", 9, "moving_into"),
-    ("paper-40", 5, "timeout"),
 ];
 
 #[test]

@@ -243,6 +243,9 @@ impl Drive {
             t_s,
             new_static_cells: new_cells,
             moving: &self.moving,
+            // A scan clears only along its rays; the node does not trace them yet, so it plans
+            // through the map's unknown cells without clearing them.
+            clear_within_m: None,
         };
         // The node runs a cycle once per control period and holds the command that long.
         let dt_s = self.settings.dwa.control_period_s;

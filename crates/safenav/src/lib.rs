@@ -46,7 +46,7 @@
 //! let mut nav = Navigator::new(&map, start, Point2::new(3.5, 3.5), NavigatorParams::default())
 //!     .unwrap();
 //! let state = RobotState { pose: start, v_m_s: 0.0, omega_rad_s: 0.0 };
-//! let sensed = Sensed { t_s: 0.0, new_static_cells: &[], moving: &[] };
+//! let sensed = Sensed { t_s: 0.0, new_static_cells: &[], moving: &[], clear_within_m: None };
 //! let command = nav.step(&state, &sensed, 0.1).unwrap();
 //! assert_eq!(command.info.status, NavStatus::Driving);
 //! // From rest, the first command is within one period's acceleration.
@@ -96,7 +96,9 @@ pub use clearance::ClearanceMap;
 pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
-pub use global::grid_planner::{GridPlanner, GridPlannerParams, MAX_WEIGHT_A, ResolvedSafety};
+pub use global::grid_planner::{
+    GridPlanner, GridPlannerParams, MAX_ENTRY_COST_CELLS, MAX_WEIGHT_A, ResolvedSafety,
+};
 pub use global::jps::JumpPointSearch;
 pub use global::line_of_sight::{line_of_sight, supercover};
 pub use global::plan::{GlobalPlanner, Plan, PlanError};
@@ -121,7 +123,7 @@ pub use metrics::{PathMetrics, path_length_m, turns};
 pub use nav::{
     ControlCommand, Controller, GlobalChoice, LocalChoice, NavAlgorithm, NavError, NavStatus,
     Navigator, NavigatorParams, Recovery, RecoveryCounts, RecoveryList, RecoveryParams, Sensed,
-    StepInfo,
+    StepInfo, UnknownSpace,
 };
 pub use profile::Profile;
 pub use shape::ObstacleShape;

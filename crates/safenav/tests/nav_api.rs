@@ -24,6 +24,7 @@ fn sensed<'a>(t_s: f64, moving: &'a [TrackedObstacle]) -> Sensed<'a> {
         t_s,
         new_static_cells: &[],
         moving,
+        clear_within_m: None,
     }
 }
 
@@ -379,6 +380,7 @@ fn extreme_but_finite_inputs_never_panic_and_never_give_nan() {
                         t_s: t,
                         new_static_cells: &[Cell::new(usize::MAX, 0), Cell::new(3, 3)],
                         moving,
+                        clear_within_m: Some(2.0),
                     };
                     let c = nav.control(&state, &s, dt);
                     assert!(

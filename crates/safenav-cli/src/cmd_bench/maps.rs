@@ -217,6 +217,7 @@ fn pair_scenario(
         name: name.to_string(),
         description: format!("random pair on {name}"),
         map: prior,
+        map_blank: args.no_prior_map,
         // Facing the goal: the benchmark measures planning, not an initial turn on the spot.
         start: Pose2::new(s.x, s.y, (g.y - s.y).atan2(g.x - s.x)),
         start_cell: start,

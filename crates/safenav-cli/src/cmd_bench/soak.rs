@@ -233,6 +233,10 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
     } else {
         &s.grid
     };
+    let mut params = params;
+    if let Some(u) = &mut params.unknown_space {
+        u.blank_map = no_prior_map;
+    }
     let mut nav = match Navigator::new(map, s.start, s.goal, params) {
         Ok(n) => n,
         Err(e) => return failed(format!("navigator: {e}")),

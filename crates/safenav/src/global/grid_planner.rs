@@ -24,6 +24,9 @@ use crate::global::turning::{KeyNodeRule, TurningBuffers, key_turning_nodes_into
 use crate::grid::{Cell, CellRect, CellState, OccupancyGrid};
 use crate::profile::Profile;
 
+mod entry_cost;
+pub use entry_cost::MAX_ENTRY_COST_CELLS;
+
 /// The largest safety weight `a` (cells of cost) a planner accepts, given or derived.
 pub const MAX_WEIGHT_A: f64 = 1e12;
 
@@ -163,6 +166,9 @@ pub struct GridPlanner {
     /// Scratch of the key node extraction and its kept indices, reused across queries.
     turning: TurningBuffers,
     keep: Vec<usize>,
+    /// Row-major costs of entering each cell added by [`GridPlanner::add_entry_cost`] (empty
+    /// for none); kept here so that safety-term updates keep them.
+    entry_cost: Vec<f64>,
 }
 
 impl GridPlanner {
@@ -298,6 +304,7 @@ impl GridPlanner {
             workspace,
             turning: TurningBuffers::default(),
             keep: Vec::new(),
+            entry_cost: Vec::new(),
         })
     }
 
@@ -405,7 +412,15 @@ impl GridPlanner {
                 &fresh,
                 Some(clearance_region),
             ) {
-                let graph = &mut self.graph;
+                let (graph, entry) = (&mut self.graph, &self.entry_cost);
+                let w = self.grid.width();
+                let entry_of = |c: Cell| {
+                    if entry.is_empty() {
+                        0.0
+                    } else {
+                        entry[c.y * w + c.x]
+                    }
+                };
                 update_risk_map(
                     &self.grid,
                     self.clearance.get(),
@@ -413,7 +428,7 @@ impl GridPlanner {
                     resolved.window_d,
                     self.params.safety_distance_m,
                     region,
-                    |cell, s| graph.set_penalty_cell(cell, s * resolved.weight_a),
+                    |cell, s| graph.set_penalty_cell(cell, s * resolved.weight_a + entry_of(cell)),
                 );
                 touched = touched.union(region);
             }

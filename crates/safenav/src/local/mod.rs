@@ -234,8 +234,9 @@ pub enum LocalOutcome {
     /// No admissible command: the fallback stops (as far as the window allows) and turns toward
     /// the goal. Also the APF's zero-force fallback (a local minimum).
     NoAdmissible,
-    /// Every command meets a moving obstacle within the horizon: the one whose contact comes
-    /// latest was chosen.
+    /// Every command meets a moving obstacle within the horizon: the best one that can still
+    /// brake to rest before the contact (passive safety) was chosen, or, when none can, the one
+    /// whose contact comes latest.
     Evading,
 }
 

@@ -26,6 +26,11 @@ pub struct Sensed<'a> {
     pub new_static_cells: &'a [Cell],
     /// Every tracked moving obstacle within sensor range now.
     pub moving: &'a [TrackedObstacle],
+    /// The sensor saw every cell whose centre is within this distance (m) of the robot's centre
+    /// this cycle: those not in `new_static_cells` (nor known occupied) are free. It clears
+    /// unknown space ([`crate::UnknownSpace`]); `None`: no free-space information (nothing is
+    /// cleared; a laser driver reporting rays would pass the range all its rays reached).
+    pub clear_within_m: Option<f64>,
 }
 
 /// How the navigator stands after a cycle.
@@ -152,16 +157,30 @@ pub trait Controller {
     /// Never fails: a controller that cannot compute a command returns a stop and says why in
     /// its [`StepInfo`].
     fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand;
+
+    /// Whether the controller detects being stuck itself: it tries its recovery behaviours and
+    /// reports [`NavStatus::Stuck`] when none is left. The simulator then keeps its own
+    /// no-motion rule only as a safety net, three times as long (a stuck outcome from the net is
+    /// an audit violation: the controller should have given up first). Default: false.
+    fn gives_up_when_stuck(&self) -> bool {
+        false
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for &mut C {
     fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand {
         (**self).control(state, sensed, dt_s)
     }
+    fn gives_up_when_stuck(&self) -> bool {
+        (**self).gives_up_when_stuck()
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for Box<C> {
     fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand {
         (**self).control(state, sensed, dt_s)
+    }
+    fn gives_up_when_stuck(&self) -> bool {
+        (**self).gives_up_when_stuck()
     }
 }

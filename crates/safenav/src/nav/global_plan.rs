@@ -11,6 +11,7 @@ use crate::global::plan::{GlobalPlanner, Plan};
 use crate::global::safety::SafetyCheck;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::nav::error::NavError;
+use crate::nav::occupancy::OccupancyLayer;
 use crate::nav::params::{GlobalChoice, NavigatorParams};
 use crate::nav::path_term::RiskSpec;
 
@@ -25,11 +26,13 @@ pub(crate) struct GlobalPath {
 }
 
 /// Plans from `from` to `goal` on `known` with the global planner of `params` (`None` for
-/// [`GlobalChoice::None`]).
+/// [`GlobalChoice::None`]). With `seen` and [`NavigatorParams::unknown_space`], a grid planner
+/// charges the unknown cells' entry cost (the ant colony plans on `known` alone).
 pub(crate) fn plan(
     params: &NavigatorParams,
     known: &OccupancyGrid,
     clearance: &ClearanceMap,
+    seen: Option<&OccupancyLayer>,
     from: Point2,
     goal: Point2,
 ) -> Result<Option<GlobalPath>, NavError> {
@@ -49,6 +52,11 @@ pub(crate) fn plan(
         GlobalChoice::Grid(base) => {
             let p = params.grid_params(base);
             let mut planner = GridPlanner::with_clearance("global", known, clearance.clone(), p)?;
+            if let (Some(space), Some(layer)) = (params.unknown_space, seen)
+                && layer.unknown_cells() > 0
+            {
+                planner.add_entry_cost(space.cost_cells, |c| layer.is_unknown(c))?;
+            }
             let plan = planner.plan_between(from, goal)?;
             let risk = planner.safety().map(|s| RiskSpec {
                 weight_a: s.weight_a,

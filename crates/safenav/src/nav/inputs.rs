@@ -46,6 +46,15 @@ pub(crate) fn check_inputs(
             return Err(invalid(name.into(), v, "must be a finite number"));
         }
     }
+    if let Some(r) = sensed.clear_within_m
+        && !(r >= 0.0)
+    {
+        return Err(invalid(
+            "clear_within_m".into(),
+            r,
+            "must be a number >= 0 (or +inf)",
+        ));
+    }
     for (i, o) in sensed.moving.iter().enumerate() {
         for (field, v) in [
             ("position_m.x", o.position.x),

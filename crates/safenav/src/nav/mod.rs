@@ -22,6 +22,7 @@
 //!   paper's algorithms are presets, the profile is expanded there once.
 //! - `route.rs`: waypoints as local goals, corner speeds, braking room.
 //! - `path_term.rs`: eq 21's `F(p) = |p - P_prev| + |p - P_next| + a S(p)`.
+//! - `occupancy.rs`: what was seen free, occupied or not yet seen; unknown costed in plans.
 //! - `recovery.rs`: rotate / back up / replan when no progress is made, then stuck.
 //! - `inputs.rs`: every input checked finite before use.
 //! - `navigator.rs`: the shell that ties them together.
@@ -31,6 +32,7 @@ pub(crate) mod error;
 pub(crate) mod global_plan;
 pub(crate) mod inputs;
 pub(crate) mod navigator;
+pub(crate) mod occupancy;
 pub(crate) mod params;
 pub(crate) mod path_term;
 pub(crate) mod presets;
@@ -40,6 +42,7 @@ pub(crate) mod route;
 pub use controller::{ControlCommand, Controller, NavStatus, Sensed, StepInfo};
 pub use error::NavError;
 pub use navigator::Navigator;
+pub use occupancy::UnknownSpace;
 pub use params::{GlobalChoice, LocalChoice, NavigatorParams};
 pub use presets::NavAlgorithm;
 pub use recovery::{Recovery, RecoveryCounts, RecoveryList, RecoveryParams};

@@ -18,6 +18,7 @@ use crate::nav::controller::{ControlCommand, Controller, NavStatus, Sensed, Step
 use crate::nav::error::NavError;
 use crate::nav::global_plan;
 use crate::nav::inputs::{check_inputs, check_point};
+use crate::nav::occupancy::OccupancyLayer;
 use crate::nav::params::{GlobalChoice, LocalChoice, NavigatorParams};
 use crate::nav::path_term::PathTerm;
 use crate::nav::recovery::{Decision, Recoveries, Recovery, RecoveryCounts};
@@ -61,7 +62,7 @@ const MARGIN_SLACK_M: f64 = 0.005;
 ///         position: Point2::new(3.0, 2.0 + 0.3 * (0.5 * t).sin()),
 ///         velocity_m_s: Point2::new(0.0, 0.15 * (0.5 * t).cos()),
 ///     };
-///     let sensed = Sensed { t_s: t, new_static_cells: &[], moving: &[walker] };
+///     let sensed = Sensed { t_s: t, new_static_cells: &[], moving: &[walker], clear_within_m: None };
 ///     let command = nav.step(&state, &sensed, dt).unwrap();
 ///     if command.info.status == NavStatus::Arrived {
 ///         arrived = true;
@@ -96,6 +97,8 @@ pub struct Navigator {
     last_detour_t_s: f64,
     /// The recovery behaviours' state (`None` without [`NavigatorParams::recovery`]).
     recoveries: Option<Recoveries>,
+    /// What the sensor has seen (`None` without [`NavigatorParams::unknown_space`]).
+    seen: Option<OccupancyLayer>,
     /// False after [`Navigator::update_map`] failed to plan on the new map: the old route no
     /// longer describes the world, and `step` refuses to drive on it.
     route_valid: bool,
@@ -122,10 +125,11 @@ impl Navigator {
         } else {
             None
         };
+        let (known, seen) = known_and_seen(map, &params);
         let mut nav = Self {
             params,
-            known: map.clone(),
-            clearance: ClearanceMap::new(map),
+            clearance: ClearanceMap::new(&known),
+            known,
             route: Route::straight(start.position(), goal),
             path_term: PathTerm::new(params.charge_accepted_risk),
             goal,
@@ -142,6 +146,7 @@ impl Navigator {
             last_progress_t_s: 0.0,
             last_detour_t_s: f64::NEG_INFINITY,
             recoveries: params.recovery.map(Recoveries::new),
+            seen,
             route_valid: true,
         };
         nav.set_goal(start, goal)?;
@@ -172,8 +177,8 @@ impl Navigator {
     /// map, `from` outside it) the new map is kept and [`Navigator::step`] refuses to drive on the
     /// old route ([`NavError::NoGlobalPath`]) until [`Navigator::set_goal`] succeeds.
     pub fn update_map(&mut self, map: &OccupancyGrid, from: Pose2) -> Result<(), NavError> {
-        self.known = map.clone();
-        self.clearance = ClearanceMap::new(map);
+        (self.known, self.seen) = known_and_seen(map, &self.params);
+        self.clearance = ClearanceMap::new(&self.known);
         let planned = self.plan_global(from.position());
         self.route_valid = planned.is_ok();
         if let Some(r) = &mut self.recoveries {
@@ -204,6 +209,9 @@ impl Navigator {
                 self.fresh.push(c);
             }
         }
+        if let Some(seen) = &mut self.seen {
+            seen.mark_occupied(cells);
+        }
         if self.fresh.is_empty() {
             return;
         }
@@ -225,8 +233,14 @@ impl Navigator {
     /// (Re)plans from `from` on the known map and sets the route.
     fn plan_global(&mut self, from: Point2) -> Result<(), NavError> {
         let t0 = Instant::now();
-        let planned =
-            global_plan::plan(&self.params, &self.known, &self.clearance, from, self.goal)?;
+        let planned = global_plan::plan(
+            &self.params,
+            &self.known,
+            &self.clearance,
+            self.seen.as_ref(),
+            from,
+            self.goal,
+        )?;
         let Some(path) = planned else {
             self.route = Route::straight(from, self.goal);
             self.route_valid = true;
@@ -366,6 +380,9 @@ impl Navigator {
             });
         };
         self.add_obstacle_cells(sensed.new_static_cells);
+        if let (Some(seen), Some(range_m)) = (&mut self.seen, sensed.clear_within_m) {
+            seen.clear_disc(position, range_m);
+        }
         if self.known.state(cell) == Some(CellState::Occupied) {
             return Err(NavError::InsideObstacle {
                 what: "pose",
@@ -408,7 +425,14 @@ impl Navigator {
             Decision::Replan => {
                 recovery = Some(Recovery::Replan);
                 status = NavStatus::Replanned;
-                note = Some(self.recovery_replan(position));
+                let (planned, n) = self.recovery_replan(position);
+                if !planned && self.recoveries.as_mut().is_some_and(|r| r.replan_failed()) {
+                    let mut c = self.give_up(state, dt_s);
+                    c.info.recovery = recovery;
+                    c.info.note = Some(format!("{n}; stuck: every recovery behaviour tried"));
+                    return Ok(c);
+                }
+                note = Some(n);
                 self.route.advance(position, self.params.waypoint_radius_m);
             }
             Decision::GiveUp => return Ok(self.give_up(state, dt_s)),
@@ -562,8 +586,34 @@ impl Navigator {
                     Some(format!("replanned ({n} waypoints)")),
                 )
             }
-            Err(e) => (NavStatus::Blocked, Some(format!("replanning failed: {e}"))),
+            Err(e) => {
+                // Retried when something new is learned (or by a recovery), not every cycle:
+                // the same map gives the same answer.
+                self.learned_since_plan = false;
+                (NavStatus::Blocked, Some(format!("replanning failed: {e}")))
+            }
         }
+    }
+}
+
+/// The known map a navigator plans and drives on, and what it has seen, from the `map` handed
+/// to it: with [`NavigatorParams::unknown_space`] the map's unknown cells are planned through as
+/// free (and costed, the layer says which); without, the map is taken as it is.
+fn known_and_seen(
+    map: &OccupancyGrid,
+    params: &NavigatorParams,
+) -> (OccupancyGrid, Option<OccupancyLayer>) {
+    match &params.unknown_space {
+        Some(space) => {
+            let seen = OccupancyLayer::new(map, space);
+            let known = if map.count(CellState::Unknown) > 0 {
+                map.with_unknown_as(CellState::Free)
+            } else {
+                map.clone()
+            };
+            (known, Some(seen))
+        }
+        None => (map.clone(), None),
     }
 }
 
@@ -593,5 +643,9 @@ impl Controller for Navigator {
         };
         command.info.compute_time = t0.elapsed();
         command
+    }
+
+    fn gives_up_when_stuck(&self) -> bool {
+        self.params.recovery.is_some()
     }
 }

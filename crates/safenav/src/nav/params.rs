@@ -9,6 +9,7 @@ use crate::local::apf::ApfParams;
 use crate::local::dwa::DwaParams;
 use crate::local::robot::RobotLimits;
 use crate::nav::error::NavError;
+use crate::nav::occupancy::UnknownSpace;
 use crate::nav::presets::NavAlgorithm;
 use crate::nav::recovery::RecoveryParams;
 use crate::profile::Profile;
@@ -104,6 +105,11 @@ pub struct NavigatorParams {
     /// trying (the paper). safenav: [`RecoveryParams::default`].
     #[serde(default)]
     pub recovery: Option<RecoveryParams>,
+    /// Track what the sensor has seen (unknown, free, occupied) and plan through unknown cells
+    /// as free but costed ([`UnknownSpace`]; safenav, with a grid planner). `None`: the map's
+    /// unknown cells are obstacles and its free cells are taken as seen (the paper).
+    #[serde(default)]
+    pub unknown_space: Option<UnknownSpace>,
 }
 
 impl Default for NavigatorParams {
@@ -154,6 +160,9 @@ impl NavigatorParams {
         }
         if let Some(r) = &self.recovery {
             r.validate()?;
+        }
+        if let Some(u) = &self.unknown_space {
+            u.validate()?;
         }
         Ok(())
     }

@@ -9,6 +9,7 @@ use crate::global::turning::KeyNodeRule;
 use crate::local::apf::ApfParams;
 use crate::local::dwa::DwaParams;
 use crate::local::robot::RobotLimits;
+use crate::nav::occupancy::UnknownSpace;
 use crate::nav::params::{GlobalChoice, LocalChoice, NavigatorParams};
 use crate::nav::recovery::RecoveryParams;
 use crate::profile::Profile;
@@ -65,7 +66,8 @@ impl NavigatorParams {
     /// The safenav switches: replanning after 2 s without progress, corner speeds, accepted
     /// risk not charged again, patrol turns predicted, stopping at the goal, detours around
     /// patrols, replanning as soon as a learned obstacle blocks the route, a look-ahead point on
-    /// the leg and recovery behaviours (not for ac-apf, the paper's plan-once baseline).
+    /// the leg and recovery behaviours (not for ac-apf, the paper's plan-once baseline); for the
+    /// grid planners also unknown space planned through as free but costed.
     pub fn preset(algorithm: NavAlgorithm, profile: Profile) -> Self {
         let safenav = profile == Profile::Safenav;
         let global = match algorithm {
@@ -106,6 +108,8 @@ impl NavigatorParams {
             replan_when_blocked: safenav && !ac_apf,
             lookahead_turn_radii: (safenav && !ac_apf).then_some(2.0),
             recovery: (safenav && !ac_apf).then(RecoveryParams::default),
+            unknown_space: (safenav && matches!(global, GlobalChoice::Grid(_)))
+                .then(UnknownSpace::default),
         }
     }
 }

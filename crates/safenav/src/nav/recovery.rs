@@ -234,7 +234,9 @@ pub(crate) struct Recoveries {
     trail: VecDeque<Point2>,
     best_remaining_m: f64,
     /// Where (and facing where) the robot last moved or turned by the progress amounts.
-    anchor: Option<(Point2, f64)>,
+    /// Where the robot was when it last moved, the smallest heading error toward the local
+    /// goal since then (rad), and when it moved (s).
+    anchor: Option<(Point2, f64, f64)>,
     last_progress_t_s: f64,
     /// Index into the list of the next behaviour.
     next: usize,
@@ -249,7 +251,8 @@ const TRAIL_STEP_M: f64 = 0.02;
 const HEADINGS: usize = 72;
 /// A heading is "open" when the disc can drive this far along it, in radii (at least 0.3 m).
 const OPEN_RADII: f64 = 3.0;
-/// Turning this far (rad, 20°) counts as motion.
+/// Turning this much nearer the local goal's bearing (rad, 20°) counts as motion: a slow
+/// turner facing about after a replan is not stuck, a dithering one (left, right, left) is.
 const TURN_PROGRESS_RAD: f64 = 0.35;
 /// The rotation is done within this of its target (rad, 5°).
 const ROTATE_TOLERANCE_RAD: f64 = 0.087;
@@ -305,13 +308,27 @@ impl Recoveries {
         }
         // Motion holds the clock; only progress along the route resets the list (a robot
         // shuttling back and forth moves, but must not get every behaviour again each time).
-        let yaw = s.state.pose.yaw;
-        if self.anchor.is_none_or(|(q, y)| {
-            q.distance(position) >= 2.0 * self.params.progress_m
-                || wrap_angle(yaw - y).abs() >= TURN_PROGRESS_RAD
-        }) {
-            self.anchor = Some((position, yaw));
-            self.last_progress_t_s = s.t_s;
+        let (dx, dy) = (s.toward.x - position.x, s.toward.y - position.y);
+        let heading_error = if dx * dx + dy * dy > 1e-12 {
+            wrap_angle(dy.atan2(dx) - s.state.pose.yaw).abs()
+        } else {
+            0.0
+        };
+        // Turning in place earns at most one more `after_s` beyond the last move: a robot that
+        // stands still for twice that is stuck however it turns.
+        match &mut self.anchor {
+            Some((q, best, moved_t_s)) if q.distance(position) < 2.0 * self.params.progress_m => {
+                if heading_error <= *best - TURN_PROGRESS_RAD
+                    && s.t_s - *moved_t_s <= self.params.after_s
+                {
+                    *best = heading_error;
+                    self.last_progress_t_s = s.t_s;
+                }
+            }
+            _ => {
+                self.anchor = Some((position, heading_error, s.t_s));
+                self.last_progress_t_s = s.t_s;
+            }
         }
         if !self.best_remaining_m.is_finite() {
             self.best_remaining_m = s.remaining_m;
@@ -379,6 +396,15 @@ impl Recoveries {
         }
         self.gave_up = true;
         Decision::GiveUp
+    }
+
+    /// The replanning behaviour found no path. When it was the last behaviour of the list,
+    /// nothing is left to try: give up now rather than after another wait.
+    pub(crate) fn replan_failed(&mut self) -> bool {
+        if self.next >= self.params.order.as_slice().len() {
+            self.gave_up = true;
+        }
+        self.gave_up
     }
 
     fn start(&mut self, r: Recovery, a: Active) {

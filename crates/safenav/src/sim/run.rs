@@ -41,7 +41,9 @@ use crate::sim::world::World;
 ///    collision module), and whether the centre entered the goal circle during the step;
 ///    the earliest event ends the run at its exact time (a collision wins a tie with arrival);
 /// 6. otherwise end with `Stuck` (the robot has stayed within `stuck_progress_m` of the point
-///    where it last made progress for `stuck_after_s`) or `Timeout` (`max_time_s` reached).
+///    where it last made progress for `stuck_after_s`, three times that for a controller that
+///    [gives up by itself](Controller::gives_up_when_stuck), which ends the run `Stuck` when it
+///    reports [`NavStatus::Stuck`]) or `Timeout` (`max_time_s` reached).
 ///    Progress is measured by motion, not by the distance to the goal: a safe global path may
 ///    lead away from the goal for a while, and that is not being stuck.
 ///
@@ -160,6 +162,12 @@ pub fn simulate<C: Controller + ?Sized>(
 
     let mut progress_anchor = p0;
     let mut last_progress_step = 0usize;
+    // A controller that gives up by itself gets the no-motion rule as a safety net only.
+    let stuck_factor = if controller.gives_up_when_stuck() {
+        3
+    } else {
+        1
+    };
     let mut control_index = 0usize;
     let mut outcome = SimOutcome::Timeout {
         t_s: plan.max_steps as f64 * dt,
@@ -178,6 +186,8 @@ pub fn simulate<C: Controller + ?Sized>(
                 t_s: t0,
                 new_static_cells: &pending_cells,
                 moving: &moving,
+                // The sensor sees its disc whole (no occlusion).
+                clear_within_m: Some(config.sensor_range_m),
             };
             let state = RobotState {
                 pose,
@@ -296,7 +306,7 @@ pub fn simulate<C: Controller + ?Sized>(
             last_progress_step = steps_done;
         }
         if let Some(stuck_steps) = plan.stuck_steps
-            && steps_done - last_progress_step >= stuck_steps
+            && steps_done - last_progress_step >= stuck_steps.saturating_mul(stuck_factor)
         {
             outcome = SimOutcome::Stuck { t_s: t1 };
             break;

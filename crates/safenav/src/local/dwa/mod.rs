@@ -340,12 +340,15 @@ impl LocalPlanner for Dwa {
         let (v, w, outcome, scores) = match choice {
             Choice::Selected(i) => {
                 let s = &self.records[i];
-                (
-                    s.v_m_s,
-                    s.omega_rad_s,
-                    LocalOutcome::Selected,
-                    Some(s.scores),
-                )
+                // The passively safe class (tier 4) holds no admissible sample: every command
+                // meets a moving obstacle, and the robot can still brake before it does. That
+                // is an evasion, not an admissible choice (the outcome must not claim one).
+                let outcome = if s.admissible {
+                    LocalOutcome::Selected
+                } else {
+                    LocalOutcome::Evading
+                };
+                (s.v_m_s, s.omega_rad_s, outcome, Some(s.scores))
             }
             Choice::Evading(i) => {
                 let s = &self.records[i];

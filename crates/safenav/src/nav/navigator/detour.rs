@@ -60,9 +60,16 @@ impl Navigator {
         if !self.route.blocked(&clearance, position, radius) {
             return None;
         }
-        let path = global_plan::plan(&self.params, &grid, &clearance, position, self.goal)
-            .ok()
-            .flatten()?;
+        let path = global_plan::plan(
+            &self.params,
+            &grid,
+            &clearance,
+            self.seen.as_ref(),
+            position,
+            self.goal,
+        )
+        .ok()
+        .flatten()?;
         self.adopt(path);
         self.replans += 1;
         self.last_progress_t_s = t;

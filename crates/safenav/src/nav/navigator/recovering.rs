@@ -57,51 +57,67 @@ impl Navigator {
     }
 
     /// The replanning recovery: plan again from `position` on what was sensed; if that fails,
-    /// without the safety distance's cost. The note says what happened.
-    pub(super) fn recovery_replan(&mut self, position: Point2) -> String {
+    /// without the safety distance's cost. Whether a route was adopted, and a note saying what
+    /// happened.
+    pub(super) fn recovery_replan(&mut self, position: Point2) -> (bool, String) {
         let t0 = Instant::now();
         let planned = global_plan::plan(
             &self.params,
             &self.known,
             &self.clearance,
+            self.seen.as_ref(),
             position,
             self.goal,
         );
-        self.global_planning_time += t0.elapsed();
-        match planned {
-            Ok(None) => "recovery: replan: no global planner".into(),
+        let result = match planned {
+            Ok(None) => (false, "recovery: replan: no global planner".into()),
             Ok(Some(path)) => {
                 self.adopt_as(path, false);
                 self.learned_since_plan = false;
                 self.replans += 1;
-                format!(
-                    "recovery: replan ({} waypoints)",
-                    self.route.waypoints().len()
+                let n = self.route.waypoints().len();
+                (true, format!("recovery: replan ({n} waypoints)"))
+            }
+            Err(e) => self.relaxed_replan(position, &e.to_string()),
+        };
+        self.global_planning_time += t0.elapsed();
+        result
+    }
+
+    /// The replan of the grid planners without the safety cost (the clearance the path keeps
+    /// relaxed to the radius), after `first_error` with it.
+    fn relaxed_replan(&mut self, position: Point2, first_error: &str) -> (bool, String) {
+        let GlobalChoice::Grid(mut g) = self.params.global else {
+            return (false, format!("recovery: replan failed: {first_error}"));
+        };
+        g.safety_matrix = None;
+        let mut relaxed = self.params;
+        relaxed.global = GlobalChoice::Grid(g);
+        match global_plan::plan(
+            &relaxed,
+            &self.known,
+            &self.clearance,
+            self.seen.as_ref(),
+            position,
+            self.goal,
+        ) {
+            Ok(Some(path)) => {
+                self.adopt_as(path, false);
+                self.learned_since_plan = false;
+                self.replans += 1;
+                let n = self.route.waypoints().len();
+                (
+                    true,
+                    format!(
+                        "recovery: replan without the safety cost ({n} waypoints; {first_error} with it)"
+                    ),
                 )
             }
-            Err(e) => {
-                let GlobalChoice::Grid(mut g) = self.params.global else {
-                    return format!("recovery: replan failed: {e}");
-                };
-                g.safety_matrix = None;
-                let mut relaxed = self.params;
-                relaxed.global = GlobalChoice::Grid(g);
-                match global_plan::plan(&relaxed, &self.known, &self.clearance, position, self.goal)
-                {
-                    Ok(Some(path)) => {
-                        self.adopt_as(path, false);
-                        self.replans += 1;
-                        format!(
-                            "recovery: replan without the safety cost ({} waypoints; {e} with it)",
-                            self.route.waypoints().len()
-                        )
-                    }
-                    Ok(None) => format!("recovery: replan failed: {e}"),
-                    Err(e2) => {
-                        format!("recovery: replan failed: {e}; without the safety cost: {e2}")
-                    }
-                }
-            }
+            Ok(None) => (false, format!("recovery: replan failed: {first_error}")),
+            Err(e2) => (
+                false,
+                format!("recovery: replan failed: {first_error}; without the safety cost: {e2}"),
+            ),
         }
     }
 
