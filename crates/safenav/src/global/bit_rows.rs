@@ -73,6 +73,16 @@ impl BitRows {
         )
     }
 
+    /// The padded rows, `words()` words each.
+    pub fn bits(&self) -> &[u64] {
+        &self.bits
+    }
+
+    /// Words per padded row.
+    pub fn words(&self) -> usize {
+        self.words
+    }
+
     /// Whether padded bit `b` of padded row `r` is free.
     #[inline]
     pub fn free(&self, r: usize, b: usize) -> bool {

@@ -21,7 +21,9 @@ use std::time::{Duration, Instant};
 use crate::global::astar::{SearchBudget, SearchStatus};
 use crate::global::bit_rows::{BitRows, Stop};
 use crate::global::endpoint::check_cell;
-use crate::global::open_list::{OpenEntry, OpenList};
+use crate::global::jps_masks::{DIAGONALS, JumpMasks};
+use crate::global::bucket_queue::BucketQueue;
+use crate::global::open_list::OpenEntry;
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, OccupancyGrid};
 
@@ -56,10 +58,18 @@ pub struct JumpPointSearch {
     /// Free cells row by row (line = y, bit = x), and column by column (line = x, bit = y).
     rows: BitRows,
     cols: BitRows,
-    /// Per cell `[g bits, parent << 32 | stamp]`; zero = untouched.
-    nodes: Vec<[u64; 2]>,
-    generation: u32,
-    open: OpenList,
+    /// The goal-independent jump answers of `rows`.
+    masks: JumpMasks,
+    /// Per cell: `generation` when opened in the current query, `generation + 1` when closed
+    /// (a byte apart from the node values, so the test that rejects most jump points reads a
+    /// dense array: a quarter of a megabyte for a 512 x 512 map, which stays in cache).
+    stamps: Vec<u8>,
+    /// Per cell, valid when stamped: the path cost, and the parent (`u32::MAX` at the start).
+    g: Vec<f64>,
+    parent: Vec<u32>,
+    /// Even, from 2.
+    generation: u8,
+    open: BucketQueue,
     jump_points: Vec<Cell>,
 }
 
@@ -70,15 +80,19 @@ impl JumpPointSearch {
         let cells = grid.cells();
         let (rows, cols) =
             BitRows::rows_and_columns(w, h, |i| cells[i] == crate::grid::CellState::Free);
+        let masks = JumpMasks::new(rows.bits(), rows.words());
         Self {
             name: name.into(),
             grid: grid.clone(),
             budget: SearchBudget::default(),
+            masks,
             rows,
             cols,
-            nodes: vec![[0u64; 2]; w * h],
+            stamps: vec![0; w * h],
+            g: vec![0.0; w * h],
+            parent: vec![0; w * h],
             generation: 0,
-            open: OpenList::default(),
+            open: BucketQueue::default(),
             jump_points: Vec::new(),
         }
     }
@@ -109,10 +123,26 @@ impl JumpPointSearch {
         self.rows.free((y + 1) as usize, (x + 1) as usize)
     }
 
-    /// Straight jump from `(x, y)` along `(dx, dy)` (one of them 0): the jump point or the goal
-    /// it reaches, if any.
+    /// Straight jump from `(x, y)` along `DIRS[d]` (d < 4): the jump point or the goal it
+    /// reaches, if any. Off the goal's line the precomputed masks say whether there is a jump
+    /// point at all, so the word scan only runs to locate one that exists.
     #[inline]
-    fn jump_straight(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
+    fn jump_straight(&self, x: usize, y: usize, d: usize, goal: Cell) -> Option<Cell> {
+        let (dx, dy) = DIRS[d];
+        let on_goal_line = if dy == 0 { goal.y == y } else { goal.x == x };
+        if !on_goal_line {
+            let (b, r) = ((x + 1).wrapping_add_signed(dx), (y + 1).wrapping_add_signed(dy));
+            if !self.masks.straight_finds_jump(d, b, r) {
+                return None;
+            }
+        }
+        self.scan_straight(x, y, dx, dy, goal)
+    }
+
+    /// The word scan of a straight jump from `(x, y)` along `(dx, dy)` (one of them 0): the
+    /// jump point or the goal it reaches, if any.
+    #[inline]
+    fn scan_straight(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
         // In padded bit coordinates the first scanned cell is the neighbour, `b = (x + 1) + dx`.
         let (lines, line, b, dir, goal_line, goal_b) = if dy == 0 {
             (
@@ -163,24 +193,48 @@ impl JumpPointSearch {
         })
     }
 
-    /// Diagonal jump from `(x, y)` along `(dx, dy)`: the first cell on the diagonal that is the
-    /// goal or from which a straight jump finds something.
+    /// Diagonal jump from `(x, y)` along `DIAGONALS[i]`: the first cell on the diagonal that is
+    /// the goal or from which a straight jump finds something.
+    ///
+    /// One precomputed bit per step says "blocked, or the next cell stops the jump"; only the
+    /// (at most two) cells on the goal's row or column need the straight scans, because only
+    /// there can the goal make a straight jump succeed where the masks say it fails.
     #[inline]
-    fn jump_diagonal(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
-        let (mut x, mut y) = (x as isize, y as isize);
+    fn jump_diagonal(&self, x: usize, y: usize, i: usize, goal: Cell) -> Option<Cell> {
+        let (dx, dy) = DIAGONALS[i];
+        let (h, v) = (if dx > 0 { 0 } else { 1 }, if dy > 0 { 2 } else { 3 });
+        // The step count at which the diagonal meets the goal's row / column (MAX: never).
+        let meets = |from: usize, to: usize, d: isize| {
+            let s = (to as isize - from as isize) * d;
+            if s > 0 { s as usize } else { usize::MAX }
+        };
+        let (at_row, at_col) = (meets(y, goal.y, dy), meets(x, goal.x, dx));
+        let second = at_row.max(at_col);
+        let mut limit = at_row.min(at_col);
+        let (mut b, mut r, mut s) = (x + 1, y + 1, 0usize);
         loop {
-            if !(self.free(x + dx, y) && self.free(x, y + dy) && self.free(x + dx, y + dy)) {
+            while s + 1 < limit && !self.masks.stop_or_blocked(i, b, r) {
+                b = b.wrapping_add_signed(dx);
+                r = r.wrapping_add_signed(dy);
+                s += 1;
+            }
+            if !self.masks.can_step(i, b, r) {
                 return None;
             }
-            x += dx;
-            y += dy;
-            let (ux, uy) = (x as usize, y as usize);
-            if (ux, uy) == (goal.x, goal.y)
-                || self.jump_straight(ux, uy, dx, 0, goal).is_some()
-                || self.jump_straight(ux, uy, 0, dy, goal).is_some()
-            {
-                return Some(Cell::new(ux, uy));
+            b = b.wrapping_add_signed(dx);
+            r = r.wrapping_add_signed(dy);
+            s += 1;
+            let c = Cell::new(b - 1, r - 1);
+            if s != limit {
+                return Some(c); // the mask's stop
             }
+            if c == goal
+                || self.jump_straight(c.x, c.y, h, goal).is_some()
+                || self.jump_straight(c.x, c.y, v, goal).is_some()
+            {
+                return Some(c);
+            }
+            limit = if s < second { second } else { usize::MAX };
         }
     }
 
@@ -215,17 +269,20 @@ impl JumpPointSearch {
 
     fn search(&mut self, start: Cell, goal: Cell, started: Instant) -> (SearchStatus, usize) {
         let w = self.grid.width();
+        // Two stamps per query (open, closed); on wrap-around (every 127 queries), clear once.
         self.generation = self.generation.wrapping_add(2);
         if self.generation < 2 {
-            self.nodes.fill([0, 0]);
+            self.stamps.fill(0);
             self.generation = 2;
         }
-        let (open_stamp, closed_stamp) = (self.generation as u64, self.generation as u64 + 1);
+        let (open_stamp, closed_stamp) = (self.generation, self.generation + 1);
         let idx = |c: Cell| c.y * w + c.x;
         let cell_of = |i: usize| Cell::new(i % w, i / w);
         self.open.clear();
         let s = idx(start);
-        self.nodes[s] = [0f64.to_bits(), (u32::MAX as u64) << 32 | open_stamp];
+        self.stamps[s] = open_stamp;
+        self.g[s] = 0.0;
+        self.parent[s] = u32::MAX;
         self.open.push(OpenEntry::new(
             octile(start.x, start.y, goal.x, goal.y),
             0.0,
@@ -234,10 +291,13 @@ impl JumpPointSearch {
         let t = idx(goal);
         let max_expansions = self.budget.max_expansions.unwrap_or(usize::MAX);
         let mut expansions = 0usize;
-        while let Some(entry) = self.open.pop() {
+        loop {
+            let stamps = &self.stamps;
+            let Some(entry) = self.open.pop_live(|j| stamps[j as usize] == closed_stamp) else {
+                break;
+            };
             let i = entry.index() as usize;
-            let [g_bits, meta] = self.nodes[i];
-            if meta as u32 as u64 == closed_stamp {
+            if self.stamps[i] == closed_stamp {
                 continue; // a stale duplicate
             }
             if i == t {
@@ -252,11 +312,10 @@ impl JumpPointSearch {
             {
                 return (SearchStatus::BudgetExhausted, expansions);
             }
-            self.nodes[i][1] = (meta & !0xFFFF_FFFF) | closed_stamp;
+            self.stamps[i] = closed_stamp;
             expansions += 1;
-            let g = f64::from_bits(g_bits);
+            let (g, parent) = (self.g[i], self.parent[i]);
             let n = cell_of(i);
-            let parent = (meta >> 32) as u32;
             let dir = (parent != u32::MAX).then(|| {
                 let p = cell_of(parent as usize);
                 (
@@ -268,22 +327,22 @@ impl JumpPointSearch {
             while m != 0 {
                 let k = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let (dx, dy) = DIRS[k];
-                let found = if dx != 0 && dy != 0 {
-                    self.jump_diagonal(n.x, n.y, dx, dy, goal)
+                let found = if k >= 4 {
+                    self.jump_diagonal(n.x, n.y, k - 4, goal)
                 } else {
-                    self.jump_straight(n.x, n.y, dx, dy, goal)
+                    self.jump_straight(n.x, n.y, k, goal)
                 };
                 let Some(c) = found else { continue };
                 let j = idx(c);
-                let [jg, jmeta] = self.nodes[j];
-                let stamp = jmeta as u32 as u64;
+                let stamp = self.stamps[j];
                 if stamp == closed_stamp {
                     continue;
                 }
                 let ng = g + octile(n.x, n.y, c.x, c.y);
-                if stamp != open_stamp || ng < f64::from_bits(jg) {
-                    self.nodes[j] = [ng.to_bits(), (i as u64) << 32 | open_stamp];
+                if stamp != open_stamp || ng < self.g[j] {
+                    self.stamps[j] = open_stamp;
+                    self.g[j] = ng;
+                    self.parent[j] = i as u32;
                     let f = ng + octile(c.x, c.y, goal.x, goal.y);
                     self.open.push(OpenEntry::new(f, ng, j as u32));
                 }
@@ -324,7 +383,7 @@ impl GlobalPlanner for JumpPointSearch {
             let mut i = goal.y * w + goal.x;
             loop {
                 self.jump_points.push(Cell::new(i % w, i / w));
-                let p = (self.nodes[i][1] >> 32) as u32;
+                let p = self.parent[i];
                 if p == u32::MAX {
                     break;
                 }
