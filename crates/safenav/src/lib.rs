@@ -76,7 +76,7 @@
 
 mod clearance;
 mod geometry;
-mod global;
+pub mod global;
 mod grid;
 mod local;
 mod metrics;

@@ -67,6 +67,8 @@ pub struct JumpPointSearch {
     /// Per cell, valid when stamped: the path cost, and the parent (`u32::MAX` at the start).
     g: Vec<f64>,
     parent: Vec<u32>,
+    /// Per cell, valid when stamped: the `DIRS` index of the jump that reached it ([`START`]).
+    arrival: Vec<u8>,
     /// Even, from 2.
     generation: u8,
     open: BucketQueue,
@@ -91,6 +93,7 @@ impl JumpPointSearch {
             stamps: vec![0; w * h],
             g: vec![0.0; w * h],
             parent: vec![0; w * h],
+            arrival: vec![0; w * h],
             generation: 0,
             open: BucketQueue::default(),
             jump_points: Vec::new(),
@@ -131,9 +134,13 @@ impl JumpPointSearch {
         let (dx, dy) = DIRS[d];
         let on_goal_line = if dy == 0 { goal.y == y } else { goal.x == x };
         if !on_goal_line {
-            let (b, r) = ((x + 1).wrapping_add_signed(dx), (y + 1).wrapping_add_signed(dy));
-            if !self.masks.straight_finds_jump(d, b, r) {
+            if !self.masks.jump_ahead(d, x + 1, y + 1) {
                 return None;
+            }
+            if dy == 0 {
+                // Known to end at a jump point: no wall to look for, only the jump point.
+                let b = self.masks.locate_horizontal(d, (x + 1).wrapping_add_signed(dx), y + 1);
+                return Some(Cell::new(b - 1, y));
             }
         }
         self.scan_straight(x, y, dx, dy, goal)
@@ -238,33 +245,30 @@ impl JumpPointSearch {
         }
     }
 
-    /// The directions to search from `n` reached along `dir` (`None` at the start), as a bit
-    /// mask over `DIRS`.
-    fn successors(&self, n: Cell, dir: Option<(isize, isize)>) -> u8 {
-        let (x, y) = (n.x as isize, n.y as isize);
-        let bit = |d: (isize, isize)| 1u8 << DIRS.iter().position(|&e| e == d).unwrap_or(0);
-        match dir {
-            None => 0xFF,
-            Some((dx, dy)) if dx != 0 && dy != 0 => bit((dx, 0)) | bit((0, dy)) | bit((dx, dy)),
-            Some((dx, 0)) => {
-                let mut m = bit((dx, 0));
-                for s in [-1, 1] {
-                    if self.free(x, y + s) && !self.free(x - dx, y + s) {
-                        m |= bit((0, s)) | bit((dx, s));
-                    }
-                }
-                m
-            }
-            Some((_, dy)) => {
-                let mut m = bit((0, dy));
-                for s in [-1, 1] {
-                    if self.free(x + s, y) && !self.free(x + s, y - dy) {
-                        m |= bit((s, 0)) | bit((s, dy));
-                    }
-                }
-                m
+    /// The directions to search from `(x, y)` reached along `DIRS[dir]` (`dir` = [`START`] at
+    /// the start), as a bit mask over `DIRS`: the natural successors, plus the forced ones of a
+    /// straight arrival (a free side cell whose predecessor along the arrival is blocked).
+    #[inline]
+    fn successors(&self, x: usize, y: usize, dir: u8) -> u8 {
+        let d = dir as usize;
+        if d >= 4 {
+            return if d == START as usize { 0xFF } else { NATURAL[d] };
+        }
+        let (dx, dy) = DIRS[d];
+        let (x, y) = (x as isize, y as isize);
+        let mut m = 1u8 << d;
+        for s in [-1isize, 1] {
+            let forced = if dy == 0 {
+                self.free(x, y + s) && !self.free(x - dx, y + s)
+            } else {
+                self.free(x + s, y) && !self.free(x + s, y - dy)
+            };
+            if forced {
+                let (side, diag) = if dy == 0 { ((0, s), (dx, s)) } else { ((s, 0), (s, dy)) };
+                m |= (1 << dir_index(side)) | (1 << dir_index(diag));
             }
         }
+        m
     }
 
     fn search(&mut self, start: Cell, goal: Cell, started: Instant) -> (SearchStatus, usize) {
@@ -277,12 +281,13 @@ impl JumpPointSearch {
         }
         let (open_stamp, closed_stamp) = (self.generation, self.generation + 1);
         let idx = |c: Cell| c.y * w + c.x;
-        let cell_of = |i: usize| Cell::new(i % w, i / w);
+        let rows = RowDivisor::new(w);
         self.open.clear();
         let s = idx(start);
         self.stamps[s] = open_stamp;
         self.g[s] = 0.0;
         self.parent[s] = u32::MAX;
+        self.arrival[s] = START;
         self.open.push(OpenEntry::new(
             octile(start.x, start.y, goal.x, goal.y),
             0.0,
@@ -314,16 +319,10 @@ impl JumpPointSearch {
             }
             self.stamps[i] = closed_stamp;
             expansions += 1;
-            let (g, parent) = (self.g[i], self.parent[i]);
-            let n = cell_of(i);
-            let dir = (parent != u32::MAX).then(|| {
-                let p = cell_of(parent as usize);
-                (
-                    (n.x as isize - p.x as isize).signum(),
-                    (n.y as isize - p.y as isize).signum(),
-                )
-            });
-            let mut m = self.successors(n, dir);
+            let g = self.g[i];
+            let y = rows.row(i);
+            let n = Cell::new(i - y * w, y);
+            let mut m = self.successors(n.x, n.y, self.arrival[i]);
             while m != 0 {
                 let k = m.trailing_zeros() as usize;
                 m &= m - 1;
@@ -343,6 +342,7 @@ impl JumpPointSearch {
                     self.stamps[j] = open_stamp;
                     self.g[j] = ng;
                     self.parent[j] = i as u32;
+                    self.arrival[j] = k as u8;
                     let f = ng + octile(c.x, c.y, goal.x, goal.y);
                     self.open.push(OpenEntry::new(f, ng, j as u32));
                 }
@@ -363,6 +363,58 @@ const DIRS: [(isize, isize); 8] = [
     (1, -1),
     (-1, -1),
 ];
+
+/// The arrival "direction" of the start: every direction is searched.
+const START: u8 = 8;
+
+/// The index of `d` in `DIRS`.
+const fn dir_index(d: (isize, isize)) -> usize {
+    let mut k = 0;
+    while k < 8 {
+        if DIRS[k].0 == d.0 && DIRS[k].1 == d.1 {
+            return k;
+        }
+        k += 1;
+    }
+    panic!("not a direction")
+}
+
+/// The natural successors of a diagonal arrival (no forced ones without corner cutting): both
+/// components and the diagonal itself; entries 0-3 unused.
+const NATURAL: [u8; 8] = {
+    let mut t = [0u8; 8];
+    let mut k = 4;
+    while k < 8 {
+        let (dx, dy) = DIRS[k];
+        t[k] = (1 << dir_index((dx, 0))) | (1 << dir_index((0, dy))) | (1 << k);
+        k += 1;
+    }
+    t
+};
+
+/// Exact `floor(i / w)` by a multiply-high, as in A*'s kernel: with `m = floor(2^64 / w) + 1`,
+/// `i * m / 2^64 = i / w + i e / 2^64` (0 < e <= 1), and for `i < 2^32` the excess stays
+/// below `1 / w`, so it never reaches the next integer.
+#[derive(Clone, Copy)]
+struct RowDivisor {
+    magic: u64,
+}
+
+impl RowDivisor {
+    fn new(w: usize) -> Self {
+        Self {
+            magic: (u64::MAX / w.max(1) as u64).wrapping_add(1),
+        }
+    }
+
+    #[inline]
+    fn row(self, i: usize) -> usize {
+        if self.magic == 0 {
+            return i; // w = 1: 2^64 wrapped to 0
+        }
+        ((i as u128 * self.magic as u128) >> 64) as usize
+    }
+}
 
 impl GlobalPlanner for JumpPointSearch {
     fn name(&self) -> &str {

@@ -4,7 +4,7 @@
 //! Two facts of JPS without corner cutting depend on the map alone, not on the goal:
 //!
 //! - whether a straight scan from a cell ends at a jump point (a free cell with a forced
-//!   neighbour) rather than at a wall: [`JumpMasks::straight_finds_jump`];
+//!   neighbour) rather than at a wall: [`JumpMasks::jump_ahead`];
 //! - whether a diagonal step is possible, and whether the cell it reaches would stop the
 //!   diagonal jump because one of its two straight scans finds a jump point.
 //!
@@ -24,19 +24,28 @@ const STRAIGHT: usize = 4;
 /// Diagonal directions in the order of `jps::DIRS[4..]`: (+1,+1), (-1,+1), (+1,-1), (-1,-1).
 pub(crate) const DIAGONALS: [(isize, isize); 4] = [(1, 1), (-1, 1), (1, -1), (-1, -1)];
 
+/// The bits of one 64-cell word of a padded row, all fields together: a query reads the fields
+/// of one cell from one 128-byte block (the hot fields in the first cache line) instead of one
+/// line per field from separate arrays.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct Block {
+    /// `[0..4]`: per straight direction `d`, bit set iff a straight jump from the cell along `d`
+    /// (the scan starts at its neighbour) ends at a jump point rather than a wall (goal
+    /// aside). `[4..8]`: per diagonal, the step is blocked or the cell it reaches stops the
+    /// jump (one of its two straight jumps along the components finds a jump point).
+    hot: [u64; 8],
+    /// `[0..4]`: per diagonal, the step is allowed (both orthogonal neighbours and the diagonal
+    /// one free). `[4..6]`: jump points of scans along +x / -x (a free cell with a forced
+    /// neighbour), to locate a jump point known to exist. `[6]`: free cells.
+    cold: [u64; 8],
+}
+
 /// The precomputed bits of one map.
 #[derive(Debug, Clone)]
 pub(crate) struct JumpMasks {
     words: usize,
-    /// Per straight direction `d`: bit `c` set iff a straight scan *starting at* `c` along `d`
-    /// (the cell `c` included) stops at a free cell with a forced neighbour, before any wall.
-    finds_jump: [Vec<u64>; STRAIGHT],
-    /// Per diagonal direction: bit `c` set iff the diagonal step from `c` is allowed (the two
-    /// orthogonal neighbours and the diagonal one free).
-    step: [Vec<u64>; 4],
-    /// Per diagonal direction: bit `c` set iff the step from `c` is blocked, or the cell it
-    /// reaches has a straight scan (along either component) that finds a jump point.
-    stop_or_blocked: [Vec<u64>; 4],
+    blocks: Vec<Block>,
 }
 
 /// `out[b] = row[b + 1]` (the next bit up), zero beyond the last word.
@@ -98,6 +107,8 @@ impl JumpMasks {
         let lines = free.len() / words;
         let row = |r: usize| &free[r * words..(r + 1) * words];
         let zero = || vec![0u64; free.len()];
+        // Per straight direction: bit `c` set iff a scan *starting at* `c` (that cell included)
+        // stops at a free cell with a forced neighbour before any wall.
         let mut finds_jump = [zero(), zero(), zero(), zero()];
         let mut t = vec![0u64; words];
         let mut u = vec![0u64; words];
@@ -151,68 +162,113 @@ impl JumpMasks {
                 }
             }
         }
-        let mut step = [zero(), zero(), zero(), zero()];
-        let mut stop_or_blocked = [zero(), zero(), zero(), zero()];
-        // The stop bit of the cell reached, before shifting it back to the cell stepped from.
-        let mut stop_at = zero();
-        for (i, &(dx, dy)) in DIAGONALS.iter().enumerate() {
-            let (h, vdir) = (if dx > 0 { 0 } else { 1 }, if dy > 0 { 2 } else { 3 });
-            // A cell stops the diagonal if its straight scans, which start at its neighbours,
-            // find a jump: finds_jump[h] one cell along dx, finds_jump[v] one row along dy.
-            for r in 1..lines - 1 {
-                let kh = &finds_jump[h][r * words..(r + 1) * words];
-                shifted(kh, dx, &mut t);
-                let nr = (r as isize + dy) as usize;
-                let kv = &finds_jump[vdir][nr * words..(nr + 1) * words];
+        // Horizontal jump points (for locating), recomputed apart from the propagation above.
+        let mut forced_h = [zero(), zero()];
+        for r in 1..lines.saturating_sub(1) {
+            let (cur, above, below) = (row(r), row(r + 1), row(r - 1));
+            for (d, dir) in [(0usize, 1isize), (1, -1)] {
+                shifted(above, -dir, &mut t);
+                shifted(below, -dir, &mut u);
                 for k in 0..words {
-                    stop_at[r * words + k] = t[k] | kv[k];
+                    forced_h[d][r * words + k] = cur[k] & ((above[k] & !t[k]) | (below[k] & !u[k]));
                 }
             }
+        }
+        let mut blocks = vec![Block::default(); free.len()];
+        // The straight answers moved from the neighbour where the scan starts to the cell.
+        let mut ahead = [zero(), zero(), zero(), zero()];
+        for r in 1..lines - 1 {
+            for (d, &(dx, dy)) in [(1isize, 0isize), (-1, 0), (0, 1), (0, -1)].iter().enumerate() {
+                let nr = (r as isize + dy) as usize;
+                let src = &finds_jump[d][nr * words..(nr + 1) * words];
+                if dx == 0 {
+                    ahead[d][r * words..(r + 1) * words].copy_from_slice(src);
+                } else {
+                    shifted(src, dx, &mut t);
+                    ahead[d][r * words..(r + 1) * words].copy_from_slice(&t);
+                }
+            }
+        }
+        for (i, &(dx, dy)) in DIAGONALS.iter().enumerate() {
+            let (h, vdir) = (if dx > 0 { 0 } else { 1 }, if dy > 0 { 2 } else { 3 });
             for r in 1..lines - 1 {
                 let nr = (r as isize + dy) as usize;
                 let (cur, next) = (row(r), row(nr));
                 // free(x + dx, r), free(x, r + dy) and free(x + dx, r + dy).
                 shifted(cur, dx, &mut t);
                 shifted(next, dx, &mut u);
-                shifted(&stop_at[nr * words..(nr + 1) * words], dx, &mut v);
+                // Whether the cell reached, (x + dx, r + dy), stops the jump.
+                for k in 0..words {
+                    v[k] = ahead[h][nr * words + k] | ahead[vdir][nr * words + k];
+                }
+                let stops = v.clone();
+                shifted(&stops, dx, &mut v);
                 for k in 0..words {
                     let s = t[k] & next[k] & u[k];
-                    step[i][r * words + k] = s;
-                    stop_or_blocked[i][r * words + k] = !s | v[k];
+                    let blk = &mut blocks[r * words + k];
+                    blk.cold[i] = s;
+                    blk.hot[4 + i] = !s | v[k];
                 }
             }
         }
-        Self {
-            words,
-            finds_jump,
-            step,
-            stop_or_blocked,
+        for (j, blk) in blocks.iter_mut().enumerate() {
+            for d in 0..STRAIGHT {
+                blk.hot[d] = ahead[d][j];
+            }
+            blk.cold[4] = forced_h[0][j];
+            blk.cold[5] = forced_h[1][j];
+            blk.cold[6] = free[j];
         }
+        Self { words, blocks }
     }
 
     #[inline]
-    fn bit(bits: &[u64], words: usize, r: usize, b: usize) -> bool {
-        bits[r * words + b / 64] >> (b % 64) & 1 == 1
+    fn block(&self, b: usize, r: usize) -> &Block {
+        &self.blocks[r * self.words + b / 64]
     }
 
-    /// Whether a straight scan along `DIRS[d]` (d < 4) starting at padded `(b, r)` (that cell
-    /// included) ends at a jump point rather than a wall.
+    /// Whether a straight jump from padded `(b, r)` along `DIRS[d]` (d < 4; the scan starts at
+    /// the neighbour) ends at a jump point rather than a wall.
     #[inline]
-    pub fn straight_finds_jump(&self, d: usize, b: usize, r: usize) -> bool {
-        Self::bit(&self.finds_jump[d], self.words, r, b)
+    pub fn jump_ahead(&self, d: usize, b: usize, r: usize) -> bool {
+        self.block(b, r).hot[d] >> (b % 64) & 1 == 1
     }
 
     /// Whether the diagonal step `DIAGONALS[i]` from padded `(b, r)` is allowed.
     #[inline]
     pub fn can_step(&self, i: usize, b: usize, r: usize) -> bool {
-        Self::bit(&self.step[i], self.words, r, b)
+        self.block(b, r).cold[i] >> (b % 64) & 1 == 1
     }
 
     /// Whether the diagonal step `DIAGONALS[i]` from padded `(b, r)` is blocked or reaches a
     /// cell that stops the jump (goal aside).
     #[inline]
     pub fn stop_or_blocked(&self, i: usize, b: usize, r: usize) -> bool {
-        Self::bit(&self.stop_or_blocked[i], self.words, r, b)
+        self.block(b, r).hot[4 + i] >> (b % 64) & 1 == 1
+    }
+
+    /// The padded bit of the first jump point of row `r` from bit `b` (inclusive) along +x
+    /// (`d` = 0) or -x (`d` = 1). Only for a scan that [`JumpMasks::jump_ahead`] says ends at
+    /// one: nothing stops it at a wall.
+    #[inline]
+    pub fn locate_horizontal(&self, d: usize, b: usize, r: usize) -> usize {
+        let base = r * self.words;
+        let mut k = b / 64;
+        if d == 0 {
+            let mut m = self.blocks[base + k].cold[4] & (!0u64 << (b % 64));
+            while m == 0 {
+                k += 1;
+                m = self.blocks[base + k].cold[4];
+            }
+            k * 64 + m.trailing_zeros() as usize
+        } else {
+            let mut m = self.blocks[base + k].cold[5] & (!0u64 >> (63 - b % 64));
+            while m == 0 {
+                k -= 1;
+                m = self.blocks[base + k].cold[5];
+            }
+            k * 64 + 63 - m.leading_zeros() as usize
+        }
     }
 }
 
@@ -257,8 +313,13 @@ mod tests {
             for y in 0..h {
                 for x in 0..w {
                     let (b, r) = (x + 1, y + 1);
-                    for d in 0..4 {
-                        prop_assert_eq!(m.straight_finds_jump(d, b, r), scan(d, b, r), "d {} at {},{}", d, x, y);
+                    for (d, (dx, dy)) in [(1isize, 0isize), (-1, 0), (0, 1), (0, -1)].into_iter().enumerate() {
+                        let (nb, nr) = ((b as isize + dx) as usize, (r as isize + dy) as usize);
+                        prop_assert_eq!(m.jump_ahead(d, b, r), scan(d, nb, nr), "d {} at {},{}", d, x, y);
+                        if d < 2 && m.jump_ahead(d, b, r) {
+                            let q = if d == 0 { rows.scan_forward(nr, nb) } else { rows.scan_backward(nr, nb) };
+                            prop_assert_eq!(Stop::Jump(m.locate_horizontal(d, nb, nr)), q);
+                        }
                     }
                     for (i, &(dx, dy)) in DIAGONALS.iter().enumerate() {
                         let (x, y) = (x as isize, y as isize);
