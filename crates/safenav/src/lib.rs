@@ -76,7 +76,7 @@
 
 mod clearance;
 mod geometry;
-pub mod global;
+mod global;
 mod grid;
 mod local;
 mod metrics;

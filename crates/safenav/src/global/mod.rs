@@ -7,7 +7,7 @@ pub(crate) mod bucket_queue;
 pub(crate) mod endpoint;
 pub(crate) mod exact_endpoints;
 pub(crate) mod grid_planner;
-pub mod jps;
+pub(crate) mod jps;
 pub(crate) mod jps_masks;
 pub(crate) mod line_of_sight;
 pub(crate) mod open_list;
