@@ -271,6 +271,37 @@ impl JumpPointSearch {
         m
     }
 
+    /// Queues jump point `c`, reached from the expanded node `i` (cell `n`, cost `g`) by a
+    /// jump ending along `DIRS[arrival]`, unless it is closed or already queued at a cost no
+    /// higher.
+    #[allow(clippy::too_many_arguments)] // the search loop's state, passed to be inlined
+    #[inline]
+    fn relax(
+        &mut self,
+        i: usize,
+        n: Cell,
+        g: f64,
+        c: Cell,
+        arrival: usize,
+        goal: Cell,
+        (open_stamp, closed_stamp): (u8, u8),
+    ) {
+        let j = c.y * self.grid.width() + c.x;
+        let stamp = self.stamps[j];
+        if stamp == closed_stamp {
+            return;
+        }
+        let ng = g + octile(n.x, n.y, c.x, c.y);
+        if stamp != open_stamp || ng < self.g[j] {
+            self.stamps[j] = open_stamp;
+            self.g[j] = ng;
+            self.parent[j] = i as u32;
+            self.arrival[j] = arrival as u8;
+            let f = ng + octile(c.x, c.y, goal.x, goal.y);
+            self.open.push(OpenEntry::new(f, ng, j as u32));
+        }
+    }
+
     fn search(&mut self, start: Cell, goal: Cell, started: Instant) -> (SearchStatus, usize) {
         let w = self.grid.width();
         // Two stamps per query (open, closed); on wrap-around (every 127 queries), clear once.
@@ -323,28 +354,36 @@ impl JumpPointSearch {
             let y = rows.row(i);
             let n = Cell::new(i - y * w, y);
             let mut m = self.successors(n.x, n.y, self.arrival[i]);
+            let stamps = (open_stamp, closed_stamp);
             while m != 0 {
                 let k = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let found = if k >= 4 {
-                    self.jump_diagonal(n.x, n.y, k - 4, goal)
-                } else {
-                    self.jump_straight(n.x, n.y, k, goal)
-                };
-                let Some(c) = found else { continue };
-                let j = idx(c);
-                let stamp = self.stamps[j];
-                if stamp == closed_stamp {
+                if k < 4 {
+                    if let Some(c) = self.jump_straight(n.x, n.y, k, goal) {
+                        self.relax(i, n, g, c, k, goal, stamps);
+                    }
                     continue;
                 }
-                let ng = g + octile(n.x, n.y, c.x, c.y);
-                if stamp != open_stamp || ng < self.g[j] {
-                    self.stamps[j] = open_stamp;
-                    self.g[j] = ng;
-                    self.parent[j] = i as u32;
-                    self.arrival[j] = k as u8;
-                    let f = ng + octile(c.x, c.y, goal.x, goal.y);
-                    self.open.push(OpenEntry::new(f, ng, j as u32));
+                // A diagonal: each cell where it stops is not queued itself (Harabor & Grastien
+                // 2014's pruning of intermediate jump points). Queued and expanded, it would
+                // only add the jump points its straight jumps find, at the same cost, and carry
+                // on diagonally; so they are added here, with this node as parent (the path
+                // turns at the stop, recovered from the two end points), and the diagonal
+                // carries on. Diagonal arrivals have no forced neighbours without corner
+                // cutting, so nothing else is lost.
+                let (h, v) = STRAIGHT_OF[k];
+                let mut at = n;
+                while let Some(c) = self.jump_diagonal(at.x, at.y, k - 4, goal) {
+                    if c == goal {
+                        self.relax(i, n, g, c, k, goal, stamps);
+                        break;
+                    }
+                    for d in [h, v] {
+                        if let Some(z) = self.jump_straight(c.x, c.y, d, goal) {
+                            self.relax(i, n, g, z, d, goal, stamps);
+                        }
+                    }
+                    at = c;
                 }
             }
         }
@@ -363,6 +402,18 @@ const DIRS: [(isize, isize); 8] = [
     (1, -1),
     (-1, -1),
 ];
+
+/// The two straight components of each diagonal of `DIRS` (entries 0-3 unused).
+const STRAIGHT_OF: [(usize, usize); 8] = {
+    let mut t = [(0, 0); 8];
+    let mut k = 4;
+    while k < 8 {
+        let (dx, dy) = DIRS[k];
+        t[k] = (dir_index((dx, 0)), dir_index((0, dy)));
+        k += 1;
+    }
+    t
+};
 
 /// The arrival "direction" of the start: every direction is searched.
 const START: u8 = 8;
@@ -442,20 +493,30 @@ impl GlobalPlanner for JumpPointSearch {
                 i = p as usize;
             }
             self.jump_points.reverse();
-            // Consecutive jump points lie on one straight or diagonal line: fill in the cells,
-            // and sum the step costs in path order, as A* accumulates them.
+            // Consecutive jump points lie on one straight or diagonal line, or on a diagonal
+            // then a straight line (a pruned intermediate jump point between them, where the
+            // longer coordinate difference continues straight): fill in the cells, and sum the
+            // step costs in path order, as A* accumulates them.
             let mut cost = 0.0;
             plan.cells.push(start);
             for pair in self.jump_points.windows(2) {
                 let (a, b) = (pair[0], pair[1]);
-                let dx = (b.x as isize - a.x as isize).signum();
-                let dy = (b.y as isize - a.y as isize).signum();
-                let step = if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 };
-                let mut c = a;
-                while c != b {
-                    c = Cell::new(c.x.wrapping_add_signed(dx), c.y.wrapping_add_signed(dy));
-                    plan.cells.push(c);
-                    cost += step;
+                let (ddx, ddy) = (b.x as isize - a.x as isize, b.y as isize - a.y as isize);
+                let diagonal_steps = ddx.abs().min(ddy.abs());
+                let corner = Cell::new(
+                    a.x.wrapping_add_signed(diagonal_steps * ddx.signum()),
+                    a.y.wrapping_add_signed(diagonal_steps * ddy.signum()),
+                );
+                for (from, to) in [(a, corner), (corner, b)] {
+                    let dx = (to.x as isize - from.x as isize).signum();
+                    let dy = (to.y as isize - from.y as isize).signum();
+                    let step = if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 };
+                    let mut c = from;
+                    while c != to {
+                        c = Cell::new(c.x.wrapping_add_signed(dx), c.y.wrapping_add_signed(dy));
+                        plan.cells.push(c);
+                        cost += step;
+                    }
                 }
             }
             plan.cost = cost;
