@@ -82,7 +82,7 @@ impl JumpPointSearch {
         let cells = grid.cells();
         let (rows, cols) =
             BitRows::rows_and_columns(w, h, |i| cells[i] == crate::grid::CellState::Free);
-        let masks = JumpMasks::new(rows.bits(), rows.words());
+        let masks = JumpMasks::new(rows.bits(), rows.words(), cols.bits(), cols.words());
         Self {
             name: name.into(),
             grid: grid.clone(),
@@ -129,7 +129,7 @@ impl JumpPointSearch {
     /// Straight jump from `(x, y)` along `DIRS[d]` (d < 4): the jump point or the goal it
     /// reaches, if any. Off the goal's line the precomputed masks say whether there is a jump
     /// point at all, so the word scan only runs to locate one that exists.
-    #[inline]
+    #[inline(always)]
     fn jump_straight(&self, x: usize, y: usize, d: usize, goal: Cell) -> Option<Cell> {
         let (dx, dy) = DIRS[d];
         let on_goal_line = if dy == 0 { goal.y == y } else { goal.x == x };
@@ -137,18 +137,22 @@ impl JumpPointSearch {
             if !self.masks.jump_ahead(d, x + 1, y + 1) {
                 return None;
             }
-            if dy == 0 {
-                // Known to end at a jump point: no wall to look for, only the jump point.
+            // Known to end at a jump point: no wall to look for, only the jump point.
+            return Some(if dy == 0 {
                 let b = self.masks.locate_horizontal(d, (x + 1).wrapping_add_signed(dx), y + 1);
-                return Some(Cell::new(b - 1, y));
-            }
+                Cell::new(b - 1, y)
+            } else {
+                let r = self.masks.locate_vertical(d, x + 1, (y + 1).wrapping_add_signed(dy));
+                Cell::new(x, r - 1)
+            });
         }
         self.scan_straight(x, y, dx, dy, goal)
     }
 
     /// The word scan of a straight jump from `(x, y)` along `(dx, dy)` (one of them 0): the
-    /// jump point or the goal it reaches, if any.
-    #[inline]
+    /// jump point or the goal it reaches, if any. Out of line: it only runs on the goal's row
+    /// or column.
+    #[inline(never)]
     fn scan_straight(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
         // In padded bit coordinates the first scanned cell is the neighbour, `b = (x + 1) + dx`.
         let (lines, line, b, dir, goal_line, goal_b) = if dy == 0 {

@@ -46,6 +46,54 @@ struct Block {
 pub(crate) struct JumpMasks {
     words: usize,
     blocks: Vec<Block>,
+    /// Column-major (line = padded x, bit = padded y), `col_words` words per line: the jump
+    /// points of scans along +y / -y, to locate a vertical jump point known to exist.
+    col_words: usize,
+    col_forced: Vec<[u64; 2]>,
+}
+
+/// Per line of `free` (`words` words each, border blocked), the jump points of a scan along the
+/// line toward higher bits (`[0]`) and lower bits (`[1]`): free cells whose neighbour in the
+/// next or previous line is free while that neighbour's predecessor along the scan is blocked.
+fn forced_along_lines(free: &[u64], words: usize) -> [Vec<u64>; 2] {
+    let lines = free.len() / words;
+    let row = |r: usize| &free[r * words..(r + 1) * words];
+    let mut out = [vec![0u64; free.len()], vec![0u64; free.len()]];
+    let (mut t, mut u) = (vec![0u64; words], vec![0u64; words]);
+    for r in 1..lines.saturating_sub(1) {
+        let (cur, above, below) = (row(r), row(r + 1), row(r - 1));
+        for (d, dir) in [(0usize, 1isize), (1, -1)] {
+            // Bits of `above` / `below` one cell back along the scan.
+            shifted(above, -dir, &mut t);
+            shifted(below, -dir, &mut u);
+            for k in 0..words {
+                out[d][r * words + k] = cur[k] & ((above[k] & !t[k]) | (below[k] & !u[k]));
+            }
+        }
+    }
+    out
+}
+
+/// The first set bit of a line from bit `b` (inclusive) toward higher bits (`up`) or lower
+/// bits; `word(k)` reads word `k` of the line. There must be one.
+#[inline]
+fn first_set(word: impl Fn(usize) -> u64, b: usize, up: bool) -> usize {
+    let mut k = b / 64;
+    if up {
+        let mut m = word(k) & (!0u64 << (b % 64));
+        while m == 0 {
+            k += 1;
+            m = word(k);
+        }
+        k * 64 + m.trailing_zeros() as usize
+    } else {
+        let mut m = word(k) & (!0u64 >> (63 - b % 64));
+        while m == 0 {
+            k -= 1;
+            m = word(k);
+        }
+        k * 64 + 63 - m.leading_zeros() as usize
+    }
 }
 
 /// `out[b] = row[b + 1]` (the next bit up), zero beyond the last word.
@@ -103,7 +151,7 @@ fn propagate_up(g: u64, p: u64, carry: u64) -> u64 {
 impl JumpMasks {
     /// The masks of the padded free rows `free` (`words` words per row, `lines` padded rows,
     /// border blocked), as built by `BitRows::rows_and_columns`.
-    pub fn new(free: &[u64], words: usize) -> Self {
+    pub fn new(free: &[u64], words: usize, col_free: &[u64], col_words: usize) -> Self {
         let lines = free.len() / words;
         let row = |r: usize| &free[r * words..(r + 1) * words];
         let zero = || vec![0u64; free.len()];
@@ -162,18 +210,7 @@ impl JumpMasks {
                 }
             }
         }
-        // Horizontal jump points (for locating), recomputed apart from the propagation above.
-        let mut forced_h = [zero(), zero()];
-        for r in 1..lines.saturating_sub(1) {
-            let (cur, above, below) = (row(r), row(r + 1), row(r - 1));
-            for (d, dir) in [(0usize, 1isize), (1, -1)] {
-                shifted(above, -dir, &mut t);
-                shifted(below, -dir, &mut u);
-                for k in 0..words {
-                    forced_h[d][r * words + k] = cur[k] & ((above[k] & !t[k]) | (below[k] & !u[k]));
-                }
-            }
-        }
+        let forced_h = forced_along_lines(free, words);
         let mut blocks = vec![Block::default(); free.len()];
         // The straight answers moved from the neighbour where the scan starts to the cell.
         let mut ahead = [zero(), zero(), zero(), zero()];
@@ -219,7 +256,14 @@ impl JumpMasks {
             blk.cold[5] = forced_h[1][j];
             blk.cold[6] = free[j];
         }
-        Self { words, blocks }
+        let [up, down] = forced_along_lines(col_free, col_words);
+        let col_forced = up.into_iter().zip(down).map(|(a, b)| [a, b]).collect();
+        Self {
+            words,
+            blocks,
+            col_words,
+            col_forced,
+        }
     }
 
     #[inline]
@@ -253,22 +297,16 @@ impl JumpMasks {
     #[inline]
     pub fn locate_horizontal(&self, d: usize, b: usize, r: usize) -> usize {
         let base = r * self.words;
-        let mut k = b / 64;
-        if d == 0 {
-            let mut m = self.blocks[base + k].cold[4] & (!0u64 << (b % 64));
-            while m == 0 {
-                k += 1;
-                m = self.blocks[base + k].cold[4];
-            }
-            k * 64 + m.trailing_zeros() as usize
-        } else {
-            let mut m = self.blocks[base + k].cold[5] & (!0u64 >> (63 - b % 64));
-            while m == 0 {
-                k -= 1;
-                m = self.blocks[base + k].cold[5];
-            }
-            k * 64 + 63 - m.leading_zeros() as usize
-        }
+        first_set(|k| self.blocks[base + k].cold[4 + d], b, d == 0)
+    }
+
+    /// The padded row of the first jump point of column `b` from row `r` (inclusive) along +y
+    /// (`d` = 2) or -y (`d` = 3); as [`JumpMasks::locate_horizontal`], only for a scan known to
+    /// end at one.
+    #[inline]
+    pub fn locate_vertical(&self, d: usize, b: usize, r: usize) -> usize {
+        let base = b * self.col_words;
+        first_set(|k| self.col_forced[base + k][d - 2], r, d == 2)
     }
 }
 
@@ -300,7 +338,7 @@ mod tests {
                 })
                 .collect();
             let (rows, cols) = BitRows::rows_and_columns(w, h, |i| cells[i]);
-            let m = JumpMasks::new(rows.bits(), rows.words());
+            let m = JumpMasks::new(rows.bits(), rows.words(), cols.bits(), cols.words());
             let free = |x: isize, y: isize| rows.free((y + 1) as usize, (x + 1) as usize);
             let jump = |s: Stop| matches!(s, Stop::Jump(_));
             // Scan from padded (b, r) along direction d, cell included.
@@ -316,9 +354,14 @@ mod tests {
                     for (d, (dx, dy)) in [(1isize, 0isize), (-1, 0), (0, 1), (0, -1)].into_iter().enumerate() {
                         let (nb, nr) = ((b as isize + dx) as usize, (r as isize + dy) as usize);
                         prop_assert_eq!(m.jump_ahead(d, b, r), scan(d, nb, nr), "d {} at {},{}", d, x, y);
-                        if d < 2 && m.jump_ahead(d, b, r) {
-                            let q = if d == 0 { rows.scan_forward(nr, nb) } else { rows.scan_backward(nr, nb) };
-                            prop_assert_eq!(Stop::Jump(m.locate_horizontal(d, nb, nr)), q);
+                        if m.jump_ahead(d, b, r) {
+                            let (found, q) = match d {
+                                0 => (rows.scan_forward(nr, nb), m.locate_horizontal(d, nb, nr)),
+                                1 => (rows.scan_backward(nr, nb), m.locate_horizontal(d, nb, nr)),
+                                2 => (cols.scan_forward(nb, nr), m.locate_vertical(d, nb, nr)),
+                                _ => (cols.scan_backward(nb, nr), m.locate_vertical(d, nb, nr)),
+                            };
+                            prop_assert_eq!(Stop::Jump(q), found);
                         }
                     }
                     for (i, &(dx, dy)) in DIAGONALS.iter().enumerate() {
