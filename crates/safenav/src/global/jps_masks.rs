@@ -17,33 +17,38 @@
 //! ends at a jump iff the next cell is free and is one, or continues), the horizontal ones by a
 //! parallel-prefix (Kogge-Stone) propagation inside each 64-bit word with a carry between words.
 //! Layout: the padded rows of `BitRows` (a blocked border, padded row `y + 1`, padded bit
-//! `x + 1`), `words` 64-bit words per row; about 13 bits per cell in all.
+//! `x + 1`), `words` 64-bit words per row; 16 bits per cell, plus 2 for the columns.
 
 /// Straight directions in the order of `jps::DIRS`: +x, -x, +y, -y.
-const STRAIGHT: usize = 4;
 /// Diagonal directions in the order of `jps::DIRS[4..]`: (+1,+1), (-1,+1), (+1,-1), (-1,-1).
 pub(crate) const DIAGONALS: [(isize, isize); 4] = [(1, 1), (-1, 1), (1, -1), (-1, -1)];
 
-/// The bits of one 64-cell word of a padded row, all fields together: a query reads the fields
-/// of one cell from one 128-byte block (the hot fields in the first cache line) instead of one
-/// line per field from separate arrays.
+/// Everything about 32 consecutive cells of a padded row in one 64-byte cache line, so that a
+/// query reads all it needs about a cell with one miss at most, instead of one per field from
+/// separate arrays. Field `f[F]` holds bit `b % 32` of cell `b`; the fields are the consts below.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(64))]
 struct Block {
-    /// `[0..4]`: per straight direction `d`, bit set iff a straight jump from the cell along `d`
-    /// (the scan starts at its neighbour) ends at a jump point rather than a wall (goal
-    /// aside). `[4..8]`: per diagonal, the step is blocked or the cell it reaches stops the
-    /// jump (one of its two straight jumps along the components finds a jump point).
-    hot: [u64; 8],
-    /// `[0..4]`: per diagonal, the step is allowed (both orthogonal neighbours and the diagonal
-    /// one free). `[4..6]`: jump points of scans along +x / -x (a free cell with a forced
-    /// neighbour), to locate a jump point known to exist. `[6]`: free cells.
-    cold: [u64; 8],
+    f: [u32; 16],
 }
+
+/// `f[JUMP + d]`, per straight direction `d`: a straight jump from the cell along `d` (the scan
+/// starts at its neighbour) ends at a jump point rather than a wall (goal aside).
+const JUMP: usize = 0;
+/// `f[STOP + i]`, per diagonal: the step is blocked, or the cell it reaches stops the jump (one
+/// of its two straight jumps along the components finds a jump point).
+const STOP: usize = 4;
+/// `f[STEP + i]`, per diagonal: the step is allowed (both orthogonal neighbours and the
+/// diagonal one free).
+const STEP: usize = 8;
+/// `f[FORCED + d]`: jump points of scans along +x / -x (free cells with a forced neighbour),
+/// to locate a jump point known to exist.
+const FORCED: usize = 12;
 
 /// The precomputed bits of one map.
 #[derive(Debug, Clone)]
 pub(crate) struct JumpMasks {
+    /// 64-bit words per padded row (two blocks each).
     words: usize,
     blocks: Vec<Block>,
     /// Column-major (line = padded x, bit = padded y), `col_words` words per line: the jump
@@ -75,7 +80,28 @@ fn forced_along_lines(free: &[u64], words: usize) -> [Vec<u64>; 2] {
 }
 
 /// The first set bit of a line from bit `b` (inclusive) toward higher bits (`up`) or lower
-/// bits; `word(k)` reads word `k` of the line. There must be one.
+/// bits; `word(k)` reads 32-bit word `k` of the line. There must be one.
+#[inline]
+fn first_set32(word: impl Fn(usize) -> u32, b: usize, up: bool) -> usize {
+    let mut k = b / 32;
+    if up {
+        let mut m = word(k) & (!0u32 << (b % 32));
+        while m == 0 {
+            k += 1;
+            m = word(k);
+        }
+        k * 32 + m.trailing_zeros() as usize
+    } else {
+        let mut m = word(k) & (!0u32 >> (31 - b % 32));
+        while m == 0 {
+            k -= 1;
+            m = word(k);
+        }
+        k * 32 + 31 - m.leading_zeros() as usize
+    }
+}
+
+/// [`first_set32`] on 64-bit words.
 #[inline]
 fn first_set(word: impl Fn(usize) -> u64, b: usize, up: bool) -> usize {
     let mut k = b / 64;
@@ -211,7 +237,12 @@ impl JumpMasks {
             }
         }
         let forced_h = forced_along_lines(free, words);
-        let mut blocks = vec![Block::default(); free.len()];
+        let mut blocks = vec![Block::default(); 2 * free.len()];
+        // Word `j` of a 64-bit mask is blocks 2j (low half) and 2j + 1 (high half).
+        let mut put = |j: usize, field: usize, bits: u64| {
+            blocks[2 * j].f[field] = bits as u32;
+            blocks[2 * j + 1].f[field] = (bits >> 32) as u32;
+        };
         // The straight answers moved from the neighbour where the scan starts to the cell.
         let mut ahead = [zero(), zero(), zero(), zero()];
         for r in 1..lines - 1 {
@@ -242,19 +273,17 @@ impl JumpMasks {
                 shifted(&stops, dx, &mut v);
                 for k in 0..words {
                     let s = t[k] & next[k] & u[k];
-                    let blk = &mut blocks[r * words + k];
-                    blk.cold[i] = s;
-                    blk.hot[4 + i] = !s | v[k];
+                    put(r * words + k, STEP + i, s);
+                    put(r * words + k, STOP + i, !s | v[k]);
                 }
             }
         }
-        for (j, blk) in blocks.iter_mut().enumerate() {
-            for d in 0..STRAIGHT {
-                blk.hot[d] = ahead[d][j];
+        for j in 0..free.len() {
+            for (d, bits) in ahead.iter().enumerate() {
+                put(j, JUMP + d, bits[j]);
             }
-            blk.cold[4] = forced_h[0][j];
-            blk.cold[5] = forced_h[1][j];
-            blk.cold[6] = free[j];
+            put(j, FORCED, forced_h[0][j]);
+            put(j, FORCED + 1, forced_h[1][j]);
         }
         let [up, down] = forced_along_lines(col_free, col_words);
         let col_forced = up.into_iter().zip(down).map(|(a, b)| [a, b]).collect();
@@ -266,29 +295,30 @@ impl JumpMasks {
         }
     }
 
+    /// Bit `field` of padded cell `(b, r)`.
     #[inline]
-    fn block(&self, b: usize, r: usize) -> &Block {
-        &self.blocks[r * self.words + b / 64]
+    fn bit(&self, field: usize, b: usize, r: usize) -> bool {
+        self.blocks[r * 2 * self.words + b / 32].f[field] >> (b % 32) & 1 == 1
     }
 
     /// Whether a straight jump from padded `(b, r)` along `DIRS[d]` (d < 4; the scan starts at
     /// the neighbour) ends at a jump point rather than a wall.
     #[inline]
     pub fn jump_ahead(&self, d: usize, b: usize, r: usize) -> bool {
-        self.block(b, r).hot[d] >> (b % 64) & 1 == 1
+        self.bit(JUMP + d, b, r)
     }
 
     /// Whether the diagonal step `DIAGONALS[i]` from padded `(b, r)` is allowed.
     #[inline]
     pub fn can_step(&self, i: usize, b: usize, r: usize) -> bool {
-        self.block(b, r).cold[i] >> (b % 64) & 1 == 1
+        self.bit(STEP + i, b, r)
     }
 
     /// Whether the diagonal step `DIAGONALS[i]` from padded `(b, r)` is blocked or reaches a
     /// cell that stops the jump (goal aside).
     #[inline]
     pub fn stop_or_blocked(&self, i: usize, b: usize, r: usize) -> bool {
-        self.block(b, r).hot[4 + i] >> (b % 64) & 1 == 1
+        self.bit(STOP + i, b, r)
     }
 
     /// The padded bit of the first jump point of row `r` from bit `b` (inclusive) along +x
@@ -296,8 +326,8 @@ impl JumpMasks {
     /// one: nothing stops it at a wall.
     #[inline]
     pub fn locate_horizontal(&self, d: usize, b: usize, r: usize) -> usize {
-        let base = r * self.words;
-        first_set(|k| self.blocks[base + k].cold[4 + d], b, d == 0)
+        let base = r * 2 * self.words;
+        first_set32(|k| self.blocks[base + k].f[FORCED + d], b, d == 0)
     }
 
     /// The padded row of the first jump point of column `b` from row `r` (inclusive) along +y
