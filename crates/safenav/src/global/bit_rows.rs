@@ -40,25 +40,58 @@ impl BitRows {
         Self { words, bits }
     }
 
-    /// The free cells of a `width` x `height` row-major grid (`free(index)`), as rows (line = y,
-    /// bit = x) and as columns (line = x, bit = y), built in one row-major pass (the columns by
-    /// transposing on the fly, so the grid is read once, in order).
-    pub fn rows_and_columns(
+    /// The free cells of a `width` x `height` row-major grid (`cells`, free where `free(cell)`),
+    /// as rows (line = y,
+    /// bit = x) and as columns (line = x, bit = y). The rows are packed 64 cells at a time; the
+    /// columns are the rows transposed in 64 x 64 bit blocks (six rounds of masked swaps per
+    /// block), not scattered bit by bit, so that the set-up costs well under a nanosecond a
+    /// cell.
+    pub fn rows_and_columns<T>(
         width: usize,
         height: usize,
-        free: impl Fn(usize) -> bool,
+        cells: &[T],
+        free: impl Fn(&T) -> bool,
     ) -> (Self, Self) {
+        debug_assert_eq!(cells.len(), width * height, "one cell per grid position");
         let (row_words, col_words) = ((width + 2).div_ceil(64), (height + 2).div_ceil(64));
         let mut rows = vec![0u64; row_words * (height + 2)];
-        let mut cols = vec![0u64; col_words * (width + 2)];
         for y in 0..height {
             let row = &mut rows[(y + 1) * row_words..(y + 2) * row_words];
-            let (col_word, col_bit) = ((y + 1) / 64, (y + 1) % 64);
-            for x in 0..width {
-                let f = free(y * width + x) as u64;
-                let b = x + 1;
-                row[b / 64] |= f << (b % 64);
-                cols[(x + 1) * col_words + col_word] |= f << col_bit;
+            for (k, chunk) in cells[y * width..(y + 1) * width].chunks(64).enumerate() {
+                // One byte per cell first (a loop the compiler vectorises), then eight bytes
+                // of 0 / 1 to eight bits by one multiply: byte i lands on bit 56 + i, no carries.
+                let mut bytes = [0u8; 64];
+                for (b, c) in bytes.iter_mut().zip(chunk) {
+                    *b = free(c) as u8;
+                }
+                let mut word = 0u64;
+                for (i, eight) in bytes.chunks_exact(8).enumerate() {
+                    let x = u64::from_le_bytes(eight.try_into().unwrap_or_default());
+                    word |= (x.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * i);
+                }
+                // Cell x is padded bit x + 1.
+                row[k] |= word << 1;
+                if k + 1 < row_words {
+                    row[k + 1] |= word >> 63;
+                }
+            }
+        }
+        let lines = height + 2;
+        let mut cols = vec![0u64; col_words * (width + 2)];
+        let mut block = [0u64; 64];
+        for rb in 0..col_words {
+            for k in 0..row_words {
+                for (i, w) in block.iter_mut().enumerate() {
+                    let r = rb * 64 + i;
+                    *w = if r < lines { rows[r * row_words + k] } else { 0 };
+                }
+                transpose64(&mut block);
+                for (j, &w) in block.iter().enumerate() {
+                    let x = k * 64 + j;
+                    if x < width + 2 {
+                        cols[x * col_words + rb] = w;
+                    }
+                }
             }
         }
         (
@@ -151,6 +184,26 @@ impl BitRows {
     }
 }
 
+/// Transposes a 64 x 64 bit matrix in place (`a[i]` bit `j` becomes `a[j]` bit `i`): swap the
+/// off-diagonal 32 x 32 quadrants, then the 16 x 16 ones inside each, and so on down to single
+/// bits, each round one masked exchange per pair of words.
+fn transpose64(a: &mut [u64; 64]) {
+    let mut j = 32;
+    let mut m: u64 = 0x0000_0000_FFFF_FFFF;
+    while j != 0 {
+        let mut k = 0;
+        while k < 64 {
+            // Bits j.. of a[k] trade places with bits ..j of a[k + j] (within each 2j block).
+            let t = ((a[k] >> j) ^ a[k + j]) & m;
+            a[k + j] ^= t;
+            a[k] ^= t << j;
+            k = (k + j + 1) & !j;
+        }
+        j >>= 1;
+        m ^= m << j;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use proptest::prelude::*;
@@ -173,6 +226,31 @@ mod tests {
     }
 
     proptest! {
+        /// Rows and columns of larger grids (several 64 x 64 transpose blocks, partial ones at
+        /// the edges) against the cell-by-cell construction.
+        #[test]
+        fn rows_and_columns_match_cell_by_cell(
+            w in 1usize..200,
+            h in 1usize..200,
+            density in 0.0f64..1.0,
+            seed in any::<u64>(),
+        ) {
+            let mut state = seed | 1;
+            let cells: Vec<bool> = (0..w * h)
+                .map(|_| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    ((state >> 11) as f64 / (1u64 << 53) as f64) >= density
+                })
+                .collect();
+            let (by_rows, by_cols) = BitRows::rows_and_columns(w, h, &cells, |&c| c);
+            let rows = BitRows::new(h, w, |y, x| cells[y * w + x]);
+            let cols = BitRows::new(w, h, |x, y| cells[y * w + x]);
+            prop_assert_eq!(&by_rows.bits, &rows.bits);
+            prop_assert_eq!(&by_cols.bits, &cols.bits);
+        }
+
         #[test]
         fn scans_match_the_cell_by_cell_definition(
             lines in 1usize..5,
@@ -201,7 +279,7 @@ mod tests {
                     prop_assert_eq!(rows.free(r, b), free(r as i64, b as i64));
                 }
             }
-            let (by_rows, by_cols) = BitRows::rows_and_columns(len, lines, |i| cells[i]);
+            let (by_rows, by_cols) = BitRows::rows_and_columns(len, lines, &cells, |&c| c);
             let cols = BitRows::new(len, lines, |x, y| cells[y * len + x]);
             prop_assert_eq!(&by_rows.bits, &rows.bits);
             prop_assert_eq!(&by_cols.bits, &cols.bits);

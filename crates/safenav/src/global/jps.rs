@@ -81,7 +81,7 @@ impl JumpPointSearch {
         let (w, h) = (grid.width(), grid.height());
         let cells = grid.cells();
         let (rows, cols) =
-            BitRows::rows_and_columns(w, h, |i| cells[i] == crate::grid::CellState::Free);
+            BitRows::rows_and_columns(w, h, cells, |&c| c == crate::grid::CellState::Free);
         let masks = JumpMasks::new(rows.bits(), rows.words(), cols.bits(), cols.words());
         Self {
             name: name.into(),

@@ -57,23 +57,40 @@ pub(crate) struct JumpMasks {
     col_forced: Vec<[u64; 2]>,
 }
 
-/// Per line of `free` (`words` words each, border blocked), the jump points of a scan along the
-/// line toward higher bits (`[0]`) and lower bits (`[1]`): free cells whose neighbour in the
-/// next or previous line is free while that neighbour's predecessor along the scan is blocked.
+/// Into `out`: the jump points of line `r` of `free` (`words` words per line, border blocked)
+/// for a scan toward higher bits (`up`) or lower bits: free cells whose neighbour in the next
+/// or previous line is free while that neighbour's predecessor along the scan is blocked.
+/// `t` and `u` are scratch.
+fn forced_in_line(
+    free: &[u64],
+    words: usize,
+    r: usize,
+    up: bool,
+    t: &mut [u64],
+    u: &mut [u64],
+    out: &mut [u64],
+) {
+    let row = |r: usize| &free[r * words..(r + 1) * words];
+    let (cur, above, below) = (row(r), row(r + 1), row(r - 1));
+    // Bits of `above` / `below` one cell back along the scan.
+    let back = if up { -1 } else { 1 };
+    shifted(above, back, t);
+    shifted(below, back, u);
+    for k in 0..words {
+        out[k] = cur[k] & ((above[k] & !t[k]) | (below[k] & !u[k]));
+    }
+}
+
+/// Per line of `free` (`words` words each, border blocked), [`forced_in_line`] toward higher
+/// bits (`[0]`) and lower bits (`[1]`).
 fn forced_along_lines(free: &[u64], words: usize) -> [Vec<u64>; 2] {
     let lines = free.len() / words;
-    let row = |r: usize| &free[r * words..(r + 1) * words];
     let mut out = [vec![0u64; free.len()], vec![0u64; free.len()]];
     let (mut t, mut u) = (vec![0u64; words], vec![0u64; words]);
     for r in 1..lines.saturating_sub(1) {
-        let (cur, above, below) = (row(r), row(r + 1), row(r - 1));
-        for (d, dir) in [(0usize, 1isize), (1, -1)] {
-            // Bits of `above` / `below` one cell back along the scan.
-            shifted(above, -dir, &mut t);
-            shifted(below, -dir, &mut u);
-            for k in 0..words {
-                out[d][r * words + k] = cur[k] & ((above[k] & !t[k]) | (below[k] & !u[k]));
-            }
+        for (d, up) in [(0usize, true), (1, false)] {
+            let line = &mut out[d][r * words..(r + 1) * words];
+            forced_in_line(free, words, r, up, &mut t, &mut u, line);
         }
     }
     out
@@ -175,38 +192,33 @@ fn propagate_up(g: u64, p: u64, carry: u64) -> u64 {
 }
 
 impl JumpMasks {
-    /// The masks of the padded free rows `free` (`words` words per row, `lines` padded rows,
-    /// border blocked), as built by `BitRows::rows_and_columns`.
+    /// The masks of the padded free rows `free` (`words` words per row, border blocked) and of
+    /// the same cells by columns (`col_free`, `col_words` words per column), as built by
+    /// `BitRows::rows_and_columns`.
     pub fn new(free: &[u64], words: usize, col_free: &[u64], col_words: usize) -> Self {
         let lines = free.len() / words;
         let row = |r: usize| &free[r * words..(r + 1) * words];
-        let zero = || vec![0u64; free.len()];
-        // Per straight direction: bit `c` set iff a scan *starting at* `c` (that cell included)
-        // stops at a free cell with a forced neighbour before any wall.
-        let mut finds_jump = [zero(), zero(), zero(), zero()];
+        // Per straight direction (+x, -x, +y, -y): bit `c` set iff a scan *starting at* `c`
+        // (that cell included) stops at a free cell with a forced neighbour before any wall.
+        let mut finds_jump = [(); 4].map(|_| vec![0u64; free.len()]);
         let mut t = vec![0u64; words];
         let mut u = vec![0u64; words];
         let mut v = vec![0u64; words];
         // Horizontal: a scan along +x (-x) stops with a jump at a free cell `q` whose cell above
-        // or below is free while the one before it along the scan is blocked.
+        // or below is free while the one before it along the scan is blocked; it goes on
+        // through free cells: a carry along the row, word by word.
         for r in 1..lines.saturating_sub(1) {
-            let (cur, above, below) = (row(r), row(r + 1), row(r - 1));
-            for (d, dir) in [(0usize, 1isize), (1, -1)] {
-                // Bits of `above` / `below` one cell back along the scan.
-                shifted(above, -dir, &mut t);
-                shifted(below, -dir, &mut u);
-                for k in 0..words {
-                    v[k] = cur[k] & ((above[k] & !t[k]) | (below[k] & !u[k]));
-                }
+            let cur = row(r);
+            for (d, up) in [(0usize, true), (1, false)] {
+                forced_in_line(free, words, r, up, &mut t, &mut u, &mut v);
                 let out = &mut finds_jump[d][r * words..(r + 1) * words];
-                if dir > 0 {
-                    let mut carry = 0;
+                let mut carry = 0;
+                if up {
                     for k in (0..words).rev() {
                         out[k] = propagate_down(v[k], cur[k], carry);
                         carry = out[k] & 1;
                     }
                 } else {
-                    let mut carry = 0;
                     for k in 0..words {
                         out[k] = propagate_up(v[k], cur[k], carry);
                         carry = out[k] >> 63;
@@ -215,14 +227,11 @@ impl JumpMasks {
             }
         }
         // Vertical: a scan along +y (-y) at cell (x, r) stops with a jump if (x - 1, r) or
-        // (x + 1, r) is free and the cell before it (row r - dy) is blocked.
+        // (x + 1, r) is free and the cell before it (row r - dy) is blocked, and goes on
+        // through a free cell: row by row from the far end.
         for (d, dy) in [(2usize, 1isize), (3, -1)] {
-            let order: Vec<usize> = if dy > 0 {
-                (1..lines - 1).rev().collect()
-            } else {
-                (1..lines - 1).collect()
-            };
-            for r in order {
+            for step in 1..lines - 1 {
+                let r = if dy > 0 { lines - 1 - step } else { step };
                 let (cur, back) = (row(r), row((r as isize - dy) as usize));
                 for k in 0..words {
                     t[k] = cur[k] & !back[k];
@@ -236,54 +245,70 @@ impl JumpMasks {
                 }
             }
         }
-        let forced_h = forced_along_lines(free, words);
-        let mut blocks = vec![Block::default(); 2 * free.len()];
-        // Word `j` of a 64-bit mask is blocks 2j (low half) and 2j + 1 (high half).
-        let mut put = |j: usize, field: usize, bits: u64| {
-            blocks[2 * j].f[field] = bits as u32;
-            blocks[2 * j + 1].f[field] = (bits >> 32) as u32;
-        };
-        // The straight answers moved from the neighbour where the scan starts to the cell.
-        let mut ahead = [zero(), zero(), zero(), zero()];
-        for r in 1..lines - 1 {
+        // Row by row, every field of the row's blocks, pushed once (no zeroed copy first).
+        let mut blocks = Vec::with_capacity(2 * free.len());
+        // `jump[d]`: the straight answers of a row moved from the neighbour where the scan
+        // starts to the cell; `next_jump`: the same for the row a diagonal reaches.
+        let mut jump = [(); 4].map(|_| vec![0u64; words]);
+        let mut next_jump = [(); 4].map(|_| vec![0u64; words]);
+        let mut fields = [(); 16].map(|_| vec![0u64; words]);
+        let jump_of = |r: usize, out: &mut [Vec<u64>; 4]| {
             for (d, &(dx, dy)) in [(1isize, 0isize), (-1, 0), (0, 1), (0, -1)].iter().enumerate() {
                 let nr = (r as isize + dy) as usize;
                 let src = &finds_jump[d][nr * words..(nr + 1) * words];
                 if dx == 0 {
-                    ahead[d][r * words..(r + 1) * words].copy_from_slice(src);
+                    out[d].copy_from_slice(src);
                 } else {
-                    shifted(src, dx, &mut t);
-                    ahead[d][r * words..(r + 1) * words].copy_from_slice(&t);
+                    shifted(src, dx, &mut out[d]);
                 }
             }
-        }
-        for (i, &(dx, dy)) in DIAGONALS.iter().enumerate() {
-            let (h, vdir) = (if dx > 0 { 0 } else { 1 }, if dy > 0 { 2 } else { 3 });
-            for r in 1..lines - 1 {
+        };
+        for r in 0..lines {
+            if r == 0 || r == lines - 1 {
+                blocks.extend(std::iter::repeat_n(Block::default(), 2 * words));
+                continue;
+            }
+            jump_of(r, &mut jump);
+            for d in 0..4 {
+                fields[JUMP + d].copy_from_slice(&jump[d]);
+            }
+            for (i, &(dx, dy)) in DIAGONALS.iter().enumerate() {
+                let (h, vdir) = (if dx > 0 { 0 } else { 1 }, if dy > 0 { 2 } else { 3 });
                 let nr = (r as isize + dy) as usize;
                 let (cur, next) = (row(r), row(nr));
                 // free(x + dx, r), free(x, r + dy) and free(x + dx, r + dy).
                 shifted(cur, dx, &mut t);
                 shifted(next, dx, &mut u);
-                // Whether the cell reached, (x + dx, r + dy), stops the jump.
-                for k in 0..words {
-                    v[k] = ahead[h][nr * words + k] | ahead[vdir][nr * words + k];
+                // Whether the cell reached, (x + dx, r + dy), stops the jump (nothing to reach
+                // on a border row: no step goes there).
+                if nr > 0 && nr < lines - 1 {
+                    jump_of(nr, &mut next_jump);
+                    for k in 0..words {
+                        v[k] = next_jump[h][k] | next_jump[vdir][k];
+                    }
+                } else {
+                    v.fill(0);
                 }
-                let stops = v.clone();
-                shifted(&stops, dx, &mut v);
+                shifted(&v, dx, &mut next_jump[0]);
                 for k in 0..words {
                     let s = t[k] & next[k] & u[k];
-                    put(r * words + k, STEP + i, s);
-                    put(r * words + k, STOP + i, !s | v[k]);
+                    fields[STEP + i][k] = s;
+                    fields[STOP + i][k] = !s | next_jump[0][k];
                 }
             }
-        }
-        for j in 0..free.len() {
-            for (d, bits) in ahead.iter().enumerate() {
-                put(j, JUMP + d, bits[j]);
+            for (d, up) in [(0usize, true), (1, false)] {
+                forced_in_line(free, words, r, up, &mut t, &mut u, &mut v);
+                fields[FORCED + d].copy_from_slice(&v);
             }
-            put(j, FORCED, forced_h[0][j]);
-            put(j, FORCED + 1, forced_h[1][j]);
+            for k in 0..words {
+                for half in 0..2 {
+                    let mut blk = Block::default();
+                    for (f, bits) in fields.iter().enumerate() {
+                        blk.f[f] = (bits[k] >> (32 * half)) as u32;
+                    }
+                    blocks.push(blk);
+                }
+            }
         }
         let [up, down] = forced_along_lines(col_free, col_words);
         let col_forced = up.into_iter().zip(down).map(|(a, b)| [a, b]).collect();
@@ -367,7 +392,7 @@ mod tests {
                     ((state >> 11) as f64 / (1u64 << 53) as f64) >= density
                 })
                 .collect();
-            let (rows, cols) = BitRows::rows_and_columns(w, h, |i| cells[i]);
+            let (rows, cols) = BitRows::rows_and_columns(w, h, &cells, |&c| c);
             let m = JumpMasks::new(rows.bits(), rows.words(), cols.bits(), cols.words());
             let free = |x: isize, y: isize| rows.free((y + 1) as usize, (x + 1) as usize);
             let jump = |s: Stop| matches!(s, Stop::Jump(_));
