@@ -83,7 +83,11 @@ impl BitRows {
             for k in 0..row_words {
                 for (i, w) in block.iter_mut().enumerate() {
                     let r = rb * 64 + i;
-                    *w = if r < lines { rows[r * row_words + k] } else { 0 };
+                    *w = if r < lines {
+                        rows[r * row_words + k]
+                    } else {
+                        0
+                    };
                 }
                 transpose64(&mut block);
                 for (j, &w) in block.iter().enumerate() {

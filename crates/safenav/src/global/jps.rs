@@ -20,9 +20,9 @@ use std::time::{Duration, Instant};
 
 use crate::global::astar::{SearchBudget, SearchStatus};
 use crate::global::bit_rows::{BitRows, Stop};
+use crate::global::bucket_queue::BucketQueue;
 use crate::global::endpoint::check_cell;
 use crate::global::jps_masks::{DIAGONALS, JumpMasks};
-use crate::global::bucket_queue::BucketQueue;
 use crate::global::open_list::OpenEntry;
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, OccupancyGrid};
@@ -139,10 +139,14 @@ impl JumpPointSearch {
             }
             // Known to end at a jump point: no wall to look for, only the jump point.
             return Some(if dy == 0 {
-                let b = self.masks.locate_horizontal(d, (x + 1).wrapping_add_signed(dx), y + 1);
+                let b = self
+                    .masks
+                    .locate_horizontal(d, (x + 1).wrapping_add_signed(dx), y + 1);
                 Cell::new(b - 1, y)
             } else {
-                let r = self.masks.locate_vertical(d, x + 1, (y + 1).wrapping_add_signed(dy));
+                let r = self
+                    .masks
+                    .locate_vertical(d, x + 1, (y + 1).wrapping_add_signed(dy));
                 Cell::new(x, r - 1)
             });
         }
@@ -256,7 +260,11 @@ impl JumpPointSearch {
     fn successors(&self, x: usize, y: usize, dir: u8) -> u8 {
         let d = dir as usize;
         if d >= 4 {
-            return if d == START as usize { 0xFF } else { NATURAL[d] };
+            return if d == START as usize {
+                0xFF
+            } else {
+                NATURAL[d]
+            };
         }
         let (dx, dy) = DIRS[d];
         let (x, y) = (x as isize, y as isize);
@@ -268,7 +276,11 @@ impl JumpPointSearch {
                 self.free(x + s, y) && !self.free(x + s, y - dy)
             };
             if forced {
-                let (side, diag) = if dy == 0 { ((0, s), (dx, s)) } else { ((s, 0), (s, dy)) };
+                let (side, diag) = if dy == 0 {
+                    ((0, s), (dx, s))
+                } else {
+                    ((s, 0), (s, dy))
+                };
                 m |= (1 << dir_index(side)) | (1 << dir_index(diag));
             }
         }

@@ -253,7 +253,10 @@ impl JumpMasks {
         let mut next_jump = [(); 4].map(|_| vec![0u64; words]);
         let mut fields = [(); 16].map(|_| vec![0u64; words]);
         let jump_of = |r: usize, out: &mut [Vec<u64>; 4]| {
-            for (d, &(dx, dy)) in [(1isize, 0isize), (-1, 0), (0, 1), (0, -1)].iter().enumerate() {
+            for (d, &(dx, dy)) in [(1isize, 0isize), (-1, 0), (0, 1), (0, -1)]
+                .iter()
+                .enumerate()
+            {
                 let nr = (r as isize + dy) as usize;
                 let src = &finds_jump[d][nr * words..(nr + 1) * words];
                 if dx == 0 {
