@@ -20,8 +20,10 @@ use std::time::{Duration, Instant};
 
 use crate::global::astar::{SearchBudget, SearchStatus};
 use crate::global::bit_rows::{BitRows, Stop};
+use crate::global::bucket_queue::BucketQueue;
 use crate::global::endpoint::check_cell;
-use crate::global::open_list::{OpenEntry, OpenList};
+use crate::global::jps_masks::{DIAGONALS, JumpMasks};
+use crate::global::open_list::OpenEntry;
 use crate::global::plan::{GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, OccupancyGrid};
 
@@ -56,10 +58,20 @@ pub struct JumpPointSearch {
     /// Free cells row by row (line = y, bit = x), and column by column (line = x, bit = y).
     rows: BitRows,
     cols: BitRows,
-    /// Per cell `[g bits, parent << 32 | stamp]`; zero = untouched.
-    nodes: Vec<[u64; 2]>,
-    generation: u32,
-    open: OpenList,
+    /// The goal-independent jump answers of `rows`.
+    masks: JumpMasks,
+    /// Per cell: `generation` when opened in the current query, `generation + 1` when closed
+    /// (a byte apart from the node values, so the test that rejects most jump points reads a
+    /// dense array: a quarter of a megabyte for a 512 x 512 map, which stays in cache).
+    stamps: Vec<u8>,
+    /// Per cell, valid when stamped: the path cost, and the parent (`u32::MAX` at the start).
+    g: Vec<f64>,
+    parent: Vec<u32>,
+    /// Per cell, valid when stamped: the `DIRS` index of the jump that reached it ([`START`]).
+    arrival: Vec<u8>,
+    /// Even, from 2.
+    generation: u8,
+    open: BucketQueue,
     jump_points: Vec<Cell>,
 }
 
@@ -69,16 +81,21 @@ impl JumpPointSearch {
         let (w, h) = (grid.width(), grid.height());
         let cells = grid.cells();
         let (rows, cols) =
-            BitRows::rows_and_columns(w, h, |i| cells[i] == crate::grid::CellState::Free);
+            BitRows::rows_and_columns(w, h, cells, |&c| c == crate::grid::CellState::Free);
+        let masks = JumpMasks::new(rows.bits(), rows.words(), cols.bits(), cols.words());
         Self {
             name: name.into(),
             grid: grid.clone(),
             budget: SearchBudget::default(),
+            masks,
             rows,
             cols,
-            nodes: vec![[0u64; 2]; w * h],
+            stamps: vec![0; w * h],
+            g: vec![0.0; w * h],
+            parent: vec![0; w * h],
+            arrival: vec![0; w * h],
             generation: 0,
-            open: OpenList::default(),
+            open: BucketQueue::default(),
             jump_points: Vec::new(),
         }
     }
@@ -109,10 +126,38 @@ impl JumpPointSearch {
         self.rows.free((y + 1) as usize, (x + 1) as usize)
     }
 
-    /// Straight jump from `(x, y)` along `(dx, dy)` (one of them 0): the jump point or the goal
-    /// it reaches, if any.
-    #[inline]
-    fn jump_straight(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
+    /// Straight jump from `(x, y)` along `DIRS[d]` (d < 4): the jump point or the goal it
+    /// reaches, if any. Off the goal's line the precomputed masks say whether there is a jump
+    /// point at all, so the word scan only runs to locate one that exists.
+    #[inline(always)]
+    fn jump_straight(&self, x: usize, y: usize, d: usize, goal: Cell) -> Option<Cell> {
+        let (dx, dy) = DIRS[d];
+        let on_goal_line = if dy == 0 { goal.y == y } else { goal.x == x };
+        if !on_goal_line {
+            if !self.masks.jump_ahead(d, x + 1, y + 1) {
+                return None;
+            }
+            // Known to end at a jump point: no wall to look for, only the jump point.
+            return Some(if dy == 0 {
+                let b = self
+                    .masks
+                    .locate_horizontal(d, (x + 1).wrapping_add_signed(dx), y + 1);
+                Cell::new(b - 1, y)
+            } else {
+                let r = self
+                    .masks
+                    .locate_vertical(d, x + 1, (y + 1).wrapping_add_signed(dy));
+                Cell::new(x, r - 1)
+            });
+        }
+        self.scan_straight(x, y, dx, dy, goal)
+    }
+
+    /// The word scan of a straight jump from `(x, y)` along `(dx, dy)` (one of them 0): the
+    /// jump point or the goal it reaches, if any. Out of line: it only runs on the goal's row
+    /// or column.
+    #[inline(never)]
+    fn scan_straight(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
         // In padded bit coordinates the first scanned cell is the neighbour, `b = (x + 1) + dx`.
         let (lines, line, b, dir, goal_line, goal_b) = if dy == 0 {
             (
@@ -163,69 +208,133 @@ impl JumpPointSearch {
         })
     }
 
-    /// Diagonal jump from `(x, y)` along `(dx, dy)`: the first cell on the diagonal that is the
-    /// goal or from which a straight jump finds something.
+    /// Diagonal jump from `(x, y)` along `DIAGONALS[i]`: the first cell on the diagonal that is
+    /// the goal or from which a straight jump finds something.
+    ///
+    /// One precomputed bit per step says "blocked, or the next cell stops the jump"; only the
+    /// (at most two) cells on the goal's row or column need the straight scans, because only
+    /// there can the goal make a straight jump succeed where the masks say it fails.
     #[inline]
-    fn jump_diagonal(&self, x: usize, y: usize, dx: isize, dy: isize, goal: Cell) -> Option<Cell> {
-        let (mut x, mut y) = (x as isize, y as isize);
+    fn jump_diagonal(&self, x: usize, y: usize, i: usize, goal: Cell) -> Option<Cell> {
+        let (dx, dy) = DIAGONALS[i];
+        let (h, v) = (if dx > 0 { 0 } else { 1 }, if dy > 0 { 2 } else { 3 });
+        // The step count at which the diagonal meets the goal's row / column (MAX: never).
+        let meets = |from: usize, to: usize, d: isize| {
+            let s = (to as isize - from as isize) * d;
+            if s > 0 { s as usize } else { usize::MAX }
+        };
+        let (at_row, at_col) = (meets(y, goal.y, dy), meets(x, goal.x, dx));
+        let second = at_row.max(at_col);
+        let mut limit = at_row.min(at_col);
+        let (mut b, mut r, mut s) = (x + 1, y + 1, 0usize);
         loop {
-            if !(self.free(x + dx, y) && self.free(x, y + dy) && self.free(x + dx, y + dy)) {
+            while s + 1 < limit && !self.masks.stop_or_blocked(i, b, r) {
+                b = b.wrapping_add_signed(dx);
+                r = r.wrapping_add_signed(dy);
+                s += 1;
+            }
+            if !self.masks.can_step(i, b, r) {
                 return None;
             }
-            x += dx;
-            y += dy;
-            let (ux, uy) = (x as usize, y as usize);
-            if (ux, uy) == (goal.x, goal.y)
-                || self.jump_straight(ux, uy, dx, 0, goal).is_some()
-                || self.jump_straight(ux, uy, 0, dy, goal).is_some()
-            {
-                return Some(Cell::new(ux, uy));
+            b = b.wrapping_add_signed(dx);
+            r = r.wrapping_add_signed(dy);
+            s += 1;
+            let c = Cell::new(b - 1, r - 1);
+            if s != limit {
+                return Some(c); // the mask's stop
             }
+            if c == goal
+                || self.jump_straight(c.x, c.y, h, goal).is_some()
+                || self.jump_straight(c.x, c.y, v, goal).is_some()
+            {
+                return Some(c);
+            }
+            limit = if s < second { second } else { usize::MAX };
         }
     }
 
-    /// The directions to search from `n` reached along `dir` (`None` at the start), as a bit
-    /// mask over `DIRS`.
-    fn successors(&self, n: Cell, dir: Option<(isize, isize)>) -> u8 {
-        let (x, y) = (n.x as isize, n.y as isize);
-        let bit = |d: (isize, isize)| 1u8 << DIRS.iter().position(|&e| e == d).unwrap_or(0);
-        match dir {
-            None => 0xFF,
-            Some((dx, dy)) if dx != 0 && dy != 0 => bit((dx, 0)) | bit((0, dy)) | bit((dx, dy)),
-            Some((dx, 0)) => {
-                let mut m = bit((dx, 0));
-                for s in [-1, 1] {
-                    if self.free(x, y + s) && !self.free(x - dx, y + s) {
-                        m |= bit((0, s)) | bit((dx, s));
-                    }
-                }
-                m
+    /// The directions to search from `(x, y)` reached along `DIRS[dir]` (`dir` = [`START`] at
+    /// the start), as a bit mask over `DIRS`: the natural successors, plus the forced ones of a
+    /// straight arrival (a free side cell whose predecessor along the arrival is blocked).
+    #[inline]
+    fn successors(&self, x: usize, y: usize, dir: u8) -> u8 {
+        let d = dir as usize;
+        if d >= 4 {
+            return if d == START as usize {
+                0xFF
+            } else {
+                NATURAL[d]
+            };
+        }
+        let (dx, dy) = DIRS[d];
+        let (x, y) = (x as isize, y as isize);
+        let mut m = 1u8 << d;
+        for s in [-1isize, 1] {
+            let forced = if dy == 0 {
+                self.free(x, y + s) && !self.free(x - dx, y + s)
+            } else {
+                self.free(x + s, y) && !self.free(x + s, y - dy)
+            };
+            if forced {
+                let (side, diag) = if dy == 0 {
+                    ((0, s), (dx, s))
+                } else {
+                    ((s, 0), (s, dy))
+                };
+                m |= (1 << dir_index(side)) | (1 << dir_index(diag));
             }
-            Some((_, dy)) => {
-                let mut m = bit((0, dy));
-                for s in [-1, 1] {
-                    if self.free(x + s, y) && !self.free(x + s, y - dy) {
-                        m |= bit((s, 0)) | bit((s, dy));
-                    }
-                }
-                m
-            }
+        }
+        m
+    }
+
+    /// Queues jump point `c`, reached from the expanded node `i` (cell `n`, cost `g`) by a
+    /// jump ending along `DIRS[arrival]`, unless it is closed or already queued at a cost no
+    /// higher.
+    #[allow(clippy::too_many_arguments)] // the search loop's state, passed to be inlined
+    #[inline]
+    fn relax(
+        &mut self,
+        i: usize,
+        n: Cell,
+        g: f64,
+        c: Cell,
+        arrival: usize,
+        goal: Cell,
+        (open_stamp, closed_stamp): (u8, u8),
+    ) {
+        let j = c.y * self.grid.width() + c.x;
+        let stamp = self.stamps[j];
+        if stamp == closed_stamp {
+            return;
+        }
+        let ng = g + octile(n.x, n.y, c.x, c.y);
+        if stamp != open_stamp || ng < self.g[j] {
+            self.stamps[j] = open_stamp;
+            self.g[j] = ng;
+            self.parent[j] = i as u32;
+            self.arrival[j] = arrival as u8;
+            let f = ng + octile(c.x, c.y, goal.x, goal.y);
+            self.open.push(OpenEntry::new(f, ng, j as u32));
         }
     }
 
     fn search(&mut self, start: Cell, goal: Cell, started: Instant) -> (SearchStatus, usize) {
         let w = self.grid.width();
+        // Two stamps per query (open, closed); on wrap-around (every 127 queries), clear once.
         self.generation = self.generation.wrapping_add(2);
         if self.generation < 2 {
-            self.nodes.fill([0, 0]);
+            self.stamps.fill(0);
             self.generation = 2;
         }
-        let (open_stamp, closed_stamp) = (self.generation as u64, self.generation as u64 + 1);
+        let (open_stamp, closed_stamp) = (self.generation, self.generation + 1);
         let idx = |c: Cell| c.y * w + c.x;
-        let cell_of = |i: usize| Cell::new(i % w, i / w);
+        let rows = RowDivisor::new(w);
         self.open.clear();
         let s = idx(start);
-        self.nodes[s] = [0f64.to_bits(), (u32::MAX as u64) << 32 | open_stamp];
+        self.stamps[s] = open_stamp;
+        self.g[s] = 0.0;
+        self.parent[s] = u32::MAX;
+        self.arrival[s] = START;
         self.open.push(OpenEntry::new(
             octile(start.x, start.y, goal.x, goal.y),
             0.0,
@@ -234,10 +343,13 @@ impl JumpPointSearch {
         let t = idx(goal);
         let max_expansions = self.budget.max_expansions.unwrap_or(usize::MAX);
         let mut expansions = 0usize;
-        while let Some(entry) = self.open.pop() {
+        loop {
+            let stamps = &self.stamps;
+            let Some(entry) = self.open.pop_live(|j| stamps[j as usize] == closed_stamp) else {
+                break;
+            };
             let i = entry.index() as usize;
-            let [g_bits, meta] = self.nodes[i];
-            if meta as u32 as u64 == closed_stamp {
+            if self.stamps[i] == closed_stamp {
                 continue; // a stale duplicate
             }
             if i == t {
@@ -252,40 +364,42 @@ impl JumpPointSearch {
             {
                 return (SearchStatus::BudgetExhausted, expansions);
             }
-            self.nodes[i][1] = (meta & !0xFFFF_FFFF) | closed_stamp;
+            self.stamps[i] = closed_stamp;
             expansions += 1;
-            let g = f64::from_bits(g_bits);
-            let n = cell_of(i);
-            let parent = (meta >> 32) as u32;
-            let dir = (parent != u32::MAX).then(|| {
-                let p = cell_of(parent as usize);
-                (
-                    (n.x as isize - p.x as isize).signum(),
-                    (n.y as isize - p.y as isize).signum(),
-                )
-            });
-            let mut m = self.successors(n, dir);
+            let g = self.g[i];
+            let y = rows.row(i);
+            let n = Cell::new(i - y * w, y);
+            let mut m = self.successors(n.x, n.y, self.arrival[i]);
+            let stamps = (open_stamp, closed_stamp);
             while m != 0 {
                 let k = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let (dx, dy) = DIRS[k];
-                let found = if dx != 0 && dy != 0 {
-                    self.jump_diagonal(n.x, n.y, dx, dy, goal)
-                } else {
-                    self.jump_straight(n.x, n.y, dx, dy, goal)
-                };
-                let Some(c) = found else { continue };
-                let j = idx(c);
-                let [jg, jmeta] = self.nodes[j];
-                let stamp = jmeta as u32 as u64;
-                if stamp == closed_stamp {
+                if k < 4 {
+                    if let Some(c) = self.jump_straight(n.x, n.y, k, goal) {
+                        self.relax(i, n, g, c, k, goal, stamps);
+                    }
                     continue;
                 }
-                let ng = g + octile(n.x, n.y, c.x, c.y);
-                if stamp != open_stamp || ng < f64::from_bits(jg) {
-                    self.nodes[j] = [ng.to_bits(), (i as u64) << 32 | open_stamp];
-                    let f = ng + octile(c.x, c.y, goal.x, goal.y);
-                    self.open.push(OpenEntry::new(f, ng, j as u32));
+                // A diagonal: each cell where it stops is not queued itself (Harabor & Grastien
+                // 2014's pruning of intermediate jump points). Queued and expanded, it would
+                // only add the jump points its straight jumps find, at the same cost, and carry
+                // on diagonally; so they are added here, with this node as parent (the path
+                // turns at the stop, recovered from the two end points), and the diagonal
+                // carries on. Diagonal arrivals have no forced neighbours without corner
+                // cutting, so nothing else is lost.
+                let (h, v) = STRAIGHT_OF[k];
+                let mut at = n;
+                while let Some(c) = self.jump_diagonal(at.x, at.y, k - 4, goal) {
+                    if c == goal {
+                        self.relax(i, n, g, c, k, goal, stamps);
+                        break;
+                    }
+                    for d in [h, v] {
+                        if let Some(z) = self.jump_straight(c.x, c.y, d, goal) {
+                            self.relax(i, n, g, z, d, goal, stamps);
+                        }
+                    }
+                    at = c;
                 }
             }
         }
@@ -304,6 +418,70 @@ const DIRS: [(isize, isize); 8] = [
     (1, -1),
     (-1, -1),
 ];
+
+/// The two straight components of each diagonal of `DIRS` (entries 0-3 unused).
+const STRAIGHT_OF: [(usize, usize); 8] = {
+    let mut t = [(0, 0); 8];
+    let mut k = 4;
+    while k < 8 {
+        let (dx, dy) = DIRS[k];
+        t[k] = (dir_index((dx, 0)), dir_index((0, dy)));
+        k += 1;
+    }
+    t
+};
+
+/// The arrival "direction" of the start: every direction is searched.
+const START: u8 = 8;
+
+/// The index of `d` in `DIRS`.
+const fn dir_index(d: (isize, isize)) -> usize {
+    let mut k = 0;
+    while k < 8 {
+        if DIRS[k].0 == d.0 && DIRS[k].1 == d.1 {
+            return k;
+        }
+        k += 1;
+    }
+    panic!("not a direction")
+}
+
+/// The natural successors of a diagonal arrival (no forced ones without corner cutting): both
+/// components and the diagonal itself; entries 0-3 unused.
+const NATURAL: [u8; 8] = {
+    let mut t = [0u8; 8];
+    let mut k = 4;
+    while k < 8 {
+        let (dx, dy) = DIRS[k];
+        t[k] = (1 << dir_index((dx, 0))) | (1 << dir_index((0, dy))) | (1 << k);
+        k += 1;
+    }
+    t
+};
+
+/// Exact `floor(i / w)` by a multiply-high, as in A*'s kernel: with `m = floor(2^64 / w) + 1`,
+/// `i * m / 2^64 = i / w + i e / 2^64` (0 < e <= 1), and for `i < 2^32` the excess stays
+/// below `1 / w`, so it never reaches the next integer.
+#[derive(Clone, Copy)]
+struct RowDivisor {
+    magic: u64,
+}
+
+impl RowDivisor {
+    fn new(w: usize) -> Self {
+        Self {
+            magic: (u64::MAX / w.max(1) as u64).wrapping_add(1),
+        }
+    }
+
+    #[inline]
+    fn row(self, i: usize) -> usize {
+        if self.magic == 0 {
+            return i; // w = 1: 2^64 wrapped to 0
+        }
+        ((i as u128 * self.magic as u128) >> 64) as usize
+    }
+}
 
 impl GlobalPlanner for JumpPointSearch {
     fn name(&self) -> &str {
@@ -324,27 +502,37 @@ impl GlobalPlanner for JumpPointSearch {
             let mut i = goal.y * w + goal.x;
             loop {
                 self.jump_points.push(Cell::new(i % w, i / w));
-                let p = (self.nodes[i][1] >> 32) as u32;
+                let p = self.parent[i];
                 if p == u32::MAX {
                     break;
                 }
                 i = p as usize;
             }
             self.jump_points.reverse();
-            // Consecutive jump points lie on one straight or diagonal line: fill in the cells,
-            // and sum the step costs in path order, as A* accumulates them.
+            // Consecutive jump points lie on one straight or diagonal line, or on a diagonal
+            // then a straight line (a pruned intermediate jump point between them, where the
+            // longer coordinate difference continues straight): fill in the cells, and sum the
+            // step costs in path order, as A* accumulates them.
             let mut cost = 0.0;
             plan.cells.push(start);
             for pair in self.jump_points.windows(2) {
                 let (a, b) = (pair[0], pair[1]);
-                let dx = (b.x as isize - a.x as isize).signum();
-                let dy = (b.y as isize - a.y as isize).signum();
-                let step = if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 };
-                let mut c = a;
-                while c != b {
-                    c = Cell::new(c.x.wrapping_add_signed(dx), c.y.wrapping_add_signed(dy));
-                    plan.cells.push(c);
-                    cost += step;
+                let (ddx, ddy) = (b.x as isize - a.x as isize, b.y as isize - a.y as isize);
+                let diagonal_steps = ddx.abs().min(ddy.abs());
+                let corner = Cell::new(
+                    a.x.wrapping_add_signed(diagonal_steps * ddx.signum()),
+                    a.y.wrapping_add_signed(diagonal_steps * ddy.signum()),
+                );
+                for (from, to) in [(a, corner), (corner, b)] {
+                    let dx = (to.x as isize - from.x as isize).signum();
+                    let dy = (to.y as isize - from.y as isize).signum();
+                    let step = if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 };
+                    let mut c = from;
+                    while c != to {
+                        c = Cell::new(c.x.wrapping_add_signed(dx), c.y.wrapping_add_signed(dy));
+                        plan.cells.push(c);
+                        cost += step;
+                    }
                 }
             }
             plan.cost = cost;
@@ -362,106 +550,5 @@ impl GlobalPlanner for JumpPointSearch {
 }
 
 #[cfg(test)]
-mod tests {
-    use proptest::prelude::*;
-
-    use super::*;
-    use crate::geometry::Point2;
-    use crate::global::grid_planner::{GridPlanner, GridPlannerParams};
-    use crate::grid::CellState;
-    use crate::profile::Profile;
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(300))]
-        /// Same optimal cost as traditional A* (octile), a valid path (adjacent free cells, no
-        /// corner cutting) whose step costs add up to it, and the same found / no-path outcome.
-        #[test]
-        fn same_cost_as_astar_and_a_valid_path(
-            w in 1usize..70,
-            h in 1usize..70,
-            density in 0.0f64..0.45,
-            seed in any::<u64>(),
-            ends in (0usize..70, 0usize..70, 0usize..70, 0usize..70),
-        ) {
-            let mut state = seed | 1;
-            let mut g = OccupancyGrid::new(w, h, 1.0, Point2::default()).unwrap();
-            for i in 0..w * h {
-                state ^= state << 13;
-                state ^= state >> 7;
-                state ^= state << 17;
-                if ((state >> 11) as f64 / (1u64 << 53) as f64) < density {
-                    g.set(g.cell_at(i), CellState::Occupied).unwrap();
-                }
-            }
-            let s = Cell::new(ends.0 % w, ends.1 % h);
-            let t = Cell::new(ends.2 % w, ends.3 % h);
-            let mut jps = JumpPointSearch::new("jps", &g);
-            let mut params = GridPlannerParams::traditional(Profile::Safenav);
-            params.robot_radius_m = 0.0;
-            let mut astar = GridPlanner::new("astar", &g, params).unwrap();
-            let (a, b) = (jps.plan(s, t), astar.plan(s, t));
-            prop_assert_eq!(a.is_err(), b.is_err());
-            let (Ok(a), Ok(b)) = (a, b) else { return Ok(()) };
-            prop_assert_eq!(a.status, b.status);
-            if b.found() {
-                prop_assert!((a.cost - b.cost).abs() <= 1e-9 * b.cost.max(1.0), "{} vs {}", a.cost, b.cost);
-                prop_assert_eq!(a.cells.first(), Some(&s));
-                prop_assert_eq!(a.cells.last(), Some(&t));
-                let mut len = 0.0;
-                for p in a.cells.windows(2) {
-                    let (dx, dy) = (p[0].x.abs_diff(p[1].x), p[0].y.abs_diff(p[1].y));
-                    prop_assert!(dx <= 1 && dy <= 1 && dx + dy > 0);
-                    prop_assert!(!g.is_blocked(p[1]));
-                    if dx + dy == 2 {
-                        prop_assert!(!g.is_blocked(Cell::new(p[1].x, p[0].y)));
-                        prop_assert!(!g.is_blocked(Cell::new(p[0].x, p[1].y)));
-                        len += SQRT_2;
-                    } else {
-                        len += 1.0;
-                    }
-                }
-                prop_assert!((len - a.cost).abs() < 1e-9);
-            }
-        }
-    }
-
-    #[test]
-    fn budget_and_endpoints() {
-        let g = OccupancyGrid::new(30, 30, 1.0, Point2::default()).unwrap();
-        let jps = JumpPointSearch::new("jps", &g);
-        assert!(
-            jps.clone()
-                .with_budget(SearchBudget {
-                    max_expansions: Some(0),
-                    deadline: None
-                })
-                .is_err()
-        );
-        let mut one = jps
-            .with_budget(SearchBudget {
-                max_expansions: Some(1),
-                deadline: None,
-            })
-            .unwrap();
-        let wall = {
-            let mut g = g.clone();
-            for y in 0..29 {
-                g.set(Cell::new(15, y), CellState::Occupied).unwrap();
-            }
-            g
-        };
-        let mut walled = JumpPointSearch::new("jps", &wall)
-            .with_budget(SearchBudget {
-                max_expansions: Some(1),
-                deadline: None,
-            })
-            .unwrap();
-        let p = walled.plan(Cell::new(0, 0), Cell::new(29, 0)).unwrap();
-        assert_eq!(p.status, SearchStatus::BudgetExhausted);
-        assert!(one.plan(Cell::new(30, 0), Cell::new(1, 1)).is_err());
-        let same = one.plan(Cell::new(3, 3), Cell::new(3, 3)).unwrap();
-        assert!(same.found());
-        assert_eq!(same.cells, vec![Cell::new(3, 3)]);
-        assert_eq!(same.cost, 0.0);
-    }
-}
+#[path = "jps_tests.rs"]
+mod tests;
