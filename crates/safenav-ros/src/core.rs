@@ -405,7 +405,7 @@ impl NodeCore {
             "outcome={} reason={} algorithm={} profile={} weight_mode={} local_goal={} goal={} \
              goal_distance_m={} replans={} learned_cells={} moving_obstacles={} v_m_s={:.3} \
              omega_rad_s={:.3} cycles={} latency_ms_p50={:.3} latency_ms_p99={:.3} \
-             latency_ms_max={:.3} note={} detail={}",
+             latency_ms_max={:.3} nav_status={} recovery={} recoveries={}/{}/{} note={} detail={}",
             phase.name(),
             reason,
             self.settings.algorithm.name(),
@@ -423,6 +423,11 @@ impl NodeCore {
             p50,
             p99,
             max,
+            self.last.status.map_or("-", |s| s.name()),
+            self.last.recovery.map_or("-", |r| r.name()),
+            self.last.recoveries.back_up,
+            self.last.recoveries.rotate,
+            self.last.recoveries.replan,
             self.last
                 .note
                 .as_deref()
@@ -577,6 +582,15 @@ mod tests {
         let plan = out.plan.expect("replanned");
         assert!(plan.len() > 2, "{plan:?}");
         assert_eq!(field(&n.status_line(0.2), "replans"), "1");
+        // The recovery behaviours are on the status line (none run yet), with the navigator's
+        // own status once it has driven a cycle.
+        let line = n.status_line(0.2);
+        assert_eq!(field(&line, "recoveries"), "0/0/0", "{line}");
+        assert_eq!(field(&line, "recovery"), "-", "{line}");
+        n.on_odom(0.3, &odom(0.5, 1.5));
+        n.on_tick(0.3);
+        let line = n.status_line(0.3);
+        assert_ne!(field(&line, "nav_status"), "-", "{line}");
     }
 
     #[test]

@@ -10,8 +10,8 @@
 
 use safenav::{
     Cell, DwaParams, GridPlanner, GridPlannerParams, NavAlgorithm, NavError, NavStatus, Navigator,
-    NavigatorParams, ObstacleShape, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState,
-    Sensed,
+    NavigatorParams, ObstacleShape, OccupancyGrid, Point2, Pose2, Profile, Recovery,
+    RecoveryCounts, RobotLimits, RobotState, Sensed,
 };
 
 use crate::config::{NodeConfig, RobotPreset};
@@ -107,6 +107,12 @@ pub struct DriveCommand {
     /// The robot is within the goal tolerance (the command then brakes to rest within the
     /// limits, and is zero once at rest).
     pub arrived: bool,
+    /// The navigator's status this cycle (`None` on an error).
+    pub status: Option<NavStatus>,
+    /// The recovery behaviour running this cycle, if any.
+    pub recovery: Option<Recovery>,
+    /// Recovery behaviours run so far for this goal.
+    pub recoveries: RecoveryCounts,
 }
 
 /// A navigator driving to one goal on one map.
@@ -262,11 +268,15 @@ impl Drive {
                     note: c.info.note,
                     error: None,
                     arrived,
+                    status: Some(c.info.status),
+                    recovery: c.info.recovery,
+                    recoveries: self.nav.recovery_counts(),
                 }
             }
             // A typed refusal (NaN, a pose off the map or in an obstacle): never drive on it.
             Err(e) => DriveCommand {
                 replans: self.nav.replans(),
+                recoveries: self.nav.recovery_counts(),
                 error: Some(e.to_string()),
                 ..DriveCommand::default()
             },
