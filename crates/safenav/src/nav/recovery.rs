@@ -111,16 +111,27 @@ pub struct RecoveryParams {
     /// crawls at 2 cm/s through a tight spot is still getting there).
     pub after_s: f64,
     /// The robot is making no progress while its centre stays within twice this (m) of where
-    /// it was and its heading within 20°; the list of behaviours starts over once the remaining
-    /// route is this much shorter than it ever was. Default 0.05.
+    /// it was (turning 20° nearer the local goal's bearing counts as progress for at most
+    /// `after_s` more); the list of behaviours starts over once the remaining route is this much
+    /// shorter than it ever was. Default 0.05.
     pub progress_m: f64,
     /// The behaviours, in order.
     pub order: RecoveryList,
     /// How far [`Recovery::BackUp`] reverses at most (m). Default 0.3.
     pub back_up_m: f64,
     /// While a tracked moving obstacle comes this close to the robot's footprint (m), the robot
-    /// is waiting for it, not stuck: the no-progress clock is held. Default 1.0.
+    /// is waiting for it, not stuck: the no-progress clock is held, for at most
+    /// `max_wait_s`. Default 1.0.
     pub wait_for_moving_m: f64,
+    /// The longest wait (s) for moving obstacles since the robot last moved: a walker that
+    /// lingers beside a robot standing against a wall must not hold it there for ever (the
+    /// behaviours then run: backing away, turning may free it). Default 15.
+    #[serde(default = "default_max_wait_s")]
+    pub max_wait_s: f64,
+}
+
+fn default_max_wait_s() -> f64 {
+    15.0
 }
 
 impl Default for RecoveryParams {
@@ -131,6 +142,7 @@ impl Default for RecoveryParams {
             order: RecoveryList::default(),
             back_up_m: 0.3,
             wait_for_moving_m: 1.0,
+            max_wait_s: default_max_wait_s(),
         }
     }
 }
@@ -141,6 +153,7 @@ impl RecoveryParams {
             ("recovery.after_s", self.after_s),
             ("recovery.progress_m", self.progress_m),
             ("recovery.back_up_m", self.back_up_m),
+            ("recovery.max_wait_s", self.max_wait_s),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(NavError::InvalidParameter {
@@ -349,7 +362,11 @@ impl Recoveries {
             self.last_progress_t_s = s.t_s;
             return Decision::Drive;
         }
-        if self.waiting_for_moving(s) {
+        if self.waiting_for_moving(s)
+            && self
+                .anchor
+                .is_some_and(|(_, _, moved_t_s)| s.t_s - moved_t_s <= self.params.max_wait_s)
+        {
             self.last_progress_t_s = s.t_s;
         }
         if s.t_s - self.last_progress_t_s < self.params.after_s {
