@@ -1,0 +1,317 @@
+//! The DWA cycle outside criterion, two modes:
+//!
+//! - `cargo run --release -p safenav --example dwa_loop -- loop PARAMS PROFILE STATE SECONDS`
+//!   runs one benchmark case (`benches/local_planning.rs`: PARAMS `samples_20x20` or
+//!   `paper_parameters`, PROFILE `paper` or `safenav`, STATE `approach` or `cruise`) in a loop,
+//!   for `perf record`, and prints the time per cycle;
+//! - `cargo run --release -p safenav --example dwa_loop -- digest [CYCLES]` runs thousands of
+//!   random cycles (several maps, both profiles, both samplings, robots that may reverse and keep
+//!   a margin, moving obstacles that appear, vanish or are hypothetical) and prints one line per
+//!   case with a digest of every output: the command, the cycle summary, the predicted
+//!   trajectory and every sample record, bit for bit (`{:?}` of an `f64` round-trips). A speed
+//!   change is exact when the outputs before and after are identical (`diff`).
+
+#[path = "../benches/common/dwa_scene.rs"]
+mod dwa_scene;
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use safenav::{
+    Cell, CellState, ClearanceMap, Dwa, DwaParams, DynamicObstacle, LocalPlanner, LocalRequest,
+    ObstacleShape, ObstacleView, OccupancyGrid, Point2, Pose2, Profile, RobotLimits, RobotState,
+    Weights,
+};
+
+/// FNV-1a over bytes.
+struct Digest(u64);
+
+impl Digest {
+    fn add(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= b as u64;
+            self.0 = self.0.wrapping_mul(0x100_0000_01b3);
+        }
+    }
+}
+
+/// xorshift64*: a fixed, portable sequence.
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    match args.get(1).map(String::as_str) {
+        Some("loop") => run_loop(&args[2..]),
+        Some("digest") => digest(args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000)),
+        _ => eprintln!("usage: dwa_loop loop PARAMS PROFILE STATE SECONDS | digest [CYCLES]"),
+    }
+}
+
+fn run_loop(args: &[String]) {
+    let arg = |i: usize, d: &'static str| args.get(i).map(String::as_str).unwrap_or(d).to_owned();
+    let (which, profile_name, state_name) =
+        (arg(0, "samples_20x20"), arg(1, "safenav"), arg(2, "cruise"));
+    let seconds: f64 = arg(3, "5").parse().unwrap_or(5.0);
+    let profile = if profile_name == "paper" {
+        Profile::Paper
+    } else {
+        Profile::Safenav
+    };
+    let params = dwa_scene::param_sets(profile)
+        .into_iter()
+        .find(|(n, _)| *n == which)
+        .map(|(_, p)| p)
+        .expect("PARAMS: samples_20x20 or paper_parameters");
+    let state = dwa_scene::states()
+        .into_iter()
+        .find(|(n, _)| *n == state_name)
+        .map(|(_, s)| s)
+        .expect("STATE: approach or cruise");
+    let (g, cl, dynamic) = dwa_scene::scene();
+    let view = ObstacleView::new(&g, &cl, &dynamic).unwrap();
+    let global = dwa_scene::global_cost;
+    let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
+    let t0 = Instant::now();
+    let mut cycles = 0u64;
+    let mut sink = 0.0;
+    while t0.elapsed().as_secs_f64() < seconds {
+        for _ in 0..100 {
+            let request = LocalRequest {
+                state: std::hint::black_box(state),
+                local_goal: dwa_scene::GOAL,
+                view,
+                weights: Some(Weights::paper()),
+                global_cost: Some(&global),
+                braking_room_m: Some(3.0),
+                dt_s: params.control_period_s,
+                clearance_margin_m: None,
+            };
+            let c = dwa.command(&request).unwrap();
+            sink += c.v_m_s + c.omega_rad_s;
+        }
+        cycles += 100;
+    }
+    let us = t0.elapsed().as_secs_f64() * 1e6 / cycles as f64;
+    println!(
+        "{which}/{profile_name}/{state_name}: {us:.2} us per cycle over {cycles} cycles \
+         (admissible {}, tier {:?}; {sink:.3})",
+        dwa.last_cycle().admissible_count,
+        dwa.last_cycle().tier
+    );
+}
+
+/// A map for the digest: `name`, grid, its moving obstacles.
+type Map = (&'static str, OccupancyGrid, Vec<DynamicObstacle>);
+
+fn maps() -> Vec<Map> {
+    let (bench, _, bench_dynamic) = dwa_scene::scene();
+    let mut out = vec![("bench", bench.clone(), bench_dynamic.clone())];
+    // The bench map with every kind of moving obstacle: a disc, a future mirror image, one that
+    // vanishes at its turn, a hypothetical turn, and an unmapped static square.
+    let mut many = bench_dynamic;
+    many.push(DynamicObstacle::new(
+        ObstacleShape::Disc { radius_m: 0.15 },
+        Point2::new(1.6, 2.2),
+        Point2::new(0.1, -0.25),
+    ));
+    many.push(DynamicObstacle {
+        appears_at_s: 1.3,
+        ..DynamicObstacle::new(
+            ObstacleShape::Square { half_side_m: 0.1 },
+            Point2::new(0.6, 2.9),
+            Point2::new(0.3, -0.2),
+        )
+    });
+    many.push(DynamicObstacle {
+        vanishes_at_s: 1.7,
+        ..DynamicObstacle::new(
+            ObstacleShape::Square { half_side_m: 0.1 },
+            Point2::new(2.2, 2.0),
+            Point2::new(-0.3, 0.0),
+        )
+    });
+    many.push(DynamicObstacle {
+        hypothetical: true,
+        ..DynamicObstacle::new(
+            ObstacleShape::Disc { radius_m: 0.1 },
+            Point2::new(1.2, 3.0),
+            Point2::new(0.0, -0.4),
+        )
+    });
+    many.push(DynamicObstacle::new(
+        ObstacleShape::Square { half_side_m: 0.1 },
+        Point2::new(3.0, 1.0),
+        Point2::new(0.0, 0.0),
+    ));
+    out.push(("bench-many", bench, many));
+    // A finer map whose origin is not 0, random blocks and a corridor.
+    let mut g = OccupancyGrid::new(90, 70, 0.05, Point2::new(-1.3, 2.7)).unwrap();
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    for _ in 0..60 {
+        let (x, y) = ((rng.unit() * 90.0) as usize, (rng.unit() * 70.0) as usize);
+        for dx in 0..3 {
+            for dy in 0..2 {
+                let _ = g.set(Cell::new(x + dx, y + dy), CellState::Occupied);
+            }
+        }
+    }
+    for x in 10..80 {
+        let _ = g.set(Cell::new(x, 30), CellState::Occupied);
+        let _ = g.set(Cell::new(x, 52), CellState::Occupied);
+    }
+    let fine_dynamic = vec![
+        DynamicObstacle::new(
+            ObstacleShape::Disc { radius_m: 0.2 },
+            Point2::new(0.8, 4.8),
+            Point2::new(-0.4, 0.05),
+        ),
+        DynamicObstacle {
+            appears_at_s: 0.8,
+            vanishes_at_s: 2.6,
+            ..DynamicObstacle::new(
+                ObstacleShape::Square { half_side_m: 0.025 },
+                Point2::new(2.0, 4.4),
+                Point2::new(0.0, 0.3),
+            )
+        },
+    ];
+    out.push(("fine-offset", g, fine_dynamic));
+    out
+}
+
+fn digest(cycles: usize) {
+    let weights = [
+        Weights::paper(),
+        Weights {
+            heading: 0.4,
+            velocity: 0.1,
+            obstacle: 0.3,
+            global: 0.2,
+        },
+    ];
+    for (map_name, grid, dynamic) in maps() {
+        let clearance = ClearanceMap::new(&grid);
+        let view = ObstacleView::new(&grid, &clearance, &dynamic).unwrap();
+        let (ox, oy) = (grid.origin().x, grid.origin().y);
+        let (w_m, h_m) = (
+            grid.width() as f64 * grid.resolution_m(),
+            grid.height() as f64 * grid.resolution_m(),
+        );
+        for profile in Profile::ALL {
+            let robots = [
+                ("sim", RobotLimits::paper_simulation()),
+                (
+                    "sim-profile",
+                    RobotLimits::paper_simulation().with_profile(profile),
+                ),
+                (
+                    "ros-profile",
+                    RobotLimits::paper_ros_experiment().with_profile(profile),
+                ),
+            ];
+            let param_sets = [
+                dwa_scene::param_sets(profile)[0],
+                dwa_scene::param_sets(profile)[1],
+                (
+                    "ros",
+                    DwaParams::paper_ros_experiment().with_profile(profile),
+                ),
+            ];
+            for (robot_name, limits) in robots {
+                if profile == Profile::Paper && robot_name == "sim-profile" {
+                    continue; // the paper profile leaves the limits as they are
+                }
+                for (params_name, params) in param_sets {
+                    let mut dwa = Dwa::new(limits, params).unwrap();
+                    let mut rng = Rng(0x1234_5678 ^ cycles as u64);
+                    let mut d = Digest(0xcbf2_9ce4_8422_2325);
+                    let mut text = String::new();
+                    let mut outcomes = [0usize; 3];
+                    for i in 0..cycles {
+                        let v = rng.range(limits.min_speed_m_s, limits.max_speed_m_s);
+                        let w = rng.range(
+                            -limits.max_angular_speed_rad_s,
+                            limits.max_angular_speed_rad_s,
+                        );
+                        // A pose the robot can be at (mostly free: a random pose is
+                        // often inside a wall, where nothing is admissible).
+                        let mut pose = Pose2::new(0.0, 0.0, 0.0);
+                        for _ in 0..20 {
+                            pose = Pose2::new(
+                                ox + rng.range(0.1, w_m - 0.1),
+                                oy + rng.range(0.1, h_m - 0.1),
+                                rng.range(-4.0, 4.0),
+                            );
+                            if clearance.point_clearance_m(pose.position()) > limits.radius_m + 0.01
+                            {
+                                break;
+                            }
+                        }
+                        let state = RobotState::new(pose, if i % 7 == 0 { 0.0 } else { v }, w);
+                        let goal = Point2::new(ox + rng.range(0.0, w_m), oy + rng.range(0.0, h_m));
+                        let prev = Point2::new(ox + rng.range(0.0, w_m), oy + rng.range(0.0, h_m));
+                        let global = move |p: Point2| p.distance(prev) + p.distance(goal);
+                        let margin = match i % 4 {
+                            0 => None,
+                            1 => Some(0.05),
+                            2 => Some(rng.range(0.0, 0.1)),
+                            _ => Some(0.0),
+                        };
+                        let request = LocalRequest {
+                            state,
+                            local_goal: goal,
+                            view,
+                            weights: if i % 3 == 0 {
+                                None
+                            } else {
+                                Some(weights[i % 2])
+                            },
+                            global_cost: if i % 5 == 1 { None } else { Some(&global) },
+                            braking_room_m: if i % 6 == 2 {
+                                None
+                            } else {
+                                Some(rng.range(0.0, 3.0))
+                            },
+                            dt_s: params.control_period_s,
+                            clearance_margin_m: margin,
+                        };
+                        text.clear();
+                        match dwa.command(&request) {
+                            Ok(c) => {
+                                outcomes[c.outcome as usize] += 1;
+                                let _ = write!(
+                                    text,
+                                    "{c:?}{:?}{:?}{:?}",
+                                    dwa.last_cycle(),
+                                    dwa.predicted_trajectory(),
+                                    dwa.last_samples()
+                                );
+                            }
+                            Err(e) => {
+                                let _ = write!(text, "error {e}");
+                            }
+                        }
+                        d.add(text.as_bytes());
+                    }
+                    println!(
+                        "{map_name} {profile} {robot_name} {params_name}: {:016x} \
+                         (selected {}, no-admissible {}, evading {})",
+                        d.0, outcomes[0], outcomes[1], outcomes[2]
+                    );
+                }
+            }
+        }
+    }
+}
