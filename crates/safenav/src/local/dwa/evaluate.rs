@@ -2,16 +2,18 @@
 //! trajectory of each sample traced against the static index and the dynamic obstacles, with
 //! Lipschitz bounds deciding most steps and exact clearances the rest.
 
-use crate::geometry::{Point2, Pose2, norm, wrap_angle};
+use crate::geometry::{Point2, Pose2, wrap_angle};
+use crate::local::dwa::fmin;
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
 use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
-use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
 
+mod contact;
 mod passive;
+use contact::{clearance_term, first_dynamic_contact, first_static_contact};
 use passive::brakes_safely;
 
 /// Per-trajectory scratch, sized `steps + 1`.
@@ -237,17 +239,6 @@ fn steps_within(free: f64, step: f64) -> usize {
     } else {
         0
     }
-}
-
-/// The first prediction step (segment k to k + 1) by whose end `o` exists, or `None` when it
-/// never does within the `n` steps (or dynamic obstacles are not predicted and it is a future
-/// one: `times` are then all 0).
-#[inline]
-fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<usize> {
-    if o.appears_at_s <= 0.0 {
-        return Some(0);
-    }
-    (0..n).find(|&k| times.get(k + 1).is_some_and(|&t| o.exists_at(t)))
 }
 
 /// Builds this cycle's static index around the robot, wide enough for every exact query the
@@ -515,179 +506,4 @@ fn evaluate(
             },
         ),
     }
-}
-
-/// The first step whose segment comes closer to a static obstacle than the threshold, caching
-/// the exact values it computes in `sc.exact`.
-fn first_static_contact(
-    q: &StaticQuery<'_>,
-    sc: &mut Scratch,
-    cfg: &EvalConfig,
-    s: &Sample,
-    from_step: usize,
-) -> Option<usize> {
-    let n = cfg.steps;
-    let (len, thr, cap) = (s.len, s.thr, s.cap);
-    let unit = &sc.unit[..=n];
-    let exact = &mut sc.exact[..=n];
-    let pt = |k: usize| s.at(cfg, unit, k);
-    let exact_at = |k: usize, exact: &mut [f64]| {
-        if exact[k] < 0.0 {
-            exact[k] = q.exact(pt(k), cap);
-        }
-        exact[k]
-    };
-    let mut k = from_step;
-    while k < n {
-        let bound = fmax(exact[k], q.lower_bound(pt(k)));
-        let skip = steps_within(bound - thr, len);
-        if skip > 0 {
-            k += skip;
-            continue;
-        }
-        if len == 0.0 && bound >= thr {
-            return None; // the robot turns on the spot: the footprint does not change
-        }
-        let e0 = exact_at(k, exact);
-        if e0 < thr {
-            return Some(k);
-        }
-        let skip = steps_within(e0 - thr, len);
-        if skip > 0 {
-            k += skip;
-            continue;
-        }
-        if len == 0.0 {
-            return None;
-        }
-        let e1 = exact_at(k + 1, exact);
-        if e1 < thr || (0.5 * (e0 + e1 - len) < thr && q.segment_exact(pt(k), pt(k + 1), thr) < thr)
-        {
-            return Some(k);
-        }
-        k += 1;
-    }
-    None
-}
-
-/// The first contact with a moving obstacle before `static_contact` (one obstacle at a time,
-/// each only on the steps before the contact found so far): the first contact overall and
-/// whether it is dynamic. The point relative to an obstacle moves at most `len + |u| dt` per
-/// step.
-fn first_dynamic_contact(
-    dynamic: &[DynamicObstacle],
-    sc: &Scratch,
-    cfg: &EvalConfig,
-    s: &Sample,
-    static_contact: Option<usize>,
-) -> (Option<usize>, bool) {
-    let n = cfg.steps;
-    let (unit, times) = (&sc.unit[..=n], &sc.times);
-    let mut contact = static_contact;
-    let mut limit = contact.unwrap_or(n);
-    let mut dynamic_contact = false;
-    for o in dynamic.iter().filter(|o| !o.hypothetical) {
-        let rel_step = relative_step(cfg, o, s.len);
-        let circ = o.shape.bounding_radius_m();
-        // A predicted future obstacle counts from the step during which it appears.
-        let Some(mut k) = first_step_existing(o, times, n) else {
-            continue;
-        };
-        while k < limit {
-            if times[k] >= o.vanishes_at_s {
-                break; // turned back: its mirror image goes on
-            }
-            let ra = o.relative(s.at(cfg, unit, k), times[k]);
-            let bound = norm(ra.x, ra.y) - circ;
-            let skip = steps_within(bound - s.thr, rel_step);
-            if skip > 0 {
-                k += skip;
-                continue;
-            }
-            let rb = o.relative(s.at(cfg, unit, k + 1), times[k + 1]);
-            if o.shape.centred_segment_within(ra, rb, s.thr) {
-                contact = Some(k);
-                limit = k;
-                dynamic_contact = true;
-                break;
-            }
-            k += 1;
-        }
-    }
-    (contact, dynamic_contact)
-}
-
-/// How far the robot's position relative to `o` can move in one step (m).
-#[inline]
-fn relative_step(cfg: &EvalConfig, o: &DynamicObstacle, len: f64) -> f64 {
-    len + if cfg.predict_dynamic {
-        norm(o.velocity_m_s.x, o.velocity_m_s.y) * cfg.dt
-    } else {
-        0.0
-    }
-}
-
-/// `D` of [`ObstacleTerm::Clearance`] for a trajectory without contact: the smallest clearance
-/// from the robot's surface over the predicted positions, capped at `D_max`, reusing the exact
-/// static values [`first_static_contact`] cached. The start is one of the positions, so its
-/// clearance bounds the minimum from the outset.
-fn clearance_term(
-    q: &StaticQuery<'_>,
-    dynamic: &[DynamicObstacle],
-    sc: &Scratch,
-    cfg: &EvalConfig,
-    s: &Sample,
-) -> f64 {
-    let n = cfg.steps;
-    let (unit, times, exact) = (&sc.unit[..=n], &sc.times, &sc.exact);
-    let pt = |k: usize| s.at(cfg, unit, k);
-    let mut best = fmin(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
-    for o in dynamic.iter().filter(|o| !o.hypothetical) {
-        let rel_step = relative_step(cfg, o, s.len);
-        let circ = o.shape.bounding_radius_m();
-        let mut k = match first_step_existing(o, times, n) {
-            Some(k) => k + usize::from(!o.exists_at(times[k])),
-            None => continue,
-        };
-        while k <= n {
-            if times[k] >= o.vanishes_at_s {
-                break;
-            }
-            let rel = o.relative(pt(k), times[k]);
-            let bound = norm(rel.x, rel.y) - circ;
-            if bound >= best {
-                if rel_step == 0.0 {
-                    break;
-                }
-                k += steps_within(bound - best, rel_step) + 1;
-                continue;
-            }
-            best = fmin(best, o.shape.centred_distance_to_point_m(rel));
-            k += 1;
-        }
-    }
-    if s.len > 0.0 {
-        let mut k = 1;
-        while k <= n {
-            // A cached value is usable when exact (below its cap) or capped above best.
-            let cached = exact[k];
-            let usable = cached >= 0.0 && (cached < s.cap || s.cap >= best);
-            let bound = if usable {
-                cached
-            } else {
-                fmax(cached, q.lower_bound(pt(k)))
-            };
-            if bound >= best {
-                k += steps_within(bound - best, s.len) + 1;
-                continue;
-            }
-            best = if usable {
-                cached
-            } else {
-                fmin(best, q.exact(pt(k), best))
-            };
-            k += 1;
-        }
-    }
-    (best - cfg.radius).clamp(0.0, cfg.obstacle_cap)
 }
