@@ -63,7 +63,12 @@ fn run_loop(args: &[String]) {
     let arg = |i: usize, d: &'static str| args.get(i).map(String::as_str).unwrap_or(d).to_owned();
     let (which, profile_name, state_name) =
         (arg(0, "samples_20x20"), arg(1, "safenav"), arg(2, "cruise"));
-    let seconds: f64 = arg(3, "5").parse().unwrap_or(5.0);
+    // "5": seconds; "2000x": exactly that many cycles (for callgrind).
+    let limit = arg(3, "5");
+    let (seconds, max_cycles) = match limit.strip_suffix('x') {
+        Some(n) => (f64::INFINITY, n.parse().unwrap_or(1000u64)),
+        None => (limit.parse().unwrap_or(5.0), u64::MAX),
+    };
     let profile = if profile_name == "paper" {
         Profile::Paper
     } else {
@@ -86,7 +91,7 @@ fn run_loop(args: &[String]) {
     let t0 = Instant::now();
     let mut cycles = 0u64;
     let mut sink = 0.0;
-    while t0.elapsed().as_secs_f64() < seconds {
+    while t0.elapsed().as_secs_f64() < seconds && cycles < max_cycles {
         for _ in 0..100 {
             let request = LocalRequest {
                 state: std::hint::black_box(state),

@@ -35,6 +35,10 @@ pub(super) struct Scratch {
     /// Per moving obstacle that is not hypothetical, per pose: a lower bound of the distance to
     /// its bounding circle for every sample of the current ω ([`family`]).
     family_dynamic: Vec<f64>,
+    /// Per moving obstacle, per braking step: [`passive::prepare`]'s bounds, `passive_steps`
+    /// of them per obstacle.
+    passive_bound: Vec<f64>,
+    passive_steps: usize,
 }
 
 impl Scratch {
@@ -46,6 +50,8 @@ impl Scratch {
             exact: vec![0.0; steps + 1],
             family_static: vec![0.0; steps + 1],
             family_dynamic: Vec::new(),
+            passive_bound: Vec::new(),
+            passive_steps: 0,
         }
     }
 }
@@ -318,6 +324,9 @@ pub(super) fn evaluate_samples(
         (Some(&lo), Some(&hi)) => (lo, hi),
         _ => return Ok(()),
     };
+    if cfg.passive && !dynamic.is_empty() {
+        passive::prepare(dynamic, cfg, v_lo.abs().max(v_hi.abs()), scratch);
+    }
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         family::prepare(query, dynamic, cfg, v_lo, v_hi, scratch);
