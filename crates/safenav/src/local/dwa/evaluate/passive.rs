@@ -14,7 +14,8 @@ use crate::local::obstacles::DynamicObstacle;
 /// its driven arc length of the start, so a step whose bound exceeds `arc(t1) + threshold` is
 /// clear for every sample, and a sample scans these bounds (additions and comparisons) before
 /// tracing the rest as before; the steps it skips are ones the tracing finds clear too.
-/// `steps` is one more than any sample of the cycle brakes for (at most four horizons).
+/// Stored as running minima over the steps; `steps` is one more than any sample of the cycle
+/// brakes for (at most four horizons).
 pub(super) fn prepare(dynamic: &[DynamicObstacle], cfg: &EvalConfig, v_abs: f64, sc: &mut Scratch) {
     let max_steps = 4 * cfg.steps.max(1);
     let t_stop = cfg.period + v_abs / cfg.decel;
@@ -44,7 +45,16 @@ pub(super) fn prepare(dynamic: &[DynamicObstacle], cfg: &EvalConfig, v_abs: f64,
                     o.position_at(t1),
                 )
             };
-            sc.passive_bound.push(d - circ - SLACK_M);
+            // A running minimum: the bound holds for every step up to j, so that a sample's
+            // certified steps are found by bisection.
+            let b = (d - circ - SLACK_M).min(
+                sc.passive_bound
+                    .last()
+                    .copied()
+                    .filter(|_| j > 0)
+                    .unwrap_or(f64::INFINITY),
+            );
+            sc.passive_bound.push(b);
         }
     }
 }
@@ -124,8 +134,20 @@ pub(super) fn brakes_safely(
         // first one they do not is placed as the tracing below places it after a skip.
         let limit = moving_steps.min(bound_at.len());
         let clear = |j: usize| bound_at[j] - arc_at(((j + 1) as f64 * cfg.dt).min(t_stop)) >= s.thr;
-        while j < limit && clear(j) {
-            j += 1;
+        // `clear` holds up to some step and not after (the bounds do not grow, the arc does not
+        // shrink): the whole manoeuvre at once, else bisection.
+        if limit > 0 && clear(limit - 1) {
+            j = limit;
+        } else {
+            let mut hi = limit;
+            while j < hi {
+                let mid = j + (hi - j) / 2;
+                if clear(mid) {
+                    j = mid + 1;
+                } else {
+                    hi = mid;
+                }
+            }
         }
         if j > 0 {
             t0 = (j as f64 * cfg.dt).min(t_stop);
