@@ -12,7 +12,6 @@ use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
 
 mod contact;
-mod family;
 mod passive;
 use contact::{clearance_term, first_dynamic_contact, first_static_contact};
 use passive::brakes_safely;
@@ -29,16 +28,6 @@ pub(super) struct Scratch {
     /// Per pose of the sample being evaluated: its exact static clearance capped at the
     /// sample's cap, or -1 while not computed.
     exact: Vec<f64>,
-    /// Per pose: a lower bound of the static clearance for every sample of the current ω
-    /// ([`family`]).
-    family_static: Vec<f64>,
-    /// Per moving obstacle that is not hypothetical, per pose: a lower bound of the distance to
-    /// its bounding circle for every sample of the current ω ([`family`]).
-    family_dynamic: Vec<f64>,
-    /// Per moving obstacle, per braking step: [`passive::prepare`]'s bounds, `passive_steps`
-    /// of them per obstacle.
-    passive_bound: Vec<f64>,
-    passive_steps: usize,
 }
 
 impl Scratch {
@@ -48,10 +37,6 @@ impl Scratch {
             unit: vec![Point2::default(); steps + 1],
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
-            family_static: vec![0.0; steps + 1],
-            family_dynamic: Vec::new(),
-            passive_bound: Vec::new(),
-            passive_steps: 0,
         }
     }
 }
@@ -319,17 +304,8 @@ pub(super) fn evaluate_samples(
         };
     }
     records.clear();
-    family::reserve(dynamic, cfg.steps, scratch);
-    let (v_lo, v_hi) = match (v_samples.first(), v_samples.last()) {
-        (Some(&lo), Some(&hi)) => (lo, hi),
-        _ => return Ok(()),
-    };
-    if cfg.passive && !dynamic.is_empty() {
-        passive::prepare(dynamic, cfg, v_lo.abs().max(v_hi.abs()), scratch);
-    }
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
-        family::prepare(query, dynamic, cfg, v_lo, v_hi, scratch);
         let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);

@@ -3,7 +3,6 @@
 //! contact with a moving obstacle, and the paper's clearance term `D`. A child of [`super`] for
 //! its scratch and per-cycle constants.
 
-use super::family::certified_until;
 use super::{EvalConfig, Sample, Scratch, steps_within};
 use crate::geometry::norm;
 use crate::local::dwa::index::StaticQuery;
@@ -41,8 +40,7 @@ pub(super) fn first_static_contact(
         }
         exact[k]
     };
-    // The free part first, certified by the bounds shared with the other samples of this ω.
-    let mut k = certified_until(&sc.family_static, from_step, n, thr, len);
+    let mut k = from_step;
     while k < n {
         let bound = fmax(exact[k], q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
@@ -91,23 +89,16 @@ pub(super) fn first_dynamic_contact(
     let mut contact = static_contact;
     let mut limit = contact.unwrap_or(n);
     let mut dynamic_contact = false;
-    let moving = dynamic.iter().filter(|o| !o.hypothetical);
-    for (o, fam) in moving.zip(sc.family_dynamic.chunks_exact(n + 1)) {
+    for o in dynamic.iter().filter(|o| !o.hypothetical) {
         let rel_step = relative_step(cfg, o, s.len);
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
         let Some(mut k) = first_step_existing(o, times, n) else {
             continue;
         };
-        let need = 2.0 * s.thr + rel_step;
         while k < limit {
             if times[k] >= o.vanishes_at_s {
                 break; // turned back: its mirror image goes on
-            }
-            // Certified by the bounds shared with the other samples of this ω.
-            if fam[k] + fam[k + 1] >= need {
-                k += 1;
-                continue;
             }
             let ra = o.relative(s.at(cfg, unit, k), times[k]);
             let bound = norm(ra.x, ra.y) - circ;

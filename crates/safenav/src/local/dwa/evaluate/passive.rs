@@ -4,63 +4,8 @@
 //! per-cycle constants.
 
 use super::{EvalConfig, Sample, Scratch, pose_point, steps_within};
-use crate::geometry::{Point2, norm, point_segment_distance};
+use crate::geometry::{Point2, norm};
 use crate::local::obstacles::DynamicObstacle;
-
-/// Per cycle, for each moving obstacle and each braking step j (`[j dt, (j + 1) dt]`): the
-/// distance from the robot's start to the places the obstacle's centre may take during the step
-/// (the segment it moves along, or for a hypothetical turn everything within `|u| (j + 1) dt`
-/// of where it is), less its bounding radius and [`SLACK_M`]. Every braked sample stays within
-/// its driven arc length of the start, so a step whose bound exceeds `arc(t1) + threshold` is
-/// clear for every sample, and a sample scans these bounds (additions and comparisons) before
-/// tracing the rest as before; the steps it skips are ones the tracing finds clear too.
-/// Stored as running minima over the steps; `steps` is one more than any sample of the cycle
-/// brakes for (at most four horizons).
-pub(super) fn prepare(dynamic: &[DynamicObstacle], cfg: &EvalConfig, v_abs: f64, sc: &mut Scratch) {
-    let max_steps = 4 * cfg.steps.max(1);
-    let t_stop = cfg.period + v_abs / cfg.decel;
-    let steps = if t_stop.is_finite() {
-        ((t_stop / cfg.dt).ceil() + 1.0).clamp(1.0, max_steps as f64) as usize
-    } else {
-        max_steps
-    };
-    sc.passive_steps = steps;
-    sc.passive_bound.clear();
-    for o in dynamic {
-        let circ = o.shape.bounding_radius_m();
-        for j in 0..steps {
-            let t1 = (j + 1) as f64 * cfg.dt;
-            let d = if o.hypothetical {
-                let (ux, uy) = (o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
-                let c = o.position;
-                point_segment_distance(
-                    cfg.start,
-                    Point2::new(c.x - ux, c.y - uy),
-                    Point2::new(c.x + ux, c.y + uy),
-                )
-            } else {
-                point_segment_distance(
-                    cfg.start,
-                    o.position_at(j as f64 * cfg.dt),
-                    o.position_at(t1),
-                )
-            };
-            // A running minimum: the bound holds for every step up to j, so that a sample's
-            // certified steps are found by bisection.
-            let b = (d - circ - SLACK_M).min(
-                sc.passive_bound
-                    .last()
-                    .copied()
-                    .filter(|_| j > 0)
-                    .unwrap_or(f64::INFINITY),
-            );
-            sc.passive_bound.push(b);
-        }
-    }
-}
-
-/// Slack (m) of the per-cycle bounds: far above the rounding of the positions.
-const SLACK_M: f64 = 1e-9;
 
 /// Passive safety against the moving obstacles (Fraichard & Asama's inevitable collision
 /// states, read for a braking robot): the command `(v, ω)` is held one control period, then the
@@ -112,8 +57,7 @@ pub(super) fn brakes_safely(
     let max_steps = 4 * n.max(1);
     let moving_steps = ((t_stop / cfg.dt).ceil().min(max_steps as f64)) as usize;
     let mut first = f64::INFINITY;
-    let bounds = sc.passive_bound.chunks_exact(sc.passive_steps.max(1));
-    for (o, bound_at) in dynamic.iter().zip(bounds) {
+    for o in dynamic {
         let circ = o.shape.bounding_radius_m();
         let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
         let gap = {
@@ -130,29 +74,6 @@ pub(super) fn brakes_safely(
         let mut j = 0usize;
         let mut t0 = 0.0_f64;
         let mut p0 = cfg.start;
-        // The steps the per-cycle bounds certify clear (see [`prepare`]); the start of the
-        // first one they do not is placed as the tracing below places it after a skip.
-        let limit = moving_steps.min(bound_at.len());
-        let clear = |j: usize| bound_at[j] - arc_at(((j + 1) as f64 * cfg.dt).min(t_stop)) >= s.thr;
-        // `clear` holds up to some step and not after (the bounds do not grow, the arc does not
-        // shrink): the whole manoeuvre at once, else bisection.
-        if limit > 0 && clear(limit - 1) {
-            j = limit;
-        } else {
-            let mut hi = limit;
-            while j < hi {
-                let mid = j + (hi - j) / 2;
-                if clear(mid) {
-                    j = mid + 1;
-                } else {
-                    hi = mid;
-                }
-            }
-        }
-        if j > 0 {
-            t0 = (j as f64 * cfg.dt).min(t_stop);
-            p0 = at_arc(arc_at(t0));
-        }
         while j < moving_steps {
             if t0 >= first {
                 break;
