@@ -28,6 +28,32 @@ pub(super) struct Scratch {
     /// Per pose of the sample being evaluated: its exact static clearance capped at the
     /// sample's cap, or -1 while not computed.
     exact: Vec<f64>,
+    /// Per pose: the last exact static clearance computed there for any sample of the current
+    /// ω ([`Known`]).
+    known: Vec<Known>,
+}
+
+/// An exact static clearance computed at pose k of one sample of the current ω, which bounds
+/// the clearance at pose k of every other sample of that ω: their positions `start + v dt U_k`
+/// are `|Δv| dt |U_k| <= |Δv| dt k` apart (clearance is 1-Lipschitz). Neighbouring samples
+/// (adjacent v) decide most of their contact tests from it, without an exact query of their
+/// own: the v window of one cycle is narrow, so the bounds are tight.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Known {
+    /// `min(exact clearance, cap)`, or -1 for none.
+    value: f64,
+    /// `v dt` (m) of the sample it was computed for.
+    step_m: f64,
+    /// `value` is below its cap, i.e. exact (else only a lower bound).
+    exact: bool,
+}
+
+impl Known {
+    const NONE: Self = Self {
+        value: -1.0,
+        step_m: 0.0,
+        exact: false,
+    };
 }
 
 impl Scratch {
@@ -37,6 +63,7 @@ impl Scratch {
             unit: vec![Point2::default(); steps + 1],
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
+            known: vec![Known::NONE; steps + 1],
         }
     }
 }
@@ -62,6 +89,10 @@ pub(super) struct EvalConfig {
     start: Point2,
     /// Exact clearance of `start` (m), capped at the cycle's largest cap.
     start_clearance: f64,
+    /// Slack (m) of the bounds derived from [`Known`] values: 1 nm plus 1e-12 of the start's
+    /// coordinates, far above the rounding of the positions (about 1e-16 of them), so that a
+    /// decision taken from a bound is the one the exact test takes.
+    known_slack: f64,
     /// The margin the request asks for (m, >= 0; 0 without [`DwaParams::keep_margin`]): an
     /// upper bound of the two below, used to size the exact queries.
     margin_request: f64,
@@ -101,6 +132,7 @@ impl EvalConfig {
             steps,
             start,
             start_clearance: 0.0,
+            known_slack: 1e-9 + 1e-12 * (start.x.abs() + start.y.abs()),
             margin_request: 0.0,
             margin_static: 0.0,
             margin_dynamic: 0.0,
@@ -306,6 +338,7 @@ pub(super) fn evaluate_samples(
     records.clear();
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
+        scratch.known.fill(Known::NONE);
         let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);

@@ -3,7 +3,7 @@
 //! contact with a moving obstacle, and the paper's clearance term `D`. A child of [`super`] for
 //! its scratch and per-cycle constants.
 
-use super::{EvalConfig, Sample, Scratch, steps_within};
+use super::{EvalConfig, Known, Sample, Scratch, steps_within};
 use crate::geometry::norm;
 use crate::local::dwa::index::StaticQuery;
 use crate::local::dwa::{fmax, fmin};
@@ -21,7 +21,14 @@ fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<u
 }
 
 /// The first step whose segment comes closer to a static obstacle than the threshold, caching
-/// the exact values it computes in `sc.exact`.
+/// the exact values it computes in `sc.exact` (and in `sc.known` for the other samples of this
+/// ω).
+///
+/// Each step is decided as by the bare algorithm (bounds skip, then the exact values of its
+/// ends, then the exact segment where the ends leave it open), except that a value another
+/// sample of this ω computed at the same pose ([`Known`]) stands in for an exact query where
+/// its bounds, with their slack, decide the test alone: the same test outcome, so the same
+/// contact step.
 pub(super) fn first_static_contact(
     q: &StaticQuery<'_>,
     sc: &mut Scratch,
@@ -33,16 +40,36 @@ pub(super) fn first_static_contact(
     let (len, thr, cap) = (s.len, s.thr, s.cap);
     let unit = &sc.unit[..=n];
     let exact = &mut sc.exact[..=n];
+    let known = &mut sc.known[..=n];
     let pt = |k: usize| s.at(cfg, unit, k);
-    let exact_at = |k: usize, exact: &mut [f64]| {
+    let exact_at = |k: usize, exact: &mut [f64], known: &mut [Known]| {
         if exact[k] < 0.0 {
-            exact[k] = q.exact(pt(k), cap);
+            let e = q.exact(pt(k), cap);
+            exact[k] = e;
+            known[k] = Known {
+                value: e,
+                step_m: s.step_m,
+                exact: e < cap,
+            };
         }
         exact[k]
     };
+    // (lower, upper) bounds of the clearance at pose k from a known value.
+    let bounds = |k: usize, known: &[Known]| {
+        let e = known[k];
+        if e.value < 0.0 {
+            return (0.0, f64::INFINITY);
+        }
+        let d = (s.step_m - e.step_m).abs() * k as f64 * (1.0 + 1e-9) + cfg.known_slack;
+        (
+            e.value - d,
+            if e.exact { e.value + d } else { f64::INFINITY },
+        )
+    };
     let mut k = from_step;
     while k < n {
-        let bound = fmax(exact[k], q.lower_bound(pt(k)));
+        let (lo0, hi0) = bounds(k, known);
+        let bound = fmax(fmax(exact[k], lo0), q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
         if skip > 0 {
             k += skip;
@@ -51,22 +78,45 @@ pub(super) fn first_static_contact(
         if len == 0.0 && bound >= thr {
             return None; // the robot turns on the spot: the footprint does not change
         }
-        let e0 = exact_at(k, exact);
-        if e0 < thr {
+        let e0 = if hi0 < thr {
             return Some(k);
-        }
-        let skip = steps_within(e0 - thr, len);
-        if skip > 0 {
-            k += skip;
-            continue;
-        }
+        } else if lo0 >= thr {
+            lo0
+        } else {
+            let e0 = exact_at(k, exact, known);
+            if e0 < thr {
+                return Some(k);
+            }
+            let skip = steps_within(e0 - thr, len);
+            if skip > 0 {
+                k += skip;
+                continue;
+            }
+            e0
+        };
         if len == 0.0 {
             return None;
         }
-        let e1 = exact_at(k + 1, exact);
-        if e1 < thr || (0.5 * (e0 + e1 - len) < thr && q.segment_exact(pt(k), pt(k + 1), thr) < thr)
-        {
+        let (lo1, hi1) = bounds(k + 1, known);
+        if hi1 < thr {
             return Some(k);
+        }
+        let e1 = if lo1 >= thr {
+            lo1
+        } else {
+            let e1 = exact_at(k + 1, exact, known);
+            if e1 < thr {
+                return Some(k);
+            }
+            e1
+        };
+        // The ends' bounds certify the segment, else the test with their exact values.
+        if 0.5 * (e0 + e1 - len) < thr {
+            let e0 = exact_at(k, exact, known);
+            let e1 = exact_at(k + 1, exact, known);
+            if 0.5 * (e0 + e1 - len) < thr && q.segment_exact(pt(k), pt(k + 1), thr) < thr {
+                return Some(k);
+            }
         }
         k += 1;
     }
