@@ -69,6 +69,13 @@ pub(super) fn first_static_contact(
     let mut k = from_step;
     while k < n {
         let (lo0, hi0) = bounds(k, known);
+        // A value known here (from this sample or another of this ω) may skip on its own,
+        // without the cell bound.
+        let skip = steps_within(fmax(exact[k], lo0) - thr, len);
+        if skip > 0 {
+            k += skip;
+            continue;
+        }
         let bound = fmax(fmax(exact[k], lo0), q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
         if skip > 0 {
