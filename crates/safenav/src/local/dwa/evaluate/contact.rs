@@ -79,6 +79,15 @@ pub(super) fn first_static_contact(
         let bound = fmax(fmax(exact[k], lo0), q.lower_bound(pt(k)));
         let skip = steps_within(bound - thr, len);
         if skip > 0 {
+            // Kept for the next samples of this ω (a lower bound only), unless an exact value
+            // is known here.
+            if !known[k].exact {
+                known[k] = Known {
+                    value: bound,
+                    step_m: s.step_m,
+                    exact: false,
+                };
+            }
             k += skip;
             continue;
         }
