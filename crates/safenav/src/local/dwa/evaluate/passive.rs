@@ -7,6 +7,19 @@ use super::{EvalConfig, Sample, Scratch, pose_point, steps_within};
 use crate::geometry::{Point2, norm};
 use crate::local::obstacles::DynamicObstacle;
 
+/// `(x.ceil().min(max as f64)) as usize`, without the libm call that `ceil` is on x86-64
+/// without SSE4.1 for the usual `0 <= x < 9e15` (an exact integer then); the same value.
+#[inline]
+fn ceil_steps(x: f64, max: usize) -> usize {
+    if x >= 0.0 && x < 9.0e15 {
+        let t = x as u64;
+        let c = if (t as f64) < x { t + 1 } else { t };
+        usize::try_from(c).map_or(max, |c| c.min(max))
+    } else {
+        (x.ceil().min(max as f64)) as usize
+    }
+}
+
 /// Passive safety against the moving obstacles (Fraichard & Asama's inevitable collision
 /// states, read for a braking robot): the command `(v, ω)` is held one control period, then the
 /// robot brakes at `v̇_b` along the same arc (the curvature kept, as the no-admissible fallback
@@ -55,7 +68,7 @@ pub(super) fn brakes_safely(
     // Bounded work for any input: a stop that takes longer than four horizons (an absurd control
     // period or speed) is checked over that long only, and then as if at rest.
     let max_steps = 4 * n.max(1);
-    let moving_steps = ((t_stop / cfg.dt).ceil().min(max_steps as f64)) as usize;
+    let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
     let mut first = f64::INFINITY;
     for o in dynamic {
         let circ = o.shape.bounding_radius_m();
@@ -93,6 +106,9 @@ pub(super) fn brakes_safely(
             };
             if skip > 0 {
                 j = (j + skip).min(moving_steps);
+                if j == moving_steps {
+                    break; // the whole motion is clear: no next step to place
+                }
                 t0 = (j as f64 * cfg.dt).min(t_stop);
                 p0 = at_arc(arc_at(t0));
                 continue;
