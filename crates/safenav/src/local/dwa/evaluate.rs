@@ -251,25 +251,51 @@ fn pose_point(p0: Point2, step_m: f64, u: Point2) -> Point2 {
     Point2::new(p0.x + step_m * u.x, p0.y + step_m * u.y)
 }
 
-/// Whole steps of length `step` that fit in `free` (m), rounded down with a relative margin so
-/// that rounding never certifies one step too many; 0 when `step` is 0.
-#[inline]
-fn steps_within(free: f64, step: f64) -> usize {
-    // Less than one step free: 0 without the division (`free / step < 1` rounds to at most 1,
-    // which the margin below truncates to 0 anyway), the common case near obstacles.
-    if free.is_nan() || free < step {
-        return 0;
-    }
-    if step > 0.0 && free > 0.0 {
-        // Positive, so truncation is floor (and avoids a libm call without SSE4.1).
-        let m = free / step * (1.0 - 1e-12);
-        if m < 1e9 {
-            m as i64 as usize
-        } else {
-            1_000_000_000
+/// A step length (m) with its reciprocal, computed once per sample (or per obstacle of a
+/// sample), so that counting the whole steps a free distance certifies costs a multiplication:
+/// the count is on the tracing loops' critical path (the next step to test depends on it), where
+/// a division's latency showed (2-7% of the cycle, `dwa_loop` user time).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StepLen {
+    /// The step (m, >= 0).
+    m: f64,
+    /// `1 / m`, or 0 when `m` is 0.
+    inv: f64,
+}
+
+impl StepLen {
+    #[inline]
+    pub(super) fn new(m: f64) -> Self {
+        Self {
+            m,
+            inv: if m > 0.0 { 1.0 / m } else { 0.0 },
         }
-    } else {
-        0
+    }
+
+    /// Whole steps that fit in `free` (m), rounded down with a relative margin so that rounding
+    /// never certifies one step too many; 0 when the step is 0. The product `free * inv` is
+    /// within 3e-16 relative of `free / m`, far inside the 1e-12 taken off, so the count is never
+    /// more than the exact quotient's floor (it may be one less than the division's count only
+    /// where `free / m` is within 1e-15 relative of a whole number: a shorter skip tests more
+    /// steps, each decided as before, so the results are the same).
+    #[inline]
+    pub(super) fn within(self, free: f64) -> usize {
+        // Less than one step free: 0 without the product (`free / m < 1` truncates to 0 anyway),
+        // the common case near obstacles.
+        if free.is_nan() || free < self.m {
+            return 0;
+        }
+        if self.m > 0.0 && free > 0.0 {
+            // Positive, so truncation is floor (and avoids a libm call without SSE4.1).
+            let q = free * self.inv * (1.0 - 1e-12);
+            if q < 1e9 {
+                q as i64 as usize
+            } else {
+                1_000_000_000
+            }
+        } else {
+            0
+        }
     }
 }
 
@@ -409,6 +435,8 @@ struct Sample {
     step_m: f64,
     /// `|v| dt` (m): the arc length of one step.
     len: f64,
+    /// `len` for [`StepLen::within`].
+    steps: StepLen,
     /// Contact threshold on the centre path's clearance.
     thr: f64,
     /// Exact values are computed up to this cap (a cached value equal to it means "at least"):
@@ -429,6 +457,7 @@ impl Sample {
         Self {
             step_m: v * cfg.dt,
             len,
+            steps: StepLen::new(len),
             thr,
             cap: thr + (CERTIFY_STEPS * len).max(1e-3),
         }

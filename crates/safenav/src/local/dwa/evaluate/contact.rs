@@ -3,7 +3,7 @@
 //! contact with a moving obstacle, and the paper's clearance term `D`. A child of [`super`] for
 //! its scratch and per-cycle constants.
 
-use super::{EvalConfig, Known, Sample, Scratch, steps_within};
+use super::{EvalConfig, Known, Sample, Scratch, StepLen};
 use crate::geometry::norm;
 use crate::local::dwa::index::StaticQuery;
 use crate::local::dwa::{fmax, fmin};
@@ -71,13 +71,13 @@ pub(super) fn first_static_contact(
         let (lo0, hi0) = bounds(k, known);
         // A value known here (from this sample or another of this ω) may skip on its own,
         // without the cell bound.
-        let skip = steps_within(fmax(exact[k], lo0) - thr, len);
+        let skip = s.steps.within(fmax(exact[k], lo0) - thr);
         if skip > 0 {
             k += skip;
             continue;
         }
         let bound = fmax(fmax(exact[k], lo0), q.lower_bound(pt(k)));
-        let skip = steps_within(bound - thr, len);
+        let skip = s.steps.within(bound - thr);
         if skip > 0 {
             // Kept for the next samples of this ω (a lower bound only), unless an exact value
             // is known here.
@@ -103,7 +103,7 @@ pub(super) fn first_static_contact(
             if e0 < thr {
                 return Some(k);
             }
-            let skip = steps_within(e0 - thr, len);
+            let skip = s.steps.within(e0 - thr);
             if skip > 0 {
                 k += skip;
                 continue;
@@ -156,7 +156,7 @@ pub(super) fn first_dynamic_contact(
     let mut limit = contact.unwrap_or(n);
     let mut dynamic_contact = false;
     for o in dynamic.iter().filter(|o| !o.hypothetical) {
-        let rel_step = relative_step(cfg, o, s.len);
+        let rel_step = StepLen::new(relative_step(cfg, o, s.len));
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
         let Some(mut k) = first_step_existing(o, times, n) else {
@@ -168,7 +168,7 @@ pub(super) fn first_dynamic_contact(
             }
             let ra = o.relative(s.at(cfg, unit, k), times[k]);
             let bound = norm(ra.x, ra.y) - circ;
-            let skip = steps_within(bound - s.thr, rel_step);
+            let skip = rel_step.within(bound - s.thr);
             if skip > 0 {
                 k += skip;
                 continue;
@@ -212,7 +212,7 @@ pub(super) fn clearance_term(
     let pt = |k: usize| s.at(cfg, unit, k);
     let mut best = fmin(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
     for o in dynamic.iter().filter(|o| !o.hypothetical) {
-        let rel_step = relative_step(cfg, o, s.len);
+        let rel_step = StepLen::new(relative_step(cfg, o, s.len));
         let circ = o.shape.bounding_radius_m();
         let mut k = match first_step_existing(o, times, n) {
             Some(k) => k + usize::from(!o.exists_at(times[k])),
@@ -225,10 +225,10 @@ pub(super) fn clearance_term(
             let rel = o.relative(pt(k), times[k]);
             let bound = norm(rel.x, rel.y) - circ;
             if bound >= best {
-                if rel_step == 0.0 {
+                if rel_step.m == 0.0 {
                     break;
                 }
-                k += steps_within(bound - best, rel_step) + 1;
+                k += rel_step.within(bound - best) + 1;
                 continue;
             }
             best = fmin(best, o.shape.centred_distance_to_point_m(rel));
@@ -247,7 +247,7 @@ pub(super) fn clearance_term(
                 fmax(cached, q.lower_bound(pt(k)))
             };
             if bound >= best {
-                k += steps_within(bound - best, s.len) + 1;
+                k += s.steps.within(bound - best) + 1;
                 continue;
             }
             best = if usable {

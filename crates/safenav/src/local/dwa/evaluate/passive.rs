@@ -3,7 +3,7 @@
 //! there untouched by every tracked moving obstacle? A child of [`super`] for its scratch and
 //! per-cycle constants.
 
-use super::{EvalConfig, Sample, Scratch, pose_point, steps_within};
+use super::{EvalConfig, Sample, Scratch, StepLen, pose_point};
 use crate::geometry::{Point2, norm};
 use crate::local::obstacles::DynamicObstacle;
 
@@ -83,7 +83,7 @@ pub(super) fn brakes_safely(
         }
         // Steps certified clear by a distance bound are skipped: the robot's point and the
         // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
-        let rel_step = (va + speed) * cfg.dt;
+        let rel_step = StepLen::new((va + speed) * cfg.dt);
         let mut j = 0usize;
         let mut t0 = 0.0_f64;
         let mut p0 = cfg.start;
@@ -99,11 +99,7 @@ pub(super) fn brakes_safely(
             let reach = if o.hypothetical { speed * t0 } else { 0.0 };
             let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
             // (A bound barely above one step may certify none: rounding; then step normally.)
-            let skip = if rel_step > 0.0 {
-                steps_within(bound, rel_step)
-            } else {
-                0
-            };
+            let skip = rel_step.within(bound);
             if skip > 0 {
                 j = (j + skip).min(moving_steps);
                 if j == moving_steps {
