@@ -11,7 +11,7 @@ use crate::local::obstacles::DynamicObstacle;
 /// without SSE4.1 for the usual `0 <= x < 9e15` (an exact integer then); the same value.
 #[inline]
 fn ceil_steps(x: f64, max: usize) -> usize {
-    if x >= 0.0 && x < 9.0e15 {
+    if (0.0..9.0e15).contains(&x) {
         let t = x as u64;
         let c = if (t as f64) < x { t + 1 } else { t };
         usize::try_from(c).map_or(max, |c| c.min(max))
