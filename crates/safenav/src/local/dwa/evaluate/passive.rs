@@ -84,8 +84,13 @@ pub(super) fn brakes_safely(
         // Steps certified clear by a distance bound are skipped: the robot's point and the
         // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
         let rel_step = StepLen::new((va + speed) * cfg.dt);
+        // Near the stop the robot has little arc left: a bound beyond that arc certifies the
+        // steps the obstacle alone needs to close the rest (braking, the robot slows down
+        // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
+        let obstacle_step = StepLen::new(speed * cfg.dt);
         let mut j = 0usize;
         let mut t0 = 0.0_f64;
+        let mut a0 = 0.0_f64;
         let mut p0 = cfg.start;
         while j < moving_steps {
             if t0 >= first {
@@ -99,18 +104,27 @@ pub(super) fn brakes_safely(
             let reach = if o.hypothetical { speed * t0 } else { 0.0 };
             let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
             // (A bound barely above one step may certify none: rounding; then step normally.)
-            let skip = rel_step.within(bound);
+            // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
+            // length; 1 nm and more of slack for the rounding of the arc lengths).
+            let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
+            let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
+                moving_steps
+            } else {
+                rel_step.within(bound).max(obstacle_step.within(beyond_arc))
+            };
             if skip > 0 {
-                j = (j + skip).min(moving_steps);
+                j = j.saturating_add(skip).min(moving_steps);
                 if j == moving_steps {
                     break; // the whole motion is clear: no next step to place
                 }
                 t0 = (j as f64 * cfg.dt).min(t_stop);
-                p0 = at_arc(arc_at(t0));
+                a0 = arc_at(t0);
+                p0 = at_arc(a0);
                 continue;
             }
             let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
-            let p1 = at_arc(arc_at(t1));
+            let a1 = arc_at(t1);
+            let p1 = at_arc(a1);
             if o.hypothetical {
                 // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`.
                 let r = o.relative(p1, 0.0);
@@ -136,6 +150,7 @@ pub(super) fn brakes_safely(
             }
             j += 1;
             t0 = t1;
+            a0 = a1;
             p0 = p1;
         }
         // At rest: the obstacle sweeps past a fixed point (a hypothetical turn only asks that
