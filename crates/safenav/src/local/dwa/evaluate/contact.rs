@@ -29,7 +29,30 @@ fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<u
 /// sample of this ω computed at the same pose ([`Known`]) stands in for an exact query where
 /// its bounds, with their slack, decide the test alone: the same test outcome, so the same
 /// contact step.
+#[inline]
 pub(super) fn first_static_contact(
+    q: &StaticQuery<'_>,
+    sc: &mut Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+    from_step: usize,
+) -> Option<usize> {
+    // An exact value already inside the threshold at the first step (the start, or where the
+    // margin pass touched) is the contact, as the trace below finds (its bounds never exceed an
+    // exact value): the common case at speed under the literal admissibility, answered without
+    // the call.
+    if from_step < cfg.steps {
+        let e = sc.exact[from_step];
+        if e >= 0.0 && e < s.thr {
+            return Some(from_step);
+        }
+    }
+    trace_static_contact(q, sc, cfg, s, from_step)
+}
+
+/// [`first_static_contact`] by tracing.
+#[inline(never)]
+fn trace_static_contact(
     q: &StaticQuery<'_>,
     sc: &mut Scratch,
     cfg: &EvalConfig,
@@ -155,6 +178,9 @@ pub(super) fn first_dynamic_contact(
     let mut contact = static_contact;
     let mut limit = contact.unwrap_or(n);
     let mut dynamic_contact = false;
+    if limit == 0 {
+        return (contact, false); // a static contact at the start: no step left to test
+    }
     for o in dynamic.iter().filter(|o| !o.hypothetical) {
         let rel_step = StepLen::new(relative_step(cfg, o, s.len));
         let circ = o.shape.bounding_radius_m();
