@@ -2,16 +2,18 @@
 //! trajectory of each sample traced against the static index and the dynamic obstacles, with
 //! Lipschitz bounds deciding most steps and exact clearances the rest.
 
-use crate::geometry::{Point2, Pose2, norm, wrap_angle};
+use crate::geometry::{Point2, Pose2, wrap_angle};
+use crate::local::dwa::fmin;
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
 use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
-use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
 
+mod contact;
 mod passive;
+use contact::{clearance_term, first_dynamic_contact, first_static_contact};
 use passive::brakes_safely;
 
 /// Per-trajectory scratch, sized `steps + 1`.
@@ -26,6 +28,32 @@ pub(super) struct Scratch {
     /// Per pose of the sample being evaluated: its exact static clearance capped at the
     /// sample's cap, or -1 while not computed.
     exact: Vec<f64>,
+    /// Per pose: the last exact static clearance computed there for any sample of the current
+    /// ω ([`Known`]).
+    known: Vec<Known>,
+}
+
+/// An exact static clearance computed at pose k of one sample of the current ω, which bounds
+/// the clearance at pose k of every other sample of that ω: their positions `start + v dt U_k`
+/// are `|Δv| dt |U_k| <= |Δv| dt k` apart (clearance is 1-Lipschitz). Neighbouring samples
+/// (adjacent v) decide most of their contact tests from it, without an exact query of their
+/// own: the v window of one cycle is narrow, so the bounds are tight.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Known {
+    /// `min(exact clearance, cap)`, or -1 for none.
+    value: f64,
+    /// `v dt` (m) of the sample it was computed for.
+    step_m: f64,
+    /// `value` is below its cap, i.e. exact (else only a lower bound).
+    exact: bool,
+}
+
+impl Known {
+    const NONE: Self = Self {
+        value: -1.0,
+        step_m: 0.0,
+        exact: false,
+    };
 }
 
 impl Scratch {
@@ -35,6 +63,7 @@ impl Scratch {
             unit: vec![Point2::default(); steps + 1],
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
+            known: vec![Known::NONE; steps + 1],
         }
     }
 }
@@ -60,6 +89,10 @@ pub(super) struct EvalConfig {
     start: Point2,
     /// Exact clearance of `start` (m), capped at the cycle's largest cap.
     start_clearance: f64,
+    /// Slack (m) of the bounds derived from [`Known`] values: 1 nm plus 1e-12 of the start's
+    /// coordinates, far above the rounding of the positions (about 1e-16 of them), so that a
+    /// decision taken from a bound is the one the exact test takes.
+    known_slack: f64,
     /// The margin the request asks for (m, >= 0; 0 without [`DwaParams::keep_margin`]): an
     /// upper bound of the two below, used to size the exact queries.
     margin_request: f64,
@@ -99,6 +132,7 @@ impl EvalConfig {
             steps,
             start,
             start_clearance: 0.0,
+            known_slack: 1e-9 + 1e-12 * (start.x.abs() + start.y.abs()),
             margin_request: 0.0,
             margin_static: 0.0,
             margin_dynamic: 0.0,
@@ -217,37 +251,52 @@ fn pose_point(p0: Point2, step_m: f64, u: Point2) -> Point2 {
     Point2::new(p0.x + step_m * u.x, p0.y + step_m * u.y)
 }
 
-/// Whole steps of length `step` that fit in `free` (m), rounded down with a relative margin so
-/// that rounding never certifies one step too many; 0 when `step` is 0.
-#[inline]
-fn steps_within(free: f64, step: f64) -> usize {
-    // Less than one step free: 0 without the division (`free / step < 1` rounds to at most 1,
-    // which the margin below truncates to 0 anyway), the common case near obstacles.
-    if free.is_nan() || free < step {
-        return 0;
-    }
-    if step > 0.0 && free > 0.0 {
-        // Positive, so truncation is floor (and avoids a libm call without SSE4.1).
-        let m = free / step * (1.0 - 1e-12);
-        if m < 1e9 {
-            m as i64 as usize
-        } else {
-            1_000_000_000
-        }
-    } else {
-        0
-    }
+/// A step length (m) with its reciprocal, computed once per sample (or per obstacle of a
+/// sample), so that counting the whole steps a free distance certifies costs a multiplication:
+/// the count is on the tracing loops' critical path (the next step to test depends on it), where
+/// a division's latency showed (2-7% of the cycle, `dwa_loop` user time).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StepLen {
+    /// The step (m, >= 0).
+    m: f64,
+    /// `1 / m`, or 0 when `m` is 0.
+    inv: f64,
 }
 
-/// The first prediction step (segment k to k + 1) by whose end `o` exists, or `None` when it
-/// never does within the `n` steps (or dynamic obstacles are not predicted and it is a future
-/// one: `times` are then all 0).
-#[inline]
-fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<usize> {
-    if o.appears_at_s <= 0.0 {
-        return Some(0);
+impl StepLen {
+    #[inline]
+    pub(super) fn new(m: f64) -> Self {
+        Self {
+            m,
+            inv: if m > 0.0 { 1.0 / m } else { 0.0 },
+        }
     }
-    (0..n).find(|&k| times.get(k + 1).is_some_and(|&t| o.exists_at(t)))
+
+    /// Whole steps that fit in `free` (m), rounded down with a relative margin so that rounding
+    /// never certifies one step too many; 0 when the step is 0. The product `free * inv` is
+    /// within 3e-16 relative of `free / m`, far inside the 1e-12 taken off, so the count is never
+    /// more than the exact quotient's floor (it may be one less than the division's count only
+    /// where `free / m` is within 1e-15 relative of a whole number: a shorter skip tests more
+    /// steps, each decided as before, so the results are the same).
+    #[inline]
+    pub(super) fn within(self, free: f64) -> usize {
+        // Less than one step free: 0 without the product (`free / m < 1` truncates to 0 anyway),
+        // the common case near obstacles.
+        if free.is_nan() || free < self.m {
+            return 0;
+        }
+        if self.m > 0.0 && free > 0.0 {
+            // Positive, so truncation is floor (and avoids a libm call without SSE4.1).
+            let q = free * self.inv * (1.0 - 1e-12);
+            if q < 1e9 {
+                q as i64 as usize
+            } else {
+                1_000_000_000
+            }
+        } else {
+            0
+        }
+    }
 }
 
 /// Builds this cycle's static index around the robot, wide enough for every exact query the
@@ -315,6 +364,7 @@ pub(super) fn evaluate_samples(
     records.clear();
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
+        scratch.known.fill(Known::NONE);
         let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
@@ -385,6 +435,8 @@ struct Sample {
     step_m: f64,
     /// `|v| dt` (m): the arc length of one step.
     len: f64,
+    /// `len` for [`StepLen::within`].
+    steps: StepLen,
     /// Contact threshold on the centre path's clearance.
     thr: f64,
     /// Exact values are computed up to this cap (a cached value equal to it means "at least"):
@@ -405,6 +457,7 @@ impl Sample {
         Self {
             step_m: v * cfg.dt,
             len,
+            steps: StepLen::new(len),
             thr,
             cap: thr + (CERTIFY_STEPS * len).max(1e-3),
         }
@@ -515,179 +568,4 @@ fn evaluate(
             },
         ),
     }
-}
-
-/// The first step whose segment comes closer to a static obstacle than the threshold, caching
-/// the exact values it computes in `sc.exact`.
-fn first_static_contact(
-    q: &StaticQuery<'_>,
-    sc: &mut Scratch,
-    cfg: &EvalConfig,
-    s: &Sample,
-    from_step: usize,
-) -> Option<usize> {
-    let n = cfg.steps;
-    let (len, thr, cap) = (s.len, s.thr, s.cap);
-    let unit = &sc.unit[..=n];
-    let exact = &mut sc.exact[..=n];
-    let pt = |k: usize| s.at(cfg, unit, k);
-    let exact_at = |k: usize, exact: &mut [f64]| {
-        if exact[k] < 0.0 {
-            exact[k] = q.exact(pt(k), cap);
-        }
-        exact[k]
-    };
-    let mut k = from_step;
-    while k < n {
-        let bound = fmax(exact[k], q.lower_bound(pt(k)));
-        let skip = steps_within(bound - thr, len);
-        if skip > 0 {
-            k += skip;
-            continue;
-        }
-        if len == 0.0 && bound >= thr {
-            return None; // the robot turns on the spot: the footprint does not change
-        }
-        let e0 = exact_at(k, exact);
-        if e0 < thr {
-            return Some(k);
-        }
-        let skip = steps_within(e0 - thr, len);
-        if skip > 0 {
-            k += skip;
-            continue;
-        }
-        if len == 0.0 {
-            return None;
-        }
-        let e1 = exact_at(k + 1, exact);
-        if e1 < thr || (0.5 * (e0 + e1 - len) < thr && q.segment_exact(pt(k), pt(k + 1), thr) < thr)
-        {
-            return Some(k);
-        }
-        k += 1;
-    }
-    None
-}
-
-/// The first contact with a moving obstacle before `static_contact` (one obstacle at a time,
-/// each only on the steps before the contact found so far): the first contact overall and
-/// whether it is dynamic. The point relative to an obstacle moves at most `len + |u| dt` per
-/// step.
-fn first_dynamic_contact(
-    dynamic: &[DynamicObstacle],
-    sc: &Scratch,
-    cfg: &EvalConfig,
-    s: &Sample,
-    static_contact: Option<usize>,
-) -> (Option<usize>, bool) {
-    let n = cfg.steps;
-    let (unit, times) = (&sc.unit[..=n], &sc.times);
-    let mut contact = static_contact;
-    let mut limit = contact.unwrap_or(n);
-    let mut dynamic_contact = false;
-    for o in dynamic.iter().filter(|o| !o.hypothetical) {
-        let rel_step = relative_step(cfg, o, s.len);
-        let circ = o.shape.bounding_radius_m();
-        // A predicted future obstacle counts from the step during which it appears.
-        let Some(mut k) = first_step_existing(o, times, n) else {
-            continue;
-        };
-        while k < limit {
-            if times[k] >= o.vanishes_at_s {
-                break; // turned back: its mirror image goes on
-            }
-            let ra = o.relative(s.at(cfg, unit, k), times[k]);
-            let bound = norm(ra.x, ra.y) - circ;
-            let skip = steps_within(bound - s.thr, rel_step);
-            if skip > 0 {
-                k += skip;
-                continue;
-            }
-            let rb = o.relative(s.at(cfg, unit, k + 1), times[k + 1]);
-            if o.shape.centred_segment_within(ra, rb, s.thr) {
-                contact = Some(k);
-                limit = k;
-                dynamic_contact = true;
-                break;
-            }
-            k += 1;
-        }
-    }
-    (contact, dynamic_contact)
-}
-
-/// How far the robot's position relative to `o` can move in one step (m).
-#[inline]
-fn relative_step(cfg: &EvalConfig, o: &DynamicObstacle, len: f64) -> f64 {
-    len + if cfg.predict_dynamic {
-        norm(o.velocity_m_s.x, o.velocity_m_s.y) * cfg.dt
-    } else {
-        0.0
-    }
-}
-
-/// `D` of [`ObstacleTerm::Clearance`] for a trajectory without contact: the smallest clearance
-/// from the robot's surface over the predicted positions, capped at `D_max`, reusing the exact
-/// static values [`first_static_contact`] cached. The start is one of the positions, so its
-/// clearance bounds the minimum from the outset.
-fn clearance_term(
-    q: &StaticQuery<'_>,
-    dynamic: &[DynamicObstacle],
-    sc: &Scratch,
-    cfg: &EvalConfig,
-    s: &Sample,
-) -> f64 {
-    let n = cfg.steps;
-    let (unit, times, exact) = (&sc.unit[..=n], &sc.times, &sc.exact);
-    let pt = |k: usize| s.at(cfg, unit, k);
-    let mut best = fmin(cfg.obstacle_cap + cfg.radius, cfg.start_clearance);
-    for o in dynamic.iter().filter(|o| !o.hypothetical) {
-        let rel_step = relative_step(cfg, o, s.len);
-        let circ = o.shape.bounding_radius_m();
-        let mut k = match first_step_existing(o, times, n) {
-            Some(k) => k + usize::from(!o.exists_at(times[k])),
-            None => continue,
-        };
-        while k <= n {
-            if times[k] >= o.vanishes_at_s {
-                break;
-            }
-            let rel = o.relative(pt(k), times[k]);
-            let bound = norm(rel.x, rel.y) - circ;
-            if bound >= best {
-                if rel_step == 0.0 {
-                    break;
-                }
-                k += steps_within(bound - best, rel_step) + 1;
-                continue;
-            }
-            best = fmin(best, o.shape.centred_distance_to_point_m(rel));
-            k += 1;
-        }
-    }
-    if s.len > 0.0 {
-        let mut k = 1;
-        while k <= n {
-            // A cached value is usable when exact (below its cap) or capped above best.
-            let cached = exact[k];
-            let usable = cached >= 0.0 && (cached < s.cap || s.cap >= best);
-            let bound = if usable {
-                cached
-            } else {
-                fmax(cached, q.lower_bound(pt(k)))
-            };
-            if bound >= best {
-                k += steps_within(bound - best, s.len) + 1;
-                continue;
-            }
-            best = if usable {
-                cached
-            } else {
-                fmin(best, q.exact(pt(k), best))
-            };
-            k += 1;
-        }
-    }
-    (best - cfg.radius).clamp(0.0, cfg.obstacle_cap)
 }
