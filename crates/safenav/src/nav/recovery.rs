@@ -111,8 +111,7 @@ pub struct RecoveryParams {
     /// crawls at 2 cm/s through a tight spot is still getting there).
     pub after_s: f64,
     /// The robot is making no progress while its centre stays within twice this (m) of where
-    /// it was (turning 20° nearer the local goal's bearing counts as progress for at most
-    /// `after_s` more); the list of behaviours starts over once the remaining route is this much
+    /// it was (turning 20° counts as motion for at most `after_s` after the last move); the list of behaviours starts over once the remaining route is this much
     /// shorter than it ever was. Default 0.05.
     pub progress_m: f64,
     /// The behaviours, in order.
@@ -247,8 +246,8 @@ pub(crate) struct Recoveries {
     trail: VecDeque<Point2>,
     best_remaining_m: f64,
     /// Where (and facing where) the robot last moved or turned by the progress amounts.
-    /// Where the robot was when it last moved, the smallest heading error toward the local
-    /// goal since then (rad), and when it moved (s).
+    /// Where the robot was when it last moved, the heading it last turned 20° from (rad), and
+    /// when it moved (s).
     anchor: Option<(Point2, f64, f64)>,
     last_progress_t_s: f64,
     /// Index into the list of the next behaviour.
@@ -264,8 +263,8 @@ const TRAIL_STEP_M: f64 = 0.02;
 const HEADINGS: usize = 72;
 /// A heading is "open" when the disc can drive this far along it, in radii (at least 0.3 m).
 const OPEN_RADII: f64 = 3.0;
-/// Turning this much nearer the local goal's bearing (rad, 20°) counts as motion: a slow
-/// turner facing about after a replan is not stuck, a dithering one (left, right, left) is.
+/// Turning this far (rad, 20°) counts as motion, for at most `after_s` after the robot last
+/// moved: a slow turner facing about after a replan is not stuck.
 const TURN_PROGRESS_RAD: f64 = 0.35;
 /// The rotation is done within this of its target (rad, 5°).
 const ROTATE_TOLERANCE_RAD: f64 = 0.087;
@@ -321,25 +320,22 @@ impl Recoveries {
         }
         // Motion holds the clock; only progress along the route resets the list (a robot
         // shuttling back and forth moves, but must not get every behaviour again each time).
-        let (dx, dy) = (s.toward.x - position.x, s.toward.y - position.y);
-        let heading_error = if dx * dx + dy * dy > 1e-12 {
-            wrap_angle(dy.atan2(dx) - s.state.pose.yaw).abs()
-        } else {
-            0.0
-        };
         // Turning in place earns at most one more `after_s` beyond the last move: a robot that
-        // stands still for twice that is stuck however it turns.
+        // stands still for twice that is stuck however it turns (or dithers).
+        let yaw = s.state.pose.yaw;
         match &mut self.anchor {
-            Some((q, best, moved_t_s)) if q.distance(position) < 2.0 * self.params.progress_m => {
-                if heading_error <= *best - TURN_PROGRESS_RAD
+            Some((q, turned_from, moved_t_s))
+                if q.distance(position) < 2.0 * self.params.progress_m =>
+            {
+                if wrap_angle(yaw - *turned_from).abs() >= TURN_PROGRESS_RAD
                     && s.t_s - *moved_t_s <= self.params.after_s
                 {
-                    *best = heading_error;
+                    *turned_from = yaw;
                     self.last_progress_t_s = s.t_s;
                 }
             }
             _ => {
-                self.anchor = Some((position, heading_error, s.t_s));
+                self.anchor = Some((position, yaw, s.t_s));
                 self.last_progress_t_s = s.t_s;
             }
         }
