@@ -7,7 +7,7 @@ use crate::geometry::Point2;
 use crate::local::robot::RobotState;
 use crate::nav::controller::{ControlCommand, NavStatus, Sensed};
 use crate::nav::global_plan;
-use crate::nav::params::GlobalChoice;
+use crate::nav::params::{GlobalChoice, NavigatorParams};
 use crate::nav::recovery::{Decision, Recovery, Situation};
 
 use super::Navigator;
@@ -56,13 +56,19 @@ impl Navigator {
         c
     }
 
-    /// The replanning recovery: plan again from `position` on what was sensed; if that fails,
-    /// without the safety distance's cost. Whether a route was adopted, and a note saying what
-    /// happened.
+    /// The replanning recovery: plan again from `position` on what was sensed, with a grid
+    /// planner always for the robot's disc (a planner for a point robot, traditional A*, may
+    /// have led it into a gap it cannot pass); if that fails, without the safety distance's
+    /// cost: the clearance asked is relaxed down to the radius, never below. Whether a route was
+    /// adopted, and a note saying what happened.
     pub(super) fn recovery_replan(&mut self, position: Point2) -> (bool, String) {
         let t0 = Instant::now();
+        let mut params = self.params;
+        if let GlobalChoice::Grid(g) = &mut params.global {
+            g.radius_limit = true;
+        }
         let planned = global_plan::plan(
-            &self.params,
+            &params,
             &self.known,
             &self.clearance,
             self.seen.as_ref(),
@@ -78,7 +84,7 @@ impl Navigator {
                 let n = self.route.waypoints().len();
                 (true, format!("recovery: replan ({n} waypoints)"))
             }
-            Err(e) => self.relaxed_replan(position, &e.to_string()),
+            Err(e) => self.relaxed_replan(&params, position, &e.to_string()),
         };
         self.global_planning_time += t0.elapsed();
         result
@@ -86,12 +92,17 @@ impl Navigator {
 
     /// The replan of the grid planners without the safety cost (the clearance the path keeps
     /// relaxed to the radius), after `first_error` with it.
-    fn relaxed_replan(&mut self, position: Point2, first_error: &str) -> (bool, String) {
-        let GlobalChoice::Grid(mut g) = self.params.global else {
+    fn relaxed_replan(
+        &mut self,
+        params: &NavigatorParams,
+        position: Point2,
+        first_error: &str,
+    ) -> (bool, String) {
+        let GlobalChoice::Grid(mut g) = params.global else {
             return (false, format!("recovery: replan failed: {first_error}"));
         };
         g.safety_matrix = None;
-        let mut relaxed = self.params;
+        let mut relaxed = *params;
         relaxed.global = GlobalChoice::Grid(g);
         match global_plan::plan(
             &relaxed,
