@@ -47,7 +47,7 @@ pub(crate) fn check_inputs(
         }
     }
     if let Some(r) = sensed.clear_within_m
-        && !(r >= 0.0)
+        && (r.is_nan() || r < 0.0)
     {
         return Err(invalid(
             "clear_within_m".into(),

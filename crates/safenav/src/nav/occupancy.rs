@@ -154,10 +154,15 @@ impl OccupancyLayer {
         for y in y0 as usize..=y1 as usize {
             let dy = y as f64 + 0.5 - cy;
             let row = &mut self.seen[y * self.width..(y + 1) * self.width];
-            for x in x0 as usize..=x1 as usize {
+            for (x, cell) in row
+                .iter_mut()
+                .enumerate()
+                .take(x1 as usize + 1)
+                .skip(x0 as usize)
+            {
                 let dx = x as f64 + 0.5 - cx;
-                if row[x] == Seen::Unknown && dx * dx + dy * dy <= r2 {
-                    row[x] = Seen::Free;
+                if *cell == Seen::Unknown && dx * dx + dy * dy <= r2 {
+                    *cell = Seen::Free;
                     self.unknown -= 1;
                 }
             }
