@@ -208,6 +208,21 @@ fn transpose64(a: &mut [u64; 64]) {
     }
 }
 
+/// Test fixture: `n` cells, each free (`true`) unless an xorshift draw from `seed` falls below
+/// `density`.
+#[cfg(test)]
+pub(crate) fn random_free_cells(n: usize, density: f64, seed: u64) -> Vec<bool> {
+    let mut state = seed | 1;
+    (0..n)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            ((state >> 11) as f64 / (1u64 << 53) as f64) >= density
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use proptest::prelude::*;
@@ -239,15 +254,7 @@ mod tests {
             density in 0.0f64..1.0,
             seed in any::<u64>(),
         ) {
-            let mut state = seed | 1;
-            let cells: Vec<bool> = (0..w * h)
-                .map(|_| {
-                    state ^= state << 13;
-                    state ^= state >> 7;
-                    state ^= state << 17;
-                    ((state >> 11) as f64 / (1u64 << 53) as f64) >= density
-                })
-                .collect();
+            let cells = random_free_cells(w * h, density, seed);
             let (by_rows, by_cols) = BitRows::rows_and_columns(w, h, &cells, |&c| c);
             let rows = BitRows::new(h, w, |y, x| cells[y * w + x]);
             let cols = BitRows::new(w, h, |x, y| cells[y * w + x]);
@@ -262,15 +269,7 @@ mod tests {
             density in 0.0f64..0.6,
             seed in any::<u64>(),
         ) {
-            let mut state = seed | 1;
-            let cells: Vec<bool> = (0..lines * len)
-                .map(|_| {
-                    state ^= state << 13;
-                    state ^= state >> 7;
-                    state ^= state << 17;
-                    ((state >> 11) as f64 / (1u64 << 53) as f64) >= density
-                })
-                .collect();
+            let cells = random_free_cells(lines * len, density, seed);
             let rows = BitRows::new(lines, len, |l, i| cells[l * len + i]);
             let free = |r: i64, b: i64| {
                 r >= 1 && b >= 1 && (r as usize) <= lines && (b as usize) <= len

@@ -386,15 +386,7 @@ mod tests {
             density in 0.0f64..0.6,
             seed in any::<u64>(),
         ) {
-            let mut state = seed | 1;
-            let cells: Vec<bool> = (0..w * h)
-                .map(|_| {
-                    state ^= state << 13;
-                    state ^= state >> 7;
-                    state ^= state << 17;
-                    ((state >> 11) as f64 / (1u64 << 53) as f64) >= density
-                })
-                .collect();
+            let cells = crate::global::bit_rows::random_free_cells(w * h, density, seed);
             let (rows, cols) = BitRows::rows_and_columns(w, h, &cells, |&c| c);
             let m = JumpMasks::new(rows.bits(), rows.words(), cols.bits(), cols.words());
             let free = |x: isize, y: isize| rows.free((y + 1) as usize, (x + 1) as usize);

@@ -200,18 +200,10 @@ pub fn simulate<C: Controller + ?Sized>(
                 // The controller gave up (every recovery tried): the run ends here, at rest.
                 rec.gave_up = true;
                 rec.control_info(control_index, t0, cmd.info);
-                v = 0.0;
-                w = 0.0;
-                rec.row(world, t0, pose, v, w);
+                (v, w) = (0.0, 0.0);
+                // The last row (at t0, at rest) is written after the loop.
                 outcome = SimOutcome::Stuck { t_s: t0 };
-                return Ok(rec.finish(
-                    outcome,
-                    path_length_m,
-                    min_static,
-                    min_dynamic,
-                    radius,
-                    sensor.seen_cells(),
-                ));
+                break;
             }
             v = rec.sanitise(t0, "v_m_s", cmd.v_m_s, config.max_speed_m_s);
             w = rec.sanitise(t0, "omega_rad_s", cmd.omega_rad_s, config.max_omega_rad_s);
