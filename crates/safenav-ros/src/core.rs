@@ -47,6 +47,8 @@ pub struct NodeCore {
     tracker: Tracker,
     tracked: Vec<TrackedObstacle>,
     tracked_at_s: f64,
+    /// The free disc of the last full-turn scan (m), not yet handed to the navigator.
+    scan_clear_m: Option<f64>,
     pending_cells: Vec<Cell>,
     last: DriveCommand,
     last_cycle_s: Option<f64>,
@@ -73,6 +75,7 @@ impl NodeCore {
             robot: None,
             tracked: Vec::new(),
             tracked_at_s: f64::NEG_INFINITY,
+            scan_clear_m: None,
             pending_cells: Vec::new(),
             last: DriveCommand::default(),
             last_cycle_s: None,
@@ -256,6 +259,7 @@ impl NodeCore {
                 }
                 self.tracked = out.obstacles;
                 self.tracked_at_s = now_s;
+                self.scan_clear_m = points.clear_within_m;
             }
         }
     }
@@ -350,7 +354,13 @@ impl NodeCore {
         };
         let cells = std::mem::take(&mut self.pending_cells);
         let replans = drive.replans();
-        let c = drive.step(now_s, &robot, &cells, &tracked);
+        // The free disc of the last scan, while it is fresh, once (clearing twice adds nothing).
+        let clear = if age <= self.cfg.tracker.forget_after_s {
+            self.scan_clear_m.take()
+        } else {
+            None
+        };
+        let c = drive.step(now_s, &robot, &cells, &tracked, clear);
         if c.replans != replans {
             out.plan = Some(drive.key_nodes().to_vec());
             self.log

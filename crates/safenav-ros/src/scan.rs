@@ -30,6 +30,11 @@ pub struct ScanPoints {
     pub skipped: usize,
     /// Returns outside the map.
     pub outside: usize,
+    /// For a scan that covers a full turn: the radius (m) around the robot's centre within
+    /// which every direction was seen free (the nearest return, `range_max` for a beam that
+    /// returned nothing, 0 for an invalid one, less the scanner's offset from the centre);
+    /// `None` for a partial scan. The navigator clears unknown cells within it.
+    pub clear_within_m: Option<f64>,
 }
 
 /// True when `p` is in or next to a blocked cell of `known`.
@@ -69,12 +74,19 @@ pub fn scan_points(
     let (s, c) = robot.yaw.sin_cos();
     let origin = Point2::new(robot.x + c * scan_offset_x_m, robot.y + s * scan_offset_x_m);
     let mut out = ScanPoints::default();
+    // Seen free in every direction up to here (m, from the scanner).
+    let mut free_m = f64::INFINITY;
     for (i, &r) in scan.ranges.iter().enumerate() {
         let r = f64::from(r);
         if !r.is_finite() || r < range_min || r >= range_max {
             out.skipped += 1;
+            // REP-117: +inf (or a reading at/after range_max) is "nothing within range"; NaN
+            // or a reading below range_min says nothing.
+            let nothing = r == f64::INFINITY || (r.is_finite() && r >= range_max);
+            free_m = free_m.min(if nothing { range_max } else { 0.0 });
             continue;
         }
+        free_m = free_m.min(r);
         let a = robot.yaw + angle_min + inc * i as f64;
         let p = Point2::new(origin.x + r * a.cos(), origin.y + r * a.sin());
         if known.cell_from_world(p).is_none() {
@@ -84,6 +96,11 @@ pub fn scan_points(
         } else {
             out.new.push(p);
         }
+    }
+    let n = scan.ranges.len() as f64;
+    let full_turn = inc.abs() * n >= std::f64::consts::TAU - 0.5 * inc.abs();
+    if full_turn && free_m.is_finite() {
+        out.clear_within_m = Some((free_m - scan_offset_x_m.abs()).max(0.0));
     }
     Ok(out)
 }
@@ -150,6 +167,30 @@ mod tests {
             p.new
         );
         assert_eq!(p.skipped, 2);
+    }
+
+    #[test]
+    fn a_full_turn_scan_clears_the_disc_to_its_nearest_return_and_a_partial_one_nothing() {
+        let g = room();
+        let at = Pose2::new(2.0, 2.0, 0.0);
+        // Nearest return 1.2 m; inf is "nothing within range" (range_max 3.5).
+        let s = scan(vec![1.9, 1.2, f32::INFINITY, 1.5]);
+        let p = scan_points(&s, at, 0.0, &g).unwrap();
+        assert_eq!(p.clear_within_m, Some(f64::from(1.2f32)));
+        // The scanner 0.1 m ahead of the centre: the disc about the centre is 0.1 m smaller.
+        let p = scan_points(&s, at, 0.1, &g).unwrap();
+        assert!((p.clear_within_m.unwrap() - 1.1).abs() < 1e-6);
+        // An invalid beam (NaN) says nothing of its direction: nothing is cleared.
+        let p = scan_points(&scan(vec![1.9, f32::NAN, 1.5, 1.5]), at, 0.0, &g).unwrap();
+        assert_eq!(p.clear_within_m, Some(0.0));
+        // Every beam empty: free to range_max.
+        let p = scan_points(&scan(vec![f32::INFINITY; 8]), at, 0.0, &g).unwrap();
+        assert_eq!(p.clear_within_m, Some(3.5));
+        // Half a turn: no disc.
+        let mut half = scan(vec![1.9, 1.2, 1.5, 1.5]);
+        half.angle_increment = std::f32::consts::PI / 4.0;
+        let p = scan_points(&half, at, 0.0, &g).unwrap();
+        assert_eq!(p.clear_within_m, None);
     }
 
     #[test]
