@@ -12,7 +12,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use safenav::{Dwa, LocalPlanner, LocalRequest, ObstacleView, Profile, RobotLimits, Weights};
+use safenav::{Dwa, LocalPlanner, ObstacleView, Profile, RobotLimits};
 
 #[path = "common/dwa_scene.rs"]
 mod dwa_scene;
@@ -20,7 +20,6 @@ mod dwa_scene;
 fn bench(c: &mut Criterion) {
     let (g, cl, dynamic) = dwa_scene::scene();
     let view = ObstacleView::new(&g, &cl, &dynamic).unwrap();
-    let global = dwa_scene::global_cost;
     let limits = RobotLimits::paper_simulation();
     for profile in Profile::ALL {
         for (name, params) in dwa_scene::param_sets(profile) {
@@ -28,16 +27,8 @@ fn bench(c: &mut Criterion) {
             for (state_name, state) in dwa_scene::states() {
                 c.bench_function(&format!("dwa_cycle/{name}/{profile}/{state_name}"), |b| {
                     b.iter(|| {
-                        let request = LocalRequest {
-                            state: *black_box(&state),
-                            local_goal: dwa_scene::GOAL,
-                            view,
-                            weights: Some(Weights::paper()),
-                            global_cost: Some(&global),
-                            braking_room_m: Some(3.0),
-                            dt_s: params.control_period_s,
-                            clearance_margin_m: None,
-                        };
+                        let request =
+                            dwa_scene::request(*black_box(&state), view, params.control_period_s);
                         let d = dwa.command(&request).unwrap();
                         black_box((d.v_m_s, d.omega_rad_s, dwa.last_cycle().admissible_count))
                     })

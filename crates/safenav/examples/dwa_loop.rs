@@ -86,23 +86,14 @@ fn run_loop(args: &[String]) {
         .expect("STATE: approach or cruise");
     let (g, cl, dynamic) = dwa_scene::scene();
     let view = ObstacleView::new(&g, &cl, &dynamic).unwrap();
-    let global = dwa_scene::global_cost;
     let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
     let t0 = Instant::now();
     let mut cycles = 0u64;
     let mut sink = 0.0;
     while t0.elapsed().as_secs_f64() < seconds && cycles < max_cycles {
         for _ in 0..100 {
-            let request = LocalRequest {
-                state: std::hint::black_box(state),
-                local_goal: dwa_scene::GOAL,
-                view,
-                weights: Some(Weights::paper()),
-                global_cost: Some(&global),
-                braking_room_m: Some(3.0),
-                dt_s: params.control_period_s,
-                clearance_margin_m: None,
-            };
+            let request =
+                dwa_scene::request(std::hint::black_box(state), view, params.control_period_s);
             let c = dwa.command(&request).unwrap();
             sink += c.v_m_s + c.omega_rad_s;
         }

@@ -3,8 +3,8 @@
 //! record identical).
 
 use safenav::{
-    Cell, CellState, ClearanceMap, DwaParams, DynamicObstacle, ObstacleShape, OccupancyGrid,
-    Point2, Pose2, Profile, RobotState, Sampling,
+    Cell, CellState, ClearanceMap, DwaParams, DynamicObstacle, LocalRequest, ObstacleShape,
+    ObstacleView, OccupancyGrid, Point2, Pose2, Profile, RobotState, Sampling, Weights,
 };
 
 /// A 20 x 20 map of 0.2 m cells with a short wall, a block and scattered cells (the paper's
@@ -44,6 +44,21 @@ pub const GOAL: Point2 = Point2 { x: 3.4, y: 3.2 };
 /// The fusion's global term along the current leg (eq 21) of the scene.
 pub fn global_cost(p: Point2) -> f64 {
     p.distance(Point2::new(0.6, 1.0)) + p.distance(GOAL)
+}
+
+/// The benchmark's request from `state`: the scene's goal and global term, the paper's weights,
+/// 3 m of braking room, the caller's period `dt_s`.
+pub fn request(state: RobotState, view: ObstacleView<'_>, dt_s: f64) -> LocalRequest<'_> {
+    LocalRequest {
+        state,
+        local_goal: GOAL,
+        view,
+        weights: Some(Weights::paper()),
+        global_cost: Some(&global_cost),
+        braking_room_m: Some(3.0),
+        dt_s,
+        clearance_margin_m: None,
+    }
 }
 
 /// The two robot states of the benchmark: `approach` (0.3 m/s, the trajectories end at the wall
