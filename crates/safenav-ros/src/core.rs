@@ -49,6 +49,8 @@ pub struct NodeCore {
     tracked_at_s: f64,
     /// The free disc of the last full-turn scan (m), not yet handed to the navigator.
     scan_clear_m: Option<f64>,
+    /// The beams of the last scan as free segments, not yet handed to the navigator.
+    scan_free: Vec<(Point2, Point2)>,
     pending_cells: Vec<Cell>,
     last: DriveCommand,
     last_cycle_s: Option<f64>,
@@ -76,6 +78,7 @@ impl NodeCore {
             tracked: Vec::new(),
             tracked_at_s: f64::NEG_INFINITY,
             scan_clear_m: None,
+            scan_free: Vec::new(),
             pending_cells: Vec::new(),
             last: DriveCommand::default(),
             last_cycle_s: None,
@@ -260,6 +263,7 @@ impl NodeCore {
                 self.tracked = out.obstacles;
                 self.tracked_at_s = now_s;
                 self.scan_clear_m = points.clear_within_m;
+                self.scan_free = points.free_segments;
             }
         }
     }
@@ -355,12 +359,11 @@ impl NodeCore {
         let cells = std::mem::take(&mut self.pending_cells);
         let replans = drive.replans();
         // The free disc of the last scan, while it is fresh, once (clearing twice adds nothing).
-        let clear = if age <= self.cfg.tracker.forget_after_s {
-            self.scan_clear_m.take()
-        } else {
-            None
-        };
-        let c = drive.step(now_s, &robot, &cells, &tracked, clear);
+        let fresh = age <= self.cfg.tracker.forget_after_s;
+        let clear = self.scan_clear_m.take().filter(|_| fresh);
+        let free = std::mem::take(&mut self.scan_free);
+        let free: &[(Point2, Point2)] = if fresh { &free } else { &[] };
+        let c = drive.step(now_s, &robot, &cells, &tracked, (clear, free));
         if c.replans != replans {
             out.plan = Some(drive.key_nodes().to_vec());
             self.log

@@ -234,7 +234,7 @@ impl Drive {
         state: &RobotState,
         new_cells: &[Cell],
         tracked: &[TrackedObstacle],
-        clear_within_m: Option<f64>,
+        (clear_within_m, free_segments): (Option<f64>, &[(Point2, Point2)]),
     ) -> DriveCommand {
         self.moving.clear();
         self.moving
@@ -250,9 +250,9 @@ impl Drive {
             t_s,
             new_static_cells: new_cells,
             moving: &self.moving,
-            // The disc a full-turn scan saw free (its nearest return); a scan clears more along
-            // its longer rays, which the node does not trace.
+            // The disc a full-turn scan saw free (its nearest return) and its beams.
             clear_within_m,
+            free_segments,
         };
         // The node runs a cycle once per control period and holds the command that long.
         let dt_s = self.settings.dwa.control_period_s;
@@ -391,7 +391,7 @@ mod tests {
         let mut state = RobotState::new(Pose2::new(0.5, 1.5, 0.0), 0.0, 0.0);
         let dt = s.dwa.control_period_s;
         for k in 0..400 {
-            let c = d.step(k as f64 * dt, &state, &[], &[], None);
+            let c = d.step(k as f64 * dt, &state, &[], &[], (None, &[]));
             assert!(c.error.is_none(), "{c:?}");
             if c.arrived {
                 // Braking to rest within the limits, never speeding up.
@@ -424,14 +424,14 @@ mod tests {
             &st,
             &[Cell::new(10, 5), Cell::new(10, 5), Cell::new(0, 0)],
             &[],
-            Some(1.0),
+            (Some(1.0), &[]),
         );
         assert_eq!(
             d.known_map().count(CellState::Occupied),
             g.count(CellState::Occupied) + 1
         );
         let bad = RobotState::new(Pose2::new(f64::NAN, 1.5, 0.0), 0.0, 0.0);
-        let c = d.step(0.2, &bad, &[], &[], None);
+        let c = d.step(0.2, &bad, &[], &[], (None, &[]));
         assert_eq!((c.v_m_s, c.omega_rad_s), (0.0, 0.0));
         assert!(
             c.error.as_deref().unwrap().contains("state.pose.x"),

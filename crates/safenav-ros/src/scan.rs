@@ -35,6 +35,9 @@ pub struct ScanPoints {
     /// returned nothing, 0 for an invalid one, less the scanner's offset from the centre);
     /// `None` for a partial scan. The navigator clears unknown cells within it.
     pub clear_within_m: Option<f64>,
+    /// Every beam as the segment it saw free: from the scanner to a cell short of its return
+    /// (to `range_max` for a beam that returned nothing; none for an invalid beam).
+    pub free_segments: Vec<(Point2, Point2)>,
 }
 
 /// True when `p` is in or next to a blocked cell of `known`.
@@ -71,6 +74,8 @@ pub fn scan_points(
             value: range_max,
         });
     }
+    // A beam stops on a wall's face, a cell border: a cell short of the return is seen free.
+    let cell_m = known.resolution_m();
     let (s, c) = robot.yaw.sin_cos();
     let origin = Point2::new(robot.x + c * scan_offset_x_m, robot.y + s * scan_offset_x_m);
     let mut out = ScanPoints::default();
@@ -84,11 +89,20 @@ pub fn scan_points(
             // or a reading below range_min says nothing.
             let nothing = r == f64::INFINITY || (r.is_finite() && r >= range_max);
             free_m = free_m.min(if nothing { range_max } else { 0.0 });
+            if nothing && range_max.is_finite() {
+                let a = robot.yaw + angle_min + inc * i as f64;
+                out.free_segments
+                    .push((origin, beam_point(origin, a, range_max - cell_m)));
+            }
             continue;
         }
         free_m = free_m.min(r);
         let a = robot.yaw + angle_min + inc * i as f64;
-        let p = Point2::new(origin.x + r * a.cos(), origin.y + r * a.sin());
+        if r > cell_m {
+            out.free_segments
+                .push((origin, beam_point(origin, a, r - cell_m)));
+        }
+        let p = beam_point(origin, a, r);
         if known.cell_from_world(p).is_none() {
             out.outside += 1;
         } else if near_known_obstacle(known, p) {
@@ -103,6 +117,14 @@ pub fn scan_points(
         out.clear_within_m = Some((free_m - scan_offset_x_m.abs()).max(0.0));
     }
     Ok(out)
+}
+
+/// The point `range_m` from `origin` along `angle_rad`.
+fn beam_point(origin: Point2, angle_rad: f64, range_m: f64) -> Point2 {
+    Point2::new(
+        origin.x + range_m * angle_rad.cos(),
+        origin.y + range_m * angle_rad.sin(),
+    )
 }
 
 /// The distinct cells of `known` that `points` fall in, in first-seen order.
@@ -186,6 +208,17 @@ mod tests {
         // Every beam empty: free to range_max.
         let p = scan_points(&scan(vec![f32::INFINITY; 8]), at, 0.0, &g).unwrap();
         assert_eq!(p.clear_within_m, Some(3.5));
+        // Segments: one per beam with a return beyond a cell or no return, a cell short.
+        let p = scan_points(&s, at, 0.0, &g).unwrap();
+        assert_eq!(p.free_segments.len(), 4);
+        let (a, b) = p.free_segments[1];
+        assert!(a.distance(Point2::new(2.0, 2.0)) < 1e-9);
+        assert!(
+            b.distance(Point2::new(2.0, 2.0 + 1.2 - 0.1)) < 1e-6,
+            "{b:?}"
+        );
+        let (_, b) = p.free_segments[2];
+        assert!(b.distance(Point2::new(2.0 - 3.4, 2.0)) < 1e-5, "{b:?}");
         // Half a turn: no disc.
         let mut half = scan(vec![1.9, 1.2, 1.5, 1.5]);
         half.angle_increment = std::f32::consts::PI / 4.0;

@@ -46,7 +46,13 @@
 //! let mut nav = Navigator::new(&map, start, Point2::new(3.5, 3.5), NavigatorParams::default())
 //!     .unwrap();
 //! let state = RobotState { pose: start, v_m_s: 0.0, omega_rad_s: 0.0 };
-//! let sensed = Sensed { t_s: 0.0, new_static_cells: &[], moving: &[], clear_within_m: None };
+//! let sensed = Sensed {
+//!     t_s: 0.0,
+//!     new_static_cells: &[],
+//!     moving: &[],
+//!     clear_within_m: None,
+//!     free_segments: &[],
+//! };
 //! let command = nav.step(&state, &sensed, 0.1).unwrap();
 //! assert_eq!(command.info.status, NavStatus::Driving);
 //! // From rest, the first command is within one period's acceleration.

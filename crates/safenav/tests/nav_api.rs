@@ -25,6 +25,7 @@ fn sensed<'a>(t_s: f64, moving: &'a [TrackedObstacle]) -> Sensed<'a> {
         new_static_cells: &[],
         moving,
         clear_within_m: None,
+        free_segments: &[],
     }
 }
 
@@ -381,6 +382,7 @@ fn extreme_but_finite_inputs_never_panic_and_never_give_nan() {
                         new_static_cells: &[Cell::new(usize::MAX, 0), Cell::new(3, 3)],
                         moving,
                         clear_within_m: Some(2.0),
+                        free_segments: &[(Point2::new(0.0, 0.0), Point2::new(1.0, 1.0))],
                     };
                     let c = nav.control(&state, &s, dt);
                     assert!(

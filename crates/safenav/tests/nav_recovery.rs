@@ -173,6 +173,7 @@ fn unknown_cells_are_planned_through_at_a_cost_and_cleared_by_the_sensor() {
         new_static_cells: &[],
         moving: &[],
         clear_within_m: Some(1.5),
+        free_segments: &[],
     };
     let c = nav.step(&state, &sensed, 0.1).unwrap();
     assert_ne!(c.info.status, NavStatus::Stopped);
@@ -185,6 +186,31 @@ fn unknown_cells_are_planned_through_at_a_cost_and_cleared_by_the_sensor() {
     };
     let e = nav.step(&state, &bad, 0.1).unwrap_err().to_string();
     assert!(e.contains("clear_within_m"), "{e}");
+
+    // A scanner's beams through the gap clear it the same way (segments, no disc).
+    let mut nav = Navigator::new(&unknown_top, start, goal, params_with(Some(dear))).unwrap();
+    assert!(!through_top(&nav), "{:?}", nav.waypoints());
+    let beams: Vec<(Point2, Point2)> = (0..5)
+        .map(|k| {
+            let y = 1.65 + 0.1 * f64::from(k);
+            (Point2::new(1.25, y), Point2::new(1.75, y))
+        })
+        .collect();
+    let scan = Sensed {
+        clear_within_m: None,
+        free_segments: &beams,
+        ..sensed
+    };
+    nav.step(&state, &scan, 0.1).unwrap();
+    nav.set_goal(start, goal).unwrap();
+    assert!(through_top(&nav), "{:?}", nav.waypoints());
+    let nan_beam = [(Point2::new(1.0, 1.0), Point2::new(f64::NAN, 1.0))];
+    let bad = Sensed {
+        free_segments: &nan_beam,
+        ..scan
+    };
+    let e = nav.step(&state, &bad, 0.1).unwrap_err().to_string();
+    assert!(e.contains("free_segments[0].1.x"), "{e}");
 }
 
 #[test]

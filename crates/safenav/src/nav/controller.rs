@@ -31,6 +31,10 @@ pub struct Sensed<'a> {
     /// unknown space ([`crate::UnknownSpace`]); `None`: no free-space information (nothing is
     /// cleared; a laser driver reporting rays would pass the range all its rays reached).
     pub clear_within_m: Option<f64>,
+    /// Segments (world metres) the sensor saw free this cycle, e.g. a laser's beams up to a cell
+    /// short of their returns: the cells they pass are cleared ([`crate::UnknownSpace`]).
+    /// Empty: none.
+    pub free_segments: &'a [(Point2, Point2)],
 }
 
 /// How the navigator stands after a cycle.

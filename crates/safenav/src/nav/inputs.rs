@@ -46,6 +46,19 @@ pub(crate) fn check_inputs(
             return Err(invalid(name.into(), v, "must be a finite number"));
         }
     }
+    for (i, (a, b)) in sensed.free_segments.iter().enumerate() {
+        for (end, p) in [("0", a), ("1", b)] {
+            for (axis, v) in [("x", p.x), ("y", p.y)] {
+                if !v.is_finite() {
+                    return Err(invalid(
+                        format!("free_segments[{i}].{end}.{axis}"),
+                        v,
+                        "must be a finite number",
+                    ));
+                }
+            }
+        }
+    }
     if let Some(r) = sensed.clear_within_m
         && (r.is_nan() || r < 0.0)
     {

@@ -62,7 +62,13 @@ const MARGIN_SLACK_M: f64 = 0.005;
 ///         position: Point2::new(3.0, 2.0 + 0.3 * (0.5 * t).sin()),
 ///         velocity_m_s: Point2::new(0.0, 0.15 * (0.5 * t).cos()),
 ///     };
-///     let sensed = Sensed { t_s: t, new_static_cells: &[], moving: &[walker], clear_within_m: None };
+///     let sensed = Sensed {
+///         t_s: t,
+///         new_static_cells: &[],
+///         moving: &[walker],
+///         clear_within_m: None,
+///         free_segments: &[],
+///     };
 ///     let command = nav.step(&state, &sensed, dt).unwrap();
 ///     if command.info.status == NavStatus::Arrived {
 ///         arrived = true;
@@ -380,8 +386,13 @@ impl Navigator {
             });
         };
         self.add_obstacle_cells(sensed.new_static_cells);
-        if let (Some(seen), Some(range_m)) = (&mut self.seen, sensed.clear_within_m) {
-            seen.clear_disc(position, range_m);
+        if let Some(seen) = &mut self.seen {
+            if let Some(range_m) = sensed.clear_within_m {
+                seen.clear_disc(position, range_m);
+            }
+            for &(a, b) in sensed.free_segments {
+                seen.clear_segment(a, b);
+            }
         }
         if self.known.state(cell) == Some(CellState::Occupied) {
             return Err(NavError::InsideObstacle {

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::Point2;
 use crate::global::grid_planner::MAX_ENTRY_COST_CELLS;
+use crate::global::line_of_sight::supercover;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::nav::error::NavError;
 
@@ -170,6 +171,59 @@ impl OccupancyLayer {
     }
 }
 
+impl OccupancyLayer {
+    /// Marks seen free every unknown cell the segment from `a` to `b` passes (the part inside
+    /// the map; a segment with a non-finite end clears nothing). Cost: the cells passed.
+    pub(crate) fn clear_segment(&mut self, a: Point2, b: Point2) {
+        if self.unknown == 0 || !(a.is_finite() && b.is_finite()) {
+            return;
+        }
+        let h = self.resolution_m;
+        // In cell units, then clipped to [0, w) x [0, h) (Liang-Barsky).
+        let (ax, ay) = ((a.x - self.origin.x) / h, (a.y - self.origin.y) / h);
+        let (dx, dy) = ((b.x - a.x) / h, (b.y - a.y) / h);
+        let (w, ht) = (self.width as f64, self.height as f64);
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        for (p, q) in [
+            (-dx, ax),
+            (dx, w - 1e-9 - ax),
+            (-dy, ay),
+            (dy, ht - 1e-9 - ay),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+        if t0 > t1 {
+            return;
+        }
+        let cell = |t: f64| {
+            Cell::new(
+                ((ax + t * dx).floor().max(0.0) as usize).min(self.width - 1),
+                ((ay + t * dy).floor().max(0.0) as usize).min(self.height - 1),
+            )
+        };
+        let (width, seen, unknown) = (self.width, &mut self.seen, &mut self.unknown);
+        supercover(cell(t0), cell(t1), |x, y| {
+            let s = &mut seen[y as usize * width + x as usize];
+            if *s == Seen::Unknown {
+                *s = Seen::Free;
+                *unknown -= 1;
+            }
+            true
+        });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -233,6 +287,30 @@ mod tests {
         assert_eq!(layer.unknown_cells(), before, "a disc off the map");
         layer.clear_disc(centre, f64::INFINITY);
         assert_eq!(layer.unknown_cells(), 0);
+    }
+
+    #[test]
+    fn a_segment_clears_the_cells_it_passes_inside_the_map() {
+        let g = OccupancyGrid::new(10, 6, 0.5, Point2::new(-1.0, 2.0)).unwrap();
+        let space = UnknownSpace {
+            blank_map: true,
+            ..UnknownSpace::default()
+        };
+        let mut layer = OccupancyLayer::new(&g, &space);
+        // Along row 1 (y in [2.5, 3.0)), from x = -0.9 to 1.1: cells 0..=4.
+        layer.clear_segment(Point2::new(-0.9, 2.75), Point2::new(1.1, 2.75));
+        for x in 0..10 {
+            assert_eq!(layer.is_unknown(Cell::new(x, 1)), x > 4, "cell {x}");
+        }
+        assert_eq!(layer.unknown_cells(), 60 - 5);
+        // Clipped: a segment from far outside crosses the top row only inside the map.
+        layer.clear_segment(Point2::new(-50.0, 4.75), Point2::new(50.0, 4.75));
+        assert!((0..10).all(|x| !layer.is_unknown(Cell::new(x, 5))));
+        assert_eq!(layer.unknown_cells(), 60 - 15);
+        // Wholly outside, or not finite: nothing.
+        layer.clear_segment(Point2::new(-50.0, 0.0), Point2::new(50.0, 0.0));
+        layer.clear_segment(Point2::new(f64::NAN, 3.0), Point2::new(1.0, 3.0));
+        assert_eq!(layer.unknown_cells(), 60 - 15);
     }
 
     #[test]

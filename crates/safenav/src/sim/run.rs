@@ -188,6 +188,7 @@ pub fn simulate<C: Controller + ?Sized>(
                 moving: &moving,
                 // The sensor sees its disc whole (no occlusion).
                 clear_within_m: Some(config.sensor_range_m),
+                free_segments: &[],
             };
             let state = RobotState {
                 pose,
