@@ -117,8 +117,9 @@ pub use grid::{Cell, CellRect, CellState, GridError, MAX_GRID_CELLS, OccupancyGr
 pub use local::adaptive::{AdaptiveDecision, AdaptiveWeights, WeightMode};
 pub use local::apf::{APF_MIN_DISTANCE_M, Apf, ApfForces, ApfParams};
 pub use local::dwa::{
-    Admissibility, Dwa, DwaCycle, DwaParams, MAX_SAMPLES, MAX_STEPS, MAX_TRAJECTORY_STEPS,
-    ObstacleTerm, SampleEvaluation, SampleScores, Sampling, ScoreTerms, Weights,
+    Admissibility, Dwa, DwaCycle, DwaParams, HeadingPoint, MAX_SAMPLES, MAX_STEPS,
+    MAX_TRAJECTORY_STEPS, ObstacleTerm, SampleEvaluation, SampleScores, Sampling, ScoreTerms,
+    Weights,
 };
 pub use local::obstacles::{DynamicObstacle, ObstacleView};
 pub use local::patrol::PatrolTracker;

@@ -85,6 +85,9 @@ pub(super) struct EvalConfig {
     /// Prediction step (s).
     pub(super) dt: f64,
     steps: usize,
+    /// The pose (`1..=steps`) at which the heading term is measured
+    /// ([`DwaParams::heading_step`]).
+    heading_step: usize,
     /// The robot's position: where every trajectory starts.
     start: Point2,
     /// Exact clearance of `start` (m), capped at the cycle's largest cap.
@@ -130,6 +133,12 @@ impl EvalConfig {
             period: period_s,
             dt: params.dt_s,
             steps,
+            heading_step: params
+                .heading_step(
+                    limits.max_speed_m_s.max(-limits.min_speed_m_s),
+                    limits.linear_decel_m_s2,
+                )
+                .min(steps),
             start,
             start_clearance: 0.0,
             known_slack: 1e-9 + 1e-12 * (start.x.abs() + start.y.abs()),
@@ -365,12 +374,13 @@ pub(super) fn evaluate_samples(
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.fill(Known::NONE);
-        let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
+        let yaw_heading = yaw + w * cfg.dt * cfg.heading_step as f64;
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
+            let at = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.heading_step]);
             let mut raw = ScoreTerms {
-                heading: heading_score(end, yaw_end, request.local_goal),
+                heading: heading_score(at, yaw_heading, request.local_goal),
                 velocity: v.abs(),
                 obstacle: e.obstacle_m,
                 global: 0.0,

@@ -15,8 +15,8 @@ mod window;
 mod tests;
 
 pub use params::{
-    Admissibility, DwaParams, MAX_SAMPLES, MAX_STEPS, MAX_TRAJECTORY_STEPS, ObstacleTerm, Sampling,
-    Weights,
+    Admissibility, DwaParams, HeadingPoint, MAX_SAMPLES, MAX_STEPS, MAX_TRAJECTORY_STEPS,
+    ObstacleTerm, Sampling, Weights,
 };
 pub use score::{SampleEvaluation, SampleScores, ScoreTerms};
 
@@ -92,7 +92,8 @@ pub struct DwaCycle {
 ///      that touches late stays admissible but scores `D = 0`.
 /// 5. **Scores** over the admissible set (eqs 13-16, 21), each normalised across the set:
 ///    heading `H = π - |wrap(φ - θ_end)|` (φ the bearing from the end position to the local
-///    goal; `H = π` when the end is on the goal), method I; velocity `S = |v|`, method I;
+///    goal; `H = π` when the end is on the goal; with [`HeadingPoint::BrakingTime`] the pose
+///    of [`DwaParams::heading_step`] instead of the end), method I; velocity `S = |v|`, method I;
 ///    obstacle `D` = the smallest clearance from the robot's surface at the predicted positions
 ///    (eq 16: "the predicted position of the robot"), clamped to `[0, D_max]`, and 0 for a
 ///    trajectory with a contact, method I; global `G' = F(p_end)` from the caller (smaller is

@@ -65,6 +65,24 @@ pub enum ObstacleTerm {
     ArcToContact,
 }
 
+/// Where along a predicted trajectory the heading term `H` (eq 14) is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HeadingPoint {
+    /// Paper: at the end of the horizon (eq 14's `θ_end`).
+    #[default]
+    HorizonEnd,
+    /// safenav: at the first pose at or after `T + v_max / v̇_b` (the control period, then the
+    /// longest braking from any speed; the end when that is beyond the horizon), the same time
+    /// for every sample. The next cycles can still change everything after that time, so the
+    /// direction the robot faces there is what a command commits it to (Fox, Burgard & Thrun
+    /// 1997 judge the heading after the next interval and braking). Judged at the horizon's
+    /// end, every trajectory that would pass a look-ahead point within the horizon ends past it
+    /// and scores as facing away: the robot crept at `look-ahead / horizon` (0.18 m/s of its
+    /// 0.5 in the clutter fields) and ran out of time.
+    BrakingTime,
+}
+
 /// Evaluation weights (eqs 13 and 21).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Weights {
@@ -161,6 +179,10 @@ pub struct DwaParams {
     /// not a way to drive (safenav; a robot whose `min_speed_m_s` is 0 never reverses anyway).
     #[serde(default)]
     pub reverse_only_to_escape: bool,
+    /// Where the heading term is measured. Paper: [`HeadingPoint::HorizonEnd`]; safenav:
+    /// [`HeadingPoint::BrakingTime`].
+    #[serde(default)]
+    pub heading_point: HeadingPoint,
 }
 
 impl DwaParams {
@@ -187,6 +209,7 @@ impl DwaParams {
             passive_safety: true,
             rest_horizon_s: SAFENAV_REST_HORIZON_S,
             reverse_only_to_escape: true,
+            heading_point: HeadingPoint::BrakingTime,
         }
         .with_profile(Profile::default())
     }
@@ -225,7 +248,33 @@ impl DwaParams {
         self.passive_safety = safenav;
         self.rest_horizon_s = if safenav { SAFENAV_REST_HORIZON_S } else { 0.0 };
         self.reverse_only_to_escape = safenav;
+        self.heading_point = if safenav {
+            HeadingPoint::BrakingTime
+        } else {
+            HeadingPoint::HorizonEnd
+        };
         self
+    }
+
+    /// The prediction step (`1..=steps`) at whose pose the heading term is measured for a robot
+    /// whose top speed is `max_speed_m_s` (m/s, the larger of the two directions) and braking
+    /// deceleration `decel_m_s2` ([`DwaParams::heading_point`]).
+    pub fn heading_step(&self, max_speed_m_s: f64, decel_m_s2: f64) -> usize {
+        let steps = self.steps();
+        match self.heading_point {
+            HeadingPoint::HorizonEnd => steps,
+            HeadingPoint::BrakingTime => {
+                let t = self.control_period_s + max_speed_m_s / decel_m_s2;
+                let k = (t / self.dt_s * (1.0 - 1e-9)).ceil();
+                if k.is_finite() && k >= 1.0 {
+                    (k.min(steps as f64) as usize).max(1)
+                } else if k.is_nan() || k > 0.0 {
+                    steps
+                } else {
+                    1
+                }
+            }
+        }
     }
 
     /// Prediction steps: `ceil(horizon / dt)` (a relative 1e-9 of slack absorbs rounding).
