@@ -134,6 +134,26 @@ impl ObstacleShape {
         if gx * gx + gy * gy >= threshold_m * threshold_m {
             return false;
         }
+        if let ObstacleShape::Square { half_side_m: h } = self {
+            // The square lies between its inscribed disc (radius h) and its circumscribed one
+            // (h √2): the segment's distance d from the centre decides the test when
+            // `d >= h √2 + threshold` (clear) or `d < h + threshold` (within), without the
+            // eight-part exact distance (four corners, two ends and the crossing). d² needs
+            // one division and no root; the slack is far above the rounding of either
+            // computation (about 1e-16 of the coordinates), so where these decide, the exact
+            // test decides the same.
+            let slack =
+                1e-9 + 1e-12 * (a.x.abs() + a.y.abs() + b.x.abs() + b.y.abs() + h + threshold_m);
+            let d2 = origin_segment_distance_squared(a, b);
+            let outer = h * std::f64::consts::SQRT_2 + threshold_m + slack;
+            if d2 >= outer * outer {
+                return false;
+            }
+            let inner = h + threshold_m - slack;
+            if threshold_m > slack && d2 < inner * inner {
+                return true;
+            }
+        }
         self.centred_distance_to_segment_m(a, b) < threshold_m
     }
 
@@ -162,6 +182,20 @@ fn origin_segment_distance(a: Point2, b: Point2) -> f64 {
         0.0
     };
     norm(a.x + t * dx, a.y + t * dy)
+}
+
+/// Squared distance from the origin to the closed segment `a`-`b`.
+#[inline]
+fn origin_segment_distance_squared(a: Point2, b: Point2) -> f64 {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (-(a.x * dx + a.y * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (x, y) = (a.x + t * dx, a.y + t * dy);
+    x * x + y * y
 }
 
 /// Distance from the square `[-h, h]²` to the closed segment `a`-`b` (0 when they meet).
