@@ -3,7 +3,7 @@
 //! Lipschitz bounds deciding most steps and exact clearances the rest.
 
 use crate::geometry::{Point2, Pose2, wrap_angle};
-use crate::local::dwa::fmin;
+use crate::local::dwa::{fmax, fmin};
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
 use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
@@ -14,7 +14,7 @@ use crate::local::{LocalError, LocalRequest};
 mod contact;
 mod passive;
 use contact::{clearance_term, first_dynamic_contact, first_static_contact};
-use passive::brakes_safely;
+use passive::{PassiveFan, brakes_safely};
 
 /// Per-trajectory scratch, sized `steps + 1`.
 #[derive(Debug, Clone, Default)]
@@ -31,6 +31,8 @@ pub(super) struct Scratch {
     /// Per pose: the last exact static clearance computed there for any sample of the current
     /// ω ([`Known`]).
     known: Vec<Known>,
+    /// Per ω: the moving obstacles no sample of it can meet when braking ([`PassiveFan`]).
+    passive_fan: PassiveFan,
 }
 
 /// An exact static clearance computed at pose k of one sample of the current ω, which bounds
@@ -64,6 +66,7 @@ impl Scratch {
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
             known: vec![Known::NONE; steps + 1],
+            passive_fan: PassiveFan::default(),
         }
     }
 }
@@ -365,6 +368,12 @@ pub(super) fn evaluate_samples(
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.fill(Known::NONE);
+        if let (Some(&v_lo), Some(&v_hi)) = (v_samples.first(), v_samples.last()) {
+            // Passive safety traces each sample with its contact threshold, the largest at an
+            // end of the ascending v axis.
+            let thr_max = fmax(cfg.threshold(v_lo, w), cfg.threshold(v_hi, w));
+            scratch.passive_fan.reset(v_lo, v_hi, thr_max);
+        }
         let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
@@ -523,6 +532,7 @@ fn evaluate(
     let passive_contact_s = if !cfg.passive || dynamic.is_empty() || !static_admissible {
         f64::INFINITY
     } else {
+        PassiveFan::ensure(sc, dynamic, cfg);
         brakes_safely(dynamic, sc, cfg, &s, v)
     };
     let passive_safe = passive_contact_s == f64::INFINITY;

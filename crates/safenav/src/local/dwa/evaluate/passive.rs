@@ -4,8 +4,121 @@
 //! per-cycle constants.
 
 use super::{EvalConfig, Sample, Scratch, StepLen, pose_point};
-use crate::geometry::{Point2, norm};
+use crate::geometry::{Point2, Rect, norm};
+use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
+
+/// The moving obstacles that no sample of the current ω can meet while braking or at rest,
+/// decided once per ω from bounds that hold for every sample of it (its `v` in `[v_lo, v_hi]`):
+/// [`brakes_safely`] skips them, and where all are skipped it has nothing to do. Most samples
+/// of a cycle are passively safe with room to spare, and the samples of one ω brake along
+/// nearly the same arc.
+///
+/// An obstacle is skipped when both hold, with 1 nm (and 1e-12 of the coordinates) of slack
+/// above the rounding of the positions, so that every exact test the sample would make says
+/// "clear" and the result is the one the sample's own trace finds:
+/// - while the robot moves (at most `arc_total` from the start, by `t_stop`), the obstacle's
+///   centre stays within `|u| t_stop` of where it is now (of its hypothetical turns too): the
+///   start's distance to it, less both, keeps the threshold;
+/// - at rest (not for a hypothetical obstacle), the box of the rest positions of all samples
+///   keeps the threshold from the obstacle's path over `[t_stop, t_end]` of all samples.
+#[derive(Debug, Clone, Default)]
+pub(super) struct PassiveFan {
+    /// `(v_lo, v_hi, threshold)` of the current ω until it is decided (on its first sample
+    /// that needs passive safety).
+    pending: Option<(f64, f64, f64)>,
+    /// Per obstacle: skipped for the current ω.
+    clear: Vec<bool>,
+    /// Every obstacle is skipped.
+    all: bool,
+}
+
+impl PassiveFan {
+    /// Starts a new ω, decided when first needed ([`Self::ensure`]).
+    pub(super) fn reset(&mut self, v_lo: f64, v_hi: f64, thr_max: f64) {
+        self.pending = Some((v_lo, v_hi, thr_max));
+        self.all = false;
+    }
+
+    /// Decides the current ω unless done.
+    #[inline]
+    pub(super) fn ensure(sc: &mut Scratch, dynamic: &[DynamicObstacle], cfg: &EvalConfig) {
+        if let Some((v_lo, v_hi, thr)) = sc.passive_fan.pending.take() {
+            Self::decide(sc, dynamic, cfg, v_lo, v_hi, thr);
+        }
+    }
+
+    fn decide(
+        sc: &mut Scratch,
+        dynamic: &[DynamicObstacle],
+        cfg: &EvalConfig,
+        v_lo: f64,
+        v_hi: f64,
+        thr: f64,
+    ) {
+        let n = cfg.steps;
+        let fan = &mut sc.passive_fan;
+        fan.clear.clear();
+        fan.clear.resize(dynamic.len(), false);
+        // |v| over the ω's samples.
+        let va_max = fmax(v_lo.abs(), v_hi.abs());
+        let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
+            0.0
+        } else {
+            fmin(v_lo.abs(), v_hi.abs())
+        };
+        let t_stop_min = cfg.period + va_min / cfg.decel;
+        let t_stop_max = cfg.period + va_max / cfg.decel;
+        let t_end_max = t_stop_max + cfg.rest_s;
+        let arc_max = va_max * cfg.period + va_max * va_max / (2.0 * cfg.decel);
+        // The rest position is on the unit path at `kf = (T + |v| / 2 v̇_b) / dt` (a pose
+        // index, rounded either way by a step for safety), scaled by `v dt`.
+        let kf = |va: f64| (cfg.period + va / (2.0 * cfg.decel)) / cfg.dt;
+        let k_lo = (kf(va_min).floor() - 1.0).clamp(0.0, n as f64) as usize;
+        let k_hi = (kf(va_max).ceil() + 1.0).clamp(0.0, n as f64) as usize;
+        let (mut ux0, mut uy0, mut ux1, mut uy1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for u in &sc.unit[k_lo..=k_hi] {
+            (ux0, uy0) = (fmin(ux0, u.x), fmin(uy0, u.y));
+            (ux1, uy1) = (fmax(ux1, u.x), fmax(uy1, u.y));
+        }
+        let (s_lo, s_hi) = (v_lo * cfg.dt, v_hi * cfg.dt);
+        let span = |a: f64, b: f64| {
+            let c = [s_lo * a, s_lo * b, s_hi * a, s_hi * b];
+            (
+                fmin(fmin(c[0], c[1]), fmin(c[2], c[3])),
+                fmax(fmax(c[0], c[1]), fmax(c[2], c[3])),
+            )
+        };
+        let ((x0, x1), (y0, y1)) = (span(ux0, ux1), span(uy0, uy1));
+        let rest_box = Rect {
+            min: Point2::new(cfg.start.x + x0, cfg.start.y + y0),
+            max: Point2::new(cfg.start.x + x1, cfg.start.y + y1),
+        };
+        let mut all = true;
+        for (o, clear) in dynamic.iter().zip(fan.clear.iter_mut()) {
+            let circ = o.shape.bounding_radius_m();
+            let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
+            let gap = norm(cfg.start.x - o.position.x, cfg.start.y - o.position.y);
+            let scale = 1.0
+                + cfg.start.x.abs()
+                + cfg.start.y.abs()
+                + o.position.x.abs()
+                + o.position.y.abs()
+                + speed * t_end_max
+                + arc_max;
+            let slack = 1e-9 + 1e-12 * scale;
+            let moving = gap - circ - thr - arc_max - speed * t_stop_max >= slack;
+            *clear = moving
+                && (o.hypothetical || {
+                    let a = o.position_at(t_stop_min);
+                    let b = o.position_at(t_end_max);
+                    rest_box.distance_to_segment(a, b) - circ - thr >= slack
+                });
+            all &= *clear;
+        }
+        fan.all = all;
+    }
+}
 
 /// `(x.ceil().min(max as f64)) as usize`, without the libm call that `ceil` is on x86-64
 /// without SSE4.1 for the usual `0 <= x < 9e15` (an exact integer then); the same value.
@@ -33,6 +146,9 @@ pub(super) fn brakes_safely(
     s: &Sample,
     v: f64,
 ) -> f64 {
+    if sc.passive_fan.all {
+        return f64::INFINITY;
+    }
     let n = cfg.steps;
     let unit = &sc.unit[..=n];
     let va = v.abs();
@@ -70,7 +186,11 @@ pub(super) fn brakes_safely(
     let max_steps = 4 * n.max(1);
     let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
     let mut first = f64::INFINITY;
-    for o in dynamic {
+    for (o, _) in dynamic
+        .iter()
+        .zip(&sc.passive_fan.clear)
+        .filter(|(_, clear)| !**clear)
+    {
         let circ = o.shape.bounding_radius_m();
         let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
         let gap = {
