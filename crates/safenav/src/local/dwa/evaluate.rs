@@ -13,7 +13,7 @@ use crate::local::{LocalError, LocalRequest};
 
 mod contact;
 mod passive;
-use contact::{clearance_term, first_dynamic_contact, first_static_contact};
+use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
 use passive::{PassiveFan, brakes_safely};
 
 /// Per-trajectory scratch, sized `steps + 1`.
@@ -31,6 +31,9 @@ pub(super) struct Scratch {
     /// Per pose: the last exact static clearance computed there for any sample of the current
     /// ω ([`Known`]).
     known: Vec<Known>,
+    /// Per ω: the steps before this one are clear of static obstacles for every sample of it,
+    /// even with the static margin ([`fan_clear_prefix`]).
+    static_from: usize,
     /// Per ω: the moving obstacles no sample of it can meet when braking ([`PassiveFan`]).
     passive_fan: PassiveFan,
 }
@@ -66,6 +69,7 @@ impl Scratch {
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
             known: vec![Known::NONE; steps + 1],
+            static_from: 0,
             passive_fan: PassiveFan::default(),
         }
     }
@@ -373,6 +377,14 @@ pub(super) fn evaluate_samples(
             // end of the ascending v axis.
             let thr_max = fmax(cfg.threshold(v_lo, w), cfg.threshold(v_hi, w));
             scratch.passive_fan.reset(v_lo, v_hi, thr_max);
+            scratch.static_from = fan_clear_prefix(
+                query,
+                scratch,
+                cfg,
+                v_lo * cfg.dt,
+                v_hi * cfg.dt,
+                thr_max + cfg.margin_static,
+            );
         }
         let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
         for &v in v_samples {
@@ -502,12 +514,14 @@ fn evaluate(
     let sm = Sample::with_margin(cfg, v, w, cfg.margin_static);
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
     sc.exact[0] = fmin(cfg.start_clearance, sm.cap);
+    // The ω's first steps are clear for every sample of it (with the margin too).
+    let from = sc.static_from;
     let (static_margin, static_contact) = if cfg.margin_static > 0.0 {
-        let m = first_static_contact(q, sc, cfg, &sm, 0);
+        let m = first_static_contact(q, sc, cfg, &sm, from);
         // No contact within the margin means none at all.
         (m, m.and_then(|k| first_static_contact(q, sc, cfg, &s, k)))
     } else {
-        let c = first_static_contact(q, sc, cfg, &s, 0);
+        let c = first_static_contact(q, sc, cfg, &s, from);
         (c, c)
     };
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);

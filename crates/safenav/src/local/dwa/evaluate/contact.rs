@@ -20,6 +20,56 @@ fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<u
     (0..n).find(|&k| times.get(k + 1).is_some_and(|&t| o.exists_at(t)))
 }
 
+/// The steps `[0, K)` that no sample of the current ω (unit path in `sc.unit`, `v dt` in
+/// `[s_lo, s_hi]`) can touch a static obstacle on with a threshold up to `thr` (m): `K`, from
+/// which every sample's static trace may start (it would find those steps clear; the samples of
+/// an ω otherwise each re-traced the same free stretch before the obstacle ahead).
+///
+/// Pose k of a sample is `start + v dt U_k`, linear in `v`: within `R_k = |s_hi - s_lo| |U_k| /
+/// 2` of the fan's middle pose `m_k`. An exact clearance `e` of `m_k` keeps every sample's path
+/// at least `e - R_k - j len` clear over its next j steps (`len`: the longest step), so the
+/// steps for which that stays above `thr` (with the cycle's slack for the rounding of the
+/// positions) are certified and the fan trace jumps past them; it stops at the first pose
+/// that certifies none.
+pub(super) fn fan_clear_prefix(
+    q: &StaticQuery<'_>,
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s_lo: f64,
+    s_hi: f64,
+    thr: f64,
+) -> usize {
+    let n = cfg.steps;
+    let len = fmax(s_lo.abs(), s_hi.abs());
+    if len <= 0.0 {
+        return 0; // turning on the spot: the trace decides at once
+    }
+    let steps = StepLen::new(len);
+    let (s_mid, half) = (0.5 * (s_lo + s_hi), 0.5 * (s_hi - s_lo).abs());
+    let slack = cfg.known_slack;
+    let cap = thr + CERTIFY_STEPS_FAN * len;
+    let mut k = 0;
+    while k < n {
+        let u = sc.unit[k];
+        let (e, r) = if k == 0 {
+            (cfg.start_clearance, 0.0)
+        } else {
+            let r = half * norm(u.x, u.y) * (1.0 + 1e-9);
+            (q.exact(super::pose_point(cfg.start, s_mid, u), cap + r), r)
+        };
+        let skip = steps.within(e - r - thr - slack);
+        if skip == 0 {
+            break;
+        }
+        k += skip;
+    }
+    k.min(n)
+}
+
+/// Steps one exact clearance of the fan trace ([`fan_clear_prefix`]) may certify, as
+/// [`super::CERTIFY_STEPS`] for a sample.
+const CERTIFY_STEPS_FAN: f64 = 16.0;
+
 /// The first step whose segment comes closer to a static obstacle than the threshold, caching
 /// the exact values it computes in `sc.exact` (and in `sc.known` for the other samples of this
 /// ω).
