@@ -3,18 +3,20 @@
 //! Lipschitz bounds deciding most steps and exact clearances the rest.
 
 use crate::geometry::{Point2, Pose2, wrap_angle};
-use crate::local::dwa::{fmax, fmin};
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
 use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
+use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
 
 mod contact;
 mod passive;
+mod sweep;
 use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
 use passive::{PassiveFan, brakes_safely};
+use sweep::DynamicSweep;
 
 /// Per-trajectory scratch, sized `steps + 1`.
 #[derive(Debug, Clone, Default)]
@@ -36,6 +38,8 @@ pub(super) struct Scratch {
     static_from: usize,
     /// Per ω: the moving obstacles no sample of it can meet when braking ([`PassiveFan`]).
     passive_fan: PassiveFan,
+    /// Per ω: the steps each moving obstacle may touch ([`DynamicSweep`]).
+    sweep: DynamicSweep,
 }
 
 /// An exact static clearance computed at pose k of one sample of the current ω, which bounds
@@ -71,6 +75,7 @@ impl Scratch {
             known: vec![Known::NONE; steps + 1],
             static_from: 0,
             passive_fan: PassiveFan::default(),
+            sweep: DynamicSweep::default(),
         }
     }
 }
@@ -385,6 +390,13 @@ pub(super) fn evaluate_samples(
                 v_hi * cfg.dt,
                 thr_max + cfg.margin_static,
             );
+            if cfg.predict_dynamic && !dynamic.is_empty() {
+                // The dynamic traces also run with the margin added (the margin pass).
+                let thr_dynamic = thr_max + fmax(cfg.margin_dynamic, 0.0);
+                scratch
+                    .sweep
+                    .reset(dynamic.len(), cfg, (v_lo, v_hi), thr_dynamic);
+            }
         }
         let yaw_end = yaw + w * cfg.dt * cfg.steps as f64;
         for &v in v_samples {

@@ -3,6 +3,7 @@
 //! contact with a moving obstacle, and the paper's clearance term `D`. A child of [`super`] for
 //! its scratch and per-cycle constants.
 
+use super::sweep::DynamicSweep;
 use super::{EvalConfig, Known, Sample, Scratch, StepLen};
 use crate::geometry::norm;
 use crate::local::dwa::index::StaticQuery;
@@ -215,39 +216,55 @@ fn trace_static_contact(
 /// The first contact with a moving obstacle before `static_contact` (one obstacle at a time,
 /// each only on the steps before the contact found so far): the first contact overall and
 /// whether it is dynamic. The point relative to an obstacle moves at most `len + |u| dt` per
-/// step.
+/// step, so a distance bound skips the steps it certifies; with obstacles predicted to move,
+/// only the steps the ω's broad phase ([`DynamicSweep`]) leaves open are tested instead.
 pub(super) fn first_dynamic_contact(
     dynamic: &[DynamicObstacle],
-    sc: &Scratch,
+    sc: &mut Scratch,
     cfg: &EvalConfig,
     s: &Sample,
     static_contact: Option<usize>,
 ) -> (Option<usize>, bool) {
     let n = cfg.steps;
-    let (unit, times) = (&sc.unit[..=n], &sc.times);
     let mut contact = static_contact;
     let mut limit = contact.unwrap_or(n);
     let mut dynamic_contact = false;
     if limit == 0 {
         return (contact, false); // a static contact at the start: no step left to test
     }
-    for o in dynamic.iter().filter(|o| !o.hypothetical) {
+    for (i, o) in dynamic.iter().enumerate().filter(|(_, o)| !o.hypothetical) {
         let rel_step = StepLen::new(relative_step(cfg, o, s.len));
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
-        let Some(mut k) = first_step_existing(o, times, n) else {
+        let Some(mut k) = first_step_existing(o, &sc.times, n) else {
             continue;
         };
+        // Obstacles predicted to move: only the steps the ω's broad phase leaves open are
+        // tested (the others are clear for every sample of this ω: the exact test of each
+        // would say so). The relative point then moves `len + |u| dt` per step, so bounds
+        // skipped little, and near the obstacle every step was tested. Obstacles held where
+        // they are (the paper profile): a distance bound skips to the first step near it, in
+        // about one skip, cheaper than the broad phase (`dwa_loop` user time).
+        let sweep = cfg.predict_dynamic;
         while k < limit {
+            if sweep {
+                match DynamicSweep::next(sc, cfg, i, o, k, limit) {
+                    Some(j) => k = j,
+                    None => break,
+                }
+            }
+            let (unit, times) = (&sc.unit[..=n], &sc.times);
             if times[k] >= o.vanishes_at_s {
                 break; // turned back: its mirror image goes on
             }
             let ra = o.relative(s.at(cfg, unit, k), times[k]);
-            let bound = norm(ra.x, ra.y) - circ;
-            let skip = rel_step.within(bound - s.thr);
-            if skip > 0 {
-                k += skip;
-                continue;
+            if !sweep {
+                let bound = norm(ra.x, ra.y) - circ;
+                let skip = rel_step.within(bound - s.thr);
+                if skip > 0 {
+                    k += skip;
+                    continue;
+                }
             }
             let rb = o.relative(s.at(cfg, unit, k + 1), times[k + 1]);
             if o.shape.centred_segment_within(ra, rb, s.thr) {
