@@ -138,8 +138,9 @@ impl DynamicSweep {
             };
             let gx = gap([a0.x, a1.x, b0.x, b1.x], c0.x, c1.x);
             let gy = gap([a0.y, a1.y, b0.y, b1.y], c0.y, c1.y);
-            // NaN stays open.
-            if !(gx * gx + gy * gy >= limit2) {
+            // Cleared only by a true comparison: NaN stays open.
+            let clear = gx * gx + gy * gy >= limit2;
+            if !clear {
                 open |= 1 << (k % 64);
             }
             (a0, b0, c0) = (a1, b1, c1);
