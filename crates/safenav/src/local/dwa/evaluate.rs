@@ -3,18 +3,20 @@
 //! Lipschitz bounds deciding most steps and exact clearances the rest.
 
 use crate::geometry::{Point2, Pose2, wrap_angle};
-use crate::local::dwa::fmin;
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
 use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
+use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
 
 mod contact;
 mod passive;
-use contact::{clearance_term, first_dynamic_contact, first_static_contact};
-use passive::brakes_safely;
+mod sweep;
+use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
+use passive::{PassiveFan, brakes_safely};
+use sweep::DynamicSweep;
 
 /// Per-trajectory scratch, sized `steps + 1`.
 #[derive(Debug, Clone, Default)]
@@ -31,6 +33,13 @@ pub(super) struct Scratch {
     /// Per pose: the last exact static clearance computed there for any sample of the current
     /// ω ([`Known`]).
     known: Vec<Known>,
+    /// Per ω: the steps before this one are clear of static obstacles for every sample of it,
+    /// even with the static margin ([`fan_clear_prefix`]).
+    static_from: usize,
+    /// Per ω: the moving obstacles no sample of it can meet when braking ([`PassiveFan`]).
+    passive_fan: PassiveFan,
+    /// Per ω: the steps each moving obstacle may touch ([`DynamicSweep`]).
+    sweep: DynamicSweep,
 }
 
 /// An exact static clearance computed at pose k of one sample of the current ω, which bounds
@@ -64,6 +73,9 @@ impl Scratch {
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
             known: vec![Known::NONE; steps + 1],
+            static_from: 0,
+            passive_fan: PassiveFan::default(),
+            sweep: DynamicSweep::default(),
         }
     }
 }
@@ -379,6 +391,27 @@ pub(super) fn evaluate_samples(
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.fill(Known::NONE);
+        if let (Some(&v_lo), Some(&v_hi)) = (v_samples.first(), v_samples.last()) {
+            // Passive safety traces each sample with its contact threshold, the largest at an
+            // end of the ascending v axis.
+            let thr_max = fmax(cfg.threshold(v_lo, w), cfg.threshold(v_hi, w));
+            scratch.passive_fan.reset(v_lo, v_hi, thr_max);
+            scratch.static_from = fan_clear_prefix(
+                query,
+                scratch,
+                cfg,
+                v_lo * cfg.dt,
+                v_hi * cfg.dt,
+                thr_max + cfg.margin_static,
+            );
+            if cfg.predict_dynamic && !dynamic.is_empty() {
+                // The dynamic traces also run with the margin added (the margin pass).
+                let thr_dynamic = thr_max + fmax(cfg.margin_dynamic, 0.0);
+                scratch
+                    .sweep
+                    .reset(dynamic.len(), cfg, (v_lo, v_hi), thr_dynamic);
+            }
+        }
         let yaw_heading = yaw + w * cfg.dt * cfg.heading_step as f64;
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
@@ -508,12 +541,14 @@ fn evaluate(
     let sm = Sample::with_margin(cfg, v, w, cfg.margin_static);
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
     sc.exact[0] = fmin(cfg.start_clearance, sm.cap);
+    // The ω's first steps are clear for every sample of it (with the margin too).
+    let from = sc.static_from;
     let (static_margin, static_contact) = if cfg.margin_static > 0.0 {
-        let m = first_static_contact(q, sc, cfg, &sm, 0);
+        let m = first_static_contact(q, sc, cfg, &sm, from);
         // No contact within the margin means none at all.
         (m, m.and_then(|k| first_static_contact(q, sc, cfg, &s, k)))
     } else {
-        let c = first_static_contact(q, sc, cfg, &s, 0);
+        let c = first_static_contact(q, sc, cfg, &s, from);
         (c, c)
     };
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
@@ -538,6 +573,7 @@ fn evaluate(
     let passive_contact_s = if !cfg.passive || dynamic.is_empty() || !static_admissible {
         f64::INFINITY
     } else {
+        PassiveFan::ensure(sc, dynamic, cfg);
         brakes_safely(dynamic, sc, cfg, &s, v)
     };
     let passive_safe = passive_contact_s == f64::INFINITY;

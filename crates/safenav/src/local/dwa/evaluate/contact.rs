@@ -3,6 +3,7 @@
 //! contact with a moving obstacle, and the paper's clearance term `D`. A child of [`super`] for
 //! its scratch and per-cycle constants.
 
+use super::sweep::DynamicSweep;
 use super::{EvalConfig, Known, Sample, Scratch, StepLen};
 use crate::geometry::norm;
 use crate::local::dwa::index::StaticQuery;
@@ -19,6 +20,56 @@ fn first_step_existing(o: &DynamicObstacle, times: &[f64], n: usize) -> Option<u
     }
     (0..n).find(|&k| times.get(k + 1).is_some_and(|&t| o.exists_at(t)))
 }
+
+/// The steps `[0, K)` that no sample of the current ω (unit path in `sc.unit`, `v dt` in
+/// `[s_lo, s_hi]`) can touch a static obstacle on with a threshold up to `thr` (m): `K`, from
+/// which every sample's static trace may start (it would find those steps clear; the samples of
+/// an ω otherwise each re-traced the same free stretch before the obstacle ahead).
+///
+/// Pose k of a sample is `start + v dt U_k`, linear in `v`: within `R_k = |s_hi - s_lo| |U_k| /
+/// 2` of the fan's middle pose `m_k`. An exact clearance `e` of `m_k` keeps every sample's path
+/// at least `e - R_k - j len` clear over its next j steps (`len`: the longest step), so the
+/// steps for which that stays above `thr` (with the cycle's slack for the rounding of the
+/// positions) are certified and the fan trace jumps past them; it stops at the first pose
+/// that certifies none.
+pub(super) fn fan_clear_prefix(
+    q: &StaticQuery<'_>,
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s_lo: f64,
+    s_hi: f64,
+    thr: f64,
+) -> usize {
+    let n = cfg.steps;
+    let len = fmax(s_lo.abs(), s_hi.abs());
+    if len <= 0.0 {
+        return 0; // turning on the spot: the trace decides at once
+    }
+    let steps = StepLen::new(len);
+    let (s_mid, half) = (0.5 * (s_lo + s_hi), 0.5 * (s_hi - s_lo).abs());
+    let slack = cfg.known_slack;
+    let cap = thr + CERTIFY_STEPS_FAN * len;
+    let mut k = 0;
+    while k < n {
+        let u = sc.unit[k];
+        let (e, r) = if k == 0 {
+            (cfg.start_clearance, 0.0)
+        } else {
+            let r = half * norm(u.x, u.y) * (1.0 + 1e-9);
+            (q.exact(super::pose_point(cfg.start, s_mid, u), cap + r), r)
+        };
+        let skip = steps.within(e - r - thr - slack);
+        if skip == 0 {
+            break;
+        }
+        k += skip;
+    }
+    k.min(n)
+}
+
+/// Steps one exact clearance of the fan trace ([`fan_clear_prefix`]) may certify, as
+/// [`super::CERTIFY_STEPS`] for a sample.
+const CERTIFY_STEPS_FAN: f64 = 16.0;
 
 /// The first step whose segment comes closer to a static obstacle than the threshold, caching
 /// the exact values it computes in `sc.exact` (and in `sc.known` for the other samples of this
@@ -165,39 +216,55 @@ fn trace_static_contact(
 /// The first contact with a moving obstacle before `static_contact` (one obstacle at a time,
 /// each only on the steps before the contact found so far): the first contact overall and
 /// whether it is dynamic. The point relative to an obstacle moves at most `len + |u| dt` per
-/// step.
+/// step, so a distance bound skips the steps it certifies; with obstacles predicted to move,
+/// only the steps the ω's broad phase ([`DynamicSweep`]) leaves open are tested instead.
 pub(super) fn first_dynamic_contact(
     dynamic: &[DynamicObstacle],
-    sc: &Scratch,
+    sc: &mut Scratch,
     cfg: &EvalConfig,
     s: &Sample,
     static_contact: Option<usize>,
 ) -> (Option<usize>, bool) {
     let n = cfg.steps;
-    let (unit, times) = (&sc.unit[..=n], &sc.times);
     let mut contact = static_contact;
     let mut limit = contact.unwrap_or(n);
     let mut dynamic_contact = false;
     if limit == 0 {
         return (contact, false); // a static contact at the start: no step left to test
     }
-    for o in dynamic.iter().filter(|o| !o.hypothetical) {
+    for (i, o) in dynamic.iter().enumerate().filter(|(_, o)| !o.hypothetical) {
         let rel_step = StepLen::new(relative_step(cfg, o, s.len));
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
-        let Some(mut k) = first_step_existing(o, times, n) else {
+        let Some(mut k) = first_step_existing(o, &sc.times, n) else {
             continue;
         };
+        // Obstacles predicted to move: only the steps the ω's broad phase leaves open are
+        // tested (the others are clear for every sample of this ω: the exact test of each
+        // would say so). The relative point then moves `len + |u| dt` per step, so bounds
+        // skipped little, and near the obstacle every step was tested. Obstacles held where
+        // they are (the paper profile): a distance bound skips to the first step near it, in
+        // about one skip, cheaper than the broad phase (`dwa_loop` user time).
+        let sweep = cfg.predict_dynamic;
         while k < limit {
+            if sweep {
+                match DynamicSweep::next(sc, cfg, i, o, k, limit) {
+                    Some(j) => k = j,
+                    None => break,
+                }
+            }
+            let (unit, times) = (&sc.unit[..=n], &sc.times);
             if times[k] >= o.vanishes_at_s {
                 break; // turned back: its mirror image goes on
             }
             let ra = o.relative(s.at(cfg, unit, k), times[k]);
-            let bound = norm(ra.x, ra.y) - circ;
-            let skip = rel_step.within(bound - s.thr);
-            if skip > 0 {
-                k += skip;
-                continue;
+            if !sweep {
+                let bound = norm(ra.x, ra.y) - circ;
+                let skip = rel_step.within(bound - s.thr);
+                if skip > 0 {
+                    k += skip;
+                    continue;
+                }
             }
             let rb = o.relative(s.at(cfg, unit, k + 1), times[k + 1]);
             if o.shape.centred_segment_within(ra, rb, s.thr) {
