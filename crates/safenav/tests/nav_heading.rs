@@ -78,17 +78,11 @@ fn the_heading_step_is_the_braking_time_within_the_horizon() {
     let paper = safenav.with_profile(Profile::Paper);
     assert_eq!(safenav.heading_point, HeadingPoint::BrakingTime);
     assert_eq!(paper.heading_point, HeadingPoint::HorizonEnd);
-    let (quarter_turn, half_turn) = (90f64.to_radians(), 180f64.to_radians());
-    // The clutter robot at its top speed: 0.1 s + 0.5 / 0.5 s = 1.1 s, 11 steps of 0.1 s.
-    assert_eq!(safenav.heading_step(0.5, 0.5, quarter_turn, half_turn), 11);
-    // At rest, stopping a full-rate turn sets the time: 0.1 s + 0.5 s.
-    assert_eq!(safenav.heading_step(0.0, 0.5, quarter_turn, half_turn), 6);
-    // The paper's robot (0.2 m/s², 20°/s, 50°/s²) at 0.3 m/s: 0.1 s + 1.5 s.
-    let (w, dw) = (20f64.to_radians(), 50f64.to_radians());
-    assert_eq!(safenav.heading_step(0.3, 0.2, w, dw), 16);
-    // At 1 m/s it needs 5 s to stop: the horizon's end, as the paper.
-    assert_eq!(safenav.heading_step(1.0, 0.2, w, dw), safenav.steps());
-    assert_eq!(paper.heading_step(0.3, 0.2, w, dw), paper.steps());
+    // 0.1 s + 0.5 / 0.5 s = 1.1 s: 11 steps of 0.1 s.
+    assert_eq!(safenav.heading_step(0.5, 0.5), 11);
+    // The paper's robot (1 m/s, 0.2 m/s²) needs 5 s to stop: the horizon's end, as the paper.
+    assert_eq!(safenav.heading_step(1.0, 0.2), safenav.steps());
+    assert_eq!(paper.heading_step(0.5, 0.5), paper.steps());
     // Never before the first step.
-    assert_eq!(safenav.heading_step(0.0, 0.5, 0.0, half_turn), 1);
+    assert_eq!(safenav.heading_step(0.0, 0.5), 1);
 }

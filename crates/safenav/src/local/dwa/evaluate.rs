@@ -98,9 +98,8 @@ pub(super) struct EvalConfig {
     pub(super) dt: f64,
     steps: usize,
     /// The pose (`1..=steps`) at which the heading term is measured
-    /// ([`DwaParams::heading_step`]; [`EvalConfig::set_heading_step`]).
+    /// ([`DwaParams::heading_step`]).
     heading_step: usize,
-    max_omega: f64,
     /// The robot's position: where every trajectory starts.
     start: Point2,
     /// Exact clearance of `start` (m), capped at the cycle's largest cap.
@@ -146,8 +145,12 @@ impl EvalConfig {
             period: period_s,
             dt: params.dt_s,
             steps,
-            heading_step: steps,
-            max_omega: limits.max_angular_speed_rad_s,
+            heading_step: params
+                .heading_step(
+                    limits.max_speed_m_s.max(-limits.min_speed_m_s),
+                    limits.linear_decel_m_s2,
+                )
+                .min(steps),
             start,
             start_clearance: 0.0,
             known_slack: 1e-9 + 1e-12 * (start.x.abs() + start.y.abs()),
@@ -157,14 +160,6 @@ impl EvalConfig {
             passive: params.passive_safety && params.admissibility == Admissibility::BrakingArc,
             rest_s: params.rest_horizon_s,
         }
-    }
-
-    /// Sets the pose at which the heading is measured for a cycle sampling `window`.
-    pub(super) fn set_heading_step(&mut self, params: &DwaParams, window: &VelocityWindow) {
-        let top = window.v_max_m_s.abs().max(window.v_min_m_s.abs());
-        self.heading_step = params
-            .heading_step(top, self.decel, self.max_omega, self.angular_decel)
-            .clamp(1, self.steps);
     }
 
     /// The static margin of this cycle (m).

@@ -72,17 +72,14 @@ pub enum HeadingPoint {
     /// Paper: at the end of the horizon (eq 14's `θ_end`).
     #[default]
     HorizonEnd,
-    /// safenav: at the first pose at or after the braking time `T + max(|v|_max / v̇_b,
-    /// ω_max / ω̇_b)` (the control period, then the longer of braking from the window's
-    /// fastest speed and stopping a turn at the top rate; the end when that is beyond the
-    /// horizon), the same time for every sample of the cycle. The next cycles can still change
-    /// everything after that time, so the direction the robot faces there is what a command
-    /// commits it to (Fox, Burgard & Thrun 1997 judge the heading where the robot would be after
-    /// the next interval and braking); the turn term lets a turn in place be judged at rest.
-    /// Judged at the horizon's end, every trajectory that would pass the local goal or the
-    /// look-ahead point within the horizon ends past it and scores as facing away: the robot
-    /// crept at `distance / horizon` (0.18 m/s of its 0.5 in the clutter fields, 0.02-0.2 m/s
-    /// of the paper robot's 1 m/s between the close key nodes of paper-30b).
+    /// safenav: at the first pose at or after `T + v_max / v̇_b` (the control period, then the
+    /// longest braking from any speed; the end when that is beyond the horizon), the same time
+    /// for every sample. The next cycles can still change everything after that time, so the
+    /// direction the robot faces there is what a command commits it to (Fox, Burgard & Thrun
+    /// 1997 judge the heading after the next interval and braking). Judged at the horizon's
+    /// end, every trajectory that would pass a look-ahead point within the horizon ends past it
+    /// and scores as facing away: the robot crept at `look-ahead / horizon` (0.18 m/s of its
+    /// 0.5 in the clutter fields) and ran out of time.
     BrakingTime,
 }
 
@@ -259,28 +256,20 @@ impl DwaParams {
         self
     }
 
-    /// The prediction step (`1..=steps`) at whose pose the heading term is measured
-    /// ([`DwaParams::heading_point`]) in a cycle whose fastest sample has speed `top_speed_m_s`
-    /// (m/s, absolute), for a robot braking at `decel_m_s2` that turns at most
-    /// `max_omega_rad_s` and stops a turn at `angular_decel_rad_s2`.
-    pub fn heading_step(
-        &self,
-        top_speed_m_s: f64,
-        decel_m_s2: f64,
-        max_omega_rad_s: f64,
-        angular_decel_rad_s2: f64,
-    ) -> usize {
+    /// The prediction step (`1..=steps`) at whose pose the heading term is measured for a robot
+    /// whose top speed is `max_speed_m_s` (m/s, the larger of the two directions) and braking
+    /// deceleration `decel_m_s2` ([`DwaParams::heading_point`]).
+    pub fn heading_step(&self, max_speed_m_s: f64, decel_m_s2: f64) -> usize {
         let steps = self.steps();
         match self.heading_point {
             HeadingPoint::HorizonEnd => steps,
             HeadingPoint::BrakingTime => {
-                let braking_s =
-                    (top_speed_m_s / decel_m_s2).max(max_omega_rad_s / angular_decel_rad_s2);
-                let k = ((self.control_period_s + braking_s) / self.dt_s * (1.0 - 1e-9)).ceil();
-                if k.is_nan() || k >= steps as f64 {
+                let t = self.control_period_s + max_speed_m_s / decel_m_s2;
+                let k = (t / self.dt_s * (1.0 - 1e-9)).ceil();
+                if k.is_finite() && k >= 1.0 {
+                    (k.min(steps as f64) as usize).max(1)
+                } else if k.is_nan() || k > 0.0 {
                     steps
-                } else if k >= 1.0 {
-                    k as usize
                 } else {
                     1
                 }
