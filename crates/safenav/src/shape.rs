@@ -171,9 +171,9 @@ impl ObstacleShape {
     }
 }
 
-/// Distance from the origin to the closed segment `a`-`b`.
+/// The point of the closed segment `a`-`b` nearest the origin.
 #[inline]
-fn origin_segment_distance(a: Point2, b: Point2) -> f64 {
+fn origin_segment_nearest(a: Point2, b: Point2) -> (f64, f64) {
     let (dx, dy) = (b.x - a.x, b.y - a.y);
     let len2 = dx * dx + dy * dy;
     let t = if len2 > 0.0 {
@@ -181,20 +181,20 @@ fn origin_segment_distance(a: Point2, b: Point2) -> f64 {
     } else {
         0.0
     };
-    norm(a.x + t * dx, a.y + t * dy)
+    (a.x + t * dx, a.y + t * dy)
+}
+
+/// Distance from the origin to the closed segment `a`-`b`.
+#[inline]
+fn origin_segment_distance(a: Point2, b: Point2) -> f64 {
+    let (x, y) = origin_segment_nearest(a, b);
+    norm(x, y)
 }
 
 /// Squared distance from the origin to the closed segment `a`-`b`.
 #[inline]
 fn origin_segment_distance_squared(a: Point2, b: Point2) -> f64 {
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (-(a.x * dx + a.y * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let (x, y) = (a.x + t * dx, a.y + t * dy);
+    let (x, y) = origin_segment_nearest(a, b);
     x * x + y * y
 }
 
