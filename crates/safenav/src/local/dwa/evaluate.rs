@@ -486,6 +486,11 @@ struct Sample {
     /// enough to decide a step and to certify the next few, small enough to keep the search
     /// short.
     cap: f64,
+    /// The square of the clearance both ends of a step need for the step's segment to be clear
+    /// of `thr` ([`contact::segment_certified`]): `thr² + len² / 4`, and 1e-9 m² (a few nm of
+    /// clearance) for rounding. A square: a root per sample costs more than the test saves in
+    /// an open field.
+    seg_thr2: f64,
 }
 
 impl Sample {
@@ -503,6 +508,7 @@ impl Sample {
             steps: StepLen::new(len),
             thr,
             cap: thr + (CERTIFY_STEPS * len).max(1e-3),
+            seg_thr2: thr * thr + 0.25 * len * len + 1e-9,
         }
     }
 

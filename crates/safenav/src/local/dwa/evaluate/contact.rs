@@ -101,6 +101,23 @@ pub(super) fn first_static_contact(
     trace_static_contact(q, sc, cfg, s, from_step)
 }
 
+/// Whether lower bounds `e0`, `e1` of the static clearance at a step's two ends prove its
+/// segment (the chord, no longer than `len`) at least `thr` clear, so that the exact segment
+/// test would say the same.
+///
+/// The open discs of radius `e0` and `e1` around the ends hold no obstacle. Along the segment,
+/// the clearance is at least `e0 - t` and `e1 - (len - t)` (1-Lipschitz), whose worst case is
+/// `(e0 + e1 - len) / 2`; and at least the distance to the nearest point outside both discs,
+/// which for a point of the segment is one of the discs' two crossing points: with both radii
+/// cut to `m = min(e0, e1)`, at least `sqrt(m² - len² / 4)`. The second is the tight one where
+/// the robot drives along an obstacle (both ends about `thr` clear: a few mm short of `thr`
+/// instead of half a step), the first where one end is much clearer than the other.
+#[inline]
+pub(super) fn segment_certified(e0: f64, e1: f64, s: &Sample) -> bool {
+    let m = fmin(e0, e1);
+    0.5 * (e0 + e1 - s.len) >= s.thr || (m >= s.thr && m * m >= s.seg_thr2)
+}
+
 /// [`first_static_contact`] by tracing.
 #[inline(never)]
 fn trace_static_contact(
@@ -201,10 +218,10 @@ fn trace_static_contact(
             e1
         };
         // The ends' bounds certify the segment, else the test with their exact values.
-        if 0.5 * (e0 + e1 - len) < thr {
+        if !segment_certified(e0, e1, s) {
             let e0 = exact_at(k, exact, known);
             let e1 = exact_at(k + 1, exact, known);
-            if 0.5 * (e0 + e1 - len) < thr && q.segment_exact(pt(k), pt(k + 1), thr) < thr {
+            if !segment_certified(e0, e1, s) && q.segment_exact(pt(k), pt(k + 1), thr) < thr {
                 return Some(k);
             }
         }
