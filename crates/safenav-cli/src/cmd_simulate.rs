@@ -115,6 +115,11 @@ pub struct SimReport {
     pub cycle_ms_p50: f64,
     pub cycle_ms_p99: f64,
     pub cycle_ms_max: f64,
+    /// The cycles' thread CPU time (ms): the compute without the time the thread waited for a
+    /// core; null where the platform has no per-thread CPU clock.
+    pub cycle_cpu_ms_p50: Option<f64>,
+    pub cycle_cpu_ms_p99: Option<f64>,
+    pub cycle_cpu_ms_max: Option<f64>,
     pub control_cycles: usize,
     pub replans: usize,
     /// How many times each recovery behaviour ran (rotate, back_up, replan), and whether the
@@ -200,6 +205,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         cycle_ms_p50: ms(r.compute.p50),
         cycle_ms_p99: ms(r.compute.p99),
         cycle_ms_max: ms(r.compute.max),
+        cycle_cpu_ms_p50: r.compute_cpu.map(|c| ms(c.p50)),
+        cycle_cpu_ms_p99: r.compute_cpu.map(|c| ms(c.p99)),
+        cycle_cpu_ms_max: r.compute_cpu.map(|c| ms(c.max)),
         control_cycles: r.compute.cycles,
         replans: out.replans,
         recoveries: r.recoveries,
@@ -299,6 +307,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             report.cycle_ms_p99,
             report.cycle_ms_max
         )?;
+        if let (Some(p50), Some(p99), Some(max)) = (
+            report.cycle_cpu_ms_p50,
+            report.cycle_cpu_ms_p99,
+            report.cycle_cpu_ms_max,
+        ) {
+            outln!("  thread CPU time per cycle: p50 {p50:.3} / p99 {p99:.3} / max {max:.3} ms")?;
+        }
         if !scenario.unmapped_cells.is_empty() && report.sensor_range_m < report.braking_distance_m
         {
             outln!(

@@ -317,6 +317,9 @@ fn simulate_reports_honest_outcomes_deterministically() {
         "cycle_ms_p50",
         "cycle_ms_p99",
         "cycle_ms_max",
+        "cycle_cpu_ms_p50",
+        "cycle_cpu_ms_p99",
+        "cycle_cpu_ms_max",
     ] {
         assert!(a.get(key).is_some(), "missing {key}: {a}");
     }

@@ -103,6 +103,18 @@ fn bench_clutter_counts_every_run_per_algorithm_and_mode() {
             g["cycle_ms_max"].as_f64().unwrap(),
         );
         assert!(0.0 < p50 && p50 <= max && p99 <= max, "{g}");
+        // The thread CPU time of the same cycles: on Linux always measured; each cycle's CPU
+        // interval is read inside its wall-clock one.
+        if cfg!(target_os = "linux") {
+            let (cpu_p99, cpu_max) = (
+                g["cycle_cpu_ms_p99_max"].as_f64().unwrap(),
+                g["cycle_cpu_ms_max"].as_f64().unwrap(),
+            );
+            assert!(
+                0.0 < cpu_p99 && cpu_p99 <= cpu_max && cpu_max <= max + 1e-3,
+                "{g}"
+            );
+        }
         let failed = 3 - g["reached"].as_u64().unwrap();
         assert_eq!(
             g["first_failed_field_seeds"].as_array().unwrap().len() as u64,

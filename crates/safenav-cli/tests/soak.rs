@@ -25,7 +25,7 @@ fn counts(v: &Value) -> Value {
     o.remove("elapsed_s");
     for p in ["safenav", "paper"] {
         let c = o.get_mut(p).unwrap().as_object_mut().unwrap();
-        c.retain(|k, _| !k.starts_with("cycle_ms"));
+        c.retain(|k, _| !k.starts_with("cycle_ms") && !k.starts_with("cycle_cpu_ms"));
     }
     v
 }
@@ -57,6 +57,18 @@ fn soak_counts_every_run_in_both_profiles_without_violations() {
             c["cycle_ms_max"].as_f64().unwrap(),
         );
         assert!(0.0 < p50 && p50 <= max && p99 <= max, "{c}");
+        // The thread CPU time of the same cycles: on Linux always measured; each cycle's CPU
+        // interval is read inside its wall-clock one.
+        if cfg!(target_os = "linux") {
+            let (cpu_p99, cpu_max) = (
+                c["cycle_cpu_ms_p99_max"].as_f64().unwrap(),
+                c["cycle_cpu_ms_max"].as_f64().unwrap(),
+            );
+            assert!(
+                0.0 < cpu_p99 && cpu_p99 <= cpu_max && cpu_max <= max + 1e-3,
+                "{c}"
+            );
+        }
     }
     assert_eq!(r["invariant_violations"]["count"], 0, "{r}");
     assert_eq!(r["invariant_violations"]["first"], serde_json::json!([]));

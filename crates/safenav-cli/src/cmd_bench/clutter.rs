@@ -18,6 +18,8 @@ use safenav::{ClutterParams, NavAlgorithm, Profile, RecoveryCounts, SimOutcome, 
 use safenav_io::{RunOptions, run_scenario};
 use serde::Serialize;
 
+use super::cycle_ms::{max_ms, ms, optional_ms};
+
 use super::execute::collision_note;
 use super::jobs::{default_jobs, run_parallel};
 use crate::clutter_scenario::{PriorMap, field_params, scenario_files};
@@ -104,6 +106,8 @@ struct Row {
     cycle_p50: Duration,
     cycle_p99: Duration,
     cycle_max: Duration,
+    /// Thread CPU time: 99th percentile and largest cycle.
+    cpu_p99_max: Option<(Duration, Duration)>,
 }
 
 /// The counts of one (algorithm, mode).
@@ -141,6 +145,11 @@ pub struct GroupCounts {
     pub cycle_ms_p99_max: f64,
     /// Largest control cycle of all runs (ms).
     pub cycle_ms_max: f64,
+    /// The same two of the cycles' thread CPU time (ms): the compute without the time a worker
+    /// waited for a core, which the wall-clock figures include when the jobs share the cores;
+    /// null where the platform has no per-thread CPU clock.
+    pub cycle_cpu_ms_p99_max: Option<f64>,
+    pub cycle_cpu_ms_max: Option<f64>,
     /// Field seeds of the first runs that did not reach the goal, for `safenav clutter --seed`.
     pub first_failed_field_seeds: Vec<u64>,
 }
@@ -160,10 +169,6 @@ pub struct ClutterReport {
     pub mean_rejected_fields: f64,
     pub csv: PathBuf,
     pub elapsed_s: f64,
-}
-
-fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1e3
 }
 
 pub fn run(args: &ClutterArgs) -> Result<()> {
@@ -260,6 +265,7 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
         cycle_p50: Duration::ZERO,
         cycle_p99: Duration::ZERO,
         cycle_max: Duration::ZERO,
+        cpu_p99_max: None,
     };
     let field = match clutter_field(job.field_seed, params) {
         Ok(f) => f,
@@ -314,6 +320,7 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
     row.cycle_p50 = r.compute.p50;
     row.cycle_p99 = r.compute.p99;
     row.cycle_max = r.compute.max;
+    row.cpu_p99_max = r.compute_cpu.map(|c| (c.p99, c.max));
     row
 }
 
@@ -388,6 +395,8 @@ fn summarise(
                 cycle_ms_p50_median: 0.0,
                 cycle_ms_p99_max: 0.0,
                 cycle_ms_max: 0.0,
+                cycle_cpu_ms_p99_max: None,
+                cycle_cpu_ms_max: None,
                 first_failed_field_seeds: Vec::new(),
             };
             let mut p50s = Vec::new();
@@ -441,6 +450,10 @@ fn summarise(
                     p50s.push(r.cycle_p50);
                     g.cycle_ms_p99_max = g.cycle_ms_p99_max.max(ms(r.cycle_p99));
                     g.cycle_ms_max = g.cycle_ms_max.max(ms(r.cycle_max));
+                    if let Some((p99, max)) = r.cpu_p99_max {
+                        g.cycle_cpu_ms_p99_max = max_ms(g.cycle_cpu_ms_p99_max, p99);
+                        g.cycle_cpu_ms_max = max_ms(g.cycle_cpu_ms_max, max);
+                    }
                 }
             }
             arrivals.sort_by(f64::total_cmp);
@@ -494,7 +507,7 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         r.elapsed_s
     )?;
     outln!(
-        "{:<10} {:<7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
+        "{:<10} {:<7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "algorithm",
         "mode",
         "reached",
@@ -510,11 +523,13 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         "viol",
         "p50 ms",
         "p99 max",
-        "max ms"
+        "max ms",
+        "cpu p99",
+        "cpu max"
     )?;
     for g in &r.groups {
         outln!(
-            "{:<10} {:<7} {:>8} {:>7.1} {:>6.1} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
+            "{:<10} {:<7} {:>8} {:>7.1} {:>6.1} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3} {:>9} {:>9}",
             g.algorithm,
             g.mode,
             g.reached,
@@ -530,7 +545,9 @@ fn print_table(r: &ClutterReport) -> Result<()> {
             g.invariant_violations,
             g.cycle_ms_p50_median,
             g.cycle_ms_p99_max,
-            g.cycle_ms_max
+            g.cycle_ms_max,
+            optional_ms(g.cycle_cpu_ms_p99_max),
+            optional_ms(g.cycle_cpu_ms_max)
         )?;
     }
     for g in &r.groups {

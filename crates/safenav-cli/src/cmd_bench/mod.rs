@@ -14,6 +14,7 @@ mod algorithms;
 mod claims;
 mod clutter;
 mod csv;
+mod cycle_ms;
 mod execute;
 mod figures;
 mod jobs;

@@ -18,6 +18,8 @@ use safenav::{
 };
 use serde::Serialize;
 
+use super::cycle_ms::{max_ms, ms, optional_ms};
+
 /// Largest `--runs`: a bound on the work one command line can ask for.
 const MAX_RUNS: usize = 1_000_000;
 
@@ -91,6 +93,11 @@ pub struct ProfileCounts {
     pub cycle_ms_p99_max: f64,
     /// Largest control cycle of all runs (ms).
     pub cycle_ms_max: f64,
+    /// The same two of the cycles' thread CPU time (ms): the compute without the time a worker
+    /// waited for a core, which the wall-clock figures include; null where the platform has no
+    /// per-thread CPU clock.
+    pub cycle_cpu_ms_p99_max: Option<f64>,
+    pub cycle_cpu_ms_max: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -126,6 +133,8 @@ struct ProfileRun {
     cycle_p50: Duration,
     cycle_p99: Duration,
     cycle_max: Duration,
+    /// Thread CPU time: 99th percentile and largest cycle.
+    cpu_p99_max: Option<(Duration, Duration)>,
     collision: Option<CollisionReport>,
     near_misses: usize,
     min_wall_gap_m: f64,
@@ -198,6 +207,7 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
         cycle_p50: Duration::ZERO,
         cycle_p99: Duration::ZERO,
         cycle_max: Duration::ZERO,
+        cpu_p99_max: None,
         collision: None,
         near_misses: 0,
         min_wall_gap_m: f64::INFINITY,
@@ -253,6 +263,7 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
             cycle_p50: r.compute.p50,
             cycle_p99: r.compute.p99,
             cycle_max: r.compute.max,
+            cpu_p99_max: r.compute_cpu.map(|c| (c.p99, c.max)),
             collision: r.collision,
             near_misses: r.near_misses,
             min_wall_gap_m: r.min_wall_gap_m,
@@ -260,10 +271,6 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
         },
         Err(e) => failed(format!("simulate: {e}")),
     }
-}
-
-fn ms(d: Duration) -> f64 {
-    d.as_secs_f64() * 1e3
 }
 
 fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakReport {
@@ -353,6 +360,10 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
                 p50s[k].push(pr.cycle_p50);
                 c.cycle_ms_p99_max = c.cycle_ms_p99_max.max(ms(pr.cycle_p99));
                 c.cycle_ms_max = c.cycle_ms_max.max(ms(pr.cycle_max));
+                if let Some((p99, max)) = pr.cpu_p99_max {
+                    c.cycle_cpu_ms_p99_max = max_ms(c.cycle_cpu_ms_p99_max, p99);
+                    c.cycle_cpu_ms_max = max_ms(c.cycle_cpu_ms_max, max);
+                }
             }
         }
     }
@@ -401,7 +412,7 @@ fn print_table(r: &SoakReport) -> Result<()> {
         r.with_moving_obstacles
     )?;
     outln!(
-        "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10} {:>10} {:>10}",
+        "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10} {:>10} {:>10} {:>10} {:>10}",
         "profile",
         "reached",
         "collision",
@@ -411,11 +422,13 @@ fn print_table(r: &SoakReport) -> Result<()> {
         "error",
         "p50 ms",
         "p99 max",
-        "max ms"
+        "max ms",
+        "cpu p99",
+        "cpu max"
     )?;
     for (name, c) in [("safenav", &r.safenav), ("paper", &r.paper)] {
         outln!(
-            "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10.3} {:>10.3} {:>10.3}",
+            "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10.3} {:>10.3} {:>10.3} {:>10} {:>10}",
             name,
             c.reached,
             c.collision,
@@ -425,7 +438,9 @@ fn print_table(r: &SoakReport) -> Result<()> {
             c.error,
             c.cycle_ms_p50_median,
             c.cycle_ms_p99_max,
-            c.cycle_ms_max
+            c.cycle_ms_max,
+            optional_ms(c.cycle_cpu_ms_p99_max),
+            optional_ms(c.cycle_cpu_ms_max)
         )?;
     }
     outln!(

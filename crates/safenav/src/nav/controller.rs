@@ -104,6 +104,11 @@ pub struct StepInfo {
     pub replans: usize,
     /// Wall-clock time the controller spent computing this command.
     pub compute_time: Duration,
+    /// CPU time the calling thread spent computing this command: `compute_time` less the time
+    /// the thread was preempted; `None` where the platform has no per-thread CPU clock (or a
+    /// controller does not measure it).
+    #[serde(default)]
+    pub compute_cpu_time: Option<Duration>,
     /// The chosen predicted trajectory (world poses), may be empty.
     pub predicted: Vec<Pose2>,
     /// A remark for the log ("replanned (4 waypoints)").
@@ -124,6 +129,7 @@ impl Default for StepInfo {
             adaptive_conditions: None,
             replans: 0,
             compute_time: Duration::ZERO,
+            compute_cpu_time: None,
             predicted: Vec::new(),
             note: None,
             recovery: None,

@@ -25,9 +25,11 @@
 //! - `occupancy.rs`: what was seen free, occupied or not yet seen; unknown costed in plans.
 //! - `recovery.rs`: rotate / back up / replan when no progress is made, then stuck.
 //! - `inputs.rs`: every input checked finite before use.
+//! - `cpu_clock.rs`: the thread's CPU clock, a cycle's compute apart from preemption.
 //! - `navigator.rs`: the shell that ties them together.
 
 pub(crate) mod controller;
+pub(crate) mod cpu_clock;
 pub(crate) mod error;
 pub(crate) mod global_plan;
 pub(crate) mod inputs;

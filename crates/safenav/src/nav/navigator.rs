@@ -15,6 +15,7 @@ use crate::local::patrol::PatrolTracker;
 use crate::local::robot::RobotState;
 use crate::local::{LocalOutcome, LocalPlanner, LocalRequest};
 use crate::nav::controller::{ControlCommand, Controller, NavStatus, Sensed, StepInfo};
+use crate::nav::cpu_clock;
 use crate::nav::error::NavError;
 use crate::nav::global_plan;
 use crate::nav::inputs::{check_inputs, check_point};
@@ -539,6 +540,7 @@ impl Navigator {
                 adaptive_conditions: conditions,
                 replans: self.replans,
                 compute_time: Duration::ZERO,
+                compute_cpu_time: None,
                 predicted: self.local.predicted_trajectory().to_vec(),
                 note,
                 recovery,
@@ -640,7 +642,9 @@ fn clamped_cell(grid: &OccupancyGrid, p: Point2) -> Option<Cell> {
 
 impl Controller for Navigator {
     fn control(&mut self, state: &RobotState, sensed: &Sensed<'_>, dt_s: f64) -> ControlCommand {
+        // The CPU interval nested inside the wall-clock one: never the longer of the two.
         let t0 = Instant::now();
+        let cpu0 = cpu_clock::thread_cpu_time();
         let mut command = match self.step(state, sensed, dt_s) {
             Ok(c) => c,
             // Never drive on an error: stop, and say why.
@@ -652,6 +656,7 @@ impl Controller for Navigator {
                 c
             }
         };
+        command.info.compute_cpu_time = cpu_clock::cpu_elapsed(cpu0, cpu_clock::thread_cpu_time());
         command.info.compute_time = t0.elapsed();
         command
     }

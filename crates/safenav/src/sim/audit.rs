@@ -125,5 +125,10 @@ pub fn audit_result(result: &SimResult, config: &SimConfig, goal: Point2) -> Vec
     if !(c.p50 <= c.p99 && c.p99 <= c.max) || c.cycles != result.compute_times.len() {
         out.push(format!("compute stats out of order: {c:?}"));
     }
+    if let Some(c) = &result.compute_cpu
+        && (!(c.p50 <= c.p99 && c.p99 <= c.max) || c.cycles != result.compute_times.len())
+    {
+        out.push(format!("CPU compute stats out of order: {c:?}"));
+    }
     out
 }

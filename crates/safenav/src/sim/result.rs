@@ -61,8 +61,8 @@ pub struct ControlNote {
     pub note: String,
 }
 
-/// Summary of the controller's reported compute times (wall clock; the simulation never reads
-/// them).
+/// Summary of the controller's reported compute times (wall clock or thread CPU time; the
+/// simulation never reads them).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ComputeStats {
     /// Control calls.
@@ -166,6 +166,11 @@ pub struct SimResult {
     pub compute_times: Vec<Duration>,
     /// Summary of `compute_times`.
     pub compute: ComputeStats,
+    /// Summary of the controller's reported CPU times
+    /// ([`StepInfo::compute_cpu_time`](crate::StepInfo::compute_cpu_time)): the compute without
+    /// preemption; `None` unless every control call reported one.
+    #[serde(default)]
+    pub compute_cpu: Option<ComputeStats>,
     /// What went wrong that should not have (a command beyond the limits or not finite, a
     /// non-finite pose, the centre through a wall), at most [`MAX_VIOLATIONS`] messages.
     pub invariant_violations: Vec<String>,

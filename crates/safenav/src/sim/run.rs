@@ -337,6 +337,8 @@ struct Recorder {
     predicted_budget: usize,
     notes: Vec<ControlNote>,
     compute_times: Vec<std::time::Duration>,
+    /// The reported CPU times; `None` once a call reported none.
+    compute_cpu_times: Option<Vec<std::time::Duration>>,
     violations: Vec<String>,
     violation_count: usize,
     local_goal_index: Option<usize>,
@@ -361,6 +363,7 @@ impl Recorder {
             predicted_budget,
             notes: Vec::new(),
             compute_times: Vec::new(),
+            compute_cpu_times: Some(Vec::new()),
             violations: Vec::new(),
             violation_count: 0,
             local_goal_index: None,
@@ -422,6 +425,13 @@ impl Recorder {
         self.recovery = info.recovery;
         self.weight_mode = info.weight_mode;
         self.compute_times.push(info.compute_time);
+        self.compute_cpu_times = match (self.compute_cpu_times.take(), info.compute_cpu_time) {
+            (Some(mut all), Some(t)) => {
+                all.push(t);
+                Some(all)
+            }
+            _ => None,
+        };
         if let Some(note) = info.note
             && self.notes.len() < MAX_NOTES
         {
@@ -488,6 +498,10 @@ impl Recorder {
         SimResult {
             outcome,
             compute: ComputeStats::of(&self.compute_times),
+            compute_cpu: self
+                .compute_cpu_times
+                .filter(|t| !t.is_empty())
+                .map(|t| ComputeStats::of(&t)),
             trace: self.trace,
             obstacle_positions: self.obstacle_positions,
             predicted: self.predicted,
