@@ -56,6 +56,13 @@ fn the_navigator_reports_cpu_time_within_its_wall_time() {
         cpu.total,
         r.compute.total
     );
+    assert_eq!(r.compute_cpu_times.len(), r.compute_times.len());
+    for (cpu, wall) in r.compute_cpu_times.iter().zip(&r.compute_times) {
+        assert!(
+            *cpu <= *wall + Duration::from_micros(100),
+            "{cpu:?} > {wall:?}"
+        );
+    }
     assert!(
         r.invariant_violations.is_empty(),
         "{:?}",
@@ -81,4 +88,5 @@ fn a_controller_without_cpu_times_leaves_the_summary_empty() {
     let r = simulate(&world, &map, start, goal, &config(&params), &mut Straight).unwrap();
     assert!(r.compute.cycles > 0);
     assert_eq!(r.compute_cpu, None);
+    assert!(r.compute_cpu_times.is_empty());
 }

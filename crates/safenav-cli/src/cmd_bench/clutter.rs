@@ -18,7 +18,7 @@ use safenav::{ClutterParams, NavAlgorithm, Profile, RecoveryCounts, SimOutcome, 
 use safenav_io::{RunOptions, run_scenario};
 use serde::Serialize;
 
-use super::cycle_ms::{max_ms, ms, optional_ms};
+use super::cycle_ms::{max_ms, ms, optional_ms, pooled_p99_ms};
 
 use super::execute::collision_note;
 use super::jobs::{default_jobs, run_parallel};
@@ -108,6 +108,9 @@ struct Row {
     cycle_max: Duration,
     /// Thread CPU time: 99th percentile and largest cycle.
     cpu_p99_max: Option<(Duration, Duration)>,
+    /// Every cycle's wall-clock and thread CPU time (the latter empty where not measured).
+    cycle_times: Vec<Duration>,
+    cpu_times: Vec<Duration>,
 }
 
 /// The counts of one (algorithm, mode).
@@ -150,6 +153,10 @@ pub struct GroupCounts {
     /// null where the platform has no per-thread CPU clock.
     pub cycle_cpu_ms_p99_max: Option<f64>,
     pub cycle_cpu_ms_max: Option<f64>,
+    /// The 99th percentile of every cycle of every run pooled (ms), wall clock and thread CPU
+    /// time.
+    pub cycle_ms_p99_all: Option<f64>,
+    pub cycle_cpu_ms_p99_all: Option<f64>,
     /// Field seeds of the first runs that did not reach the goal, for `safenav clutter --seed`.
     pub first_failed_field_seeds: Vec<u64>,
 }
@@ -266,6 +273,8 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
         cycle_p99: Duration::ZERO,
         cycle_max: Duration::ZERO,
         cpu_p99_max: None,
+        cycle_times: Vec::new(),
+        cpu_times: Vec::new(),
     };
     let field = match clutter_field(job.field_seed, params) {
         Ok(f) => f,
@@ -321,6 +330,8 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
     row.cycle_p99 = r.compute.p99;
     row.cycle_max = r.compute.max;
     row.cpu_p99_max = r.compute_cpu.map(|c| (c.p99, c.max));
+    row.cycle_times.clone_from(&r.compute_times);
+    row.cpu_times.clone_from(&r.compute_cpu_times);
     row
 }
 
@@ -397,9 +408,12 @@ fn summarise(
                 cycle_ms_max: 0.0,
                 cycle_cpu_ms_p99_max: None,
                 cycle_cpu_ms_max: None,
+                cycle_ms_p99_all: None,
+                cycle_cpu_ms_p99_all: None,
                 first_failed_field_seeds: Vec::new(),
             };
             let mut p50s = Vec::new();
+            let (mut all_wall, mut all_cpu) = (Vec::new(), Vec::new());
             let mut arrivals = Vec::new();
             for r in rows
                 .iter()
@@ -448,6 +462,8 @@ fn summarise(
                 }
                 if r.outcome != "error" {
                     p50s.push(r.cycle_p50);
+                    all_wall.extend_from_slice(&r.cycle_times);
+                    all_cpu.extend_from_slice(&r.cpu_times);
                     g.cycle_ms_p99_max = g.cycle_ms_p99_max.max(ms(r.cycle_p99));
                     g.cycle_ms_max = g.cycle_ms_max.max(ms(r.cycle_max));
                     if let Some((p99, max)) = r.cpu_p99_max {
@@ -460,6 +476,8 @@ fn summarise(
             g.reached_time_s_median = arrivals.get(arrivals.len() / 2).copied().unwrap_or(0.0);
             p50s.sort_unstable();
             g.cycle_ms_p50_median = p50s.get(p50s.len() / 2).map_or(0.0, |&d| ms(d));
+            g.cycle_ms_p99_all = pooled_p99_ms(&all_wall);
+            g.cycle_cpu_ms_p99_all = pooled_p99_ms(&all_cpu);
             g.reached_pct = if g.runs == 0 {
                 0.0
             } else {
@@ -507,7 +525,7 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         r.elapsed_s
     )?;
     outln!(
-        "{:<10} {:<7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "{:<10} {:<7} {:>8} {:>7} {:>6} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9} {:>9} {:>9}",
         "algorithm",
         "mode",
         "reached",
@@ -523,13 +541,11 @@ fn print_table(r: &ClutterReport) -> Result<()> {
         "viol",
         "p50 ms",
         "p99 max",
-        "max ms",
-        "cpu p99",
-        "cpu max"
+        "max ms"
     )?;
     for g in &r.groups {
         outln!(
-            "{:<10} {:<7} {:>8} {:>7.1} {:>6.1} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3} {:>9} {:>9}",
+            "{:<10} {:<7} {:>8} {:>7.1} {:>6.1} {:>9} {:>6} {:>7} {:>7} {:>8} {:>8} {:>6} {:>6} {:>9.3} {:>9.3} {:>9.3}",
             g.algorithm,
             g.mode,
             g.reached,
@@ -545,8 +561,19 @@ fn print_table(r: &ClutterReport) -> Result<()> {
             g.invariant_violations,
             g.cycle_ms_p50_median,
             g.cycle_ms_p99_max,
-            g.cycle_ms_max,
+            g.cycle_ms_max
+        )?;
+    }
+    for g in &r.groups {
+        outln!(
+            "cycles {} {} (ms, wall / thread CPU): p99 of all {} / {}, worst run's p99 {:.3} / {}, max {:.3} / {}",
+            g.algorithm,
+            g.mode,
+            optional_ms(g.cycle_ms_p99_all),
+            optional_ms(g.cycle_cpu_ms_p99_all),
+            g.cycle_ms_p99_max,
             optional_ms(g.cycle_cpu_ms_p99_max),
+            g.cycle_ms_max,
             optional_ms(g.cycle_cpu_ms_max)
         )?;
     }

@@ -13,6 +13,13 @@ pub(super) fn max_ms(running: Option<f64>, d: Duration) -> Option<f64> {
     Some(running.unwrap_or(0.0).max(ms(d)))
 }
 
+/// The 99th percentile (ms, nearest rank) of every cycle of a group of runs pooled: the
+/// per-cycle figure over the whole bench (a short run's own p99 is nearly its maximum);
+/// `None` for no cycles.
+pub(super) fn pooled_p99_ms(all: &[Duration]) -> Option<f64> {
+    (!all.is_empty()).then(|| ms(safenav::ComputeStats::of(all).p99))
+}
+
 /// An optional figure in ms for a table cell: three decimals, or `-` where there is none (no
 /// per-thread CPU clock).
 pub(super) fn optional_ms(v: Option<f64>) -> String {
@@ -30,5 +37,9 @@ mod tests {
         assert_eq!(max_ms(Some(3.0), Duration::from_millis(2)), Some(3.0));
         assert_eq!(optional_ms(Some(0.25)), "0.250");
         assert_eq!(optional_ms(None), "-");
+        let all: Vec<Duration> = (1..=200).map(Duration::from_micros).collect();
+        // Nearest rank: the 198th of 200.
+        assert!((pooled_p99_ms(&all).unwrap() - 0.198).abs() < 1e-12);
+        assert_eq!(pooled_p99_ms(&[]), None);
     }
 }

@@ -18,7 +18,7 @@ use safenav::{
 };
 use serde::Serialize;
 
-use super::cycle_ms::{max_ms, ms, optional_ms};
+use super::cycle_ms::{max_ms, ms, optional_ms, pooled_p99_ms};
 
 /// Largest `--runs`: a bound on the work one command line can ask for.
 const MAX_RUNS: usize = 1_000_000;
@@ -98,6 +98,10 @@ pub struct ProfileCounts {
     /// per-thread CPU clock.
     pub cycle_cpu_ms_p99_max: Option<f64>,
     pub cycle_cpu_ms_max: Option<f64>,
+    /// The 99th percentile of every cycle of every run pooled (ms), wall clock and thread CPU
+    /// time: the per-cycle figure of the whole soak.
+    pub cycle_ms_p99_all: Option<f64>,
+    pub cycle_cpu_ms_p99_all: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -135,6 +139,9 @@ struct ProfileRun {
     cycle_max: Duration,
     /// Thread CPU time: 99th percentile and largest cycle.
     cpu_p99_max: Option<(Duration, Duration)>,
+    /// Every cycle's wall-clock and thread CPU time (the latter empty where not measured).
+    cycle_times: Vec<Duration>,
+    cpu_times: Vec<Duration>,
     collision: Option<CollisionReport>,
     near_misses: usize,
     min_wall_gap_m: f64,
@@ -208,6 +215,8 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
         cycle_p99: Duration::ZERO,
         cycle_max: Duration::ZERO,
         cpu_p99_max: None,
+        cycle_times: Vec::new(),
+        cpu_times: Vec::new(),
         collision: None,
         near_misses: 0,
         min_wall_gap_m: f64::INFINITY,
@@ -264,6 +273,8 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
             cycle_p99: r.compute.p99,
             cycle_max: r.compute.max,
             cpu_p99_max: r.compute_cpu.map(|c| (c.p99, c.max)),
+            cycle_times: r.compute_times,
+            cpu_times: r.compute_cpu_times,
             collision: r.collision,
             near_misses: r.near_misses,
             min_wall_gap_m: r.min_wall_gap_m,
@@ -276,6 +287,8 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
 fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakReport {
     let mut counts = [ProfileCounts::default(), ProfileCounts::default()];
     let mut p50s: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
+    let mut all_wall: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
+    let mut all_cpu: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
     let mut violations = Violations {
         count: 0,
         first: Vec::new(),
@@ -358,6 +371,8 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
             }
             if pr.outcome.is_ok() {
                 p50s[k].push(pr.cycle_p50);
+                all_wall[k].extend_from_slice(&pr.cycle_times);
+                all_cpu[k].extend_from_slice(&pr.cpu_times);
                 c.cycle_ms_p99_max = c.cycle_ms_p99_max.max(ms(pr.cycle_p99));
                 c.cycle_ms_max = c.cycle_ms_max.max(ms(pr.cycle_max));
                 if let Some((p99, max)) = pr.cpu_p99_max {
@@ -367,9 +382,11 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
             }
         }
     }
-    for (c, p) in counts.iter_mut().zip(&mut p50s) {
+    for (k, (c, p)) in counts.iter_mut().zip(&mut p50s).enumerate() {
         p.sort_unstable();
         c.cycle_ms_p50_median = p.get(p.len() / 2).map_or(0.0, |&d| ms(d));
+        c.cycle_ms_p99_all = pooled_p99_ms(&all_wall[k]);
+        c.cycle_cpu_ms_p99_all = pooled_p99_ms(&all_cpu[k]);
     }
     let [first, second] = counts;
     let (safenav, paper) = if Profile::ALL[0] == Profile::Safenav {
@@ -392,6 +409,21 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
     }
 }
 
+/// One profile's cycle times: pooled over every cycle, the worst run's p99, the largest; wall
+/// clock and thread CPU time.
+fn print_cycles(name: &str, c: &ProfileCounts) -> Result<()> {
+    outln!(
+        "cycles {name} (ms, wall / thread CPU): p99 of all {} / {}, worst run's p99 {:.3} / {}, max {:.3} / {}",
+        optional_ms(c.cycle_ms_p99_all),
+        optional_ms(c.cycle_cpu_ms_p99_all),
+        c.cycle_ms_p99_max,
+        optional_ms(c.cycle_cpu_ms_p99_max),
+        c.cycle_ms_max,
+        optional_ms(c.cycle_cpu_ms_max)
+    )?;
+    Ok(())
+}
+
 fn print_table(r: &SoakReport) -> Result<()> {
     outln!(
         "soak: {} random scenarios (seed {}){}, fusion in both profiles, {:.1} s",
@@ -412,7 +444,7 @@ fn print_table(r: &SoakReport) -> Result<()> {
         r.with_moving_obstacles
     )?;
     outln!(
-        "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10} {:>10} {:>10}",
         "profile",
         "reached",
         "collision",
@@ -422,13 +454,11 @@ fn print_table(r: &SoakReport) -> Result<()> {
         "error",
         "p50 ms",
         "p99 max",
-        "max ms",
-        "cpu p99",
-        "cpu max"
+        "max ms"
     )?;
     for (name, c) in [("safenav", &r.safenav), ("paper", &r.paper)] {
         outln!(
-            "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10.3} {:>10.3} {:>10.3} {:>10} {:>10}",
+            "{:<8} {:>8} {:>9} {:>6} {:>8} {:>8} {:>6} {:>10.3} {:>10.3} {:>10.3}",
             name,
             c.reached,
             c.collision,
@@ -438,10 +468,11 @@ fn print_table(r: &SoakReport) -> Result<()> {
             c.error,
             c.cycle_ms_p50_median,
             c.cycle_ms_p99_max,
-            c.cycle_ms_max,
-            optional_ms(c.cycle_cpu_ms_p99_max),
-            optional_ms(c.cycle_cpu_ms_max)
+            c.cycle_ms_max
         )?;
+    }
+    for (name, c) in [("safenav", &r.safenav), ("paper", &r.paper)] {
+        print_cycles(name, c)?;
     }
     outln!(
         "{:<8} {:>11} {:>11} {:>11} {:>14} {:>12} {:>12}",

@@ -126,7 +126,9 @@ pub fn audit_result(result: &SimResult, config: &SimConfig, goal: Point2) -> Vec
         out.push(format!("compute stats out of order: {c:?}"));
     }
     if let Some(c) = &result.compute_cpu
-        && (!(c.p50 <= c.p99 && c.p99 <= c.max) || c.cycles != result.compute_times.len())
+        && (!(c.p50 <= c.p99 && c.p99 <= c.max)
+            || c.cycles != result.compute_times.len()
+            || c.cycles != result.compute_cpu_times.len())
     {
         out.push(format!("CPU compute stats out of order: {c:?}"));
     }

@@ -166,6 +166,11 @@ pub struct SimResult {
     pub compute_times: Vec<Duration>,
     /// Summary of `compute_times`.
     pub compute: ComputeStats,
+    /// The controller's reported CPU time of each control call
+    /// ([`StepInfo::compute_cpu_time`](crate::StepInfo::compute_cpu_time)); empty unless every
+    /// call reported one.
+    #[serde(default)]
+    pub compute_cpu_times: Vec<Duration>,
     /// Summary of the controller's reported CPU times
     /// ([`StepInfo::compute_cpu_time`](crate::StepInfo::compute_cpu_time)): the compute without
     /// preemption; `None` unless every control call reported one.

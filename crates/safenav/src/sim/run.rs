@@ -500,8 +500,10 @@ impl Recorder {
             compute: ComputeStats::of(&self.compute_times),
             compute_cpu: self
                 .compute_cpu_times
+                .as_ref()
                 .filter(|t| !t.is_empty())
-                .map(|t| ComputeStats::of(&t)),
+                .map(|t| ComputeStats::of(t)),
+            compute_cpu_times: self.compute_cpu_times.unwrap_or_default(),
             trace: self.trace,
             obstacle_positions: self.obstacle_positions,
             predicted: self.predicted,
