@@ -78,11 +78,24 @@ fn the_heading_step_is_the_braking_time_within_the_horizon() {
     let paper = safenav.with_profile(Profile::Paper);
     assert_eq!(safenav.heading_point, HeadingPoint::BrakingTime);
     assert_eq!(paper.heading_point, HeadingPoint::HorizonEnd);
-    // 0.1 s + 0.5 / 0.5 s = 1.1 s: 11 steps of 0.1 s.
-    assert_eq!(safenav.heading_step(0.5, 0.5), 11);
-    // The paper's robot (1 m/s, 0.2 m/s²) needs 5 s to stop: the horizon's end, as the paper.
-    assert_eq!(safenav.heading_step(1.0, 0.2), safenav.steps());
-    assert_eq!(paper.heading_step(0.5, 0.5), paper.steps());
+    let (quarter_turn, half_turn) = (90f64.to_radians(), 180f64.to_radians());
+    // The clutter robot (0.5 m/s, 0.5 m/s²): 0.1 s + 0.5 / 0.5 s = 1.1 s, 11 steps of 0.1 s,
+    // whatever the cycle's speeds.
+    for top in [0.0, 0.2, 0.5] {
+        assert_eq!(
+            safenav.heading_step(0.5, top, 0.5, quarter_turn, half_turn),
+            11
+        );
+    }
+    // The paper's robot (1 m/s, 0.2 m/s²) needs 5 s to stop from its top speed, beyond the
+    // 3 s horizon: the cycle's fastest sample sets the time, at least a full-rate turn's stop
+    // (20°/s at 50°/s²: 0.4 s). At 0.3 m/s: 0.1 s + 1.5 s.
+    let (w, dw) = (20f64.to_radians(), 50f64.to_radians());
+    assert_eq!(safenav.heading_step(1.0, 0.3, 0.2, w, dw), 16);
+    assert_eq!(safenav.heading_step(1.0, 0.0, 0.2, w, dw), 5);
+    // At 1 m/s: the horizon's end, as the paper.
+    assert_eq!(safenav.heading_step(1.0, 1.0, 0.2, w, dw), safenav.steps());
+    assert_eq!(paper.heading_step(1.0, 0.3, 0.2, w, dw), paper.steps());
     // Never before the first step.
-    assert_eq!(safenav.heading_step(0.0, 0.5), 1);
+    assert_eq!(safenav.heading_step(0.0, 0.0, 0.5, 0.0, half_turn), 1);
 }

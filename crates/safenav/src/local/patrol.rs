@@ -27,6 +27,9 @@ use crate::shape::ObstacleShape;
 struct Track {
     id: usize,
     last_velocity_m_s: Point2,
+    /// Where it was at the last observation, and when (s).
+    last_position: Point2,
+    last_t_s: f64,
     /// The last two places where its velocity reversed.
     turns: [Option<Point2>; 2],
 }
@@ -43,24 +46,32 @@ impl PatrolTracker {
         Self::default()
     }
 
-    /// Records this cycle's observations: a velocity opposite to the last one seen marks a turn
-    /// at the current position.
-    pub fn observe(&mut self, sensed: &[TrackedObstacle]) {
+    /// Records this cycle's observations, made at time `t_s` (s, any monotonic clock): a
+    /// velocity opposite to the last one seen marks a turn, placed where the obstacle turned
+    /// between the two observations ([`turn_point`]), not where it is now: it was seen only after
+    /// it had come back part of the way, and a sweep taken to end there is short by up to a
+    /// period's travel, about the margin a robot resting beside it keeps.
+    pub fn observe(&mut self, sensed: &[TrackedObstacle], t_s: f64) {
         for o in sensed {
             let u = o.velocity_m_s;
             match self.tracks.iter_mut().find(|t| t.id == o.id) {
                 Some(t) => {
                     let w = t.last_velocity_m_s;
                     if u.x * w.x + u.y * w.y < 0.0 {
-                        t.turns = [Some(o.position), t.turns[0]];
+                        let turn = turn_point(t.last_position, w, o.position, u, t_s - t.last_t_s);
+                        t.turns = [Some(turn), t.turns[0]];
                     }
                     if u.x != 0.0 || u.y != 0.0 {
                         t.last_velocity_m_s = u;
                     }
+                    t.last_position = o.position;
+                    t.last_t_s = t_s;
                 }
                 None => self.tracks.push(Track {
                     id: o.id,
                     last_velocity_m_s: u,
+                    last_position: o.position,
+                    last_t_s: t_s,
                     turns: [None, None],
                 }),
             }
@@ -155,26 +166,81 @@ impl PatrolTracker {
             } else {
                 None
             };
-            if let Some(behind_m) = second {
-                first.vanishes_at_s = (2.0 * ahead_m + behind_m) / speed;
-            }
+            let Some(behind_m) = second else {
+                out.push(first);
+                continue;
+            };
+            // Both ends: every later leg of the patrol within the reach, each the obstacle's
+            // motion reflected about the ends so far. Along `dir` from the centre now, with
+            // `A = ahead`, `L = ahead + behind`, leg `j >= 1` starts at the turn at
+            // `(A + (j - 1) L) / |u|` and is the motion of an image that started at `2A + 2mL`
+            // with `-u` (odd `j = 2m + 1`) or at `-2mL` with `u` (even `j = 2m`). A patrol
+            // shorter than the reach turns many times in it: two images (the first two turns)
+            // left the robot resting in the sweep once the second had passed, where the real
+            // obstacle came back (issue 10's hit_at_rest).
+            let len_m = ahead_m + behind_m;
+            let turn_at = |j: usize| (ahead_m + (j - 1) as f64 * len_m) / speed;
+            let last = (3..=MAX_LEGS)
+                .take_while(|&j| turn_at(j) < horizon_s)
+                .last()
+                .unwrap_or(2);
+            first.vanishes_at_s = turn_at(2);
             out.push(first);
-            if let Some(behind_m) = second {
-                // The first mirror reflected about `c - behind dir`.
+            for j in 2..=last {
+                let m = (j / 2) as f64;
+                let (start_m, sign) = if j % 2 == 1 {
+                    (2.0 * ahead_m + 2.0 * m * len_m, -1.0)
+                } else {
+                    (-2.0 * m * len_m, 1.0)
+                };
                 out.push(DynamicObstacle {
                     shape: o.shape,
                     position: Point2::new(
-                        o.position.x - 2.0 * (ahead_m + behind_m) * dir.x,
-                        o.position.y - 2.0 * (ahead_m + behind_m) * dir.y,
+                        o.position.x + start_m * dir.x,
+                        o.position.y + start_m * dir.y,
                     ),
-                    velocity_m_s: u,
-                    appears_at_s: (2.0 * ahead_m + behind_m) / speed,
-                    vanishes_at_s: f64::INFINITY,
+                    velocity_m_s: Point2::new(sign * u.x, sign * u.y),
+                    appears_at_s: turn_at(j),
+                    vanishes_at_s: if j < last {
+                        turn_at(j + 1)
+                    } else {
+                        f64::INFINITY
+                    },
                     hypothetical: false,
                 });
             }
         }
     }
+}
+
+/// Most legs of one patrol predicted ([`PatrolTracker::mirrors`]): each is one more obstacle
+/// for every trajectory of the cycle to be traced against.
+const MAX_LEGS: usize = 8;
+
+/// Where an obstacle seen at `p0` moving with `u0` and, `dt_s` later, at `p1` moving with the
+/// reversed `u1` turned: on the line of its motion before the turn, at arc length
+/// `s = (s1 + |u| dt) / 2` from `p0` (`s1`: `p1`'s offset along that line; `|u|` the faster of
+/// the two speeds), which is exact for a constant speed and an instant turn, and never short of
+/// the farther of the two observations nor beyond `|u| dt`. Without a usable `dt_s`: the
+/// farther of the two.
+fn turn_point(p0: Point2, u0: Point2, p1: Point2, u1: Point2, dt_s: f64) -> Point2 {
+    let speed0 = u0.x.hypot(u0.y);
+    if !(speed0 > 0.0 && speed0.is_finite()) {
+        return p1;
+    }
+    let d = Point2::new(u0.x / speed0, u0.y / speed0);
+    let s1 = (p1.x - p0.x) * d.x + (p1.y - p0.y) * d.y;
+    let seen = s1.max(0.0);
+    let reach = speed0.max(u1.x.hypot(u1.y)) * dt_s;
+    let s = if reach.is_finite() && reach > seen {
+        (0.5 * (s1 + reach)).clamp(seen, reach)
+    } else {
+        seen
+    };
+    if !s.is_finite() {
+        return p1;
+    }
+    Point2::new(p0.x + s * d.x, p0.y + s * d.y)
 }
 
 /// Distance (m) from the obstacle's centre to where it turns along `dir`, if within `reach_m`:
@@ -286,10 +352,16 @@ mod tests {
     fn an_observed_turn_is_the_end_ahead() {
         let g = corridor_with_wall_at_x(19);
         let mut tracker = PatrolTracker::new();
-        tracker.observe(&[sensed(Point2::new(1.2, 0.5), Point2::new(0.2, 0.0))]);
+        tracker.observe(&[sensed(Point2::new(1.2, 0.5), Point2::new(0.2, 0.0))], 0.0);
         // It turned at 1.3 m and now moves back.
-        tracker.observe(&[sensed(Point2::new(1.3, 0.5), Point2::new(-0.2, 0.0))]);
-        tracker.observe(&[sensed(Point2::new(0.8, 0.5), Point2::new(-0.2, 0.0))]);
+        tracker.observe(
+            &[sensed(Point2::new(1.3, 0.5), Point2::new(-0.2, 0.0))],
+            0.5,
+        );
+        tracker.observe(
+            &[sensed(Point2::new(0.8, 0.5), Point2::new(-0.2, 0.0))],
+            3.0,
+        );
         // Back at 0.8 m moving away from the turn: its end ahead is the map's edge (0 m, the
         // square touches it at 0.1 m), and after that it comes back toward 1.3 m.
         let mut out = Vec::new();
@@ -307,7 +379,10 @@ mod tests {
         assert!((out[1].position_at(10.5).x - 1.1).abs() < 1e-9, "{out:?}");
         // Later, moving toward the observed turn.
         let mut out = Vec::new();
-        tracker.observe(&[sensed(Point2::new(0.9, 0.5), Point2::new(0.2, 0.0))]);
+        tracker.observe(
+            &[sensed(Point2::new(0.9, 0.5), Point2::new(0.2, 0.0))],
+            10.5,
+        );
         tracker.mirrors(
             &[sensed(Point2::new(0.9, 0.5), Point2::new(0.2, 0.0))],
             &g,
@@ -326,7 +401,7 @@ mod tests {
         let o = sensed(Point2::new(1.5, 0.5), Point2::new(0.2, 0.0));
         let mut out = vec![DynamicObstacle::new(o.shape, o.position, o.velocity_m_s)];
         let mut tracker = PatrolTracker::new();
-        tracker.observe(&[o]);
+        tracker.observe(&[o], 0.0);
         tracker.mirrors(&[o], &g, 10.0, &mut out);
         let turn = out[0].vanishes_at_s;
         assert!(turn.is_finite() && turn > 0.0, "{out:?}");
@@ -340,11 +415,88 @@ mod tests {
         assert!(!mirror.exists_at(turn - 1e-9) && mirror.exists_at(turn));
         // An observed turn ahead means it is known where it turns: no hypothetical image.
         let mut seen = PatrolTracker::new();
-        seen.observe(&[sensed(Point2::new(1.7, 0.5), Point2::new(0.2, 0.0))]);
-        seen.observe(&[sensed(Point2::new(1.8, 0.5), Point2::new(-0.2, 0.0))]);
-        seen.observe(&[sensed(Point2::new(1.5, 0.5), Point2::new(0.2, 0.0))]);
+        seen.observe(&[sensed(Point2::new(1.7, 0.5), Point2::new(0.2, 0.0))], 0.0);
+        seen.observe(
+            &[sensed(Point2::new(1.8, 0.5), Point2::new(-0.2, 0.0))],
+            0.5,
+        );
+        seen.observe(&[sensed(Point2::new(1.5, 0.5), Point2::new(0.2, 0.0))], 2.0);
         let mut out2 = Vec::new();
         seen.mirrors(&[o], &g, 3.0, &mut out2);
         assert!(out2.iter().all(|d| !d.hypothetical), "{out2:?}");
+    }
+
+    #[test]
+    fn a_turn_is_placed_where_it_happened_between_two_observations() {
+        let mut tracker = PatrolTracker::new();
+        // Moving +x at 0.2 m/s, at 1.2 m at t = 0; it turns at 1.3 m at t = 0.5 and is seen
+        // coming back at t = 0.6, at 1.28 m: the turn is at 1.3 m, not at 1.28 m.
+        tracker.observe(&[sensed(Point2::new(1.2, 0.5), Point2::new(0.2, 0.0))], 0.0);
+        tracker.observe(
+            &[sensed(Point2::new(1.28, 0.5), Point2::new(-0.2, 0.0))],
+            0.6,
+        );
+        let ends = tracker.tracks[0].turns;
+        assert!((ends[0].unwrap().x - 1.3).abs() < 1e-12, "{ends:?}");
+        // Without a usable interval: the farther of the two observations.
+        assert_eq!(
+            turn_point(
+                Point2::new(1.2, 0.5),
+                Point2::new(0.2, 0.0),
+                Point2::new(1.28, 0.5),
+                Point2::new(-0.2, 0.0),
+                f64::NAN
+            ),
+            Point2::new(1.28, 0.5)
+        );
+        // Never beyond a period's travel from the first observation.
+        let p = turn_point(
+            Point2::new(1.2, 0.5),
+            Point2::new(0.2, 0.0),
+            Point2::new(1.0, 0.5),
+            Point2::new(-0.2, 0.0),
+            0.5,
+        );
+        assert!(p.x <= 1.3 + 1e-12 && p.x >= 1.2, "{p:?}");
+    }
+
+    #[test]
+    fn a_patrol_shorter_than_the_reach_is_predicted_through_all_its_turns() {
+        // Between observed turns at 1.0 m and 1.4 m, at 0.2 m/s: a turn every 2 s.
+        let g = corridor_with_wall_at_x(19);
+        let mut tracker = PatrolTracker::new();
+        tracker.observe(&[sensed(Point2::new(1.3, 0.5), Point2::new(0.2, 0.0))], 0.0);
+        tracker.observe(
+            &[sensed(Point2::new(1.4, 0.5), Point2::new(-0.2, 0.0))],
+            0.5,
+        );
+        tracker.observe(
+            &[sensed(Point2::new(1.1, 0.5), Point2::new(-0.2, 0.0))],
+            2.0,
+        );
+        tracker.observe(&[sensed(Point2::new(1.0, 0.5), Point2::new(0.2, 0.0))], 2.5);
+        let o = sensed(Point2::new(1.2, 0.5), Point2::new(0.2, 0.0));
+        let mut out = vec![DynamicObstacle::new(o.shape, o.position, o.velocity_m_s)];
+        tracker.mirrors(&[o], &g, 9.0, &mut out);
+        // The real motion: up to 1.4 m by 1 s, down to 1.0 m by 3 s, up by 5 s, down by 7 s...
+        let real = |t: f64| {
+            let s = (0.2 + 0.2 * t).rem_euclid(0.8); // distance from 1.0 m along the cycle
+            1.0 + if s <= 0.4 { s } else { 0.8 - s }
+        };
+        for i in 0..90 {
+            let t = 0.1 * i as f64 + 0.05;
+            let here: Vec<f64> = out
+                .iter()
+                .filter(|d| !d.hypothetical && d.exists_at(t))
+                .map(|d| d.position_at(t).x)
+                .collect();
+            assert_eq!(here.len(), 1, "t {t}: {here:?} of {out:?}");
+            assert!(
+                (here[0] - real(t)).abs() < 1e-9,
+                "t {t}: {} vs {}",
+                here[0],
+                real(t)
+            );
+        }
     }
 }

@@ -496,7 +496,7 @@ impl Navigator {
         self.dynamic_with_turns.clear();
         self.dynamic_with_turns.extend_from_slice(&self.dynamic);
         if self.params.predict_turns {
-            self.patrol.observe(sensed.moving);
+            self.patrol.observe(sensed.moving, sensed.t_s);
             self.patrol.mirrors(
                 sensed.moving,
                 known,

@@ -15,7 +15,7 @@ mod contact;
 mod passive;
 mod sweep;
 use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
-use passive::{PassiveFan, brakes_safely};
+use passive::{PassiveFan, brakes_safely, held_meets_turn_back};
 use sweep::DynamicSweep;
 
 /// Per-trajectory scratch, sized `steps + 1`.
@@ -98,8 +98,12 @@ pub(super) struct EvalConfig {
     pub(super) dt: f64,
     steps: usize,
     /// The pose (`1..=steps`) at which the heading term is measured
-    /// ([`DwaParams::heading_step`]).
+    /// ([`DwaParams::heading_step`]; [`EvalConfig::set_heading_step`]).
     heading_step: usize,
+    /// The robot's top speed (m/s, either direction) and turn rate (rad/s), for the heading
+    /// step.
+    max_speed: f64,
+    max_omega: f64,
     /// The robot's position: where every trajectory starts.
     start: Point2,
     /// Exact clearance of `start` (m), capped at the cycle's largest cap.
@@ -145,12 +149,9 @@ impl EvalConfig {
             period: period_s,
             dt: params.dt_s,
             steps,
-            heading_step: params
-                .heading_step(
-                    limits.max_speed_m_s.max(-limits.min_speed_m_s),
-                    limits.linear_decel_m_s2,
-                )
-                .min(steps),
+            heading_step: steps,
+            max_speed: limits.max_speed_m_s.max(-limits.min_speed_m_s),
+            max_omega: limits.max_angular_speed_rad_s,
             start,
             start_clearance: 0.0,
             known_slack: 1e-9 + 1e-12 * (start.x.abs() + start.y.abs()),
@@ -160,6 +161,20 @@ impl EvalConfig {
             passive: params.passive_safety && params.admissibility == Admissibility::BrakingArc,
             rest_s: params.rest_horizon_s,
         }
+    }
+
+    /// Sets the pose at which the heading is measured for a cycle sampling `window`.
+    pub(super) fn set_heading_step(&mut self, params: &DwaParams, window: &VelocityWindow) {
+        let top = window.v_max_m_s.abs().max(window.v_min_m_s.abs());
+        self.heading_step = params
+            .heading_step(
+                self.max_speed,
+                top,
+                self.decel,
+                self.max_omega,
+                self.angular_decel,
+            )
+            .clamp(1, self.steps);
     }
 
     /// The static margin of this cycle (m).
@@ -225,6 +240,8 @@ struct Evaluated {
     passive_safe: bool,
     /// When braking (and resting) from it first meets a moving obstacle (s; infinite: never).
     passive_contact_s: f64,
+    /// [`SampleEvaluation::meets_turn_back`].
+    meets_turn_back: bool,
 }
 
 /// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
@@ -435,6 +452,7 @@ pub(super) fn evaluate_samples(
                 margin_free_arc_m: e.margin_free_arc_m,
                 passive_safe: e.passive_safe,
                 passive_contact_s: e.passive_contact_s,
+                meets_turn_back: e.meets_turn_back,
                 first_contact_step: e.first_contact_step,
                 dynamic_contact: e.dynamic_contact,
                 static_admissible: e.static_admissible,
@@ -595,12 +613,13 @@ fn evaluate(
         margin_free_arc_m,
         passive_safe,
         passive_contact_s,
+        meets_turn_back: false,
     };
     // `D` is the arc driven before the footprint enters the margin (before it touches when no
     // margin is kept): measured to the contact, nothing kept the robot from driving up to a
     // wall inside its margin, where standing still then scored best.
     let arc_term = || margin_free_arc_m;
-    match (cfg.admissibility, contact) {
+    let mut e = match (cfg.admissibility, contact) {
         (Admissibility::Literal, Some(_)) => touched(false, 0.0),
         (Admissibility::BrakingArc, Some(k)) => {
             let d = k as f64 * s.len;
@@ -619,5 +638,11 @@ fn evaluate(
                 ObstacleTerm::Clearance => clearance_term(q, dynamic, sc, cfg, &s),
             },
         ),
+    };
+    // Only a sample the robot could not brake safely from is a bet on driving on (class 3 or
+    // 5 of `score::tier`): rare, so checked only there.
+    if e.admissible && !e.passive_safe {
+        e.meets_turn_back = held_meets_turn_back(dynamic, sc, cfg, &s);
     }
+    e
 }

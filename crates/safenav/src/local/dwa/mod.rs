@@ -279,6 +279,7 @@ impl LocalPlanner for Dwa {
         );
         let start = state.pose.position();
         let mut cfg = EvalConfig::new(&self.limits, &self.params, self.steps, request.dt_s, start);
+        cfg.set_heading_step(&self.params, &window);
         cfg.set_margin(
             &self.params,
             request

@@ -72,14 +72,17 @@ pub enum HeadingPoint {
     /// Paper: at the end of the horizon (eq 14's `θ_end`).
     #[default]
     HorizonEnd,
-    /// safenav: at the first pose at or after `T + v_max / v̇_b` (the control period, then the
-    /// longest braking from any speed; the end when that is beyond the horizon), the same time
-    /// for every sample. The next cycles can still change everything after that time, so the
-    /// direction the robot faces there is what a command commits it to (Fox, Burgard & Thrun
-    /// 1997 judge the heading after the next interval and braking). Judged at the horizon's
-    /// end, every trajectory that would pass a look-ahead point within the horizon ends past it
-    /// and scores as facing away: the robot crept at `look-ahead / horizon` (0.18 m/s of its
-    /// 0.5 in the clutter fields) and ran out of time.
+    /// safenav: at the first pose at or after the braking time `T + v_max / v̇_b` (the control
+    /// period, then the longest braking from any speed), the same time for every sample. The
+    /// next cycles can still change everything after that time, so the direction the robot
+    /// faces there is what a command commits it to (Fox, Burgard & Thrun 1997 judge the heading
+    /// after the next interval and braking). Judged at the horizon's end, every trajectory that
+    /// would pass a look-ahead point within the horizon ends past it and scores as facing away:
+    /// the robot crept at `look-ahead / horizon` (0.18 m/s of its 0.5 in the clutter fields) and
+    /// ran out of time. Where braking from the top speed takes longer than the horizon (the
+    /// paper's robot: 1 m/s at 0.2 m/s², 5 s), the braking time of the cycle's fastest sample
+    /// instead, but at least that of stopping a full-rate turn: the paper's robot otherwise
+    /// crept at 0.02-0.2 m/s between the close key nodes of paper-30b.
     BrakingTime,
 }
 
@@ -256,22 +259,40 @@ impl DwaParams {
         self
     }
 
-    /// The prediction step (`1..=steps`) at whose pose the heading term is measured for a robot
-    /// whose top speed is `max_speed_m_s` (m/s, the larger of the two directions) and braking
-    /// deceleration `decel_m_s2` ([`DwaParams::heading_point`]).
-    pub fn heading_step(&self, max_speed_m_s: f64, decel_m_s2: f64) -> usize {
+    /// The prediction step (`1..=steps`) at whose pose the heading term is measured
+    /// ([`DwaParams::heading_point`]) for a robot of top speed `max_speed_m_s` (m/s, the larger
+    /// of the two directions) braking at `decel_m_s2`, in a cycle whose fastest sample has
+    /// speed `top_speed_m_s` (absolute); the robot turns at most `max_omega_rad_s` and stops a
+    /// turn at `angular_decel_rad_s2`.
+    pub fn heading_step(
+        &self,
+        max_speed_m_s: f64,
+        top_speed_m_s: f64,
+        decel_m_s2: f64,
+        max_omega_rad_s: f64,
+        angular_decel_rad_s2: f64,
+    ) -> usize {
         let steps = self.steps();
+        let step_at = |braking_s: f64| {
+            let k = ((self.control_period_s + braking_s) / self.dt_s * (1.0 - 1e-9)).ceil();
+            if k.is_nan() || k >= steps as f64 {
+                steps
+            } else if k >= 1.0 {
+                k as usize
+            } else {
+                1
+            }
+        };
         match self.heading_point {
             HeadingPoint::HorizonEnd => steps,
             HeadingPoint::BrakingTime => {
-                let t = self.control_period_s + max_speed_m_s / decel_m_s2;
-                let k = (t / self.dt_s * (1.0 - 1e-9)).ceil();
-                if k.is_finite() && k >= 1.0 {
-                    (k.min(steps as f64) as usize).max(1)
-                } else if k.is_nan() || k > 0.0 {
-                    steps
+                let from_top = step_at(max_speed_m_s / decel_m_s2);
+                if from_top < steps {
+                    from_top
                 } else {
-                    1
+                    step_at(
+                        (top_speed_m_s / decel_m_s2).max(max_omega_rad_s / angular_decel_rad_s2),
+                    )
                 }
             }
         }

@@ -66,6 +66,11 @@ pub struct SampleEvaluation {
     /// When braking from it to rest first meets a moving obstacle (s from now; infinite when
     /// passively safe or not checked).
     pub passive_contact_s: f64,
+    /// Held over the horizon, it may meet a moving obstacle that turns back before the end of
+    /// its sweep was seen (a hypothetical turn, [`crate::DynamicObstacle::hypothetical`]);
+    /// checked only for admissible samples that are not passively safe, false otherwise.
+    #[serde(default)]
+    pub meets_turn_back: bool,
     /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
     /// robot's disc touches an obstacle; with [`Admissibility::Literal`](crate::Admissibility::Literal), on which the clearance
     /// falls below `radius + eq 11's margin`. `None` when none does.
@@ -119,8 +124,15 @@ pub(super) struct Preference {
 /// selected (it may still evade). 0: admissible, passively safe, keeps the margin, not
 /// reversing; 1: the same without the margin; 2: the same reversing; 3: admissible but the robot
 /// could not brake safely from it; 4 (with passive safety): statically admissible and passively
-/// safe, though holding it would meet a moving obstacle within the horizon. With every switch off
-/// (the paper profile) the classes are exactly "admissible" (0) and nothing else.
+/// safe, though holding it would meet a moving obstacle within the horizon; 5: admissible, not
+/// safe to brake from, and held it may meet an obstacle that turns back early. With every switch
+/// off (the paper profile) the classes are exactly "admissible" (0) and nothing else.
+///
+/// Class 5 after 4: a sample of class 3 commits the robot to driving on (it cannot stop safely
+/// any more); where driving on is safe only if a receding obstacle does not turn back before
+/// the end nobody has seen it reach, braking (class 4) is the better bet. The robot crossed
+/// right behind such obstacles at 0.3-0.5 m/s and was met by them on their way back (the paper
+/// robot needs 2 s to stop from 0.4 m/s).
 pub(super) fn tier(s: &SampleEvaluation, pref: Preference) -> Option<u8> {
     let forward = !pref.reverse_last || s.v_m_s >= 0.0;
     if s.admissible {
@@ -128,6 +140,7 @@ pub(super) fn tier(s: &SampleEvaluation, pref: Preference) -> Option<u8> {
             (true, true, true) => 0,
             (true, false, true) => 1,
             (true, _, false) => 2,
+            (false, _, _) if s.meets_turn_back => 5,
             (false, _, _) => 3,
         })
     } else if pref.passive && s.static_admissible && s.passive_safe {

@@ -301,3 +301,30 @@ pub(super) fn brakes_safely(
     }
     first
 }
+
+/// Whether the sample held over the horizon may meet a moving obstacle whose end of sweep
+/// ahead was never seen, should it turn back at any moment ([`DynamicObstacle::hypothetical`]:
+/// by time `t` it may be anywhere on `c ± u t`), at any pose of the trajectory. The trajectory
+/// is admissible against the obstacle's predicted motion; this asks whether it stays so if the
+/// obstacle turns early.
+pub(super) fn held_meets_turn_back(
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+) -> bool {
+    let n = cfg.steps;
+    let unit = &sc.unit[..=n];
+    dynamic.iter().filter(|o| o.hypothetical).any(|o| {
+        (1..=n).any(|k| {
+            let t = sc.times[k];
+            let r = o.relative(s.at(cfg, unit, k), 0.0);
+            let (ux, uy) = (o.velocity_m_s.x * t, o.velocity_m_s.y * t);
+            o.shape.centred_segment_within(
+                Point2::new(r.x - ux, r.y - uy),
+                Point2::new(r.x + ux, r.y + uy),
+                s.thr,
+            )
+        })
+    })
+}
