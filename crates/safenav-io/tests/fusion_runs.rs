@@ -43,13 +43,11 @@ fn outcome(
 
 /// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish:
 /// the outcome, or for a collision its kind (`moving_into` / `hit_at_rest`, issue 10).
-const KNOWN_FAILURES: [(&str, u64, &str); 6] = [
-    ("paper-20-open", 10, "hit_at_rest"),
-    ("paper-30a", 8, "timeout"),
-    ("paper-30b", 7, "timeout"),
-    ("paper-30c", 3, "hit_at_rest"),
-    ("paper-30c", 9, "moving_into"),
-    ("paper-40", 5, "timeout"),
+const KNOWN_FAILURES: [(&str, u64, &str); 4] = [
+    ("paper-20-open", 8, "hit_at_rest"),
+    ("paper-30b", 6, "timeout"),
+    ("paper-30b", 10, "stuck"),
+    ("paper-30c", 9, "hit_at_rest"),
 ];
 
 #[test]

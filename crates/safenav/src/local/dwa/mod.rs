@@ -58,7 +58,8 @@ pub struct DwaCycle {
     pub scores: Option<SampleScores>,
     /// The preference class the command was chosen from (step 6 of [`Dwa`]): 0 keeps the margin
     /// and can brake safely, 1 gives up the margin, 2 reverses, 3 cannot brake safely, 4 would
-    /// meet a moving obstacle if held but can brake safely; `None` when evading or falling back.
+    /// meet a moving obstacle if held but can brake safely, 5 cannot brake safely and may meet an
+    /// obstacle that turns back early if held; `None` when evading or falling back.
     pub tier: Option<u8>,
 }
 
@@ -112,7 +113,9 @@ pub struct DwaCycle {
 /// among the moving obstacles, and the command comes from the best non-empty preference class
 /// ([`DwaCycle::tier`]: keeps the margin and can brake safely, then without the margin, then
 /// reversing ([`DwaParams::reverse_only_to_escape`]), then not safe to brake from, then safe to
-/// brake from though it would meet a moving obstacle if held), the scores normalised over that
+/// brake from though it would meet a moving obstacle if held, then not safe to brake from and
+/// held it may meet an obstacle turning back before the end of its sweep was seen), the scores
+/// normalised over that
 /// class; where the best margin-keeping sample would stand still while a forward sample is
 /// admissible without the margin, the margin is lowered by 1, 2, 4, ... mm and the cycle
 /// re-evaluated (at most seven passes). With no class, the robot evades with the statically
