@@ -48,9 +48,10 @@ impl PatrolTracker {
 
     /// Records this cycle's observations, made at time `t_s` (s, any monotonic clock): a
     /// velocity opposite to the last one seen marks a turn, placed where the obstacle turned
-    /// between the two observations ([`turn_point`]), not where it is now: it was seen only after
-    /// it had come back part of the way, and a sweep taken to end there is short by up to a
-    /// period's travel, about the margin a robot resting beside it keeps.
+    /// between the two observations (on its line of motion, exact for a constant speed and an
+    /// instant turn), not where it is now: it was seen only after it had come back part of the
+    /// way, and a sweep taken to end there is short by up to a period's travel, about the
+    /// margin a robot resting beside it keeps.
     pub fn observe(&mut self, sensed: &[TrackedObstacle], t_s: f64) {
         for o in sensed {
             let u = o.velocity_m_s;
