@@ -141,6 +141,8 @@ pub struct SimReport {
     pub distance_to_goal_m: f64,
     /// What was still to drive along the global path from where the robot ended (m).
     pub remaining_route_m: f64,
+    /// The navigator's notes with their times (replans, detours, recoveries, failed plans).
+    pub notes: Vec<safenav::ControlNote>,
 }
 
 fn ms(d: std::time::Duration) -> f64 {
@@ -220,6 +222,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         braking_distance_m: braking_distance_m(&out.prepared.params.limits),
         distance_to_goal_m: end.distance(scenario.goal),
         remaining_route_m: remaining_along_route_m(&route, end),
+        notes: r.notes.clone(),
     };
     if let Some(dir) = &args.out {
         let label = format!("{} ({})", options.algorithm.name(), options.profile);

@@ -639,8 +639,8 @@ fn evaluate(
             },
         ),
     };
-    // Only a sample the robot could not brake safely from is a bet on driving on (class 3 or
-    // 5 of `score::tier`): rare, so checked only there.
+    // Only a sample the robot could not brake safely from is a bet on driving on (class 4 or
+    // 6 of `score::tier`): rare, so checked only there.
     if e.admissible && !e.passive_safe {
         e.meets_turn_back = held_meets_turn_back(dynamic, sc, cfg, &s);
     }

@@ -57,9 +57,10 @@ pub struct DwaCycle {
     /// [`LocalOutcome::Selected`]).
     pub scores: Option<SampleScores>,
     /// The preference class the command was chosen from (step 6 of [`Dwa`]): 0 keeps the margin
-    /// and can brake safely, 1 gives up the margin, 2 reverses, 3 cannot brake safely, 4 would
-    /// meet a moving obstacle if held but can brake safely, 5 cannot brake safely and may meet an
-    /// obstacle that turns back early if held; `None` when evading or falling back.
+    /// and can brake safely, 1 gives up the margin, 2 reverses slower than the robot does now,
+    /// 3 reverses as fast or faster, 4 cannot brake safely, 5 would meet a moving obstacle if
+    /// held but can brake safely, 6 cannot brake safely and may meet an obstacle that turns back
+    /// early if held; `None` when evading or falling back.
     pub tier: Option<u8>,
 }
 
@@ -112,7 +113,7 @@ pub struct DwaCycle {
 /// contact threshold, with [`DwaParams::passive_safety`] it is checked for a safe braked stop
 /// among the moving obstacles, and the command comes from the best non-empty preference class
 /// ([`DwaCycle::tier`]: keeps the margin and can brake safely, then without the margin, then
-/// reversing ([`DwaParams::reverse_only_to_escape`]), then not safe to brake from, then safe to
+/// reversing ([`DwaParams::reverse_only_to_escape`]; easing a reverse before holding it), then not safe to brake from, then safe to
 /// brake from though it would meet a moving obstacle if held, then not safe to brake from and
 /// held it may meet an obstacle turning back before the end of its sweep was seen), the scores
 /// normalised over that
@@ -298,6 +299,7 @@ impl LocalPlanner for Dwa {
         );
         let pref = score::Preference {
             reverse_last: self.params.reverse_only_to_escape,
+            reversing_at_m_s: state.v_m_s.min(0.0),
             passive: self.params.passive_safety
                 && self.params.admissibility == Admissibility::BrakingArc,
         };
@@ -345,7 +347,7 @@ impl LocalPlanner for Dwa {
         let (v, w, outcome, scores) = match choice {
             Choice::Selected(i) => {
                 let s = &self.records[i];
-                // The passively safe class (tier 4) holds no admissible sample: every command
+                // The passively safe class (tier 5) holds no admissible sample: every command
                 // meets a moving obstacle, and the robot can still brake before it does. That
                 // is an evasion, not an admissible choice (the outcome must not claim one).
                 let outcome = if s.admissible {

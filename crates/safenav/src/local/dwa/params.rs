@@ -180,6 +180,7 @@ pub struct DwaParams {
     pub rest_horizon_s: f64,
     /// Reverse (`v < 0`) only when no forward sample is admissible: backing up is a way out,
     /// not a way to drive (safenav; a robot whose `min_speed_m_s` is 0 never reverses anyway).
+    /// A reversing robot eases its reverse as soon as that is as safe as holding it.
     #[serde(default)]
     pub reverse_only_to_escape: bool,
     /// Where the heading term is measured. Paper: [`HeadingPoint::HorizonEnd`]; safenav:

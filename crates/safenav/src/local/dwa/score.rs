@@ -111,10 +111,13 @@ fn fast_wrap(a: f64) -> f64 {
 }
 
 /// What the choice prefers among the samples (see [`tier`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Preference {
     /// [`DwaParams::reverse_only_to_escape`](crate::DwaParams::reverse_only_to_escape).
     pub reverse_last: bool,
+    /// With `reverse_last`: the robot's velocity at the cycle's start when it is reversing
+    /// (negative), else 0. A reversing sample faster than this (nearer to 0) eases the reverse.
+    pub reversing_at_m_s: f64,
     /// [`DwaParams::passive_safety`](crate::DwaParams::passive_safety): a sample that would
     /// meet a moving obstacle if held, but from which the robot can brake safely, may be chosen.
     pub passive: bool,
@@ -122,29 +125,38 @@ pub(super) struct Preference {
 
 /// The preference class of a sample, lower is better; `None` for a sample that is never
 /// selected (it may still evade). 0: admissible, passively safe, keeps the margin, not
-/// reversing; 1: the same without the margin; 2: the same reversing; 3: admissible but the robot
-/// could not brake safely from it; 4 (with passive safety): statically admissible and passively
-/// safe, though holding it would meet a moving obstacle within the horizon; 5: admissible, not
-/// safe to brake from, and held it may meet an obstacle that turns back early. With every switch
-/// off (the paper profile) the classes are exactly "admissible" (0) and nothing else.
+/// reversing; 1: the same without the margin; 2: the same reversing, but slower than the robot
+/// reverses now; 3: the same reversing as fast as now or faster (or starting to); 4: admissible
+/// but the robot could not brake safely from it; 5 (with passive safety): statically admissible
+/// and passively safe, though holding it would meet a moving obstacle within the horizon; 6:
+/// admissible, not safe to brake from, and held it may meet an obstacle that turns back early.
+/// With every switch off (the paper profile) the classes are exactly "admissible" (0) and
+/// nothing else.
 ///
-/// Class 5 after 4: a sample of class 3 commits the robot to driving on (it cannot stop safely
+/// Class 2 before 3: reversing is a way out, not a way to drive. Once a sample easing the
+/// reverse is as safe as holding it, the robot brakes out of the reverse, and forward samples
+/// come back into its window; ranked together, the velocity term (`|v|`) and the progress term
+/// kept a robot reversing at full reverse speed along a new path that lay behind it, for
+/// 20-90 s of a run (paper-30b, 10 of 14 timeouts of seeds 1-100).
+///
+/// Class 6 after 5: a sample of class 4 commits the robot to driving on (it cannot stop safely
 /// any more); where driving on is safe only if a receding obstacle does not turn back before
-/// the end nobody has seen it reach, braking (class 4) is the better bet. The robot crossed
+/// the end nobody has seen it reach, braking (class 5) is the better bet. The robot crossed
 /// right behind such obstacles at 0.3-0.5 m/s and was met by them on their way back (the paper
 /// robot needs 2 s to stop from 0.4 m/s).
 pub(super) fn tier(s: &SampleEvaluation, pref: Preference) -> Option<u8> {
-    let forward = !pref.reverse_last || s.v_m_s >= 0.0;
+    let reversing = pref.reverse_last && s.v_m_s < 0.0;
     if s.admissible {
-        Some(match (s.passive_safe, s.keeps_margin, forward) {
-            (true, true, true) => 0,
-            (true, false, true) => 1,
-            (true, _, false) => 2,
-            (false, _, _) if s.meets_turn_back => 5,
-            (false, _, _) => 3,
+        Some(match (s.passive_safe, s.keeps_margin, reversing) {
+            (true, true, false) => 0,
+            (true, false, false) => 1,
+            (true, _, true) if s.v_m_s > pref.reversing_at_m_s => 2,
+            (true, _, true) => 3,
+            (false, _, _) if s.meets_turn_back => 6,
+            (false, _, _) => 4,
         })
     } else if pref.passive && s.static_admissible && s.passive_safe {
-        Some(4)
+        Some(5)
     } else {
         None
     }

@@ -174,6 +174,38 @@ fn a_robot_that_may_reverse_samples_v_zero() {
 }
 
 /// A 20 x 20 map of 0.2 m cells (4 m x 4 m) with column `wall_x` occupied on rows 5..15.
+#[test]
+fn a_reversing_robot_eases_its_reverse_when_that_is_safe() {
+    // An open room, the robot backing at -0.2 m/s toward a goal behind it: every sample of its
+    // window reverses, and driving on backwards scores best on velocity and progress.
+    let (g, c) = room(None);
+    let view = ObstacleView::new(&g, &c, &[]).unwrap();
+    let limits = RobotLimits::paper_simulation().with_profile(Profile::Safenav);
+    let s = RobotState::new(Pose2::new(2.0, 2.0, 0.0), -0.2, 0.0);
+    let goal = Point2::new(0.8, 2.0);
+    let progress = |p: Point2| p.distance(goal);
+    for (escape_only, eases) in [(true, true), (false, false)] {
+        let params = DwaParams {
+            reverse_only_to_escape: escape_only,
+            ..DwaParams::paper_simulation()
+        };
+        let mut dwa = Dwa::new(limits, params).unwrap();
+        let cmd = ask(
+            &mut dwa,
+            &s,
+            goal,
+            &view,
+            Weights::paper(),
+            Some(&progress),
+            None,
+        )
+        .unwrap();
+        assert!(dwa.last_samples().iter().all(|x| x.v_m_s < 0.0));
+        assert_eq!(cmd.v_m_s > -0.2 + 1e-9, eases, "{escape_only}: {cmd:?}");
+        assert_eq!(dwa.last_cycle().tier, Some(if escape_only { 2 } else { 0 }));
+    }
+}
+
 fn room(wall_x: Option<usize>) -> (OccupancyGrid, ClearanceMap) {
     let mut g = OccupancyGrid::new(20, 20, 0.2, Point2::default()).unwrap();
     if let Some(x) = wall_x {
