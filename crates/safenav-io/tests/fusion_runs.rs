@@ -43,12 +43,35 @@ fn outcome(
 
 /// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish:
 /// the outcome, or for a collision its kind (`moving_into` / `hit_at_rest`, issue 10).
-const KNOWN_FAILURES: [(&str, u64, &str); 4] = [
+const KNOWN_FAILURES: [(&str, u64, &str); 3] = [
     ("paper-20-open", 8, "hit_at_rest"),
-    ("paper-30b", 6, "timeout"),
     ("paper-30b", 10, "stuck"),
     ("paper-30c", 9, "hit_at_rest"),
 ];
+
+/// paper-30b, seeds 45 and 71: the obstacle patrols the one gap of the route and on up to the
+/// next wall, so every way on crosses its sweep; the route ran up the sweep's line. The robot
+/// backed off each time the obstacle came down (until the time limit); crossing the line
+/// straight, through the other gap, it reaches the goal.
+#[test]
+fn a_patrol_gating_every_way_is_crossed_not_followed() {
+    let s = load_builtin_scenario("paper-30b").unwrap();
+    for seed in [45, 71] {
+        let options = RunOptions {
+            algorithm: NavAlgorithm::Fusion,
+            profile: Profile::Safenav,
+            seed,
+            static_only: false,
+        };
+        let r = run_scenario(&s, &options).unwrap().result;
+        assert!(
+            r.notes.iter().any(|n| n.note.starts_with("crossing")),
+            "seed {seed}: {:?}",
+            r.notes
+        );
+        assert_eq!(r.outcome.name(), "reached", "seed {seed}: {:?}", r.notes);
+    }
+}
 
 #[test]
 fn safenav_fusion_reaches_every_builtin_goal_for_seeds_1_to_10() {

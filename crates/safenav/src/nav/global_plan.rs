@@ -25,6 +25,14 @@ pub(crate) struct GlobalPath {
     pub(crate) risk: Option<RiskSpec>,
 }
 
+/// A cost of entering chosen cells (see [`GridPlanner::add_entry_cost`]).
+pub(crate) struct EntryCost<'a> {
+    /// Cells of path length per costed cell entered.
+    pub(crate) cost_cells: f64,
+    /// Which cells are costed.
+    pub(crate) costed: &'a dyn Fn(Cell) -> bool,
+}
+
 /// Plans from `from` to `goal` on `known` with the global planner of `params` (`None` for
 /// [`GlobalChoice::None`]). With `seen` and [`NavigatorParams::unknown_space`], a grid planner
 /// charges the unknown cells' entry cost (the ant colony plans on `known` alone).
@@ -35,6 +43,20 @@ pub(crate) fn plan(
     seen: Option<&OccupancyLayer>,
     from: Point2,
     goal: Point2,
+) -> Result<Option<GlobalPath>, NavError> {
+    plan_costed(params, known, clearance, seen, from, goal, None)
+}
+
+/// [`plan`], a grid planner also charging `extra`'s entry cost (the ant colony cannot: an
+/// error).
+pub(crate) fn plan_costed(
+    params: &NavigatorParams,
+    known: &OccupancyGrid,
+    clearance: &ClearanceMap,
+    seen: Option<&OccupancyLayer>,
+    from: Point2,
+    goal: Point2,
+    extra: Option<EntryCost<'_>>,
 ) -> Result<Option<GlobalPath>, NavError> {
     if matches!(params.global, GlobalChoice::None) {
         return Ok(None);
@@ -57,6 +79,9 @@ pub(crate) fn plan(
             {
                 planner.add_entry_cost(space.cost_cells, |c| layer.is_unknown(c))?;
             }
+            if let Some(e) = &extra {
+                planner.add_entry_cost(e.cost_cells, e.costed)?;
+            }
             let plan = planner.plan_between(from, goal)?;
             let risk = planner.safety().map(|s| RiskSpec {
                 weight_a: s.weight_a,
@@ -65,6 +90,12 @@ pub(crate) fn plan(
                 safety_distance_m: p.safety_distance_m,
             });
             (plan, risk)
+        }
+        GlobalChoice::AntColony(_) if extra.is_some() => {
+            return Err(NavError::InvalidParameter {
+                name: "entry_cost_cells",
+                reason: "the ant colony plans without entry costs".into(),
+            });
         }
         GlobalChoice::AntColony(p) => {
             let mut colony =

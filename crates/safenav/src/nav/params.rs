@@ -81,7 +81,10 @@ pub struct NavigatorParams {
     /// When the robot has made no progress for this long (s) and a moving obstacle patrols
     /// across its route (both ends of its sweep seen), plan around the sweep: the same global
     /// planner on the known map with the sweep marked occupied. Taken when such a path exists;
-    /// otherwise the robot keeps waiting for the way to clear (a patrol across the only door).
+    /// where every way crosses a sweep, the plan that charges each sweep cell as 5 cells of
+    /// path is taken when it spends at least a cell's length less inside the sweeps than the
+    /// current route (it crosses a patrol's line instead of running along it); otherwise the
+    /// robot keeps waiting for the way to clear (a patrol across the only door).
     /// `None` never detours (the paper). safenav: 4 s.
     #[serde(default)]
     pub detour_patrols_after_s: Option<f64>,
