@@ -25,6 +25,7 @@ use crate::nav::path_term::PathTerm;
 use crate::nav::recovery::{Decision, Recoveries, Recovery, RecoveryCounts};
 use crate::nav::route::{Route, corner_speeds};
 
+mod crossing;
 mod detour;
 mod recovering;
 
@@ -102,6 +103,8 @@ pub struct Navigator {
     last_progress_t_s: f64,
     /// When the last detour around a patrol was tried (s; -inf: never).
     last_detour_t_s: f64,
+    /// The cruise speed of the patrol crossing under way (m/s; `None`: none).
+    crossing_cruise_m_s: Option<f64>,
     /// The recovery behaviours' state (`None` without [`NavigatorParams::recovery`]).
     recoveries: Option<Recoveries>,
     /// What the sensor has seen (`None` without [`NavigatorParams::unknown_space`]).
@@ -152,6 +155,7 @@ impl Navigator {
             best_goal_distance_m: f64::INFINITY,
             last_progress_t_s: 0.0,
             last_detour_t_s: f64::NEG_INFINITY,
+            crossing_cruise_m_s: None,
             recoveries: params.recovery.map(Recoveries::new),
             seen,
             route_valid: true,
@@ -173,6 +177,7 @@ impl Navigator {
             return Err(e);
         }
         self.best_goal_distance_m = f64::INFINITY;
+        self.crossing_cruise_m_s = None;
         if let Some(r) = &mut self.recoveries {
             r.reset();
         }
@@ -514,7 +519,21 @@ impl Navigator {
             dt_s,
             clearance_margin_m: Some(margin_m),
         };
-        let command = self.local.command(&request)?;
+        let mut command = self.local.command(&request)?;
+        if let Some((v, w, started)) =
+            self.crossing_command(state, sensed, dt_s, command.v_m_s, margin_m)
+        {
+            (command.v_m_s, command.omega_rad_s) = (v, w);
+            command.outcome = LocalOutcome::Selected;
+            if started {
+                note.get_or_insert_with(|| {
+                    format!(
+                        "crossing a patrol's line at up to {:.2} m/s",
+                        self.crossing_cruise_m_s.unwrap_or(v)
+                    )
+                });
+            }
+        }
         match command.outcome {
             LocalOutcome::Selected => {}
             LocalOutcome::NoAdmissible => {

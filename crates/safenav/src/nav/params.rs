@@ -88,6 +88,15 @@ pub struct NavigatorParams {
     /// `None` never detours (the paper). safenav: 4 s.
     #[serde(default)]
     pub detour_patrols_after_s: Option<f64>,
+    /// Cross a patrol's line as one planned manoeuvre when the robot waits beside its sweep on
+    /// the route (both ends seen): straight along the heading at the acceleration limit, then
+    /// braking to rest beyond the sweep, taken and kept only while all of it, a rest of
+    /// [`DwaParams::rest_horizon_s`](crate::DwaParams::rest_horizon_s) included, keeps the
+    /// margin from the walls and from every predicted obstacle (safenav). The DWA's rollouts hold
+    /// one velocity within a cycle's reach of the current one, so from rest it sees only creeping
+    /// into the sweep, which the patrol meets.
+    #[serde(default)]
+    pub cross_patrols: bool,
     /// Replan as soon as obstacles learned since the last plan block the remaining route, not
     /// only after [`NavigatorParams::replan_after_s`] without progress (safenav): a robot without
     /// a prior map learns its obstacles as it drives, and driving on toward a leg it knows to be

@@ -105,6 +105,7 @@ impl NavigatorParams {
             charge_accepted_risk: !safenav,
             predict_turns: safenav && !ac_apf,
             detour_patrols_after_s: (safenav && !ac_apf).then_some(4.0),
+            cross_patrols: safenav && !ac_apf,
             replan_when_blocked: safenav && !ac_apf,
             lookahead_turn_radii: (safenav && !ac_apf).then_some(2.0),
             recovery: (safenav && !ac_apf).then(RecoveryParams::default),

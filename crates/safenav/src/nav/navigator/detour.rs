@@ -5,6 +5,8 @@
 use crate::clearance::ClearanceMap;
 use crate::geometry::{Point2, point_segment_distance};
 use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::local::patrol::PatrolTracker;
+use crate::local::tracked::TrackedObstacle;
 use crate::nav::controller::Sensed;
 use crate::nav::global_plan::{self, EntryCost, GlobalPath};
 use crate::nav::params::GlobalChoice;
@@ -18,16 +20,34 @@ const SWEEP_CELL_COST_CELLS: f64 = 5.0;
 
 /// The region a patrolling obstacle's footprint covers: within `reach_m` of the segment `a b`
 /// its centre patrols.
-struct Sweep {
+pub(super) struct Sweep {
     a: Point2,
     b: Point2,
     reach_m: f64,
 }
 
 impl Sweep {
-    fn contains(&self, p: Point2) -> bool {
+    pub(super) fn contains(&self, p: Point2) -> bool {
         point_segment_distance(p, self.a, self.b) <= self.reach_m
     }
+}
+
+/// The sweeps of the obstacles in `moving` whose two ends `patrol` has seen, each with the
+/// obstacle's bounding radius and half a cell (`res_m`) around its line.
+pub(super) fn sweeps_of(
+    patrol: &PatrolTracker,
+    moving: &[TrackedObstacle],
+    res_m: f64,
+) -> Vec<Sweep> {
+    patrol
+        .sweeps(moving)
+        .into_iter()
+        .map(|(a, b, shape)| Sweep {
+            a,
+            b,
+            reach_m: shape.bounding_radius_m() + 0.5 * res_m,
+        })
+        .collect()
 }
 
 impl Navigator {
@@ -48,16 +68,7 @@ impl Navigator {
             return None;
         }
         let res = self.known.resolution_m();
-        let sweeps: Vec<Sweep> = self
-            .patrol
-            .sweeps(sensed.moving)
-            .into_iter()
-            .map(|(a, b, shape)| Sweep {
-                a,
-                b,
-                reach_m: shape.bounding_radius_m() + 0.5 * res,
-            })
-            .collect();
+        let sweeps = sweeps_of(&self.patrol, sensed.moving, res);
         if sweeps.is_empty() {
             return None;
         }
