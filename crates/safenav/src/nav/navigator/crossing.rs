@@ -36,7 +36,10 @@ struct CrossingCheck<'a> {
     limits: &'a RobotLimits,
     obstacles: &'a [DynamicObstacle],
     clearance: &'a crate::clearance::ClearanceMap,
+    /// From the walls.
     margin_m: f64,
+    /// From the moving obstacles.
+    dynamic_margin_m: f64,
     rest_s: f64,
     reach_s: f64,
     dt_s: f64,
@@ -88,11 +91,19 @@ impl Navigator {
         if !samples(s_clear, 0.25 * res).all(|s| polyline_distance(&ahead, along(s)) <= 0.5 * res) {
             return None;
         }
+        // A robot waiting closer to a patrol than the margin (it passes by) may cross keeping
+        // half its present gap: no closer than waiting there lets it come.
+        let gap_now_m = self
+            .dynamic
+            .iter()
+            .map(|o| o.shape.distance_to_point_m(o.position, position) - l.radius_m)
+            .fold(f64::INFINITY, f64::min);
         let check = CrossingCheck {
             limits: &l,
             obstacles: &self.dynamic_with_turns,
             clearance: &self.clearance,
             margin_m,
+            dynamic_margin_m: margin_m.min(0.5 * gap_now_m),
             rest_s: self.params.dwa.rest_horizon_s,
             reach_s: self.prediction_reach_s(),
             dt_s,
@@ -160,7 +171,7 @@ impl CrossingCheck<'_> {
     /// every obstacle there at `t`; an obstacle that may turn back any moment may be anywhere
     /// on `position ± velocity t`.
     fn clear_of_obstacles(&self, p: Point2, t: f64, slack: f64) -> bool {
-        let need = self.limits.radius_m + self.margin_m + slack;
+        let need = self.limits.radius_m + self.dynamic_margin_m + slack;
         self.obstacles.iter().all(|o| {
             if o.hypothetical {
                 let (ux, uy) = (o.velocity_m_s.x * t, o.velocity_m_s.y * t);
@@ -227,4 +238,94 @@ fn first_inside(points: &[Point2], sweeps: &[Sweep], step: f64) -> Option<(f64, 
     }
     // Inside to the end of the route (the goal in a sweep): nothing to cross to.
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clearance::ClearanceMap;
+    use crate::grid::OccupancyGrid;
+    use crate::shape::ObstacleShape;
+
+    fn obstacle(x: f64, y: f64, ux: f64, uy: f64, hypothetical: bool) -> DynamicObstacle {
+        DynamicObstacle {
+            shape: ObstacleShape::Square { half_side_m: 0.1 },
+            position: Point2::new(x, y),
+            velocity_m_s: Point2::new(ux, uy),
+            appears_at_s: 0.0,
+            vanishes_at_s: f64::INFINITY,
+            hypothetical,
+        }
+    }
+
+    /// The paper robot at rest at (1, 2) facing +x in an open 4 m room, crossing to 0.6 m.
+    fn crosses(obstacles: &[DynamicObstacle]) -> bool {
+        let grid = OccupancyGrid::new(40, 40, 0.1, Point2::default()).unwrap();
+        let clearance = ClearanceMap::new(&grid);
+        let limits = RobotLimits::paper_simulation();
+        let check = CrossingCheck {
+            limits: &limits,
+            obstacles,
+            clearance: &clearance,
+            margin_m: 0.05,
+            dynamic_margin_m: 0.05,
+            rest_s: 4.0,
+            reach_s: 9.1,
+            dt_s: 0.1,
+        };
+        let dir = Point2::new(1.0, 0.0);
+        check.safe(Point2::new(1.0, 2.0), dir, 0.0, 1.0, 0.6)
+    }
+
+    #[test]
+    fn a_crossing_is_taken_only_when_all_of_it_and_the_rest_stay_clear() {
+        // Nothing about: clear (the walls are 1 m away and more).
+        assert!(crosses(&[]));
+        // A patrol across the line at x = 1.3 m, now at its far end and leaving: clear.
+        assert!(crosses(&[obstacle(1.3, 3.5, 0.0, 0.3, false)]));
+        // Coming down the line from 1.5 m away: the robot is past x = 1.3 m (at about 1.8 s)
+        // while the obstacle is still near y = 2.9 m, and it rests beyond the line: clear.
+        // From 0.6 m away the obstacle is at the line when the robot is: not clear.
+        assert!(crosses(&[obstacle(1.3, 3.5, 0.0, -0.3, false)]));
+        assert!(!crosses(&[obstacle(1.3, 2.6, 0.0, -0.3, false)]));
+        // Where the robot comes to rest (about 1.8 m along): a walker coming along the line
+        // toward that spot meets it at rest.
+        assert!(!crosses(&[obstacle(3.5, 2.0, -0.3, 0.0, false)]));
+        // Receding from the line with its far end unseen: it may turn back any moment, and
+        // from 0.5 m it could be back before the robot is through.
+        assert!(!crosses(&[obstacle(1.3, 2.5, 0.0, -0.3, true)]));
+        assert!(crosses(&[obstacle(1.3, 3.9, 0.0, -0.05, true)]));
+    }
+
+    #[test]
+    fn the_first_stretch_inside_a_sweep_along_a_polyline() {
+        let sweeps = [Sweep {
+            a: Point2::new(1.0, 0.0),
+            b: Point2::new(1.0, 2.0),
+            reach_m: 0.2,
+        }];
+        let route = [
+            Point2::new(0.0, 1.0),
+            Point2::new(0.5, 1.0),
+            Point2::new(3.0, 1.0),
+        ];
+        let (a, b) = first_inside(&route, &sweeps, 0.01).unwrap();
+        assert!(
+            (a - 0.8).abs() <= 0.011 && (b - 1.2).abs() <= 0.011,
+            "{a} {b}"
+        );
+        // Starting inside: from 0.
+        let (a, b) = first_inside(&route[1..], &sweeps, 0.01).unwrap();
+        assert!(a == 0.0 || a <= 0.31, "{a}");
+        assert!((b - 0.7).abs() <= 0.011, "{b}");
+        // Ending inside: nothing to cross to.
+        assert!(
+            first_inside(
+                &[Point2::new(0.0, 1.0), Point2::new(1.0, 1.0)],
+                &sweeps,
+                0.01
+            )
+            .is_none()
+        );
+    }
 }

@@ -21,9 +21,9 @@ const SWEEP_CELL_COST_CELLS: f64 = 5.0;
 /// The region a patrolling obstacle's footprint covers: within `reach_m` of the segment `a b`
 /// its centre patrols.
 pub(super) struct Sweep {
-    a: Point2,
-    b: Point2,
-    reach_m: f64,
+    pub(super) a: Point2,
+    pub(super) b: Point2,
+    pub(super) reach_m: f64,
 }
 
 impl Sweep {
