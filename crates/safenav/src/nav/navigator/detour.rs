@@ -61,7 +61,9 @@ impl Navigator {
     ) -> Option<String> {
         let after = self.params.detour_patrols_after_s?;
         let t = sensed.t_s;
+        // Not while crossing a patrol's line: the crossing follows the route it was checked on.
         if matches!(self.params.global, GlobalChoice::None)
+            || self.crossing_cruise_m_s.is_some()
             || t - self.last_progress_t_s < after
             || t - self.last_detour_t_s < after
         {
