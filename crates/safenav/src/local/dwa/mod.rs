@@ -21,6 +21,7 @@ pub use params::{
 pub use score::{SampleEvaluation, SampleScores, ScoreTerms};
 
 use crate::geometry::Pose2;
+use crate::local::obstacles::DynamicObstacle;
 use crate::local::robot::{RobotLimits, RobotState, VelocityWindow};
 use crate::local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalRequest};
 use evaluate::{EvalConfig, Scratch};
@@ -327,7 +328,9 @@ impl LocalPlanner for Dwa {
                 pref,
                 tier,
             );
-            let choice = score::choose(&self.records, pref, tier, cfg.strict_dynamic);
+            let choice = score::choose(&self.records, pref, tier, cfg.strict_dynamic, |s| {
+                approach_speed_m_s(state, request.view.dynamic(), request.dt_s, s)
+            });
             let margin = cfg.static_margin();
             let stalls = match choice {
                 Choice::Selected(i) => tier == Some(0) && self.records[i].v_m_s <= 0.0,
@@ -396,4 +399,28 @@ impl LocalPlanner for Dwa {
     fn last_samples(&self) -> &[SampleEvaluation] {
         &self.records
     }
+}
+
+/// The speed (m/s) at which sample `s` drives the robot toward the nearest moving obstacle
+/// there now (negative: away from it; 0 without one), along the heading it turns to over `dt_s`.
+fn approach_speed_m_s(
+    state: &RobotState,
+    dynamic: &[DynamicObstacle],
+    dt_s: f64,
+    s: &SampleEvaluation,
+) -> f64 {
+    let p = state.pose.position();
+    let nearest = dynamic
+        .iter()
+        .filter(|o| !o.hypothetical && o.appears_at_s == 0.0)
+        .min_by(|a, b| a.position.distance(p).total_cmp(&b.position.distance(p)));
+    let Some(o) = nearest else {
+        return 0.0;
+    };
+    let d = o.position.distance(p);
+    if !(d > 0.0) {
+        return 0.0;
+    }
+    let yaw = state.pose.yaw + 0.5 * s.omega_rad_s * dt_s;
+    s.v_m_s * (yaw.cos() * (o.position.x - p.x) + yaw.sin() * (o.position.y - p.y)) / d
 }

@@ -239,6 +239,7 @@ pub(super) fn choose(
     pref: Preference,
     chosen: Option<u8>,
     evade: bool,
+    approach_m_s: impl Fn(&SampleEvaluation) -> f64,
 ) -> Choice {
     let mut best: Option<usize> = None;
     if chosen.is_some() {
@@ -257,13 +258,16 @@ pub(super) fn choose(
     if pref.passive {
         // Nothing lets the robot brake safely: the statically admissible sample whose braked
         // stop is met latest (backing off, turning away, or at least coming to rest), so the
-        // robot is never still driving into the obstacle when it arrives.
+        // robot is never still driving into the obstacle when it arrives. Of samples met at the
+        // same step, the one driving least toward the nearest moving obstacle: the score's
+        // preference for speed had the robot accelerate at 3-5 cm/s toward a contact it could
+        // not put off (paper-20-open seed 66, paper-40 seed 86, soak runs).
         let later = |a: &SampleEvaluation, b: &SampleEvaluation| {
             if a.passive_contact_s != b.passive_contact_s {
-                a.passive_contact_s > b.passive_contact_s
-            } else {
-                better(a, b)
+                return a.passive_contact_s > b.passive_contact_s;
             }
+            let (pa, pb) = (approach_m_s(a), approach_m_s(b));
+            if pa != pb { pa < pb } else { better(a, b) }
         };
         let mut pick: Option<usize> = None;
         for (i, s) in records.iter().enumerate() {

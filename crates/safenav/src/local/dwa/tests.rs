@@ -206,6 +206,50 @@ fn a_reversing_robot_eases_its_reverse_when_that_is_safe() {
     }
 }
 
+#[test]
+fn approach_speed_is_the_velocity_toward_the_nearest_moving_obstacle() {
+    use crate::local::obstacles::DynamicObstacle;
+    use crate::shape::ObstacleShape;
+    let at = |x: f64, y: f64, hypothetical: bool| DynamicObstacle {
+        shape: ObstacleShape::Square { half_side_m: 0.1 },
+        position: Point2::new(x, y),
+        velocity_m_s: Point2::new(-0.2, 0.0),
+        appears_at_s: 0.0,
+        vanishes_at_s: f64::INFINITY,
+        hypothetical,
+    };
+    let state = RobotState::new(Pose2::new(0.0, 0.0, 0.0), 0.1, 0.0);
+    let (g, c) = room(None);
+    let view = ObstacleView::new(&g, &c, &[]).unwrap();
+    let mut dwa = Dwa::new(
+        RobotLimits::paper_simulation(),
+        DwaParams::paper_simulation(),
+    )
+    .unwrap();
+    let goal = Point2::new(3.0, 2.0);
+    ask(&mut dwa, &state, goal, &view, Weights::paper(), None, None).unwrap();
+    let record = dwa.last_samples()[0];
+    let s = |v: f64, w: f64| SampleEvaluation {
+        v_m_s: v,
+        omega_rad_s: w,
+        ..record
+    };
+    let ahead = [at(1.0, 0.0, false), at(0.0, 3.0, false)];
+    assert!((approach_speed_m_s(&state, &ahead, 0.1, &s(0.1, 0.0)) - 0.1).abs() < 1e-12);
+    assert!((approach_speed_m_s(&state, &ahead, 0.1, &s(-0.1, 0.0)) + 0.1).abs() < 1e-12);
+    // Turning away over the period lowers it (cos of half the turn).
+    let turning = approach_speed_m_s(&state, &ahead, 0.1, &s(0.1, 1.0));
+    assert!((turning - 0.1 * 0.05f64.cos()).abs() < 1e-12);
+    // Beside the robot: 0; hypothetical images and no obstacle at all: 0 too.
+    let beside = [at(0.0, 1.0, false)];
+    assert!(approach_speed_m_s(&state, &beside, 0.1, &s(0.1, 0.0)).abs() < 1e-12);
+    assert_eq!(
+        approach_speed_m_s(&state, &[at(1.0, 0.0, true)], 0.1, &s(0.1, 0.0)),
+        0.0
+    );
+    assert_eq!(approach_speed_m_s(&state, &[], 0.1, &s(0.1, 0.0)), 0.0);
+}
+
 fn room(wall_x: Option<usize>) -> (OccupancyGrid, ClearanceMap) {
     let mut g = OccupancyGrid::new(20, 20, 0.2, Point2::default()).unwrap();
     if let Some(x) = wall_x {
