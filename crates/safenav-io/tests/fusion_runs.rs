@@ -3,7 +3,7 @@
 //!
 //! Issue 3 asks that the fusion reach the goal without collision on every built-in scenario,
 //! with and without moving obstacles, for seeds 1..10. In the safenav profile it does on every
-//! scenario without moving obstacles and in 54 of the 60 runs with one: the six failures are
+//! scenario without moving obstacles and in 58 of the 60 runs with one: the two failures are
 //! listed in `KNOWN_FAILURES` and docs/paper-notes.md, so that a regression and an improvement
 //! both make this test fail until the list is updated.
 
@@ -43,9 +43,8 @@ fn outcome(
 
 /// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish:
 /// the outcome, or for a collision its kind (`moving_into` / `hit_at_rest`, issue 10).
-const KNOWN_FAILURES: [(&str, u64, &str); 3] = [
+const KNOWN_FAILURES: [(&str, u64, &str); 2] = [
     ("paper-20-open", 8, "hit_at_rest"),
-    ("paper-30b", 10, "stuck"),
     ("paper-30c", 9, "hit_at_rest"),
 ];
 
