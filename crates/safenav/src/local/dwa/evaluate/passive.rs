@@ -273,8 +273,29 @@ pub(super) fn brakes_safely(
             a0 = a1;
             p0 = p1;
         }
-        // At rest: the obstacle sweeps past a fixed point (a hypothetical turn only asks that
-        // the robot can stop before it).
+        // At rest, a hypothetical turn: by t the obstacle may be anywhere on `c ± u t`, a
+        // segment that only grows; the first step of the rest it reaches the robot at.
+        if first > t_stop && o.hypothetical {
+            let r = o.relative(rest, 0.0);
+            let reaches = |t: f64| {
+                let (ux, uy) = (o.velocity_m_s.x * t, o.velocity_m_s.y * t);
+                o.shape.centred_segment_within(
+                    Point2::new(r.x - ux, r.y - uy),
+                    Point2::new(r.x + ux, r.y + uy),
+                    s.thr,
+                )
+            };
+            if reaches(t_end) {
+                let mut t = t_stop;
+                let mut left = max_steps;
+                while t < t_end && left > 0 && !reaches(t) {
+                    left -= 1;
+                    t = (t + cfg.dt).min(t_end);
+                }
+                first = first.min(t);
+            }
+        }
+        // At rest: the obstacle sweeps past a fixed point.
         if first > t_stop && !o.hypothetical && o.exists_during(t_stop, t_end) {
             let (ta, tb) = (t_stop.max(o.appears_at_s), t_end.min(o.vanishes_at_s));
             if o.shape
