@@ -540,7 +540,7 @@ impl Recoveries {
 }
 
 /// `x` moved toward `target` by at most `step`.
-fn toward(x: f64, target: f64, step: f64) -> f64 {
+pub(crate) fn toward(x: f64, target: f64, step: f64) -> f64 {
     if (target - x).abs() <= step {
         target
     } else {

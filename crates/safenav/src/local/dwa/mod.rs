@@ -418,7 +418,7 @@ fn approach_speed_m_s(
         return 0.0;
     };
     let d = o.position.distance(p);
-    if !(d > 0.0) {
+    if d.is_nan() || d <= 0.0 {
         return 0.0;
     }
     let yaw = state.pose.yaw + 0.5 * s.omega_rad_s * dt_s;

@@ -17,6 +17,7 @@ use crate::geometry::{Point2, point_segment_distance};
 use crate::local::obstacles::DynamicObstacle;
 use crate::local::robot::{RobotLimits, RobotState};
 use crate::nav::controller::Sensed;
+use crate::nav::recovery::toward;
 
 use super::Navigator;
 use super::detour::{Sweep, sweeps_of};
@@ -188,15 +189,6 @@ impl CrossingCheck<'_> {
                 true
             }
         })
-    }
-}
-
-/// `x` moved toward `target` by at most `step`.
-fn toward(x: f64, target: f64, step: f64) -> f64 {
-    if (target - x).abs() <= step {
-        target
-    } else {
-        x + step.copysign(target - x)
     }
 }
 
