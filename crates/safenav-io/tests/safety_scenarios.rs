@@ -102,3 +102,25 @@ fn every_safety_scenario_is_solvable_without_its_obstacles() {
         );
     }
 }
+
+/// Issue 10's target for the new scenarios: the safenav fusion reaches the goal without a
+/// collision in both directions, with the fixed moving obstacles.
+#[test]
+fn the_safenav_fusion_reaches_every_safety_scenario_without_collision() {
+    let mut failed = Vec::new();
+    for name in safety_scenario_names() {
+        let s = load_builtin_scenario(&name).unwrap();
+        let options = RunOptions {
+            algorithm: NavAlgorithm::Fusion,
+            profile: Profile::Safenav,
+            seed: 1,
+            static_only: false,
+        };
+        let out = run_scenario(&s, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(out.result.invariant_violation_count, 0, "{name}");
+        if !out.result.outcome.is_reached() {
+            failed.push((name, out.result.outcome.name(), out.result.collision));
+        }
+    }
+    assert!(failed.is_empty(), "{failed:?}");
+}

@@ -328,9 +328,17 @@ impl LocalPlanner for Dwa {
                 pref,
                 tier,
             );
-            let choice = score::choose(&self.records, pref, tier, cfg.strict_dynamic, |s| {
-                approach_speed_m_s(state, request.view.dynamic(), request.dt_s, s)
-            });
+            // Following a receding obstacle that may turn back: of the bets on driving on that
+            // may meet its turn (class 6), the one met latest (the robot hangs back).
+            let hang_back = following_receding(state, request.view.dynamic());
+            let choice = score::choose(
+                &self.records,
+                pref,
+                tier,
+                cfg.strict_dynamic,
+                hang_back,
+                |s| approach_speed_m_s(state, request.view.dynamic(), request.dt_s, s),
+            );
             let margin = cfg.static_margin();
             let stalls = match choice {
                 Choice::Selected(i) => tier == Some(0) && self.records[i].v_m_s <= 0.0,
@@ -423,4 +431,24 @@ fn approach_speed_m_s(
     }
     let yaw = state.pose.yaw + 0.5 * s.omega_rad_s * dt_s;
     s.v_m_s * (yaw.cos() * (o.position.x - p.x) + yaw.sin() * (o.position.y - p.y)) / d
+}
+
+/// True when the robot drives behind an obstacle that recedes ahead of it, roughly its way
+/// (both within 45° of its heading), whose end of sweep ahead was never seen (it has a
+/// hypothetical turn-back image).
+fn following_receding(state: &RobotState, dynamic: &[DynamicObstacle]) -> bool {
+    let p = state.pose.position();
+    let (c, s) = (state.pose.yaw.cos(), state.pose.yaw.sin());
+    let cos45 = std::f64::consts::FRAC_1_SQRT_2;
+    dynamic.iter().filter(|o| o.hypothetical).any(|o| {
+        // The image moves opposite to the obstacle.
+        let (ux, uy) = (-o.velocity_m_s.x, -o.velocity_m_s.y);
+        let speed = ux.hypot(uy);
+        let (dx, dy) = (o.position.x - p.x, o.position.y - p.y);
+        let dist = dx.hypot(dy);
+        speed > 0.0
+            && dist > 0.0
+            && (dx * c + dy * s) > cos45 * dist
+            && (ux * c + uy * s) > cos45 * speed
+    })
 }

@@ -231,20 +231,42 @@ pub(super) enum Choice {
     None,
 }
 
-/// The sample of class `chosen` with the largest total ([`better`]); failing that, with
-/// `evade`, the statically admissible sample touching a moving obstacle whose first contact
-/// comes latest (ties as [`better`]).
+/// The sample of class `chosen` with the largest total ([`better`]); with `hang_back` and class
+/// 6, the one whose braked stop is met latest instead (ties: the least approach, then
+/// [`better`]). Failing that, with `evade`, the statically admissible sample touching a moving
+/// obstacle whose first contact comes latest.
+///
+/// `hang_back` (the robot follows an obstacle receding ahead whose end was never seen): every
+/// sample there is a bet on the obstacle not turning back, and the best score drove on at the
+/// obstacle's own speed behind it until it turned (`corridor-head-on-reverse`: met at 0.21 m/s
+/// in a 1 m corridor); hanging back keeps the room to brake and get out of its way. Crossing
+/// behind a receding obstacle is left to the score: there driving on ends the exposure sooner
+/// (ranking every class 6 cycle by the latest contact cost 4 reached runs of seeds 1-100).
 pub(super) fn choose(
     records: &[SampleEvaluation],
     pref: Preference,
     chosen: Option<u8>,
     evade: bool,
+    hang_back: bool,
     approach_m_s: impl Fn(&SampleEvaluation) -> f64,
 ) -> Choice {
     let mut best: Option<usize> = None;
+    let latest = hang_back && chosen == Some(6);
     if chosen.is_some() {
         for (i, s) in records.iter().enumerate() {
-            if tier(s, pref) == chosen && best.is_none_or(|b| better(s, &records[b])) {
+            let wins = |b: usize| {
+                let o = &records[b];
+                if !latest {
+                    better(s, o)
+                } else if s.passive_contact_s != o.passive_contact_s {
+                    s.passive_contact_s > o.passive_contact_s
+                } else if approach_m_s(s) != approach_m_s(o) {
+                    approach_m_s(s) < approach_m_s(o)
+                } else {
+                    better(s, o)
+                }
+            };
+            if tier(s, pref) == chosen && best.is_none_or(wins) {
                 best = Some(i);
             }
         }

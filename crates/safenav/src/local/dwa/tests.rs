@@ -250,6 +250,50 @@ fn approach_speed_is_the_velocity_toward_the_nearest_moving_obstacle() {
     assert_eq!(approach_speed_m_s(&state, &[], 0.1, &s(0.1, 0.0)), 0.0);
 }
 
+#[test]
+fn following_is_behind_an_obstacle_receding_ahead_with_an_unseen_end() {
+    use crate::local::obstacles::DynamicObstacle;
+    use crate::shape::ObstacleShape;
+    // The hypothetical image of an obstacle at (x, y) moving at u: at its position, reversed.
+    let image = |x: f64, y: f64, ux: f64, uy: f64, hypothetical: bool| DynamicObstacle {
+        shape: ObstacleShape::Disc { radius_m: 0.2 },
+        position: Point2::new(x, y),
+        velocity_m_s: Point2::new(-ux, -uy),
+        appears_at_s: 0.0,
+        vanishes_at_s: f64::INFINITY,
+        hypothetical,
+    };
+    let state = RobotState::new(Pose2::new(0.0, 0.0, 0.0), 0.25, 0.0);
+    // Ahead, receding the robot's way: following.
+    assert!(following_receding(
+        &state,
+        &[image(0.8, 0.0, 0.25, 0.0, true)]
+    ));
+    assert!(following_receding(
+        &state,
+        &[image(0.8, 0.3, 0.2, 0.1, true)]
+    ));
+    // Not a possible turn-back (its end was seen), coming toward the robot, crossing the
+    // robot's way, or behind it: not following.
+    assert!(!following_receding(
+        &state,
+        &[image(0.8, 0.0, 0.25, 0.0, false)]
+    ));
+    assert!(!following_receding(
+        &state,
+        &[image(0.8, 0.0, -0.25, 0.0, true)]
+    ));
+    assert!(!following_receding(
+        &state,
+        &[image(0.8, 0.0, 0.0, 0.25, true)]
+    ));
+    assert!(!following_receding(
+        &state,
+        &[image(-0.8, 0.0, 0.25, 0.0, true)]
+    ));
+    assert!(!following_receding(&state, &[]));
+}
+
 fn room(wall_x: Option<usize>) -> (OccupancyGrid, ClearanceMap) {
     let mut g = OccupancyGrid::new(20, 20, 0.2, Point2::default()).unwrap();
     if let Some(x) = wall_x {
