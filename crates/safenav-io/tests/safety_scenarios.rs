@@ -87,14 +87,7 @@ fn the_corridor_is_five_cells_wide_with_a_niche() {
 #[test]
 fn every_safety_scenario_is_solvable_without_its_obstacles() {
     for name in safety_scenario_names() {
-        let s = load_builtin_scenario(&name).unwrap();
-        let options = RunOptions {
-            algorithm: NavAlgorithm::Fusion,
-            profile: Profile::Safenav,
-            seed: 1,
-            static_only: true,
-        };
-        let out = run_scenario(&s, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let out = safenav_fusion(&name, true);
         assert!(
             out.result.outcome.is_reached(),
             "{name}: {:?}",
@@ -109,18 +102,23 @@ fn every_safety_scenario_is_solvable_without_its_obstacles() {
 fn the_safenav_fusion_reaches_every_safety_scenario_without_collision() {
     let mut failed = Vec::new();
     for name in safety_scenario_names() {
-        let s = load_builtin_scenario(&name).unwrap();
-        let options = RunOptions {
-            algorithm: NavAlgorithm::Fusion,
-            profile: Profile::Safenav,
-            seed: 1,
-            static_only: false,
-        };
-        let out = run_scenario(&s, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let out = safenav_fusion(&name, false);
         assert_eq!(out.result.invariant_violation_count, 0, "{name}");
         if !out.result.outcome.is_reached() {
             failed.push((name, out.result.outcome.name(), out.result.collision));
         }
     }
     assert!(failed.is_empty(), "{failed:?}");
+}
+
+/// The safenav fusion's run of built-in `name` (its fixed obstacles, or none with `static_only`).
+fn safenav_fusion(name: &str, static_only: bool) -> safenav_io::RunOutput {
+    let s = load_builtin_scenario(name).unwrap();
+    let options = RunOptions {
+        algorithm: NavAlgorithm::Fusion,
+        profile: Profile::Safenav,
+        seed: 1,
+        static_only,
+    };
+    run_scenario(&s, &options).unwrap_or_else(|e| panic!("{name}: {e}"))
 }

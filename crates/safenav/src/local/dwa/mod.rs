@@ -13,6 +13,8 @@ mod window;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_choice;
 
 pub use params::{
     Admissibility, DwaParams, HeadingPoint, MAX_SAMPLES, MAX_STEPS, MAX_TRAJECTORY_STEPS,

@@ -174,127 +174,7 @@ fn a_robot_that_may_reverse_samples_v_zero() {
 }
 
 /// A 20 x 20 map of 0.2 m cells (4 m x 4 m) with column `wall_x` occupied on rows 5..15.
-#[test]
-fn a_reversing_robot_eases_its_reverse_when_that_is_safe() {
-    // An open room, the robot backing at -0.2 m/s toward a goal behind it: every sample of its
-    // window reverses, and driving on backwards scores best on velocity and progress.
-    let (g, c) = room(None);
-    let view = ObstacleView::new(&g, &c, &[]).unwrap();
-    let limits = RobotLimits::paper_simulation().with_profile(Profile::Safenav);
-    let s = RobotState::new(Pose2::new(2.0, 2.0, 0.0), -0.2, 0.0);
-    let goal = Point2::new(0.8, 2.0);
-    let progress = |p: Point2| p.distance(goal);
-    for (escape_only, eases) in [(true, true), (false, false)] {
-        let params = DwaParams {
-            reverse_only_to_escape: escape_only,
-            ..DwaParams::paper_simulation()
-        };
-        let mut dwa = Dwa::new(limits, params).unwrap();
-        let cmd = ask(
-            &mut dwa,
-            &s,
-            goal,
-            &view,
-            Weights::paper(),
-            Some(&progress),
-            None,
-        )
-        .unwrap();
-        assert!(dwa.last_samples().iter().all(|x| x.v_m_s < 0.0));
-        assert_eq!(cmd.v_m_s > -0.2 + 1e-9, eases, "{escape_only}: {cmd:?}");
-        assert_eq!(dwa.last_cycle().tier, Some(if escape_only { 2 } else { 0 }));
-    }
-}
-
-#[test]
-fn approach_speed_is_the_velocity_toward_the_nearest_moving_obstacle() {
-    use crate::local::obstacles::DynamicObstacle;
-    use crate::shape::ObstacleShape;
-    let at = |x: f64, y: f64, hypothetical: bool| DynamicObstacle {
-        shape: ObstacleShape::Square { half_side_m: 0.1 },
-        position: Point2::new(x, y),
-        velocity_m_s: Point2::new(-0.2, 0.0),
-        appears_at_s: 0.0,
-        vanishes_at_s: f64::INFINITY,
-        hypothetical,
-    };
-    let state = RobotState::new(Pose2::new(0.0, 0.0, 0.0), 0.1, 0.0);
-    let (g, c) = room(None);
-    let view = ObstacleView::new(&g, &c, &[]).unwrap();
-    let mut dwa = Dwa::new(
-        RobotLimits::paper_simulation(),
-        DwaParams::paper_simulation(),
-    )
-    .unwrap();
-    let goal = Point2::new(3.0, 2.0);
-    ask(&mut dwa, &state, goal, &view, Weights::paper(), None, None).unwrap();
-    let record = dwa.last_samples()[0];
-    let s = |v: f64, w: f64| SampleEvaluation {
-        v_m_s: v,
-        omega_rad_s: w,
-        ..record
-    };
-    let ahead = [at(1.0, 0.0, false), at(0.0, 3.0, false)];
-    assert!((approach_speed_m_s(&state, &ahead, 0.1, &s(0.1, 0.0)) - 0.1).abs() < 1e-12);
-    assert!((approach_speed_m_s(&state, &ahead, 0.1, &s(-0.1, 0.0)) + 0.1).abs() < 1e-12);
-    // Turning away over the period lowers it (cos of half the turn).
-    let turning = approach_speed_m_s(&state, &ahead, 0.1, &s(0.1, 1.0));
-    assert!((turning - 0.1 * 0.05f64.cos()).abs() < 1e-12);
-    // Beside the robot: 0; hypothetical images and no obstacle at all: 0 too.
-    let beside = [at(0.0, 1.0, false)];
-    assert!(approach_speed_m_s(&state, &beside, 0.1, &s(0.1, 0.0)).abs() < 1e-12);
-    assert_eq!(
-        approach_speed_m_s(&state, &[at(1.0, 0.0, true)], 0.1, &s(0.1, 0.0)),
-        0.0
-    );
-    assert_eq!(approach_speed_m_s(&state, &[], 0.1, &s(0.1, 0.0)), 0.0);
-}
-
-#[test]
-fn following_is_behind_an_obstacle_receding_ahead_with_an_unseen_end() {
-    use crate::local::obstacles::DynamicObstacle;
-    use crate::shape::ObstacleShape;
-    // The hypothetical image of an obstacle at (x, y) moving at u: at its position, reversed.
-    let image = |x: f64, y: f64, ux: f64, uy: f64, hypothetical: bool| DynamicObstacle {
-        shape: ObstacleShape::Disc { radius_m: 0.2 },
-        position: Point2::new(x, y),
-        velocity_m_s: Point2::new(-ux, -uy),
-        appears_at_s: 0.0,
-        vanishes_at_s: f64::INFINITY,
-        hypothetical,
-    };
-    let state = RobotState::new(Pose2::new(0.0, 0.0, 0.0), 0.25, 0.0);
-    // Ahead, receding the robot's way: following.
-    assert!(following_receding(
-        &state,
-        &[image(0.8, 0.0, 0.25, 0.0, true)]
-    ));
-    assert!(following_receding(
-        &state,
-        &[image(0.8, 0.3, 0.2, 0.1, true)]
-    ));
-    // Not a possible turn-back (its end was seen), coming toward the robot, crossing the
-    // robot's way, or behind it: not following.
-    assert!(!following_receding(
-        &state,
-        &[image(0.8, 0.0, 0.25, 0.0, false)]
-    ));
-    assert!(!following_receding(
-        &state,
-        &[image(0.8, 0.0, -0.25, 0.0, true)]
-    ));
-    assert!(!following_receding(
-        &state,
-        &[image(0.8, 0.0, 0.0, 0.25, true)]
-    ));
-    assert!(!following_receding(
-        &state,
-        &[image(-0.8, 0.0, 0.25, 0.0, true)]
-    ));
-    assert!(!following_receding(&state, &[]));
-}
-
-fn room(wall_x: Option<usize>) -> (OccupancyGrid, ClearanceMap) {
+pub(super) fn room(wall_x: Option<usize>) -> (OccupancyGrid, ClearanceMap) {
     let mut g = OccupancyGrid::new(20, 20, 0.2, Point2::default()).unwrap();
     if let Some(x) = wall_x {
         for y in 5..15 {
@@ -310,7 +190,7 @@ fn room(wall_x: Option<usize>) -> (OccupancyGrid, ClearanceMap) {
 }
 
 /// One cycle through the trait, at the configured control period.
-fn ask(
+pub(super) fn ask(
     dwa: &mut Dwa,
     state: &RobotState,
     local_goal: Point2,
