@@ -7,6 +7,7 @@ use super::{EvalConfig, Sample, Scratch, StepLen, pose_point};
 use crate::geometry::{Point2, Rect, norm};
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
+use crate::shape::ObstacleShape;
 
 /// The moving obstacles that no sample of the current ω can meet while braking or at rest,
 /// decided once per ω from bounds that hold for every sample of it (its `v` in `[v_lo, v_hi]`):
@@ -246,14 +247,11 @@ pub(super) fn brakes_safely(
             let a1 = arc_at(t1);
             let p1 = at_arc(a1);
             if o.hypothetical {
-                // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`.
-                let r = o.relative(p1, 0.0);
-                let (ux, uy) = (o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
-                if o.shape.centred_segment_within(
-                    Point2::new(r.x - ux, r.y - uy),
-                    Point2::new(r.x + ux, r.y + uy),
-                    s.thr,
-                ) {
+                // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
+                // the robot anywhere on its step.
+                let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
+                if step_meets_turn_back(o.shape, o.relative(p0, 0.0), o.relative(p1, 0.0), w, s.thr)
+                {
                     first = t0;
                     break;
                 }
@@ -348,4 +346,70 @@ pub(super) fn held_meets_turn_back(
             )
         })
     })
+}
+
+/// Whether a robot stepping from `r0` to `r1` (relative to an obstacle's centre now) comes
+/// within `thr` of the obstacle's `shape` anywhere the obstacle may be by the step's end, its
+/// centre on `± w` (a turn back at any moment sweeps no further). The relative positions
+/// `r0 + a (r1 - r0) - l w`, `a` in [0, 1], `l` in [-1, 1], fill a parallelogram: within when
+/// one of its four edges is, or it holds the centre. Checking the step's end alone, as before,
+/// missed contacts of up to half a step's travel.
+fn step_meets_turn_back(shape: ObstacleShape, r0: Point2, r1: Point2, w: Point2, thr: f64) -> bool {
+    let at = |r: Point2, l: f64| Point2::new(r.x + l * w.x, r.y + l * w.y);
+    if shape.centred_segment_within(at(r1, -1.0), at(r1, 1.0), thr)
+        || shape.centred_segment_within(at(r0, -1.0), at(r0, 1.0), thr)
+        || shape.centred_segment_within(at(r0, -1.0), at(r1, -1.0), thr)
+        || shape.centred_segment_within(at(r0, 1.0), at(r1, 1.0), thr)
+    {
+        return true;
+    }
+    // Inside: 0 = r0 + a d - l w for the step d (Cramer's rule; a degenerate parallelogram is
+    // its edges).
+    let d = Point2::new(r1.x - r0.x, r1.y - r0.y);
+    let det = -d.x * w.y + w.x * d.y;
+    if det == 0.0 || !det.is_finite() {
+        return false;
+    }
+    let a = (r0.x * w.y - w.x * r0.y) / det;
+    let l = (r0.x * d.y - d.x * r0.y) / det;
+    (0.0..=1.0).contains(&a) && (-1.0..=1.0).contains(&l)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_turn_back_is_met_anywhere_on_the_step_not_only_at_its_end() {
+        let disc = ObstacleShape::Disc { radius_m: 0.1 };
+        let (thr, still) = (0.1, Point2::new(0.0, 0.0));
+        // Passing 0.15 m from an obstacle that stays put: both ends of the step are 1 m away,
+        // its middle 0.05 m from the disc.
+        let (r0, r1) = (Point2::new(-1.0, 0.15), Point2::new(1.0, 0.15));
+        assert!(step_meets_turn_back(disc, r0, r1, still, thr));
+        assert!(
+            !disc.centred_segment_within(r1, r1, thr),
+            "the old end-only test"
+        );
+        // 0.25 m off: clear (0.15 from the disc).
+        let (r0, r1) = (Point2::new(-1.0, 0.25), Point2::new(1.0, 0.25));
+        assert!(!step_meets_turn_back(disc, r0, r1, still, thr));
+        // The obstacle may have come up to 0.3 m along y by the step's end: met.
+        assert!(step_meets_turn_back(
+            disc,
+            r0,
+            r1,
+            Point2::new(0.0, 0.3),
+            thr
+        ));
+        // A parallelogram that holds the centre, its edges all far from it: met.
+        let (r0, r1) = (Point2::new(-2.0, 0.0), Point2::new(2.0, 0.0));
+        assert!(step_meets_turn_back(
+            disc,
+            Point2::new(r0.x, r0.y + 1.0),
+            Point2::new(r1.x, r1.y + 1.0),
+            Point2::new(0.0, 2.0),
+            thr
+        ));
+    }
 }
