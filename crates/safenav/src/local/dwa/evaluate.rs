@@ -15,7 +15,7 @@ mod contact;
 mod passive;
 mod sweep;
 use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
-use passive::{PassiveFan, brakes_safely, held_meets_turn_back};
+use passive::{PassiveFan, brakes_safely, held_meets_turn_back, is_blind_bet};
 use sweep::DynamicSweep;
 
 /// Per-trajectory scratch, sized `steps + 1`.
@@ -125,6 +125,8 @@ pub(super) struct EvalConfig {
     /// ([`DwaParams::rest_horizon_s`]).
     passive: bool,
     rest_s: f64,
+    /// [`DwaParams::brake_before_blind_bets`] (with `passive`).
+    blind_bets: bool,
 }
 
 impl EvalConfig {
@@ -160,6 +162,7 @@ impl EvalConfig {
             margin_dynamic: 0.0,
             passive: params.passive_safety && params.admissibility == Admissibility::BrakingArc,
             rest_s: params.rest_horizon_s,
+            blind_bets: params.brake_before_blind_bets,
         }
     }
 
@@ -242,6 +245,8 @@ struct Evaluated {
     passive_contact_s: f64,
     /// [`SampleEvaluation::meets_turn_back`].
     meets_turn_back: bool,
+    /// [`SampleEvaluation::blind_bet`].
+    blind_bet: bool,
 }
 
 /// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
@@ -453,6 +458,7 @@ pub(super) fn evaluate_samples(
                 passive_safe: e.passive_safe,
                 passive_contact_s: e.passive_contact_s,
                 meets_turn_back: e.meets_turn_back,
+                blind_bet: e.blind_bet,
                 first_contact_step: e.first_contact_step,
                 dynamic_contact: e.dynamic_contact,
                 static_admissible: e.static_admissible,
@@ -614,6 +620,7 @@ fn evaluate(
         passive_safe,
         passive_contact_s,
         meets_turn_back: false,
+        blind_bet: false,
     };
     // `D` is the arc driven before the footprint enters the margin (before it touches when no
     // margin is kept): measured to the contact, nothing kept the robot from driving up to a
@@ -643,6 +650,9 @@ fn evaluate(
     // 6 of `score::tier`): rare, so checked only there.
     if e.admissible && !e.passive_safe {
         e.meets_turn_back = held_meets_turn_back(dynamic, sc, cfg, &s);
+        e.blind_bet = cfg.blind_bets
+            && !e.meets_turn_back
+            && is_blind_bet(dynamic, sc, cfg, &s, v, e.passive_contact_s);
     }
     e
 }

@@ -17,8 +17,11 @@ pub const MAX_STEPS: usize = 10_000;
 pub const MAX_TRAJECTORY_STEPS: usize = 2_000_000;
 
 /// The safenav profile's [`DwaParams::rest_horizon_s`] (s): long enough for the paper's robot
-/// (0.2 m/s²) to get clear of a lane once an obstacle coming down it is predicted to arrive.
-pub const SAFENAV_REST_HORIZON_S: f64 = 4.0;
+/// (0.2 m/s²) to get clear of a lane once an obstacle coming down it is predicted to arrive,
+/// and for a short patrol to come back: with 4 s the robot came to rest between two patrols, or
+/// beside one whose return was 5-6 s away, and was met there (`bench soak` seeds 1-6, with the
+/// blind-bet ranking: collisions 62 -> 49, reached 5902 -> 5902 of 6000).
+pub const SAFENAV_REST_HORIZON_S: f64 = 8.0;
 
 /// The longest [`DwaParams::rest_horizon_s`] (s): an hour.
 pub const MAX_REST_HORIZON_S: f64 = 3600.0;
@@ -183,6 +186,12 @@ pub struct DwaParams {
     /// A reversing robot eases its reverse as soon as that is as safe as holding it.
     #[serde(default)]
     pub reverse_only_to_escape: bool,
+    /// With [`DwaParams::passive_safety`]: a sample the robot could not brake safely from, whose
+    /// braking would meet a moving obstacle before the robot is at rest, and from which no later
+    /// braking (after holding it longer, within the horizon) is safe either, is a blind bet: it
+    /// ranks after braking safely now, even where braking now is met if held (safenav).
+    #[serde(default)]
+    pub brake_before_blind_bets: bool,
     /// Where the heading term is measured. Paper: [`HeadingPoint::HorizonEnd`]; safenav:
     /// [`HeadingPoint::BrakingTime`].
     #[serde(default)]
@@ -213,6 +222,7 @@ impl DwaParams {
             passive_safety: true,
             rest_horizon_s: SAFENAV_REST_HORIZON_S,
             reverse_only_to_escape: true,
+            brake_before_blind_bets: true,
             heading_point: HeadingPoint::BrakingTime,
         }
         .with_profile(Profile::default())
@@ -252,6 +262,7 @@ impl DwaParams {
         self.passive_safety = safenav;
         self.rest_horizon_s = if safenav { SAFENAV_REST_HORIZON_S } else { 0.0 };
         self.reverse_only_to_escape = safenav;
+        self.brake_before_blind_bets = safenav;
         self.heading_point = if safenav {
             HeadingPoint::BrakingTime
         } else {

@@ -71,6 +71,13 @@ pub struct SampleEvaluation {
     /// checked only for admissible samples that are not passively safe, false otherwise.
     #[serde(default)]
     pub meets_turn_back: bool,
+    /// Braking from it now meets a moving obstacle before the robot is at rest, and no later
+    /// braking within the horizon is safe either
+    /// ([`DwaParams::brake_before_blind_bets`](crate::DwaParams::brake_before_blind_bets));
+    /// checked only for admissible samples that are not passively safe and do not meet a
+    /// turn-back, false otherwise.
+    #[serde(default)]
+    pub blind_bet: bool,
     /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
     /// robot's disc touches an obstacle; with [`Admissibility::Literal`](crate::Admissibility::Literal), on which the clearance
     /// falls below `radius + eq 11's margin`. `None` when none does.
@@ -152,7 +159,8 @@ pub(super) fn tier(s: &SampleEvaluation, pref: Preference) -> Option<u8> {
             (true, false, false) => 1,
             (true, _, true) if s.v_m_s > pref.reversing_at_m_s => 2,
             (true, _, true) => 3,
-            (false, _, _) if s.meets_turn_back => 6,
+            (false, _, _) if s.meets_turn_back => 7,
+            (false, _, _) if s.blind_bet => 6,
             (false, _, _) => 4,
         })
     } else if pref.passive && s.static_admissible && s.passive_safe {
@@ -251,7 +259,7 @@ pub(super) fn choose(
     approach_m_s: impl Fn(&SampleEvaluation) -> f64,
 ) -> Choice {
     let mut best: Option<usize> = None;
-    let latest = hang_back && chosen == Some(6);
+    let latest = hang_back && chosen == Some(7);
     if chosen.is_some() {
         for (i, s) in records.iter().enumerate() {
             let wins = |b: usize| {

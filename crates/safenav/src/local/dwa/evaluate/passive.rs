@@ -150,6 +150,55 @@ pub(super) fn brakes_safely(
     if sc.passive_fan.all {
         return f64::INFINITY;
     }
+    brakes_safely_after(dynamic, sc, cfg, s, v, Some(&sc.passive_fan.clear))
+}
+
+/// A blind bet ([`DwaParams::brake_before_blind_bets`](crate::DwaParams::brake_before_blind_bets)):
+/// braking from the sample now first meets a moving obstacle at `contact_s`, before the robot
+/// is at rest, and holding it longer and braking then is not safe either, for any hold of 2,
+/// 4, 8, ... control periods whose braked stop lies within the predicted arc (beyond it the
+/// path is not known). A bet with such an exit (a crossing ahead of an obstacle, braking once
+/// past its lane) keeps its rank; one without commits the robot to a race it can only lose by
+/// driving into the obstacle.
+pub(super) fn is_blind_bet(
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+    v: f64,
+    contact_s: f64,
+) -> bool {
+    let va = v.abs();
+    if va <= 0.0 || contact_s >= cfg.period + va / cfg.decel {
+        return false;
+    }
+    // Arc length the held trajectory covers (to the unit path's last pose).
+    let arc_held = s.len * cfg.steps as f64;
+    let brake_arc = va * va / (2.0 * cfg.decel);
+    let mut hold = 2.0 * cfg.period;
+    while va * hold + brake_arc <= arc_held {
+        let later = EvalConfig {
+            period: hold,
+            ..*cfg
+        };
+        // The per-ω fan was decided for one period's hold: no obstacle is skipped here.
+        if brakes_safely_after(dynamic, sc, &later, s, v, None) == f64::INFINITY {
+            return false;
+        }
+        hold *= 2.0;
+    }
+    true
+}
+
+/// [`brakes_safely`] with the hold `cfg.period`, skipping the obstacles marked in `clear`.
+fn brakes_safely_after(
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+    v: f64,
+    clear: Option<&[bool]>,
+) -> f64 {
     let n = cfg.steps;
     let unit = &sc.unit[..=n];
     let va = v.abs();
@@ -187,10 +236,8 @@ pub(super) fn brakes_safely(
     let max_steps = 4 * n.max(1);
     let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
     let mut first = f64::INFINITY;
-    for (o, _) in dynamic
-        .iter()
-        .zip(&sc.passive_fan.clear)
-        .filter(|(_, clear)| !**clear)
+    let skipped = |i: usize| clear.is_some_and(|c| c.get(i).copied().unwrap_or(false));
+    for (_, o) in dynamic.iter().enumerate().filter(|(i, _)| !skipped(*i))
     {
         let circ = o.shape.bounding_radius_m();
         let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
