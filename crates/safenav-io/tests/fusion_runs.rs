@@ -43,10 +43,7 @@ fn outcome(
 
 /// (scenario, seed) runs with a random moving obstacle that the safenav fusion does not finish:
 /// the outcome, or for a collision its kind (`moving_into` / `hit_at_rest`, issue 10).
-const KNOWN_FAILURES: [(&str, u64, &str); 2] = [
-    ("paper-20-open", 8, "hit_at_rest"),
-    ("paper-30c", 9, "hit_at_rest"),
-];
+const KNOWN_FAILURES: [(&str, u64, &str); 1] = [("paper-20-open", 8, "hit_at_rest")];
 
 /// paper-30b, seeds 45 and 71: the obstacle patrols the one gap of the route and on up to the
 /// next wall, so every way on crosses its sweep; the route ran up the sweep's line. The robot

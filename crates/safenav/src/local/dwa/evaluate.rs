@@ -646,8 +646,8 @@ fn evaluate(
             },
         ),
     };
-    // Only a sample the robot could not brake safely from is a bet on driving on (class 4 or
-    // 6 of `score::tier`): rare, so checked only there.
+    // Only a sample the robot could not brake safely from is a bet on driving on (class 4, 6
+    // or 7 of `score::tier`): rare, so checked only there.
     if e.admissible && !e.passive_safe {
         e.meets_turn_back = held_meets_turn_back(dynamic, sc, cfg, &s);
         e.blind_bet = cfg.blind_bets

@@ -62,8 +62,9 @@ pub struct DwaCycle {
     /// The preference class the command was chosen from (step 6 of [`Dwa`]): 0 keeps the margin
     /// and can brake safely, 1 gives up the margin, 2 reverses slower than the robot does now,
     /// 3 reverses as fast or faster, 4 cannot brake safely, 5 would meet a moving obstacle if
-    /// held but can brake safely, 6 cannot brake safely and may meet an obstacle that turns back
-    /// early if held; `None` when evading or falling back.
+    /// held but can brake safely, 6 a blind bet (cannot brake safely, now or later, and braking
+    /// is met while still moving), 7 cannot brake safely and may meet an obstacle that turns
+    /// back early if held; `None` when evading or falling back.
     pub tier: Option<u8>,
 }
 
@@ -116,11 +117,12 @@ pub struct DwaCycle {
 /// contact threshold, with [`DwaParams::passive_safety`] it is checked for a safe braked stop
 /// among the moving obstacles, and the command comes from the best non-empty preference class
 /// ([`DwaCycle::tier`]: keeps the margin and can brake safely, then without the margin, then
-/// reversing ([`DwaParams::reverse_only_to_escape`]; easing a reverse before holding it), then not safe to brake from, then safe to
-/// brake from though it would meet a moving obstacle if held, then not safe to brake from and
-/// held it may meet an obstacle turning back before the end of its sweep was seen), the scores
-/// normalised over that
-/// class; where the best margin-keeping sample would stand still while a forward sample is
+/// reversing ([`DwaParams::reverse_only_to_escape`]; easing a reverse before holding it), then
+/// not safe to brake from, then safe to brake from though it would meet a moving obstacle if
+/// held, then a blind bet ([`DwaParams::brake_before_blind_bets`]: not safe to brake from, met
+/// while braking, and no later braking safe either), then not safe to brake from and held it
+/// may meet an obstacle turning back before the end of its sweep was seen), the scores
+/// normalised over that class; where the best margin-keeping sample would stand still while a forward sample is
 /// admissible without the margin, the margin is lowered by 1, 2, 4, ... mm and the cycle
 /// re-evaluated (at most seven passes). With no class, the robot evades with the statically
 /// admissible sample whose braked stop is met latest.
@@ -331,7 +333,7 @@ impl LocalPlanner for Dwa {
                 tier,
             );
             // Following a receding obstacle that may turn back: of the bets on driving on that
-            // may meet its turn (class 6), the one met latest (the robot hangs back).
+            // may meet its turn (class 7), the one met latest (the robot hangs back).
             let hang_back = following_receding(state, request.view.dynamic());
             let choice = score::choose(
                 &self.records,

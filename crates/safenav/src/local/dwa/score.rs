@@ -135,10 +135,12 @@ pub(super) struct Preference {
 /// reversing; 1: the same without the margin; 2: the same reversing, but slower than the robot
 /// reverses now; 3: the same reversing as fast as now or faster (or starting to); 4: admissible
 /// but the robot could not brake safely from it; 5 (with passive safety): statically admissible
-/// and passively safe, though holding it would meet a moving obstacle within the horizon; 6:
-/// admissible, not safe to brake from, and held it may meet an obstacle that turns back early.
-/// With every switch off (the paper profile) the classes are exactly "admissible" (0) and
-/// nothing else.
+/// and passively safe, though holding it would meet a moving obstacle within the horizon; 6
+/// (with [`DwaParams::brake_before_blind_bets`](crate::DwaParams::brake_before_blind_bets)): a
+/// blind bet, admissible but braking from it meets a moving obstacle before the robot is at
+/// rest, and braking after holding it longer does too; 7: admissible, not safe to brake from,
+/// and held it may meet an obstacle that turns back early. With every switch off (the paper
+/// profile) the classes are exactly "admissible" (0) and nothing else.
 ///
 /// Class 2 before 3: reversing is a way out, not a way to drive. Once a sample easing the
 /// reverse is as safe as holding it, the robot brakes out of the reverse, and forward samples
@@ -146,7 +148,16 @@ pub(super) struct Preference {
 /// kept a robot reversing at full reverse speed along a new path that lay behind it, for
 /// 20-90 s of a run (paper-30b, 10 of 14 timeouts of seeds 1-100).
 ///
-/// Class 6 after 5: a sample of class 4 commits the robot to driving on (it cannot stop safely
+/// Class 6 after 5: a blind bet commits the robot to a race against the obstacle that it can
+/// only lose by driving into it, where braking now is safe. Soak seed 1 run 320: an obstacle
+/// turned 0.5 m ahead and came down across the robot's way; the one admissible sample, the
+/// hardest turn, passed in front of it if held, the robot took it at 0.42 m/s over the braking
+/// samples that stopped short of the lane, found nothing admissible 0.7 s later and was met
+/// at 0.35 m/s. A bet with an exit (braking once past the obstacle's lane is safe) keeps class
+/// 4: ranked after braking, the robot stopped beside short, fast patrols it could then never
+/// cross from rest (paper-30b seeds 35, 61).
+///
+/// Class 7 after 6: a sample of class 4 commits the robot to driving on (it cannot stop safely
 /// any more); where driving on is safe only if a receding obstacle does not turn back before
 /// the end nobody has seen it reach, braking (class 5) is the better bet. The robot crossed
 /// right behind such obstacles at 0.3-0.5 m/s and was met by them on their way back (the paper
@@ -240,7 +251,7 @@ pub(super) enum Choice {
 }
 
 /// The sample of class `chosen` with the largest total ([`better`]); with `hang_back` and class
-/// 6, the one whose braked stop is met latest instead (ties: the least approach, then
+/// 7, the one whose braked stop is met latest instead (ties: the least approach, then
 /// [`better`]). Failing that, with `evade`, the statically admissible sample touching a moving
 /// obstacle whose first contact comes latest.
 ///
@@ -249,7 +260,7 @@ pub(super) enum Choice {
 /// obstacle's own speed behind it until it turned (`corridor-head-on-reverse`: met at 0.21 m/s
 /// in a 1 m corridor); hanging back keeps the room to brake and get out of its way. Crossing
 /// behind a receding obstacle is left to the score: there driving on ends the exposure sooner
-/// (ranking every class 6 cycle by the latest contact cost 4 reached runs of seeds 1-100).
+/// (ranking every class 7 cycle by the latest contact cost 4 reached runs of seeds 1-100).
 pub(super) fn choose(
     records: &[SampleEvaluation],
     pref: Preference,

@@ -1,5 +1,5 @@
 //! Unit tests of the DWA's choice among its samples in the safenav profile: easing a reverse,
-//! the evasion's approach speed, and following a receding obstacle.
+//! the evasion's approach speed, following a receding obstacle, and blind bets.
 
 use super::tests::{ask, room};
 use super::*;
@@ -122,4 +122,55 @@ fn following_is_behind_an_obstacle_receding_ahead_with_an_unseen_end() {
         &[image(-0.8, 0.0, 0.25, 0.0, true)]
     ));
     assert!(!following_receding(&state, &[]));
+}
+
+#[test]
+fn a_blind_bet_on_driving_on_ranks_after_braking_safely() {
+    // Soak seed 1 run 320 at 4.9 s, moved into the room: the robot drives at 0.42 m/s toward an
+    // obstacle 0.5 m ahead and 0.19 m to its right that has just turned at its near end and comes
+    // down across the robot's way at 0.11 m/s toward an end never seen (so it may also turn back
+    // at any moment: its hypothetical image). Braking now stops short of its lane, safely;
+    // driving on passes in front of it only on the hardest turn, and braking from there would
+    // meet it while still moving, as would braking after holding that turn longer.
+    let (g, c) = room(None);
+    let state = RobotState::new(Pose2::new(3.0, 2.0, (-177.0f64).to_radians()), 0.40, 0.122);
+    let (ox, oy, ux, uy) = (2.486, 2.193, -0.0285, -0.1039);
+    let moving = [
+        obstacle(ox, oy, ux, uy, false),
+        obstacle(ox, oy, -ux, -uy, true),
+    ];
+    let view = ObstacleView::new(&g, &c, &moving).unwrap();
+    let goal = Point2::new(1.3, 0.9);
+    let limits = RobotLimits::paper_simulation().with_profile(Profile::Safenav);
+    for blind in [true, false] {
+        let params = DwaParams {
+            brake_before_blind_bets: blind,
+            ..DwaParams::paper_simulation()
+        };
+        let mut dwa = Dwa::new(limits, params).unwrap();
+        let cmd = ask(&mut dwa, &state, goal, &view, Weights::paper(), None, None).unwrap();
+        let samples = dwa.last_samples();
+        // The one way to drive on: admissible, not safe to brake from, met while braking.
+        let bets: Vec<_> = samples.iter().filter(|s| s.admissible).collect();
+        assert_eq!(bets.len(), 1, "{blind}");
+        let bet = bets[0];
+        assert!(!bet.passive_safe && !bet.meets_turn_back);
+        assert!(bet.passive_contact_s < 0.1 + bet.v_m_s / limits.linear_decel_m_s2);
+        assert_eq!(bet.blind_bet, blind);
+        assert!(samples.iter().any(|s| s.passive_safe && s.static_admissible));
+        let chosen = samples
+            .iter()
+            .find(|s| s.v_m_s == cmd.v_m_s && s.omega_rad_s == cmd.omega_rad_s)
+            .unwrap();
+        if blind {
+            // Brakes safely (met if held: an evasion, class 5).
+            assert!(chosen.passive_safe && cmd.v_m_s < state.v_m_s, "{cmd:?}");
+            assert_eq!(cmd.outcome, LocalOutcome::Evading);
+            assert_eq!(dwa.last_cycle().tier, Some(5));
+        } else {
+            // The old ranking drives on into the race.
+            assert!(std::ptr::eq(chosen, bet), "{cmd:?}");
+            assert_eq!(dwa.last_cycle().tier, Some(4));
+        }
+    }
 }
