@@ -245,8 +245,6 @@ struct Evaluated {
     passive_contact_s: f64,
     /// [`SampleEvaluation::meets_turn_back`].
     meets_turn_back: bool,
-    /// [`SampleEvaluation::blind_bet`].
-    blind_bet: bool,
 }
 
 /// An exact clearance is searched up to `threshold + CERTIFY_STEPS · step`, so that one value can
@@ -383,6 +381,40 @@ pub(super) fn prepare_query<'a>(
     query
 }
 
+/// Marks the blind bets among `records` ([`SampleEvaluation::blind_bet`], with
+/// [`DwaParams::brake_before_blind_bets`]): the admissible samples the robot could not brake
+/// safely from whose braking is met while the robot still moves, and for which no later
+/// braking is safe either. Called only when the best class of `score::tier` is 4 (bets) and
+/// some sample is of class 5 (braking safely, met if held): elsewhere the flag changes no
+/// choice, and the check (up to four braking manoeuvres per bet, no obstacle skipped by the
+/// per-ω fan) cost up to 0.7 ms in cycles where 55 bets and no safe braking were left (soak
+/// seed 1 run 551, the worst run's p99 0.34 -> 0.65 ms when every such cycle was checked).
+pub(super) fn mark_blind_bets(
+    request: &LocalRequest<'_>,
+    cfg: &EvalConfig,
+    scratch: &mut Scratch,
+    records: &mut [SampleEvaluation],
+) {
+    if !(cfg.blind_bets && cfg.passive) {
+        return;
+    }
+    let dynamic = request.view.dynamic();
+    let yaw = request.state.pose.yaw;
+    let mut unit_w: Option<f64> = None;
+    for r in records.iter_mut() {
+        if !(r.admissible && !r.passive_safe && !r.meets_turn_back) {
+            continue;
+        }
+        // Records are ω-major: the unit path is rebuilt once per ω that holds a bet.
+        if unit_w != Some(r.omega_rad_s) {
+            unit_path(yaw, r.omega_rad_s, cfg.dt, &mut scratch.unit);
+            unit_w = Some(r.omega_rad_s);
+        }
+        let s = Sample::new(cfg, r.v_m_s, r.omega_rad_s);
+        r.blind_bet = is_blind_bet(dynamic, scratch, cfg, &s, r.v_m_s, r.passive_contact_s);
+    }
+}
+
 /// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):
 /// admissibility, first contact and the raw terms of eqs 13-16 and 21. Fails when the global
 /// cost returns NaN, an infinity or a negative number.
@@ -458,7 +490,7 @@ pub(super) fn evaluate_samples(
                 passive_safe: e.passive_safe,
                 passive_contact_s: e.passive_contact_s,
                 meets_turn_back: e.meets_turn_back,
-                blind_bet: e.blind_bet,
+                blind_bet: false,
                 first_contact_step: e.first_contact_step,
                 dynamic_contact: e.dynamic_contact,
                 static_admissible: e.static_admissible,
@@ -620,7 +652,6 @@ fn evaluate(
         passive_safe,
         passive_contact_s,
         meets_turn_back: false,
-        blind_bet: false,
     };
     // `D` is the arc driven before the footprint enters the margin (before it touches when no
     // margin is kept): measured to the contact, nothing kept the robot from driving up to a
@@ -650,9 +681,6 @@ fn evaluate(
     // or 7 of `score::tier`): rare, so checked only there.
     if e.admissible && !e.passive_safe {
         e.meets_turn_back = held_meets_turn_back(dynamic, sc, cfg, &s);
-        e.blind_bet = cfg.blind_bets
-            && !e.meets_turn_back
-            && is_blind_bet(dynamic, sc, cfg, &s, v, e.passive_contact_s);
     }
     e
 }

@@ -324,7 +324,12 @@ impl LocalPlanner for Dwa {
                 &mut self.scratch,
                 &mut self.records,
             )?;
-            let tier = score::best_tier(&self.records, pref);
+            let mut tier = score::best_tier(&self.records, pref);
+            if tier == Some(4) && score::brakes_safely_if_met(&self.records, pref) {
+                // Bets, and braking safely: which bets are blind decides between them.
+                evaluate::mark_blind_bets(request, &cfg, &mut self.scratch, &mut self.records);
+                tier = score::best_tier(&self.records, pref);
+            }
             let admissible_count = score::normalise(
                 &mut self.records,
                 &weights,

@@ -75,7 +75,8 @@ pub struct SampleEvaluation {
     /// braking within the horizon is safe either
     /// ([`DwaParams::brake_before_blind_bets`](crate::DwaParams::brake_before_blind_bets));
     /// checked only for admissible samples that are not passively safe and do not meet a
-    /// turn-back, false otherwise.
+    /// turn-back, in cycles where such bets are the best class and braking safely (class 5 of
+    /// the choice) is there too; false otherwise.
     #[serde(default)]
     pub blind_bet: bool,
     /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
@@ -187,6 +188,11 @@ pub(super) fn forward_without_margin(records: &[SampleEvaluation]) -> bool {
     records
         .iter()
         .any(|s| s.v_m_s > 0.0 && s.admissible && s.passive_safe && !s.keeps_margin)
+}
+
+/// True when some sample is of class 5: met if held, but the robot can brake safely from it.
+pub(super) fn brakes_safely_if_met(records: &[SampleEvaluation], pref: Preference) -> bool {
+    records.iter().any(|s| tier(s, pref) == Some(5))
 }
 
 /// The best class any sample reaches.
