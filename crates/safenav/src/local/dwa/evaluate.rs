@@ -125,8 +125,6 @@ pub(super) struct EvalConfig {
     /// ([`DwaParams::rest_horizon_s`]).
     passive: bool,
     rest_s: f64,
-    /// [`DwaParams::brake_before_blind_bets`] (with `passive`).
-    blind_bets: bool,
 }
 
 impl EvalConfig {
@@ -162,7 +160,6 @@ impl EvalConfig {
             margin_dynamic: 0.0,
             passive: params.passive_safety && params.admissibility == Admissibility::BrakingArc,
             rest_s: params.rest_horizon_s,
-            blind_bets: params.brake_before_blind_bets,
         }
     }
 
@@ -381,38 +378,32 @@ pub(super) fn prepare_query<'a>(
     query
 }
 
-/// Marks the blind bets among `records` ([`SampleEvaluation::blind_bet`], with
-/// [`DwaParams::brake_before_blind_bets`]): the admissible samples the robot could not brake
-/// safely from whose braking is met while the robot still moves, and for which no later
-/// braking is safe either. Called only when the best class of `score::tier` is 4 (bets) and
-/// some sample is of class 5 (braking safely, met if held): elsewhere the flag changes no
-/// choice, and the check (up to four braking manoeuvres per bet, no obstacle skipped by the
-/// per-ω fan) cost up to 0.7 ms in cycles where 55 bets and no safe braking were left (soak
-/// seed 1 run 551, the worst run's p99 0.34 -> 0.65 ms when every such cycle was checked).
-pub(super) fn mark_blind_bets(
+/// Checks the bets `order` names (indices into `records`, best first) for blind bets
+/// ([`SampleEvaluation::blind_bet`], [`DwaParams::brake_before_blind_bets`]), marking each
+/// one found, and returns the first with an exit: braking from it now is met while the robot
+/// still moves, but braking after holding it longer is safe, or braking is met only at rest.
+/// The check costs up to four braking manoeuvres per bet with no obstacle skipped by the per-ω
+/// fan: checking every bet of a cycle (55 with nothing safe to brake from, soak seed 1 run 551)
+/// took up to 0.7 ms, so the caller checks the best few only.
+pub(super) fn first_bet_with_exit(
     request: &LocalRequest<'_>,
     cfg: &EvalConfig,
     scratch: &mut Scratch,
     records: &mut [SampleEvaluation],
-) {
-    if !(cfg.blind_bets && cfg.passive) {
-        return;
-    }
+    order: &[usize],
+) -> Option<usize> {
     let dynamic = request.view.dynamic();
     let yaw = request.state.pose.yaw;
-    let mut unit_w: Option<f64> = None;
-    for r in records.iter_mut() {
-        if !(r.admissible && !r.passive_safe && !r.meets_turn_back) {
-            continue;
-        }
-        // Records are ω-major: the unit path is rebuilt once per ω that holds a bet.
-        if unit_w != Some(r.omega_rad_s) {
-            unit_path(yaw, r.omega_rad_s, cfg.dt, &mut scratch.unit);
-            unit_w = Some(r.omega_rad_s);
-        }
+    for &i in order {
+        let r = &mut records[i];
+        unit_path(yaw, r.omega_rad_s, cfg.dt, &mut scratch.unit);
         let s = Sample::new(cfg, r.v_m_s, r.omega_rad_s);
         r.blind_bet = is_blind_bet(dynamic, scratch, cfg, &s, r.v_m_s, r.passive_contact_s);
+        if !r.blind_bet {
+            return Some(i);
+        }
     }
+    None
 }
 
 /// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):

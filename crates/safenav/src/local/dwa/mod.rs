@@ -68,6 +68,11 @@ pub struct DwaCycle {
     pub tier: Option<u8>,
 }
 
+/// How many of a cycle's best bets are checked for an exit
+/// ([`DwaParams::brake_before_blind_bets`]): when none of them has one, the robot brakes
+/// safely if it can. Bounds the check at 32 braking manoeuvres a cycle.
+const BLIND_BET_CHECKS: usize = 8;
+
 /// The Dynamic Window Approach local planner (eqs 8-16, with eq 21's global term). Holds its
 /// buffers across cycles.
 ///
@@ -183,6 +188,8 @@ pub struct Dwa {
     index: StaticIndex,
     trajectory: Vec<Pose2>,
     cycle: DwaCycle,
+    /// The best bets of a cycle, checked for blind bets (reused: no allocation per cycle).
+    bet_order: Vec<usize>,
 }
 
 impl Dwa {
@@ -224,6 +231,7 @@ impl Dwa {
             index: StaticIndex::default(),
             trajectory: Vec::with_capacity(steps + 1),
             cycle: DwaCycle::default(),
+            bet_order: Vec::with_capacity(BLIND_BET_CHECKS),
         })
     }
 
@@ -325,18 +333,39 @@ impl LocalPlanner for Dwa {
                 &mut self.records,
             )?;
             let mut tier = score::best_tier(&self.records, pref);
-            if tier == Some(4) && score::brakes_safely_if_met(&self.records, pref) {
-                // Bets, and braking safely: which bets are blind decides between them.
-                evaluate::mark_blind_bets(request, &cfg, &mut self.scratch, &mut self.records);
-                tier = score::best_tier(&self.records, pref);
-            }
-            let admissible_count = score::normalise(
+            let mut admissible_count = score::normalise(
                 &mut self.records,
                 &weights,
                 request.global_cost.is_some(),
                 pref,
                 tier,
             );
+            if tier == Some(4) && self.params.brake_before_blind_bets && pref.passive {
+                // Only bets on driving on are left: the best with an exit, else braking safely
+                // (class 5), else the best bet (all of the best few are blind: class 6).
+                score::best_bets(&self.records, pref, BLIND_BET_CHECKS, &mut self.bet_order);
+                let exit = evaluate::first_bet_with_exit(
+                    request,
+                    &cfg,
+                    &mut self.scratch,
+                    &mut self.records,
+                    &self.bet_order,
+                );
+                if exit.is_none() {
+                    tier = if score::brakes_safely_if_met(&self.records, pref) {
+                        admissible_count = score::normalise(
+                            &mut self.records,
+                            &weights,
+                            request.global_cost.is_some(),
+                            pref,
+                            Some(5),
+                        );
+                        Some(5)
+                    } else {
+                        Some(6)
+                    };
+                }
+            }
             // Following a receding obstacle that may turn back: of the bets on driving on that
             // may meet its turn (class 7), the one met latest (the robot hangs back).
             let hang_back = following_receding(state, request.view.dynamic());

@@ -186,10 +186,12 @@ pub struct DwaParams {
     /// A reversing robot eases its reverse as soon as that is as safe as holding it.
     #[serde(default)]
     pub reverse_only_to_escape: bool,
-    /// With [`DwaParams::passive_safety`]: a sample the robot could not brake safely from, whose
-    /// braking would meet a moving obstacle before the robot is at rest, and from which no later
-    /// braking (after holding it longer, within the horizon) is safe either, is a blind bet: it
-    /// ranks after braking safely now, even where braking now is met if held (safenav).
+    /// With [`DwaParams::passive_safety`]: where only bets on driving on are admissible (samples
+    /// the robot could not brake safely from), take the best one with an exit, and where none
+    /// of the best eight has one, brake safely if the robot can, even where braking is met if
+    /// held. A bet without an exit (a blind bet) is one whose braking would meet a moving
+    /// obstacle before the robot is at rest, and from which no later braking (after holding it
+    /// 2, 4, 8, ... periods, within the horizon) is safe either (safenav).
     #[serde(default)]
     pub brake_before_blind_bets: bool,
     /// Where the heading term is measured. Paper: [`HeadingPoint::HorizonEnd`]; safenav:

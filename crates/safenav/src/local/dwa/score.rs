@@ -74,9 +74,8 @@ pub struct SampleEvaluation {
     /// Braking from it now meets a moving obstacle before the robot is at rest, and no later
     /// braking within the horizon is safe either
     /// ([`DwaParams::brake_before_blind_bets`](crate::DwaParams::brake_before_blind_bets));
-    /// checked only for admissible samples that are not passively safe and do not meet a
-    /// turn-back, in cycles where such bets are the best class and braking safely (class 5 of
-    /// the choice) is there too; false otherwise.
+    /// checked only for the best few bets (admissible, not passively safe, not meeting a
+    /// turn-back) of a cycle where nothing better is admissible, false otherwise.
     #[serde(default)]
     pub blind_bet: bool,
     /// Index of the first prediction step (segment from pose k to pose k + 1) on which the
@@ -139,7 +138,8 @@ pub(super) struct Preference {
 /// and passively safe, though holding it would meet a moving obstacle within the horizon; 6
 /// (with [`DwaParams::brake_before_blind_bets`](crate::DwaParams::brake_before_blind_bets)): a
 /// blind bet, admissible but braking from it meets a moving obstacle before the robot is at
-/// rest, and braking after holding it longer does too; 7: admissible, not safe to brake from,
+/// rest, and braking after holding it longer does too (checked for the best few of class 4
+/// only, in cycles whose best class is 4); 7: admissible, not safe to brake from,
 /// and held it may meet an obstacle that turns back early. With every switch off (the paper
 /// profile) the classes are exactly "admissible" (0) and nothing else.
 ///
@@ -193,6 +193,28 @@ pub(super) fn forward_without_margin(records: &[SampleEvaluation]) -> bool {
 /// True when some sample is of class 5: met if held, but the robot can brake safely from it.
 pub(super) fn brakes_safely_if_met(records: &[SampleEvaluation], pref: Preference) -> bool {
     records.iter().any(|s| tier(s, pref) == Some(5))
+}
+
+/// The indices of the `max` best samples of class 4 (bets on driving on), best first
+/// ([`better`], after [`normalise`] over the class), into `order`.
+pub(super) fn best_bets(
+    records: &[SampleEvaluation],
+    pref: Preference,
+    max: usize,
+    order: &mut Vec<usize>,
+) {
+    order.clear();
+    order.extend((0..records.len()).filter(|&i| tier(&records[i], pref) == Some(4)));
+    order.sort_by(|&a, &b| {
+        if better(&records[a], &records[b]) {
+            std::cmp::Ordering::Less
+        } else if better(&records[b], &records[a]) {
+            std::cmp::Ordering::Greater
+        } else {
+            std::cmp::Ordering::Equal
+        }
+    });
+    order.truncate(max);
 }
 
 /// The best class any sample reaches.

@@ -157,7 +157,11 @@ fn a_blind_bet_on_driving_on_ranks_after_braking_safely() {
         assert!(!bet.passive_safe && !bet.meets_turn_back);
         assert!(bet.passive_contact_s < 0.1 + bet.v_m_s / limits.linear_decel_m_s2);
         assert_eq!(bet.blind_bet, blind);
-        assert!(samples.iter().any(|s| s.passive_safe && s.static_admissible));
+        assert!(
+            samples
+                .iter()
+                .any(|s| s.passive_safe && s.static_admissible)
+        );
         let chosen = samples
             .iter()
             .find(|s| s.v_m_s == cmd.v_m_s && s.omega_rad_s == cmd.omega_rad_s)

@@ -237,8 +237,7 @@ fn brakes_safely_after(
     let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
     let mut first = f64::INFINITY;
     let skipped = |i: usize| clear.is_some_and(|c| c.get(i).copied().unwrap_or(false));
-    for (_, o) in dynamic.iter().enumerate().filter(|(i, _)| !skipped(*i))
-    {
+    for (_, o) in dynamic.iter().enumerate().filter(|(i, _)| !skipped(*i)) {
         let circ = o.shape.bounding_radius_m();
         let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
         let gap = {
