@@ -196,7 +196,8 @@ pub(super) fn brakes_safely_if_met(records: &[SampleEvaluation], pref: Preferenc
 }
 
 /// The indices of the `max` best samples of class 4 (bets on driving on), best first
-/// ([`better`], after [`normalise`] over the class), into `order`.
+/// ([`better`], after [`normalise`] over the class), into `order`: an insertion into a list
+/// kept at most `max` long, so a buffer of that capacity never grows in the control loop.
 pub(super) fn best_bets(
     records: &[SampleEvaluation],
     pref: Preference,
@@ -204,17 +205,25 @@ pub(super) fn best_bets(
     order: &mut Vec<usize>,
 ) {
     order.clear();
-    order.extend((0..records.len()).filter(|&i| tier(&records[i], pref) == Some(4)));
-    order.sort_by(|&a, &b| {
-        if better(&records[a], &records[b]) {
-            std::cmp::Ordering::Less
-        } else if better(&records[b], &records[a]) {
-            std::cmp::Ordering::Greater
-        } else {
-            std::cmp::Ordering::Equal
+    if max == 0 {
+        return;
+    }
+    for (i, s) in records.iter().enumerate() {
+        if tier(s, pref) != Some(4) {
+            continue;
         }
-    });
-    order.truncate(max);
+        // Where it goes: after every kept bet at least as good (stable for ties).
+        let at = order
+            .iter()
+            .position(|&k| better(s, &records[k]))
+            .unwrap_or(order.len());
+        if at < max {
+            if order.len() == max {
+                order.pop();
+            }
+            order.insert(at, i);
+        }
+    }
 }
 
 /// The best class any sample reaches.
