@@ -167,7 +167,15 @@ fn trace_static_contact(
             k += skip;
             continue;
         }
-        let bound = fmax(fmax(exact[k], lo0), q.lower_bound(pt(k)));
+        // The cell bound never exceeds the clearance, which a known value bounds by `hi0`:
+        // below one step past the threshold it cannot skip, so its square root (on this loop's
+        // critical path) is left out; the tests below decide as they would with it.
+        let known_bound = fmax(exact[k], lo0);
+        let bound = if hi0 < thr + len {
+            known_bound
+        } else {
+            fmax(known_bound, q.lower_bound(pt(k)))
+        };
         let skip = s.steps.within(bound - thr);
         if skip > 0 {
             // Kept for the next samples of this ω (a lower bound only), unless an exact value
@@ -249,20 +257,28 @@ pub(super) fn first_dynamic_contact(
     if limit == 0 {
         return (contact, false); // a static contact at the start: no step left to test
     }
+    // Obstacles predicted to move: only the steps the ω's broad phase leaves open are
+    // tested (the others are clear for every sample of this ω: the exact test of each
+    // would say so). The relative point then moves `len + |u| dt` per step, so bounds
+    // skipped little, and near the obstacle every step was tested. Obstacles held where
+    // they are (the paper profile): a distance bound skips to the first step near it, in
+    // about one skip, cheaper than the broad phase (`dwa_loop` user time).
+    let sweep = cfg.predict_dynamic;
     for (i, o) in dynamic.iter().enumerate().filter(|(_, o)| !o.hypothetical) {
-        let rel_step = StepLen::new(relative_step(cfg, o, s.len));
+        // Every step before the limit already cleared for this ω: nothing to test.
+        if sweep && sc.sweep.clear_before(i, limit) {
+            continue;
+        }
+        let rel_step = StepLen::new(if sweep {
+            0.0 // unused: the broad phase replaces the distance bound
+        } else {
+            relative_step(cfg, o, s.len)
+        });
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
         let Some(mut k) = first_step_existing(o, &sc.times, n) else {
             continue;
         };
-        // Obstacles predicted to move: only the steps the ω's broad phase leaves open are
-        // tested (the others are clear for every sample of this ω: the exact test of each
-        // would say so). The relative point then moves `len + |u| dt` per step, so bounds
-        // skipped little, and near the obstacle every step was tested. Obstacles held where
-        // they are (the paper profile): a distance bound skips to the first step near it, in
-        // about one skip, cheaper than the broad phase (`dwa_loop` user time).
-        let sweep = cfg.predict_dynamic;
         while k < limit {
             if sweep {
                 match DynamicSweep::next(sc, cfg, i, o, k, limit) {

@@ -32,6 +32,9 @@ pub(super) struct DynamicSweep {
     open: Vec<u64>,
     /// `words` words per obstacle, bit k set: step k is decided.
     decided: Vec<u64>,
+    /// Per obstacle: the steps before this one are decided and none is open, so a trace that
+    /// stops before it has nothing to test (most samples, whose static contact comes first).
+    clear_to: Vec<usize>,
     words: usize,
     /// `v dt` (m) of the ω's slowest and fastest samples.
     s_lo: f64,
@@ -49,9 +52,17 @@ impl DynamicSweep {
         self.open.resize(len, 0);
         self.decided.clear();
         self.decided.resize(len, 0);
+        self.clear_to.clear();
+        self.clear_to.resize(obstacles, 0);
         self.s_lo = v.0 * cfg.dt;
         self.s_hi = v.1 * cfg.dt;
         self.thr_max = thr;
+    }
+
+    /// Whether every step before `to` is decided clear for obstacle `i`.
+    #[inline]
+    pub(super) fn clear_before(&self, i: usize, to: usize) -> bool {
+        self.clear_to.get(i).is_some_and(|&c| c >= to)
     }
 
     /// The first step in `[from, to)` (`to <= steps`) of obstacle `o` (index `i`) that the box
@@ -77,11 +88,23 @@ impl DynamicSweep {
             // The chunk's bits from k on (end - k <= CHUNK < 64).
             let bits = (sc.sweep.open[w] >> (k % 64)) & ((1u64 << (end - k)) - 1);
             if bits != 0 {
-                return Some(k + bits.trailing_zeros() as usize);
+                let j = k + bits.trailing_zeros() as usize;
+                Self::extend_clear(&mut sc.sweep.clear_to[i], from, j);
+                return Some(j);
             }
             k = end;
         }
+        Self::extend_clear(&mut sc.sweep.clear_to[i], from, to);
         None
+    }
+
+    /// Steps `[from, to)` were found decided and clear: with `[0, clear_to)` they make one
+    /// clear run when they meet it.
+    #[inline]
+    fn extend_clear(clear_to: &mut usize, from: usize, to: usize) {
+        if from <= *clear_to && to > *clear_to {
+            *clear_to = to;
+        }
     }
 
     /// The box tests of the chunk of steps from `start` against `o` (mask word `w`).
