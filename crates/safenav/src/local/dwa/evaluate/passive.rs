@@ -30,6 +30,9 @@ pub(super) struct PassiveFan {
     pending: Option<(f64, f64, f64)>,
     /// Per obstacle: skipped for the current ω.
     clear: Vec<bool>,
+    /// Per obstacle: no sample of the current ω can meet it while braking (its rest is left to
+    /// each sample; [`moving_clear`]).
+    moving: Vec<bool>,
     /// Every obstacle is skipped.
     all: bool,
 }
@@ -61,6 +64,8 @@ impl PassiveFan {
         let fan = &mut sc.passive_fan;
         fan.clear.clear();
         fan.clear.resize(dynamic.len(), false);
+        fan.moving.clear();
+        fan.moving.resize(dynamic.len(), false);
         // |v| over the ω's samples.
         let va_max = fmax(v_lo.abs(), v_hi.abs());
         let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
@@ -96,7 +101,12 @@ impl PassiveFan {
             max: Point2::new(cfg.start.x + x1, cfg.start.y + y1),
         };
         let mut all = true;
-        for (o, clear) in dynamic.iter().zip(fan.clear.iter_mut()) {
+        let unit = &sc.unit[..=n];
+        for ((o, clear), moving_ok) in dynamic
+            .iter()
+            .zip(fan.clear.iter_mut())
+            .zip(fan.moving.iter_mut())
+        {
             let circ = o.shape.bounding_radius_m();
             let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
             let gap = norm(cfg.start.x - o.position.x, cfg.start.y - o.position.y);
@@ -109,16 +119,140 @@ impl PassiveFan {
                 + arc_max;
             let slack = 1e-9 + 1e-12 * scale;
             let moving = gap - circ - thr - arc_max - speed * t_stop_max >= slack;
-            *clear = moving
-                && (o.hypothetical || {
-                    let a = o.position_at(t_stop_min);
-                    let b = o.position_at(t_end_max);
-                    rest_box.distance_to_segment(a, b) - circ - thr >= slack
-                });
+            let rest = o.hypothetical || {
+                let a = o.position_at(t_stop_min);
+                let b = o.position_at(t_end_max);
+                rest_box.distance_to_segment(a, b) - circ - thr >= slack
+            };
+            // The single bound above assumes the robot and the obstacle close in head on
+            // over the whole stop; step by step they rarely do.
+            *moving_ok = moving || braking_clear(unit, cfg, o, (v_lo, v_hi), thr, slack);
+            // (A hypothetical turn is skipped on the single bound alone, as before: its check
+            // at rest is the sample's.)
+            *clear = if o.hypothetical {
+                moving
+            } else {
+                *moving_ok && rest
+            };
             all &= *clear;
         }
         fan.all = all;
     }
+}
+
+/// Whether no sample of an ω (`v` in `[v_lo, v_hi]`, unit path `unit`) comes within `thr`
+/// (with `slack`, see [`PassiveFan`]) of `o` on any step of its braking motion, so that each
+/// step test of [`brakes_safely`] would say "clear".
+///
+/// A sample tests step j (`j < ceil(t_stop / dt)`) from its position at `t0 = j dt` to the
+/// one at `t1 = min((j + 1) dt, t_stop)`, against the obstacle during `[t0, t1]`. Its position
+/// at `t` is `start + v dt U(κ)`, `U` the unit path interpolated at the pose index `κ = arc(t) /
+/// (|v| dt)`, which grows with `t` and with `|v|` (holding: `t / dt`; braking: `(T + τ - v̇_b
+/// τ² / 2|v|) / dt` for the braking time `τ`, or `(T + |v| / 2v̇_b) / dt` once stopped). So on
+/// step j every sample is within the box of `U` over the poses from `κ(|v|_min, j dt)` to
+/// `κ(|v|_max, (j + 1) dt)` (a pose more on either side for rounding), scaled by `v dt` over the
+/// ω, and the obstacle within the box of its centres at the step's ends (of its reach, for a
+/// hypothetical turn); the step is clear when the difference box keeps `thr + slack` from the
+/// shape's box, the first test of every exact one.
+fn braking_clear(
+    unit: &[Point2],
+    cfg: &EvalConfig,
+    o: &DynamicObstacle,
+    (v_lo, v_hi): (f64, f64),
+    thr: f64,
+    slack: f64,
+) -> bool {
+    let n = unit.len() - 1;
+    let va_max = fmax(v_lo.abs(), v_hi.abs());
+    let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
+        0.0
+    } else {
+        fmin(v_lo.abs(), v_hi.abs())
+    };
+    let t_stop_min = cfg.period + va_min / cfg.decel;
+    // The most steps any sample tests: its count grows with its stopping time.
+    let steps = ceil_steps((cfg.period + va_max / cfg.decel) / cfg.dt, 4 * n.max(1));
+    // (A product by the reciprocal: within a few ulps of the sample's quotient, and the
+    // poses taken reach one further on either side.)
+    let pose_index = |va: f64, inv: f64, t: f64| {
+        if va <= 0.0 {
+            return 0.0; // at the start: the unit path's first pose
+        }
+        let a = if t <= cfg.period {
+            va * t
+        } else {
+            let tb = fmin(t - cfg.period, va / cfg.decel);
+            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
+        };
+        a * inv
+    };
+    let inv = |va: f64| if va > 0.0 { 1.0 / (va * cfg.dt) } else { 0.0 };
+    let (inv_min, inv_max) = (inv(va_min), inv(va_max));
+    let h = match o.shape {
+        ObstacleShape::Square { half_side_m } => half_side_m,
+        ObstacleShape::Disc { radius_m } => radius_m,
+    };
+    let limit = thr + slack;
+    let (s_lo, s_hi) = (v_lo * cfg.dt, v_hi * cfg.dt);
+    let speed = (o.velocity_m_s.x.abs(), o.velocity_m_s.y.abs());
+    // Far from the obstacle one box clears several steps: every sample's point relative to it
+    // moves at most `(|v|max + |u|) dt` per step (for a hypothetical turn, its reach grows as
+    // fast), so a box `g` clear of the shape's box keeps the next `(g - limit) / that` steps
+    // clear too, whatever their boxes.
+    let rel_step = StepLen::new((va_max + norm(speed.0, speed.1)) * cfg.dt * (1.0 + 1e-9));
+    let mut j = 0;
+    while j < steps {
+        let t0 = (j as f64 * cfg.dt).min(t_stop_min);
+        let t1 = (j + 1) as f64 * cfg.dt;
+        let (kf0, kf1) = (
+            pose_index(va_min, inv_min, t0),
+            pose_index(va_max, inv_max, t1),
+        );
+        if !(kf0 >= 0.0 && kf1 >= kf0) {
+            return false; // not a number: undecided
+        }
+        // Truncation is floor here (non-negative), without libm.
+        let k0 = (kf0 as usize).saturating_sub(1).min(n);
+        let k1 = (kf1 as usize).saturating_add(2).min(n);
+        let (mut ux0, mut uy0, mut ux1, mut uy1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for u in &unit[k0..=k1] {
+            (ux0, uy0) = (fmin(ux0, u.x), fmin(uy0, u.y));
+            (ux1, uy1) = (fmax(ux1, u.x), fmax(uy1, u.y));
+        }
+        let span = |a: f64, b: f64| {
+            let c = [s_lo * a, s_lo * b, s_hi * a, s_hi * b];
+            (
+                fmin(fmin(c[0], c[1]), fmin(c[2], c[3])),
+                fmax(fmax(c[0], c[1]), fmax(c[2], c[3])),
+            )
+        };
+        let ((px0, px1), (py0, py1)) = (span(ux0, ux1), span(uy0, uy1));
+        let ((cx0, cx1), (cy0, cy1)) = if o.hypothetical {
+            // Anywhere on `c ± u t` by t1.
+            let (rx, ry) = (speed.0 * t1, speed.1 * t1);
+            (
+                (o.position.x - rx, o.position.x + rx),
+                (o.position.y - ry, o.position.y + ry),
+            )
+        } else {
+            let (a, b) = (o.position_at(t0), o.position_at(t1));
+            (
+                (fmin(a.x, b.x), fmax(a.x, b.x)),
+                (fmin(a.y, b.y), fmax(a.y, b.y)),
+            )
+        };
+        // The relative box [start + p - c] against the shape's box [-h, h]²; a true comparison
+        // clears (NaN does not).
+        let gap = |p0: f64, p1: f64, c0: f64, c1: f64| fmax(fmax(p0 - c1 - h, c0 - p1 - h), 0.0);
+        let gx = gap(cfg.start.x + px0, cfg.start.x + px1, cx0, cx1);
+        let gy = gap(cfg.start.y + py0, cfg.start.y + py1, cy0, cy1);
+        let g2 = gx * gx + gy * gy;
+        if !(g2 >= limit * limit) {
+            return false;
+        }
+        j += 1 + rel_step.within(g2.sqrt() - limit);
+    }
+    true
 }
 
 /// `(x.ceil().min(max as f64)) as usize`, without the libm call that `ceil` is on x86-64
@@ -187,10 +321,11 @@ pub(super) fn brakes_safely(
     let max_steps = 4 * n.max(1);
     let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
     let mut first = f64::INFINITY;
-    for (o, _) in dynamic
+    for ((o, _), &braking_clear) in dynamic
         .iter()
         .zip(&sc.passive_fan.clear)
-        .filter(|(_, clear)| !**clear)
+        .zip(&sc.passive_fan.moving)
+        .filter(|((_, clear), _)| !**clear)
     {
         let circ = o.shape.bounding_radius_m();
         let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
@@ -213,6 +348,10 @@ pub(super) fn brakes_safely(
         let mut t0 = 0.0_f64;
         let mut a0 = 0.0_f64;
         let mut p0 = cfg.start;
+        // The ω's step boxes cleared the whole braking motion: only the rest is left.
+        if braking_clear {
+            j = moving_steps;
+        }
         while j < moving_steps {
             if t0 >= first {
                 break;
