@@ -208,7 +208,8 @@ fn braking_clear(
             pose_index(va_min, inv_min, t0),
             pose_index(va_max, inv_max, t1),
         );
-        if !(kf0 >= 0.0 && kf1 >= kf0) {
+        let ordered = kf0 >= 0.0 && kf1 >= kf0;
+        if !ordered {
             return false; // not a number: undecided
         }
         // Truncation is floor here (non-negative), without libm.
@@ -247,7 +248,8 @@ fn braking_clear(
         let gx = gap(cfg.start.x + px0, cfg.start.x + px1, cx0, cx1);
         let gy = gap(cfg.start.y + py0, cfg.start.y + py1, cy0, cy1);
         let g2 = gx * gx + gy * gy;
-        if !(g2 >= limit * limit) {
+        let clear = g2 >= limit * limit;
+        if !clear {
             return false;
         }
         j += 1 + rel_step.within(g2.sqrt() - limit);
@@ -337,78 +339,82 @@ pub(super) fn brakes_safely(
         if gap > arc_total + speed * t_end {
             continue;
         }
-        // Steps certified clear by a distance bound are skipped: the robot's point and the
-        // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
-        let rel_step = StepLen::new((va + speed) * cfg.dt);
-        // Near the stop the robot has little arc left: a bound beyond that arc certifies the
-        // steps the obstacle alone needs to close the rest (braking, the robot slows down
-        // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
-        let obstacle_step = StepLen::new(speed * cfg.dt);
-        let mut j = 0usize;
-        let mut t0 = 0.0_f64;
-        let mut a0 = 0.0_f64;
-        let mut p0 = cfg.start;
         // The ω's step boxes cleared the whole braking motion: only the rest is left.
-        if braking_clear {
-            j = moving_steps;
-        }
-        while j < moving_steps {
-            if t0 >= first {
-                break;
-            }
-            let c0 = if o.hypothetical {
-                o.position
-            } else {
-                o.position_at(t0)
-            };
-            let reach = if o.hypothetical { speed * t0 } else { 0.0 };
-            let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
-            // (A bound barely above one step may certify none: rounding; then step normally.)
-            // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
-            // length; 1 nm and more of slack for the rounding of the arc lengths).
-            let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
-            let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
-                moving_steps
-            } else {
-                rel_step.within(bound).max(obstacle_step.within(beyond_arc))
-            };
-            if skip > 0 {
-                j = j.saturating_add(skip).min(moving_steps);
-                if j == moving_steps {
-                    break; // the whole motion is clear: no next step to place
-                }
-                t0 = (j as f64 * cfg.dt).min(t_stop);
-                a0 = arc_at(t0);
-                p0 = at_arc(a0);
-                continue;
-            }
-            let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
-            let a1 = arc_at(t1);
-            let p1 = at_arc(a1);
-            if o.hypothetical {
-                // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
-                // the robot anywhere on its step.
-                let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
-                if step_meets_turn_back(o.shape, o.relative(p0, 0.0), o.relative(p1, 0.0), w, s.thr)
-                {
-                    first = t0;
+        if !braking_clear {
+            // Steps certified clear by a distance bound are skipped: the robot's point and the
+            // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
+            let rel_step = StepLen::new((va + speed) * cfg.dt);
+            // Near the stop the robot has little arc left: a bound beyond that arc certifies the
+            // steps the obstacle alone needs to close the rest (braking, the robot slows down
+            // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
+            let obstacle_step = StepLen::new(speed * cfg.dt);
+            let mut j = 0usize;
+            let mut t0 = 0.0_f64;
+            let mut a0 = 0.0_f64;
+            let mut p0 = cfg.start;
+            while j < moving_steps {
+                if t0 >= first {
                     break;
                 }
-            } else if o.exists_during(t0, t1) {
-                // The part of the step during which it exists (the robot's end points kept:
-                // conservative for the short step).
-                let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
-                if o.shape
-                    .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
-                {
-                    first = t0;
-                    break;
+                let c0 = if o.hypothetical {
+                    o.position
+                } else {
+                    o.position_at(t0)
+                };
+                let reach = if o.hypothetical { speed * t0 } else { 0.0 };
+                let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
+                // (A bound barely above one step may certify none: rounding; then step normally.)
+                // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
+                // length; 1 nm and more of slack for the rounding of the arc lengths).
+                let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
+                let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
+                    moving_steps
+                } else {
+                    rel_step.within(bound).max(obstacle_step.within(beyond_arc))
+                };
+                if skip > 0 {
+                    j = j.saturating_add(skip).min(moving_steps);
+                    if j == moving_steps {
+                        break; // the whole motion is clear: no next step to place
+                    }
+                    t0 = (j as f64 * cfg.dt).min(t_stop);
+                    a0 = arc_at(t0);
+                    p0 = at_arc(a0);
+                    continue;
                 }
+                let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
+                let a1 = arc_at(t1);
+                let p1 = at_arc(a1);
+                if o.hypothetical {
+                    // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
+                    // the robot anywhere on its step.
+                    let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
+                    if step_meets_turn_back(
+                        o.shape,
+                        o.relative(p0, 0.0),
+                        o.relative(p1, 0.0),
+                        w,
+                        s.thr,
+                    ) {
+                        first = t0;
+                        break;
+                    }
+                } else if o.exists_during(t0, t1) {
+                    // The part of the step during which it exists (the robot's end points kept:
+                    // conservative for the short step).
+                    let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
+                    if o.shape
+                        .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
+                    {
+                        first = t0;
+                        break;
+                    }
+                }
+                j += 1;
+                t0 = t1;
+                a0 = a1;
+                p0 = p1;
             }
-            j += 1;
-            t0 = t1;
-            a0 = a1;
-            p0 = p1;
         }
         // At rest, a hypothetical turn: by t the obstacle may be anywhere on `c ± u t`, a
         // segment that only grows; the first step of the rest it reaches the robot at.
