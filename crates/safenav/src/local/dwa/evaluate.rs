@@ -419,9 +419,7 @@ pub(super) fn evaluate_samples(
             if cfg.predict_dynamic && !dynamic.is_empty() {
                 // The dynamic traces also run with the margin added (the margin pass).
                 let thr_dynamic = thr_max + fmax(cfg.margin_dynamic, 0.0);
-                scratch
-                    .sweep
-                    .reset(dynamic.len(), cfg, (v_lo, v_hi), thr_dynamic);
+                scratch.sweep.reset(dynamic, cfg, (v_lo, v_hi), thr_dynamic);
             }
         }
         let yaw_heading = yaw + w * cfg.dt * cfg.heading_step as f64;

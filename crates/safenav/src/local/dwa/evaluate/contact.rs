@@ -243,7 +243,26 @@ fn trace_static_contact(
 /// whether it is dynamic. The point relative to an obstacle moves at most `len + |u| dt` per
 /// step, so a distance bound skips the steps it certifies; with obstacles predicted to move,
 /// only the steps the ω's broad phase ([`DynamicSweep`]) leaves open are tested instead.
+#[inline]
 pub(super) fn first_dynamic_contact(
+    dynamic: &[DynamicObstacle],
+    sc: &mut Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+    static_contact: Option<usize>,
+) -> (Option<usize>, bool) {
+    // The ω's broad phase cleared every step before the limit for every obstacle (or there is
+    // none): the common case, answered without the trace's setup.
+    let limit = static_contact.unwrap_or(cfg.steps);
+    if dynamic.is_empty() || (cfg.predict_dynamic && sc.sweep.all_clear_before(limit)) {
+        return (static_contact, false);
+    }
+    trace_dynamic_contact(dynamic, sc, cfg, s, static_contact)
+}
+
+/// [`first_dynamic_contact`] by tracing.
+#[inline(never)]
+fn trace_dynamic_contact(
     dynamic: &[DynamicObstacle],
     sc: &mut Scratch,
     cfg: &EvalConfig,

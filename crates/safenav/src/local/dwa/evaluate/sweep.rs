@@ -45,15 +45,26 @@ pub(super) struct DynamicSweep {
 
 impl DynamicSweep {
     /// Starts a new ω: every step of every obstacle undecided.
-    pub(super) fn reset(&mut self, obstacles: usize, cfg: &EvalConfig, v: (f64, f64), thr: f64) {
+    pub(super) fn reset(
+        &mut self,
+        dynamic: &[DynamicObstacle],
+        cfg: &EvalConfig,
+        v: (f64, f64),
+        thr: f64,
+    ) {
         self.words = cfg.steps.div_ceil(64);
-        let len = self.words * obstacles;
+        let len = self.words * dynamic.len();
         self.open.clear();
         self.open.resize(len, 0);
         self.decided.clear();
         self.decided.resize(len, 0);
+        // (Hypothetical turns are not traced here: clear throughout.)
         self.clear_to.clear();
-        self.clear_to.resize(obstacles, 0);
+        self.clear_to.extend(
+            dynamic
+                .iter()
+                .map(|o| if o.hypothetical { usize::MAX } else { 0 }),
+        );
         self.s_lo = v.0 * cfg.dt;
         self.s_hi = v.1 * cfg.dt;
         self.thr_max = thr;
@@ -63,6 +74,12 @@ impl DynamicSweep {
     #[inline]
     pub(super) fn clear_before(&self, i: usize, to: usize) -> bool {
         self.clear_to.get(i).is_some_and(|&c| c >= to)
+    }
+
+    /// Whether every step before `to` is decided clear for every obstacle.
+    #[inline]
+    pub(super) fn all_clear_before(&self, to: usize) -> bool {
+        self.clear_to.iter().all(|&c| c >= to)
     }
 
     /// The first step in `[from, to)` (`to <= steps`) of obstacle `o` (index `i`) that the box
