@@ -205,9 +205,17 @@ impl EvalConfig {
     /// `v <= sqrt(2 d v̇_b)` plus the period and step they leave out; without them a robot
     /// creeping toward a wall reached a state from which no admissible command was left), and
     /// eq 11's `ω² <= 2 d ω̇_b`.
-    fn brakes_within(&self, v: f64, w: f64, d: f64) -> bool {
-        v.abs() * (self.period + self.dt) + v * v / (2.0 * self.decel) <= d
-            && w * w <= 2.0 * d * self.angular_decel
+    ///
+    /// (`stop_arc_m`: [`Self::stop_arc`] of `v`, computed once per sample.)
+    #[inline]
+    fn brakes_within(&self, stop_arc_m: f64, w: f64, d: f64) -> bool {
+        stop_arc_m <= d && w * w <= 2.0 * d * self.angular_decel
+    }
+
+    /// `|v| (T + Δt) + v² / 2v̇_b` of [`Self::brakes_within`] (m).
+    #[inline]
+    fn stop_arc(&self, v: f64) -> f64 {
+        v.abs() * (self.period + self.dt) + v * v / (2.0 * self.decel)
     }
 
     /// Contact threshold on the centre path's clearance for `(v, ω)`.
@@ -555,7 +563,11 @@ fn evaluate(
     sc.exact[..=n].fill(-1.0);
     // The margin pass first: its threshold and cap are the larger, so the exact values it
     // caches (capped at its cap: "at least") stay valid lower bounds for the contact pass.
-    let sm = Sample::with_margin(cfg, v, w, cfg.margin_static);
+    let sm = if cfg.margin_static > 0.0 {
+        Sample::with_margin(cfg, v, w, cfg.margin_static)
+    } else {
+        s // the same values (`thr + 0`)
+    };
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
     sc.exact[0] = fmin(cfg.start_clearance, sm.cap);
     // The ω's first steps are clear for every sample of it (with the margin too).
@@ -577,12 +589,14 @@ fn evaluate(
     } else {
         None
     };
-    let brakes_before =
-        |k: Option<usize>| k.is_none_or(|k| cfg.brakes_within(v, w, k as f64 * s.len));
+    // `brakes_within` for this sample, its division done once.
+    let stop_arc = cfg.stop_arc(v);
+    let brakes_in = |d: f64| cfg.brakes_within(stop_arc, w, d);
+    let brakes_before = |k: Option<usize>| k.is_none_or(|k| brakes_in(k as f64 * s.len));
     let static_admissible = match (cfg.admissibility, static_contact) {
         (_, None) => true,
         (Admissibility::Literal, Some(_)) => false,
-        (Admissibility::BrakingArc, Some(k)) => cfg.brakes_within(v, w, k as f64 * s.len),
+        (Admissibility::BrakingArc, Some(k)) => brakes_in(k as f64 * s.len),
     };
     let keeps_margin = cfg.admissibility == Admissibility::Literal
         || (brakes_before(static_margin)
@@ -622,7 +636,7 @@ fn evaluate(
         (Admissibility::BrakingArc, Some(k)) => {
             let d = k as f64 * s.len;
             touched(
-                cfg.brakes_within(v, w, d) && !(dynamic_contact && cfg.strict_dynamic),
+                brakes_in(d) && !(dynamic_contact && cfg.strict_dynamic),
                 match cfg.obstacle_term {
                     ObstacleTerm::Clearance => 0.0,
                     ObstacleTerm::ArcToContact => arc_term(),
