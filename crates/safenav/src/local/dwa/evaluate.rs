@@ -560,20 +560,31 @@ fn evaluate(
 ) -> Evaluated {
     let s = Sample::new(cfg, v, w);
     let n = cfg.steps;
-    sc.exact[..=n].fill(-1.0);
+    // The static traces read the poses from the ω's clear prefix on, the clearance term all
+    // but the start: only those are reset (stores were 2% of the cycle).
+    let from = sc.static_from;
+    let reset_from = match cfg.obstacle_term {
+        ObstacleTerm::Clearance => 1,
+        ObstacleTerm::ArcToContact => from.max(1),
+    };
+    sc.exact[reset_from.min(n)..=n].fill(-1.0);
     // The margin pass first: its threshold and cap are the larger, so the exact values it
     // caches (capped at its cap: "at least") stay valid lower bounds for the contact pass.
+    // (A reference, not a copy: the copy's wide loads of the narrow stores that had just built
+    // `s` stalled on store forwarding, 2-3% of the cycle.)
+    let with_margin;
     let sm = if cfg.margin_static > 0.0 {
-        Sample::with_margin(cfg, v, w, cfg.margin_static)
+        with_margin = Sample::with_margin(cfg, v, w, cfg.margin_static);
+        &with_margin
     } else {
-        s // the same values (`thr + 0`)
+        &s // the same values (`thr + 0`)
     };
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
     sc.exact[0] = fmin(cfg.start_clearance, sm.cap);
-    // The ω's first steps are clear for every sample of it (with the margin too).
-    let from = sc.static_from;
+    // The ω's first steps are clear for every sample of it (with the margin too): the traces
+    // start after them.
     let (static_margin, static_contact) = if cfg.margin_static > 0.0 {
-        let m = first_static_contact(q, sc, cfg, &sm, from);
+        let m = first_static_contact(q, sc, cfg, sm, from);
         // No contact within the margin means none at all.
         (m, m.and_then(|k| first_static_contact(q, sc, cfg, &s, k)))
     } else {
