@@ -431,12 +431,20 @@ pub(super) fn evaluate_samples(
             }
         }
         let yaw_heading = yaw + w * cfg.dt * cfg.heading_step as f64;
+        let first = records.len();
+        // The ω's headings after its traces, in a loop of their own: libm's `atan2` then runs
+        // back to back (its code and branches warm) instead of between the traces.
+        let headings = |records: &mut [SampleEvaluation], unit: &[Point2]| {
+            for r in records {
+                let at = pose_point(cfg.start, r.v_m_s * cfg.dt, unit[cfg.heading_step]);
+                r.scores.raw.heading = heading_score(at, yaw_heading, request.local_goal);
+            }
+        };
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
-            let at = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.heading_step]);
             let mut raw = ScoreTerms {
-                heading: heading_score(at, yaw_heading, request.local_goal),
+                heading: 0.0, // below
                 velocity: v.abs(),
                 obstacle: e.obstacle_m,
                 global: 0.0,
@@ -446,6 +454,8 @@ pub(super) fn evaluate_samples(
             {
                 let g = f(end);
                 if !(g.is_finite() && g >= 0.0) {
+                    // The records so far as they were.
+                    headings(&mut records[first..], &scratch.unit);
                     return Err(LocalError::InvalidGlobalCost { at: end, value: g });
                 }
                 raw.global = g;
@@ -468,6 +478,7 @@ pub(super) fn evaluate_samples(
                 },
             });
         }
+        headings(&mut records[first..], &scratch.unit);
     }
     Ok(())
 }
