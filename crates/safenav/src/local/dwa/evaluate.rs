@@ -205,9 +205,17 @@ impl EvalConfig {
     /// `v <= sqrt(2 d v̇_b)` plus the period and step they leave out; without them a robot
     /// creeping toward a wall reached a state from which no admissible command was left), and
     /// eq 11's `ω² <= 2 d ω̇_b`.
-    fn brakes_within(&self, v: f64, w: f64, d: f64) -> bool {
-        v.abs() * (self.period + self.dt) + v * v / (2.0 * self.decel) <= d
-            && w * w <= 2.0 * d * self.angular_decel
+    ///
+    /// (`stop_arc_m`: [`Self::stop_arc`] of `v`, computed once per sample.)
+    #[inline]
+    fn brakes_within(&self, stop_arc_m: f64, w: f64, d: f64) -> bool {
+        stop_arc_m <= d && w * w <= 2.0 * d * self.angular_decel
+    }
+
+    /// `|v| (T + Δt) + v² / 2v̇_b` of [`Self::brakes_within`] (m).
+    #[inline]
+    fn stop_arc(&self, v: f64) -> f64 {
+        v.abs() * (self.period + self.dt) + v * v / (2.0 * self.decel)
     }
 
     /// Contact threshold on the centre path's clearance for `(v, ω)`.
@@ -447,18 +455,24 @@ pub(super) fn evaluate_samples(
             if cfg.predict_dynamic && !dynamic.is_empty() {
                 // The dynamic traces also run with the margin added (the margin pass).
                 let thr_dynamic = thr_max + fmax(cfg.margin_dynamic, 0.0);
-                scratch
-                    .sweep
-                    .reset(dynamic.len(), cfg, (v_lo, v_hi), thr_dynamic);
+                scratch.sweep.reset(dynamic, cfg, (v_lo, v_hi), thr_dynamic);
             }
         }
         let yaw_heading = yaw + w * cfg.dt * cfg.heading_step as f64;
+        let first = records.len();
+        // The ω's headings after its traces, in a loop of their own: libm's `atan2` then runs
+        // back to back (its code and branches warm) instead of between the traces.
+        let headings = |records: &mut [SampleEvaluation], unit: &[Point2]| {
+            for r in records {
+                let at = pose_point(cfg.start, r.v_m_s * cfg.dt, unit[cfg.heading_step]);
+                r.scores.raw.heading = heading_score(at, yaw_heading, request.local_goal);
+            }
+        };
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
-            let at = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.heading_step]);
             let mut raw = ScoreTerms {
-                heading: heading_score(at, yaw_heading, request.local_goal),
+                heading: 0.0, // below
                 velocity: v.abs(),
                 obstacle: e.obstacle_m,
                 global: 0.0,
@@ -468,6 +482,8 @@ pub(super) fn evaluate_samples(
             {
                 let g = f(end);
                 if !(g.is_finite() && g >= 0.0) {
+                    // The records so far as they were.
+                    headings(&mut records[first..], &scratch.unit);
                     return Err(LocalError::InvalidGlobalCost { at: end, value: g });
                 }
                 raw.global = g;
@@ -491,6 +507,7 @@ pub(super) fn evaluate_samples(
                 },
             });
         }
+        headings(&mut records[first..], &scratch.unit);
     }
     Ok(())
 }
@@ -583,16 +600,31 @@ fn evaluate(
 ) -> Evaluated {
     let s = Sample::new(cfg, v, w);
     let n = cfg.steps;
-    sc.exact[..=n].fill(-1.0);
+    // The static traces read the poses from the ω's clear prefix on, the clearance term all
+    // but the start: only those are reset (stores were 2% of the cycle).
+    let from = sc.static_from;
+    let reset_from = match cfg.obstacle_term {
+        ObstacleTerm::Clearance => 1,
+        ObstacleTerm::ArcToContact => from.max(1),
+    };
+    sc.exact[reset_from.min(n)..=n].fill(-1.0);
     // The margin pass first: its threshold and cap are the larger, so the exact values it
     // caches (capped at its cap: "at least") stay valid lower bounds for the contact pass.
-    let sm = Sample::with_margin(cfg, v, w, cfg.margin_static);
+    // (A reference, not a copy: the copy's wide loads of the narrow stores that had just built
+    // `s` stalled on store forwarding, 2-3% of the cycle.)
+    let with_margin;
+    let sm = if cfg.margin_static > 0.0 {
+        with_margin = Sample::with_margin(cfg, v, w, cfg.margin_static);
+        &with_margin
+    } else {
+        &s // the same values (`thr + 0`)
+    };
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
     sc.exact[0] = fmin(cfg.start_clearance, sm.cap);
-    // The ω's first steps are clear for every sample of it (with the margin too).
-    let from = sc.static_from;
+    // The ω's first steps are clear for every sample of it (with the margin too): the traces
+    // start after them.
     let (static_margin, static_contact) = if cfg.margin_static > 0.0 {
-        let m = first_static_contact(q, sc, cfg, &sm, from);
+        let m = first_static_contact(q, sc, cfg, sm, from);
         // No contact within the margin means none at all.
         (m, m.and_then(|k| first_static_contact(q, sc, cfg, &s, k)))
     } else {
@@ -608,12 +640,14 @@ fn evaluate(
     } else {
         None
     };
-    let brakes_before =
-        |k: Option<usize>| k.is_none_or(|k| cfg.brakes_within(v, w, k as f64 * s.len));
+    // `brakes_within` for this sample, its division done once.
+    let stop_arc = cfg.stop_arc(v);
+    let brakes_in = |d: f64| cfg.brakes_within(stop_arc, w, d);
+    let brakes_before = |k: Option<usize>| k.is_none_or(|k| brakes_in(k as f64 * s.len));
     let static_admissible = match (cfg.admissibility, static_contact) {
         (_, None) => true,
         (Admissibility::Literal, Some(_)) => false,
-        (Admissibility::BrakingArc, Some(k)) => cfg.brakes_within(v, w, k as f64 * s.len),
+        (Admissibility::BrakingArc, Some(k)) => brakes_in(k as f64 * s.len),
     };
     let keeps_margin = cfg.admissibility == Admissibility::Literal
         || (brakes_before(static_margin)
@@ -653,7 +687,7 @@ fn evaluate(
         (Admissibility::BrakingArc, Some(k)) => {
             let d = k as f64 * s.len;
             touched(
-                cfg.brakes_within(v, w, d) && !(dynamic_contact && cfg.strict_dynamic),
+                brakes_in(d) && !(dynamic_contact && cfg.strict_dynamic),
                 match cfg.obstacle_term {
                     ObstacleTerm::Clearance => 0.0,
                     ObstacleTerm::ArcToContact => arc_term(),

@@ -30,6 +30,9 @@ pub(super) struct PassiveFan {
     pending: Option<(f64, f64, f64)>,
     /// Per obstacle: skipped for the current ω.
     clear: Vec<bool>,
+    /// Per obstacle: no sample of the current ω can meet it while braking (its rest is left to
+    /// each sample; [`moving_clear`]).
+    moving: Vec<bool>,
     /// Every obstacle is skipped.
     all: bool,
 }
@@ -61,6 +64,8 @@ impl PassiveFan {
         let fan = &mut sc.passive_fan;
         fan.clear.clear();
         fan.clear.resize(dynamic.len(), false);
+        fan.moving.clear();
+        fan.moving.resize(dynamic.len(), false);
         // |v| over the ω's samples.
         let va_max = fmax(v_lo.abs(), v_hi.abs());
         let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
@@ -96,7 +101,12 @@ impl PassiveFan {
             max: Point2::new(cfg.start.x + x1, cfg.start.y + y1),
         };
         let mut all = true;
-        for (o, clear) in dynamic.iter().zip(fan.clear.iter_mut()) {
+        let unit = &sc.unit[..=n];
+        for ((o, clear), moving_ok) in dynamic
+            .iter()
+            .zip(fan.clear.iter_mut())
+            .zip(fan.moving.iter_mut())
+        {
             let circ = o.shape.bounding_radius_m();
             let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
             let gap = norm(cfg.start.x - o.position.x, cfg.start.y - o.position.y);
@@ -109,16 +119,142 @@ impl PassiveFan {
                 + arc_max;
             let slack = 1e-9 + 1e-12 * scale;
             let moving = gap - circ - thr - arc_max - speed * t_stop_max >= slack;
-            *clear = moving
-                && (o.hypothetical || {
-                    let a = o.position_at(t_stop_min);
-                    let b = o.position_at(t_end_max);
-                    rest_box.distance_to_segment(a, b) - circ - thr >= slack
-                });
+            let rest = o.hypothetical || {
+                let a = o.position_at(t_stop_min);
+                let b = o.position_at(t_end_max);
+                rest_box.distance_to_segment(a, b) - circ - thr >= slack
+            };
+            // The single bound above assumes the robot and the obstacle close in head on
+            // over the whole stop; step by step they rarely do.
+            *moving_ok = moving || braking_clear(unit, cfg, o, (v_lo, v_hi), thr, slack);
+            // (A hypothetical turn is skipped on the single bound alone, as before: its check
+            // at rest is the sample's.)
+            *clear = if o.hypothetical {
+                moving
+            } else {
+                *moving_ok && rest
+            };
             all &= *clear;
         }
         fan.all = all;
     }
+}
+
+/// Whether no sample of an ω (`v` in `[v_lo, v_hi]`, unit path `unit`) comes within `thr`
+/// (with `slack`, see [`PassiveFan`]) of `o` on any step of its braking motion, so that each
+/// step test of [`brakes_safely`] would say "clear".
+///
+/// A sample tests step j (`j < ceil(t_stop / dt)`) from its position at `t0 = j dt` to the
+/// one at `t1 = min((j + 1) dt, t_stop)`, against the obstacle during `[t0, t1]`. Its position
+/// at `t` is `start + v dt U(κ)`, `U` the unit path interpolated at the pose index `κ = arc(t) /
+/// (|v| dt)`, which grows with `t` and with `|v|` (holding: `t / dt`; braking: `(T + τ - v̇_b
+/// τ² / 2|v|) / dt` for the braking time `τ`, or `(T + |v| / 2v̇_b) / dt` once stopped). So on
+/// step j every sample is within the box of `U` over the poses from `κ(|v|_min, j dt)` to
+/// `κ(|v|_max, (j + 1) dt)` (a pose more on either side for rounding), scaled by `v dt` over the
+/// ω, and the obstacle within the box of its centres at the step's ends (of its reach, for a
+/// hypothetical turn); the step is clear when the difference box keeps `thr + slack` from the
+/// shape's box, the first test of every exact one.
+fn braking_clear(
+    unit: &[Point2],
+    cfg: &EvalConfig,
+    o: &DynamicObstacle,
+    (v_lo, v_hi): (f64, f64),
+    thr: f64,
+    slack: f64,
+) -> bool {
+    let n = unit.len() - 1;
+    let va_max = fmax(v_lo.abs(), v_hi.abs());
+    let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
+        0.0
+    } else {
+        fmin(v_lo.abs(), v_hi.abs())
+    };
+    let t_stop_min = cfg.period + va_min / cfg.decel;
+    // The most steps any sample tests: its count grows with its stopping time.
+    let steps = ceil_steps((cfg.period + va_max / cfg.decel) / cfg.dt, 4 * n.max(1));
+    // (A product by the reciprocal: within a few ulps of the sample's quotient, and the
+    // poses taken reach one further on either side.)
+    let pose_index = |va: f64, inv: f64, t: f64| {
+        if va <= 0.0 {
+            return 0.0; // at the start: the unit path's first pose
+        }
+        let a = if t <= cfg.period {
+            va * t
+        } else {
+            let tb = fmin(t - cfg.period, va / cfg.decel);
+            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
+        };
+        a * inv
+    };
+    let inv = |va: f64| if va > 0.0 { 1.0 / (va * cfg.dt) } else { 0.0 };
+    let (inv_min, inv_max) = (inv(va_min), inv(va_max));
+    let h = match o.shape {
+        ObstacleShape::Square { half_side_m } => half_side_m,
+        ObstacleShape::Disc { radius_m } => radius_m,
+    };
+    let limit = thr + slack;
+    let (s_lo, s_hi) = (v_lo * cfg.dt, v_hi * cfg.dt);
+    let speed = (o.velocity_m_s.x.abs(), o.velocity_m_s.y.abs());
+    // Far from the obstacle one box clears several steps: every sample's point relative to it
+    // moves at most `(|v|max + |u|) dt` per step (for a hypothetical turn, its reach grows as
+    // fast), so a box `g` clear of the shape's box keeps the next `(g - limit) / that` steps
+    // clear too, whatever their boxes.
+    let rel_step = StepLen::new((va_max + norm(speed.0, speed.1)) * cfg.dt * (1.0 + 1e-9));
+    let mut j = 0;
+    while j < steps {
+        let t0 = (j as f64 * cfg.dt).min(t_stop_min);
+        let t1 = (j + 1) as f64 * cfg.dt;
+        let (kf0, kf1) = (
+            pose_index(va_min, inv_min, t0),
+            pose_index(va_max, inv_max, t1),
+        );
+        let ordered = kf0 >= 0.0 && kf1 >= kf0;
+        if !ordered {
+            return false; // not a number: undecided
+        }
+        // Truncation is floor here (non-negative), without libm.
+        let k0 = (kf0 as usize).saturating_sub(1).min(n);
+        let k1 = (kf1 as usize).saturating_add(2).min(n);
+        let (mut ux0, mut uy0, mut ux1, mut uy1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for u in &unit[k0..=k1] {
+            (ux0, uy0) = (fmin(ux0, u.x), fmin(uy0, u.y));
+            (ux1, uy1) = (fmax(ux1, u.x), fmax(uy1, u.y));
+        }
+        let span = |a: f64, b: f64| {
+            let c = [s_lo * a, s_lo * b, s_hi * a, s_hi * b];
+            (
+                fmin(fmin(c[0], c[1]), fmin(c[2], c[3])),
+                fmax(fmax(c[0], c[1]), fmax(c[2], c[3])),
+            )
+        };
+        let ((px0, px1), (py0, py1)) = (span(ux0, ux1), span(uy0, uy1));
+        let ((cx0, cx1), (cy0, cy1)) = if o.hypothetical {
+            // Anywhere on `c ± u t` by t1.
+            let (rx, ry) = (speed.0 * t1, speed.1 * t1);
+            (
+                (o.position.x - rx, o.position.x + rx),
+                (o.position.y - ry, o.position.y + ry),
+            )
+        } else {
+            let (a, b) = (o.position_at(t0), o.position_at(t1));
+            (
+                (fmin(a.x, b.x), fmax(a.x, b.x)),
+                (fmin(a.y, b.y), fmax(a.y, b.y)),
+            )
+        };
+        // The relative box [start + p - c] against the shape's box [-h, h]²; a true comparison
+        // clears (NaN does not).
+        let gap = |p0: f64, p1: f64, c0: f64, c1: f64| fmax(fmax(p0 - c1 - h, c0 - p1 - h), 0.0);
+        let gx = gap(cfg.start.x + px0, cfg.start.x + px1, cx0, cx1);
+        let gy = gap(cfg.start.y + py0, cfg.start.y + py1, cy0, cy1);
+        let g2 = gx * gx + gy * gy;
+        let clear = g2 >= limit * limit;
+        if !clear {
+            return false;
+        }
+        j += 1 + rel_step.within(g2.sqrt() - limit);
+    }
+    true
 }
 
 /// `(x.ceil().min(max as f64)) as usize`, without the libm call that `ceil` is on x86-64
@@ -150,7 +286,7 @@ pub(super) fn brakes_safely(
     if sc.passive_fan.all {
         return f64::INFINITY;
     }
-    brakes_safely_after(dynamic, sc, cfg, s, v, Some(&sc.passive_fan.clear))
+    brakes_safely_after(dynamic, sc, cfg, s, v, Some(&sc.passive_fan))
 }
 
 /// A blind bet ([`DwaParams::brake_before_blind_bets`](crate::DwaParams::brake_before_blind_bets)):
@@ -190,14 +326,15 @@ pub(super) fn is_blind_bet(
     true
 }
 
-/// [`brakes_safely`] with the hold `cfg.period`, skipping the obstacles marked in `clear`.
+/// [`brakes_safely`] with the hold `cfg.period`, with what the per-ω `fan` decided (only for
+/// the one-period hold it was decided for).
 fn brakes_safely_after(
     dynamic: &[DynamicObstacle],
     sc: &Scratch,
     cfg: &EvalConfig,
     s: &Sample,
     v: f64,
-    clear: Option<&[bool]>,
+    fan: Option<&PassiveFan>,
 ) -> f64 {
     let n = cfg.steps;
     let unit = &sc.unit[..=n];
@@ -236,8 +373,12 @@ fn brakes_safely_after(
     let max_steps = 4 * n.max(1);
     let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
     let mut first = f64::INFINITY;
-    let skipped = |i: usize| clear.is_some_and(|c| c.get(i).copied().unwrap_or(false));
-    for (_, o) in dynamic.iter().enumerate().filter(|(i, _)| !skipped(*i)) {
+    // With the per-ω fan (the one-period hold it was decided for): the obstacles it skips, and
+    // those whose braking motion its step boxes cleared.
+    let skipped = |i: usize| fan.is_some_and(|f| f.clear.get(i).copied().unwrap_or(false));
+    let braked_clear = |i: usize| fan.is_some_and(|f| f.moving.get(i).copied().unwrap_or(false));
+    for (i, o) in dynamic.iter().enumerate().filter(|(i, _)| !skipped(*i)) {
+        let braking_clear = braked_clear(i);
         let circ = o.shape.bounding_radius_m();
         let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
         let gap = {
@@ -248,74 +389,82 @@ fn brakes_safely_after(
         if gap > arc_total + speed * t_end {
             continue;
         }
-        // Steps certified clear by a distance bound are skipped: the robot's point and the
-        // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
-        let rel_step = StepLen::new((va + speed) * cfg.dt);
-        // Near the stop the robot has little arc left: a bound beyond that arc certifies the
-        // steps the obstacle alone needs to close the rest (braking, the robot slows down
-        // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
-        let obstacle_step = StepLen::new(speed * cfg.dt);
-        let mut j = 0usize;
-        let mut t0 = 0.0_f64;
-        let mut a0 = 0.0_f64;
-        let mut p0 = cfg.start;
-        while j < moving_steps {
-            if t0 >= first {
-                break;
-            }
-            let c0 = if o.hypothetical {
-                o.position
-            } else {
-                o.position_at(t0)
-            };
-            let reach = if o.hypothetical { speed * t0 } else { 0.0 };
-            let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
-            // (A bound barely above one step may certify none: rounding; then step normally.)
-            // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
-            // length; 1 nm and more of slack for the rounding of the arc lengths).
-            let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
-            let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
-                moving_steps
-            } else {
-                rel_step.within(bound).max(obstacle_step.within(beyond_arc))
-            };
-            if skip > 0 {
-                j = j.saturating_add(skip).min(moving_steps);
-                if j == moving_steps {
-                    break; // the whole motion is clear: no next step to place
-                }
-                t0 = (j as f64 * cfg.dt).min(t_stop);
-                a0 = arc_at(t0);
-                p0 = at_arc(a0);
-                continue;
-            }
-            let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
-            let a1 = arc_at(t1);
-            let p1 = at_arc(a1);
-            if o.hypothetical {
-                // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
-                // the robot anywhere on its step.
-                let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
-                if step_meets_turn_back(o.shape, o.relative(p0, 0.0), o.relative(p1, 0.0), w, s.thr)
-                {
-                    first = t0;
+        // The ω's step boxes cleared the whole braking motion: only the rest is left.
+        if !braking_clear {
+            // Steps certified clear by a distance bound are skipped: the robot's point and the
+            // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
+            let rel_step = StepLen::new((va + speed) * cfg.dt);
+            // Near the stop the robot has little arc left: a bound beyond that arc certifies the
+            // steps the obstacle alone needs to close the rest (braking, the robot slows down
+            // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
+            let obstacle_step = StepLen::new(speed * cfg.dt);
+            let mut j = 0usize;
+            let mut t0 = 0.0_f64;
+            let mut a0 = 0.0_f64;
+            let mut p0 = cfg.start;
+            while j < moving_steps {
+                if t0 >= first {
                     break;
                 }
-            } else if o.exists_during(t0, t1) {
-                // The part of the step during which it exists (the robot's end points kept:
-                // conservative for the short step).
-                let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
-                if o.shape
-                    .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
-                {
-                    first = t0;
-                    break;
+                let c0 = if o.hypothetical {
+                    o.position
+                } else {
+                    o.position_at(t0)
+                };
+                let reach = if o.hypothetical { speed * t0 } else { 0.0 };
+                let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
+                // (A bound barely above one step may certify none: rounding; then step normally.)
+                // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
+                // length; 1 nm and more of slack for the rounding of the arc lengths).
+                let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
+                let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
+                    moving_steps
+                } else {
+                    rel_step.within(bound).max(obstacle_step.within(beyond_arc))
+                };
+                if skip > 0 {
+                    j = j.saturating_add(skip).min(moving_steps);
+                    if j == moving_steps {
+                        break; // the whole motion is clear: no next step to place
+                    }
+                    t0 = (j as f64 * cfg.dt).min(t_stop);
+                    a0 = arc_at(t0);
+                    p0 = at_arc(a0);
+                    continue;
                 }
+                let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
+                let a1 = arc_at(t1);
+                let p1 = at_arc(a1);
+                if o.hypothetical {
+                    // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
+                    // the robot anywhere on its step.
+                    let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
+                    if step_meets_turn_back(
+                        o.shape,
+                        o.relative(p0, 0.0),
+                        o.relative(p1, 0.0),
+                        w,
+                        s.thr,
+                    ) {
+                        first = t0;
+                        break;
+                    }
+                } else if o.exists_during(t0, t1) {
+                    // The part of the step during which it exists (the robot's end points kept:
+                    // conservative for the short step).
+                    let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
+                    if o.shape
+                        .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
+                    {
+                        first = t0;
+                        break;
+                    }
+                }
+                j += 1;
+                t0 = t1;
+                a0 = a1;
+                p0 = p1;
             }
-            j += 1;
-            t0 = t1;
-            a0 = a1;
-            p0 = p1;
         }
         // At rest, a hypothetical turn: by t the obstacle may be anywhere on `c ± u t`, a
         // segment that only grows; the first step of the rest it reaches the robot at.
