@@ -66,13 +66,7 @@ impl PassiveFan {
         fan.clear.resize(dynamic.len(), false);
         fan.moving.clear();
         fan.moving.resize(dynamic.len(), false);
-        // |v| over the ω's samples.
-        let va_max = fmax(v_lo.abs(), v_hi.abs());
-        let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
-            0.0
-        } else {
-            fmin(v_lo.abs(), v_hi.abs())
-        };
+        let (va_min, va_max) = abs_speed_range(v_lo, v_hi);
         let t_stop_min = cfg.period + va_min / cfg.decel;
         let t_stop_max = cfg.period + va_max / cfg.decel;
         let t_end_max = t_stop_max + cfg.rest_s;
@@ -163,12 +157,7 @@ fn braking_clear(
     slack: f64,
 ) -> bool {
     let n = unit.len() - 1;
-    let va_max = fmax(v_lo.abs(), v_hi.abs());
-    let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
-        0.0
-    } else {
-        fmin(v_lo.abs(), v_hi.abs())
-    };
+    let (va_min, va_max) = abs_speed_range(v_lo, v_hi);
     let t_stop_min = cfg.period + va_min / cfg.decel;
     // The most steps any sample tests: its count grows with its stopping time.
     let steps = ceil_steps((cfg.period + va_max / cfg.decel) / cfg.dt, 4 * n.max(1));
@@ -255,6 +244,17 @@ fn braking_clear(
         j += 1 + rel_step.within(g2.sqrt() - limit);
     }
     true
+}
+
+/// `(min, max)` of `|v|` over the samples of one ω, whose `v` spans `[v_lo, v_hi]`.
+fn abs_speed_range(v_lo: f64, v_hi: f64) -> (f64, f64) {
+    let va_max = fmax(v_lo.abs(), v_hi.abs());
+    let va_min = if v_lo <= 0.0 && v_hi >= 0.0 {
+        0.0
+    } else {
+        fmin(v_lo.abs(), v_hi.abs())
+    };
+    (va_min, va_max)
 }
 
 /// `(x.ceil().min(max as f64)) as usize`, without the libm call that `ceil` is on x86-64
