@@ -5,7 +5,7 @@
 //! [`crate::ClearanceMap::point_clearance_m`]. The DWA asks for the exact value only where a bound
 //! cannot decide, so its decisions are exact (see [`crate::Dwa`]).
 
-use crate::geometry::{Point2, Rect, norm, point_segment_distance};
+use crate::geometry::{Point2, Rect, norm};
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{MapGeometry, ObstacleView};
 
@@ -222,7 +222,8 @@ impl StaticQuery<'_> {
 /// The DWA's own exact segment query, kept beside [`crate::ClearanceMap::segment_clearance_m`]
 /// rather than calling it: it works in map-relative coordinates (the ClearanceMap query, in
 /// world coordinates, differs in the last bits, up to 3e-15 m, on maps whose origin is not 0),
-/// stops its search at `cap` (the contact threshold) and avoids `hypot`; calling the
+/// stops its search at `cap` (the contact threshold) and avoids libm's `hypot` (its distances
+/// are [`norm`]s, within an ulp or two of `hypot`'s: `hypot` was 6% of a clutter cycle); calling the
 /// ClearanceMap query instead cost about 10% more instructions per cycle (callgrind, the
 /// `samples_20x20` benchmark scene).
 ///
@@ -240,7 +241,7 @@ fn capped_segment(g: &MapGeometry<'_>, a: Point2, b: Point2, cap: f64) -> f64 {
     if best.is_nan() || best <= 0.0 {
         return 0.0;
     }
-    let len = (bx - ax).hypot(by - ay);
+    let len = norm(bx - ax, by - ay);
     let pieces = ((len * g.inv_r).ceil()).clamp(1.0, 1e9) as usize;
     let at = |t: f64| (ax + (bx - ax) * t, ay + (by - ay) * t);
     let piece = |i: usize| {
@@ -257,7 +258,7 @@ fn capped_segment(g: &MapGeometry<'_>, a: Point2, b: Point2, cap: f64) -> f64 {
         };
         let c = centre(g, x, y);
         let v = g.values[y * g.width + x];
-        best = best.min(v + point_segment_distance(c, p0, p1));
+        best = best.min(v + point_segment_norm(c, p0, p1));
     }
     for i in 0..pieces {
         let (p0, p1, cell) = piece(i);
@@ -266,7 +267,7 @@ fn capped_segment(g: &MapGeometry<'_>, a: Point2, b: Point2, cap: f64) -> f64 {
         };
         let c = centre(g, x, y);
         let v = g.values[y * g.width + x];
-        if v - c.distance(p0).max(c.distance(p1)) >= best {
+        if v - fmax(norm(c.x - p0.x, c.y - p0.y), norm(c.x - p1.x, c.y - p1.y)) >= best {
             continue;
         }
         best = min_over_box(g, p0, p1, best);
@@ -317,8 +318,44 @@ fn min_over_box(g: &MapGeometry<'_>, p0: Point2, p1: Point2, mut best: f64) -> f
                 min: Point2::new(sx0, sy0),
                 max: Point2::new(sx0 + g.r, sy0 + g.r),
             };
-            best = best.min(sq.distance_to_segment(p0, p1));
+            best = best.min(square_segment_distance(&sq, p0, p1));
         }
+    }
+    best
+}
+
+/// [`crate::point_segment_distance`] with [`norm`] for `hypot`.
+#[inline]
+fn point_segment_norm(p: Point2, a: Point2, b: Point2) -> f64 {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let len2 = dx * dx + dy * dy;
+    if len2 == 0.0 {
+        return norm(p.x - a.x, p.y - a.y);
+    }
+    let t = (((p.x - a.x) * dx + (p.y - a.y) * dy) / len2).clamp(0.0, 1.0);
+    norm(p.x - (a.x + t * dx), p.y - (a.y + t * dy))
+}
+
+/// [`Rect::distance_to_segment`] with [`norm`] for `hypot`: 0 when they meet, else the least
+/// of the ends' distances to the square and the corners' distances to the segment (disjoint
+/// convex sets).
+fn square_segment_distance(sq: &Rect, a: Point2, b: Point2) -> f64 {
+    if sq.intersects_segment(a, b) {
+        return 0.0;
+    }
+    let to_square = |p: Point2| {
+        let dx = fmax(fmax(sq.min.x - p.x, 0.0), p.x - sq.max.x);
+        let dy = fmax(fmax(sq.min.y - p.y, 0.0), p.y - sq.max.y);
+        norm(dx, dy)
+    };
+    let mut best = fmin(to_square(a), to_square(b));
+    for c in [
+        sq.min,
+        Point2::new(sq.max.x, sq.min.y),
+        sq.max,
+        Point2::new(sq.min.x, sq.max.y),
+    ] {
+        best = fmin(best, point_segment_norm(c, a, b));
     }
     best
 }
@@ -371,6 +408,12 @@ mod tests {
                 assert!(
                     (got - seg.min(cap)).abs() < 1e-9,
                     "{p:?}-{b:?}: {got} vs {seg}"
+                );
+                // The DWA's own segment query (norms for `hypot`) agrees to rounding.
+                let own = q.segment_exact(p, b, cap);
+                assert!(
+                    (own - seg.min(cap)).abs() < 1e-12,
+                    "{p:?}-{b:?} cap {cap}: {own} vs {seg}"
                 );
             }
         }
