@@ -27,6 +27,7 @@ mod cmd_plan;
 mod cmd_scenarios;
 mod cmd_simulate;
 mod figures;
+mod huge_pages;
 mod input;
 mod map_arg;
 mod message;
@@ -36,6 +37,10 @@ mod record_args;
 mod report;
 
 use std::process::ExitCode;
+
+/// Large buffers on transparent huge pages ([`huge_pages`]).
+#[global_allocator]
+static ALLOCATOR: huge_pages::HugePageAlloc = huge_pages::HugePageAlloc;
 
 use clap::{Parser, Subcommand};
 
