@@ -93,7 +93,11 @@ mod tests {
                 block[size - 1] = 9;
                 let q = HugePageAlloc.realloc(p, layout, size * 2);
                 assert!(!q.is_null());
-                assert_eq!((*q, *q.add(size - 1)), (7, 9), "size {size}: realloc lost data");
+                assert_eq!(
+                    (*q, *q.add(size - 1)),
+                    (7, 9),
+                    "size {size}: realloc lost data"
+                );
                 HugePageAlloc.dealloc(q, Layout::from_size_align(size * 2, 64).unwrap());
             }
         }
