@@ -15,8 +15,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 /// The system allocator, advising large blocks to huge pages.
 pub struct HugePageAlloc;
 
-/// Blocks from this size up are advised (bytes): two huge pages, so that at least one whole
-/// aligned huge page lies inside the block.
+/// Blocks from this size up are advised (bytes): a block of at least one huge page may hold a
+/// whole aligned one.
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 const ADVISE_FROM_BYTES: usize = 2 << 20;
 
 /// The x86-64 and aarch64 (4 KiB base page) transparent huge page size (bytes).
