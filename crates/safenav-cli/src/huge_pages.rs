@@ -6,9 +6,9 @@
 //! graph and its workspace: 77 MB for `../shared/data/ros/warehouse.yaml`), and in a fresh
 //! process each 4 KiB page of them costs a page fault on first touch. Debian's default THP
 //! mode is `madvise`, so those arrays got small pages: 21k page faults, a third of the whole
-//! `plan` command (0.14-0.20 s on warehouse). Advised, the same arrays take 2 MiB pages: about
-//! 4k faults and 0.09-0.12 s (`docs/performance.md`, 2026-12-23). Small allocations, which are
-//! most of them, are passed through untouched.
+//! `plan` command (0.14-0.23 s on warehouse). Advised, the same arrays take 2 MiB pages: about
+//! 8k faults and mostly 0.09-0.15 s (`docs/performance.md`, 2026-12-23, second session). Small
+//! allocations, which are most of them, are passed through untouched.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 

@@ -38,11 +38,11 @@ mod report;
 
 use std::process::ExitCode;
 
+use clap::{Parser, Subcommand};
+
 /// Large buffers on transparent huge pages ([`huge_pages`]).
 #[global_allocator]
 static ALLOCATOR: huge_pages::HugePageAlloc = huge_pages::HugePageAlloc;
-
-use clap::{Parser, Subcommand};
 
 /// safenav: safe path planning for mobile robots on occupancy grids (improved A*, adaptive DWA
 /// and their fusion, after Zhai, Tian & Li 2023).

@@ -223,9 +223,9 @@ impl StaticQuery<'_> {
 /// rather than calling it: it works in map-relative coordinates (the ClearanceMap query, in
 /// world coordinates, differs in the last bits, up to 3e-15 m, on maps whose origin is not 0),
 /// stops its search at `cap` (the contact threshold) and avoids libm's `hypot` (its distances
-/// are [`norm`]s, within an ulp or two of `hypot`'s: `hypot` was 6% of a clutter cycle); calling the
-/// ClearanceMap query instead cost about 10% more instructions per cycle (callgrind, the
-/// `samples_20x20` benchmark scene).
+/// are [`norm`]s, within an ulp or two of `hypot`'s: `hypot` was 3-6% of a clutter cycle);
+/// calling the ClearanceMap query instead cost about 10% more instructions per cycle
+/// (callgrind, the `samples_20x20` benchmark scene).
 ///
 /// `min(exact static clearance of the segment a-b, cap)`, allocation-free: the segment is cut
 /// into pieces no longer than a cell; a piece is searched (blocked squares in its box grown by
