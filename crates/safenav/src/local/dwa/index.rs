@@ -122,8 +122,9 @@ pub(crate) struct StaticQuery<'a> {
 
 impl StaticQuery<'_> {
     /// Conservative lower bound in O(1): `clearance(cell) - |p - centre|` (clearance is
-    /// 1-Lipschitz), clamped at 0; exact 0 outside the map and inside a blocked cell.
-    #[inline]
+    /// 1-Lipschitz), clamped at 0; exact 0 outside the map and inside a blocked cell. (The
+    /// traces use [`Self::lower_bound_reaching`]; this is its reference in the tests.)
+    #[cfg(test)]
     pub(crate) fn lower_bound(&self, p: Point2) -> f64 {
         let g = &self.g;
         let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
@@ -134,6 +135,31 @@ impl StaticQuery<'_> {
         let dx = px - ((cx as i64) as f64 + 0.5) * g.r;
         let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
         fmax(at - norm(dx, dy), 0.0)
+    }
+
+    /// [`Self::lower_bound`] where it may reach `floor` (m); elsewhere 0, without the square
+    /// root: the caller (the static trace) needs the bound only when it certifies a step, and
+    /// the root sat on its loop's critical path.
+    ///
+    /// 0 is returned only where the bound is at least 1 nm short of `floor` (`r = at - floor +
+    /// 1e-9 <= 0`, or `r² < |p - centre|²`), far beyond the rounding of either computation, so
+    /// every test `bound >= x` with `x >= floor` decides as it would on the bound itself.
+    #[inline]
+    pub(crate) fn lower_bound_reaching(&self, p: Point2, floor: f64) -> f64 {
+        let g = &self.g;
+        let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
+        let Some((cx, cy)) = g.cell(px, py) else {
+            return 0.0;
+        };
+        let at = g.values.get(cy * g.width + cx).copied().unwrap_or(0.0);
+        let r = at - floor + 1e-9;
+        let dx = px - ((cx as i64) as f64 + 0.5) * g.r;
+        let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
+        let d2 = dx * dx + dy * dy;
+        if !(r > 0.0) || r * r < d2 {
+            return 0.0;
+        }
+        fmax(at - d2.sqrt(), 0.0)
     }
 
     /// `min(exact static clearance of p, cap)`.
@@ -398,8 +424,22 @@ mod tests {
                     "{p:?} cap {cap}: {got} vs {exact}"
                 );
             }
-            for lb in [view.static_clearance_lower_bound_m(p), q.lower_bound(p)] {
+            let lb = q.lower_bound(p);
+            for lb in [view.static_clearance_lower_bound_m(p), lb] {
                 assert!(lb <= exact + 1e-12 && exact - lb <= 0.2 * 2f64.sqrt() + 1e-9);
+            }
+            // The root-free variant: the bound itself wherever it comes within 1 nm of the
+            // floor, and 0 (below the floor) only where the bound is short of it.
+            for floor in [0.0, lb - 1e-9, lb - 2e-9, lb, lb + 5e-10, lb + 1e-3, 0.3] {
+                let got = q.lower_bound_reaching(p, floor);
+                if lb >= floor - 1e-9 {
+                    assert_eq!(got.to_bits(), lb.to_bits(), "{p:?} floor {floor}");
+                } else {
+                    assert!(
+                        got == lb || (got == 0.0 && lb < floor),
+                        "{p:?} floor {floor}"
+                    );
+                }
             }
             let b = Point2::new(p.x + 0.3 * (rnd() - 0.5), p.y + 0.3 * (rnd() - 0.5));
             let seg = cl.segment_clearance_m(p, b);

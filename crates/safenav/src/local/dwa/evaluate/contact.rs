@@ -169,12 +169,14 @@ fn trace_static_contact(
         }
         // The cell bound never exceeds the clearance, which a known value bounds by `hi0`:
         // below one step past the threshold it cannot skip, so its square root (on this loop's
-        // critical path) is left out; the tests below decide as they would with it.
+        // critical path) is left out; the tests below decide as they would with it. Nor is it
+        // taken where the cell bound falls short of that step ([`StaticQuery::lower_bound_reaching`]):
+        // only `bound >= thr + len` (a skip) and, turning on the spot, `bound >= thr` read it.
         let known_bound = fmax(exact[k], lo0);
         let bound = if hi0 < thr + len {
             known_bound
         } else {
-            fmax(known_bound, q.lower_bound(pt(k)))
+            fmax(known_bound, q.lower_bound_reaching(pt(k), thr + len))
         };
         let skip = s.steps.within(bound - thr);
         if skip > 0 {
@@ -386,10 +388,11 @@ pub(super) fn clearance_term(
             // A cached value is usable when exact (below its cap) or capped above best.
             let cached = exact[k];
             let usable = cached >= 0.0 && (cached < s.cap || s.cap >= best);
+            // Only `bound >= best` reads the cell bound: its root is taken only where it may.
             let bound = if usable {
                 cached
             } else {
-                fmax(cached, q.lower_bound(pt(k)))
+                fmax(cached, q.lower_bound_reaching(pt(k), best))
             };
             if bound >= best {
                 k += s.steps.within(bound - best) + 1;
