@@ -174,7 +174,9 @@ impl StaticQuery<'_> {
         if g.blocked[i] {
             return 0.0;
         }
-        let mut best = fmin(cap, g.boundary(px, py));
+        // The map's edge (`MapGeometry::boundary` without its NaN care: `p` is in the map).
+        let edge_m = fmax(fmin(fmin(px, g.width_m - px), fmin(py, g.height_m - py)), 0.0);
+        let mut best = fmin(cap, edge_m);
         // Left edge of the cell, through i64 (a cheap conversion, unlike usize's).
         let left = (cx as i64) as f64 * g.r;
         let dx = px - (left + 0.5 * g.r);
@@ -185,48 +187,66 @@ impl StaticQuery<'_> {
             return best;
         }
         best = fmin(best, at + delta);
+        let fallback = || g.map.point_clearance_m(p).min(cap);
         if cx < self.wx0 || cx > self.wx1 || cy < self.wy0 || cy > self.wy1 {
-            return g.map.point_clearance_m(p).min(cap);
+            return fallback();
         }
-        let row = &self.profile[(cy - self.wy0) * self.ww..(cy - self.wy0 + 1) * self.ww];
-        let vertical = |x: usize| {
-            let [below_top, above_bottom] = row[x - self.wx0];
+        let start = (cy - self.wy0) * self.ww;
+        let Some(row) = self.profile.get(start..start + self.ww) else {
+            return fallback();
+        };
+        let vertical = |&[below_top, above_bottom]: &[f64; 2]| {
             fmax(fmin(py - below_top, above_bottom - py), 0.0)
         };
-        let v = vertical(cx);
+        let ic = cx - self.wx0;
+        let (Some(own), Some(lefts), Some(rights)) =
+            (row.get(ic), row.get(..ic), row.get(ic + 1..))
+        else {
+            return fallback();
+        };
+        let v = vertical(own);
         let mut best2 = fmin(best * best, v * v);
-        // Columns to the left, nearest first, until the horizontal gap alone exceeds the best.
-        let mut x = cx;
+        // Columns to the left, nearest first, until the horizontal gap alone exceeds the best
+        // (the window's columns as a slice: no index or window test per column).
         let mut edge = left;
-        while x > 0 {
-            x -= 1;
+        let mut open = true;
+        for column in lefts.iter().rev() {
             let gx = px - edge;
             edge -= g.r;
             let gx2 = gx * gx;
             if gx2 >= best2 {
+                open = false;
                 break;
             }
-            if x < self.wx0 {
-                return g.map.point_clearance_m(p).min(cap);
-            }
-            let v = vertical(x);
+            let v = vertical(column);
             best2 = fmin(best2, gx2 + v * v);
         }
-        let mut x = cx;
+        // Past the window's last column, a column of the map the scan would still reach: the
+        // window was too small.
+        if open && self.wx0 > 0 {
+            let gx = px - edge;
+            if gx * gx < best2 {
+                return fallback();
+            }
+        }
         let mut edge = left + g.r;
-        while x + 1 < g.width {
-            x += 1;
+        let mut open = true;
+        for column in rights {
             let gx = edge - px;
             edge += g.r;
             let gx2 = gx * gx;
             if gx2 >= best2 {
+                open = false;
                 break;
             }
-            if x > self.wx1 {
-                return g.map.point_clearance_m(p).min(cap);
-            }
-            let v = vertical(x);
+            let v = vertical(column);
             best2 = fmin(best2, gx2 + v * v);
+        }
+        if open && self.wx1 + 1 < g.width {
+            let gx = edge - px;
+            if gx * gx < best2 {
+                return fallback();
+            }
         }
         let best = best2.sqrt();
         // A column without a blocked square inside the window reports the window's edge as if it
@@ -234,7 +254,7 @@ impl StaticQuery<'_> {
         if (self.wy0 > 0 && py - self.window_bottom_m <= best)
             || (self.wy1 + 1 < g.height && self.window_top_m - py <= best)
         {
-            return g.map.point_clearance_m(p).min(cap);
+            return fallback();
         }
         best
     }
