@@ -156,7 +156,7 @@ impl StaticQuery<'_> {
         let dx = px - ((cx as i64) as f64 + 0.5) * g.r;
         let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
         let d2 = dx * dx + dy * dy;
-        if !(r > 0.0) || r * r < d2 {
+        if r.is_nan() || r <= 0.0 || r * r < d2 {
             return 0.0;
         }
         fmax(at - d2.sqrt(), 0.0)
