@@ -3,7 +3,7 @@
 //! distance matrix of the known map. The DWA scores it (weight η), smaller is better.
 
 use crate::clearance::ClearanceMap;
-use crate::geometry::Point2;
+use crate::geometry::{Point2, norm};
 use crate::global::line_of_sight::supercover;
 use crate::global::safety::{SafetyCheck, risk_map, risk_region, update_risk_map};
 use crate::grid::{Cell, CellRect, OccupancyGrid};
@@ -110,7 +110,9 @@ impl PathTerm {
     /// `F(p)` on the leg from `prev` to `next` (cells).
     pub(crate) fn cost(&self, known: &OccupancyGrid, prev: Point2, next: Point2, p: Point2) -> f64 {
         let r = known.resolution_m();
-        let mut f = (p.distance(prev) + p.distance(next)) / r;
+        // Norms, not `Point2::distance`'s libm `hypot` (within an ulp or two of it): this runs
+        // for every admissible sample of every cycle, and `hypot` was 3-4% of a clutter cycle.
+        let mut f = (norm(p.x - prev.x, p.y - prev.y) + norm(p.x - next.x, p.y - next.y)) / r;
         let a = self.weight_a();
         if a > 0.0
             && let Some(c) = known.cell_from_world(p)

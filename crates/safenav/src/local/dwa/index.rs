@@ -175,7 +175,10 @@ impl StaticQuery<'_> {
             return 0.0;
         }
         // The map's edge (`MapGeometry::boundary` without its NaN care: `p` is in the map).
-        let edge_m = fmax(fmin(fmin(px, g.width_m - px), fmin(py, g.height_m - py)), 0.0);
+        let edge_m = fmax(
+            fmin(fmin(px, g.width_m - px), fmin(py, g.height_m - py)),
+            0.0,
+        );
         let mut best = fmin(cap, edge_m);
         // Left edge of the cell, through i64 (a cheap conversion, unlike usize's).
         let left = (cx as i64) as f64 * g.r;
