@@ -383,11 +383,12 @@ impl OccupancyGrid {
         if !(fx.is_finite() && fy.is_finite()) || fx < 0.0 || fy < 0.0 {
             return None;
         }
-        let (x, y) = (fx.floor(), fy.floor());
-        if x >= self.width as f64 || y >= self.height as f64 {
+        // Both are >= 0, so truncation is `floor` (without its libm call on CPUs without
+        // SSE4.1: every admissible DWA sample asks), and `fx < width` iff `floor(fx) < width`.
+        if fx >= self.width as f64 || fy >= self.height as f64 {
             return None;
         }
-        Some(Cell::new(x as usize, y as usize))
+        Some(Cell::new(fx as usize, fy as usize))
     }
 
     /// The closed square covered by `cell` in the world frame.
