@@ -170,8 +170,9 @@ fn trace_static_contact(
         // The cell bound never exceeds the clearance, which a known value bounds by `hi0`:
         // below one step past the threshold it cannot skip, so its square root (on this loop's
         // critical path) is left out; the tests below decide as they would with it. Nor is it
-        // taken where the cell bound falls short of that step ([`StaticQuery::lower_bound_reaching`]):
-        // only `bound >= thr + len` (a skip) and, turning on the spot, `bound >= thr` read it.
+        // taken where the cell bound falls short of that step
+        // (`StaticQuery::lower_bound_reaching`): only `bound >= thr + len` (a skip) and,
+        // turning on the spot, `bound >= thr` read it.
         let known_bound = fmax(exact[k], lo0);
         let bound = if hi0 < thr + len {
             known_bound
