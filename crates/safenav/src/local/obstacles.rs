@@ -18,7 +18,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::clearance::ClearanceMap;
-use crate::geometry::{Point2, norm};
+use crate::geometry::Point2;
 use crate::grid::OccupancyGrid;
 use crate::local::LocalError;
 use crate::shape::ObstacleShape;
@@ -384,15 +384,37 @@ impl<'a> MapGeometry<'a> {
     /// [`ObstacleView::static_clearance_lower_bound_m`]).
     #[inline]
     pub(crate) fn lower_bound(&self, p: Point2) -> f64 {
+        // The bound is >= 0, so it always "reaches" 0: the same value.
+        self.lower_bound_reaching(p, 0.0)
+    }
+
+    /// [`Self::lower_bound`] where it may reach `floor` (m); elsewhere 0, without the square
+    /// root: the DWA's static trace reads the bound only where it certifies a step, and the
+    /// root sat on that loop's critical path.
+    ///
+    /// 0 is returned only where the bound is at least 1 nm short of `floor` (`r = at - floor +
+    /// 1e-9 <= 0`, or `r² < |p - centre|²`), far beyond the rounding of either computation, so
+    /// every test `bound >= x` with `x >= floor` decides as it would on the bound itself.
+    #[inline]
+    pub(crate) fn lower_bound_reaching(&self, p: Point2, floor: f64) -> f64 {
         let (px, py) = (p.x - self.origin.x, p.y - self.origin.y);
         let Some((cx, cy)) = self.cell(px, py) else {
             return 0.0;
         };
-        let i = cy * self.width + cx;
-        let at = self.values.get(i).copied().unwrap_or(0.0);
-        let dx = px - (cx as f64 + 0.5) * self.r;
-        let dy = py - (cy as f64 + 0.5) * self.r;
-        (at - norm(dx, dy)).max(0.0)
+        let at = self
+            .values
+            .get(cy * self.width + cx)
+            .copied()
+            .unwrap_or(0.0);
+        let r = at - floor + 1e-9;
+        // Through i64 (padded-free cell indices are far below 2^53: the same value as usize's).
+        let dx = px - ((cx as i64) as f64 + 0.5) * self.r;
+        let dy = py - ((cy as i64) as f64 + 0.5) * self.r;
+        let d2 = dx * dx + dy * dy;
+        if r.is_nan() || r <= 0.0 || r * r < d2 {
+            return 0.0;
+        }
+        (at - d2.sqrt()).max(0.0)
     }
 }
 

@@ -121,45 +121,12 @@ pub(crate) struct StaticQuery<'a> {
 }
 
 impl StaticQuery<'_> {
-    /// Conservative lower bound in O(1): `clearance(cell) - |p - centre|` (clearance is
-    /// 1-Lipschitz), clamped at 0; exact 0 outside the map and inside a blocked cell. (The
-    /// traces use [`Self::lower_bound_reaching`]; this is its reference in the tests.)
-    #[cfg(test)]
-    pub(crate) fn lower_bound(&self, p: Point2) -> f64 {
-        let g = &self.g;
-        let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
-        let Some((cx, cy)) = g.cell(px, py) else {
-            return 0.0;
-        };
-        let at = g.values.get(cy * g.width + cx).copied().unwrap_or(0.0);
-        let dx = px - ((cx as i64) as f64 + 0.5) * g.r;
-        let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
-        fmax(at - norm(dx, dy), 0.0)
-    }
-
-    /// [`Self::lower_bound`] where it may reach `floor` (m); elsewhere 0, without the square
-    /// root: the caller (the static trace) needs the bound only when it certifies a step, and
-    /// the root sat on its loop's critical path.
-    ///
-    /// 0 is returned only where the bound is at least 1 nm short of `floor` (`r = at - floor +
-    /// 1e-9 <= 0`, or `r² < |p - centre|²`), far beyond the rounding of either computation, so
-    /// every test `bound >= x` with `x >= floor` decides as it would on the bound itself.
+    /// The conservative O(1) bound `clearance(cell) - |p - centre|` (clearance is 1-Lipschitz,
+    /// clamped at 0; exact 0 outside the map and inside a blocked cell) where it may reach
+    /// `floor` (m), else 0 ([`MapGeometry::lower_bound_reaching`]).
     #[inline]
     pub(crate) fn lower_bound_reaching(&self, p: Point2, floor: f64) -> f64 {
-        let g = &self.g;
-        let (px, py) = (p.x - g.origin.x, p.y - g.origin.y);
-        let Some((cx, cy)) = g.cell(px, py) else {
-            return 0.0;
-        };
-        let at = g.values.get(cy * g.width + cx).copied().unwrap_or(0.0);
-        let r = at - floor + 1e-9;
-        let dx = px - ((cx as i64) as f64 + 0.5) * g.r;
-        let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
-        let d2 = dx * dx + dy * dy;
-        if r.is_nan() || r <= 0.0 || r * r < d2 {
-            return 0.0;
-        }
-        fmax(at - d2.sqrt(), 0.0)
+        self.g.lower_bound_reaching(p, floor)
     }
 
     /// `min(exact static clearance of p, cap)`.
@@ -447,9 +414,13 @@ mod tests {
                     "{p:?} cap {cap}: {got} vs {exact}"
                 );
             }
-            let lb = q.lower_bound(p);
-            for lb in [view.static_clearance_lower_bound_m(p), lb] {
-                assert!(lb <= exact + 1e-12 && exact - lb <= 0.2 * 2f64.sqrt() + 1e-9);
+            let lb = view.static_clearance_lower_bound_m(p);
+            assert!(lb <= exact + 1e-12 && exact - lb <= 0.2 * 2f64.sqrt() + 1e-9);
+            // The bound is the cell's clearance less the distance to its centre.
+            if let Some(c) = g.cell_from_world(p) {
+                let at = cl.values_m()[c.y * g.width() + c.x];
+                let want = (at - p.distance(g.world_from_cell(c))).max(0.0);
+                assert!((lb - want).abs() < 1e-12, "{p:?}: {lb} vs {want}");
             }
             // The root-free variant: the bound itself wherever it comes within 1 nm of the
             // floor, and 0 (below the floor) only where the bound is short of it.
