@@ -407,7 +407,7 @@ impl<'a> MapGeometry<'a> {
             .copied()
             .unwrap_or(0.0);
         let r = at - floor + 1e-9;
-        // Through i64 (padded-free cell indices are far below 2^53: the same value as usize's).
+        // Through i64: one conversion instruction, and the same value (indices are below 2^53).
         let dx = px - ((cx as i64) as f64 + 0.5) * self.r;
         let dy = py - ((cy as i64) as f64 + 0.5) * self.r;
         let d2 = dx * dx + dy * dy;
