@@ -243,28 +243,32 @@ pub(crate) struct SearchResult {
     pub expansions: usize,
 }
 
-/// Per-cell search values, kept together so that relaxing a neighbour writes one cache line.
-/// Valid only where the cell's stamp says opened or closed in the current query.
-#[derive(Debug, Clone, Copy)]
-struct NodeState {
-    g: f64,
-    parent: u32,
-}
+/// Bits of a stamp that hold the query's tag; the low three bits hold the move (index into
+/// [`MOVES`]) by which the cell was last reached, so the parent needs no array of its own.
+const TAG_MASK: u8 = !0b111;
+/// Tag bit that marks a cell closed (the open tag has it clear).
+const CLOSED_BIT: u8 = 0b1000;
+/// Tags step by 16 (an open and a closed tag per query, above the three direction bits).
+const TAG_STEP: u8 = 0b1_0000;
 
-/// Search buffers reused across queries: no per-query clearing, thanks to a generation stamp.
+/// Search buffers reused across queries: no per-query clearing, thanks to a generation tag.
 ///
-/// The stamps are a byte per cell apart from the node values: the test that dominates an
-/// expansion ("is this neighbour closed / seen in this query?") then reads a dense array that
-/// stays in cache (the 3 rows around a cell are 3 short runs of bytes), and the 16-byte node
-/// values are read only for neighbours already open. On a maze, where most neighbours are
-/// new or the parent, that removes most cache misses of the search.
+/// The stamps are a byte per cell apart from the costs: the test that dominates an expansion
+/// ("is this neighbour closed / seen in this query?") then reads a dense array that stays in
+/// cache (the 3 rows around a cell are 3 short runs of bytes), and `g` is read only for
+/// neighbours already open. The parent is the stamp's move direction, written by the same
+/// byte store that opens the cell, so relaxing a neighbour writes 8 bytes of `g` and 1 of stamp:
+/// on a maze, whose search touches most of the map, that working set (9 bytes a cell instead
+/// of 17 with a 16-byte node) is what decides the time.
 #[derive(Debug, Clone, Default)]
 pub struct SearchWorkspace {
-    /// Even; a cell's stamp is `generation` when opened in the current query, `generation + 1`
-    /// once closed; anything else means untouched in this query.
+    /// The current query's open tag (a multiple of [`TAG_STEP`], never 0); a cell's stamp has it
+    /// in its [`TAG_MASK`] bits when opened in the current query, with [`CLOSED_BIT`] added once
+    /// closed; any other tag means untouched in this query.
     generation: u8,
     stamps: Vec<u8>,
-    nodes: Vec<NodeState>,
+    /// `G` per padded cell, valid where the stamp carries the current tags.
+    g: Vec<f64>,
     open: BucketQueue,
     ties: Vec<u32>,
 }
@@ -278,14 +282,8 @@ impl SearchWorkspace {
     /// Sizes the buffers for a graph of `cells` (padded) cells ahead of the first query, so that
     /// no query pays the O(cells) allocation (which a deadline cannot interrupt).
     pub(crate) fn size_for(&mut self, cells: usize) {
-        if self.nodes.len() != cells {
-            self.nodes = vec![
-                NodeState {
-                    g: f64::INFINITY,
-                    parent: u32::MAX,
-                };
-                cells
-            ];
+        if self.g.len() != cells {
+            self.g = vec![f64::INFINITY; cells];
             self.stamps = vec![0; cells];
             self.generation = 0;
         }
@@ -293,11 +291,12 @@ impl SearchWorkspace {
 
     fn prepare(&mut self, cells: usize) {
         self.size_for(cells);
-        // Two stamps per query (open, closed); on wrap-around (every 127 queries), clear once.
-        self.generation = self.generation.wrapping_add(2);
-        if self.generation < 2 {
+        // Two tags per query (open, closed); on wrap-around (every 15 queries), clear once:
+        // O(cells) bytes, a small share of any query that the tags save clearing for.
+        self.generation = self.generation.wrapping_add(TAG_STEP);
+        if self.generation == 0 {
             self.stamps.fill(0);
-            self.generation = 2;
+            self.generation = TAG_STEP;
         }
         self.open.clear();
     }
@@ -393,8 +392,8 @@ fn search_mode<const MODE: u8>(
     let penalty = &graph.penalty[..];
     ws.prepare(graph.passable.len());
     let open_stamp = ws.generation;
-    let closed_stamp = open_stamp + 1;
-    let nodes = &mut ws.nodes[..];
+    let closed_stamp = open_stamp | CLOSED_BIT;
+    let gs = &mut ws.g[..];
     let stamps = &mut ws.stamps[..];
     let open = &mut ws.open;
     let max_expansions = budget.max_expansions.unwrap_or(usize::MAX);
@@ -406,10 +405,7 @@ fn search_mode<const MODE: u8>(
     // Through u32 (padded coordinates are < 2^32): one conversion instruction, the same value.
     let h = |x: usize, y: usize| heuristic(kind, x as u32 as f64 - gx, y as u32 as f64 - gy);
 
-    nodes[s] = NodeState {
-        g: 0.0,
-        parent: u32::MAX,
-    };
+    gs[s] = 0.0;
     stamps[s] = open_stamp;
     let (sx, sy) = (start.0 + 1, start.1 + 1);
     open.push(OpenEntry::new(
@@ -432,13 +428,14 @@ fn search_mode<const MODE: u8>(
     loop {
         let i = if let Some(j) = ties.pop() {
             j as usize
-        } else if let Some(entry) = open.pop_live(|j| stamps[j as usize] == closed_stamp) {
+        } else if let Some(entry) = open.pop_live(|j| stamps[j as usize] & TAG_MASK == closed_stamp)
+        {
             tie_limit = entry.f() * (1.0 + 1e-12);
             entry.index() as usize
         } else {
             break;
         };
-        if stamps[i] == closed_stamp {
+        if stamps[i] & TAG_MASK == closed_stamp {
             continue; // a stale duplicate
         }
         if i == t {
@@ -457,9 +454,9 @@ fn search_mode<const MODE: u8>(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        stamps[i] = closed_stamp;
+        stamps[i] |= CLOSED_BIT;
         expansions += 1;
-        let g = nodes[i].g;
+        let g = gs[i];
         let y = rows.row(i);
         let x = i - y * pw;
 
@@ -468,17 +465,14 @@ fn search_mode<const MODE: u8>(
             let k = m.trailing_zeros() as usize;
             m &= m - 1;
             let j = (i as isize + offsets[k]) as usize;
-            let sj = stamps[j];
-            if sj == closed_stamp {
+            let tag = stamps[j] & TAG_MASK;
+            if tag == closed_stamp {
                 continue;
             }
             let ng = g + MOVE_COST[k] + if MODE == 2 { penalty[j] } else { 0.0 };
-            if sj != open_stamp || ng < nodes[j].g {
-                nodes[j] = NodeState {
-                    g: ng,
-                    parent: i as u32,
-                };
-                stamps[j] = open_stamp;
+            if tag != open_stamp || ng < gs[j] {
+                gs[j] = ng;
+                stamps[j] = open_stamp | k as u8;
                 let (dx, dy) = MOVES[k];
                 let hj = h(x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
                 let fj = ng + hj + if MODE == 1 { penalty[j] } else { 0.0 };
@@ -506,16 +500,16 @@ fn search_mode<const MODE: u8>(
     let mut i = t;
     loop {
         path.push(Cell::new(i % pw - 1, i / pw - 1));
-        let p = nodes[i].parent;
-        if p == u32::MAX {
+        if i == s {
             break;
         }
-        i = p as usize;
+        // Back along the move that last reached `i`: to the cell it was reached from.
+        i = (i as isize - offsets[(stamps[i] & !TAG_MASK) as usize]) as usize;
     }
     path.reverse();
     SearchResult {
         status,
-        cost: nodes[t].g,
+        cost: gs[t],
         expansions,
     }
 }
@@ -531,6 +525,42 @@ mod tests {
         #[test]
         fn row_divisor_is_exact(pw in 2usize..1 << 20, i in 0usize..u32::MAX as usize) {
             prop_assert_eq!(RowDivisor::new(pw).row(i), i / pw);
+        }
+
+        /// A workspace reused over many queries (its tags wrapping around twice, every cell's
+        /// stamp left by the queries before) answers each one as a fresh workspace does: the
+        /// same status, cost, path and expansions.
+        #[test]
+        fn reused_workspace_equals_fresh(
+            cells in prop::collection::vec(prop::bool::weighted(0.75), 24 * 16),
+            ends in prop::collection::vec((0usize..24, 0usize..16, 0usize..24, 0usize..16), 40),
+            mode in 0u8..3,
+        ) {
+            let mut g = SearchGraph::new(24, 16, |i| cells[i], false, Heuristic::Octile);
+            if mode > 0 {
+                g.set_penalty_mode(if mode == 1 { PenaltyMode::Priority } else { PenaltyMode::Accumulated });
+                for (i, &free) in cells.iter().enumerate() {
+                    g.set_penalty_cell(Cell::new(i % 24, i / 24), if free { (i % 5) as f64 * 0.3 } else { 0.0 });
+                }
+            }
+            let mut reused = SearchWorkspace::new();
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            for &(sx, sy, tx, ty) in &ends {
+                if !cells[sy * 24 + sx] || !cells[ty * 24 + tx] {
+                    continue;
+                }
+                let now = Instant::now();
+                let r = search(&g, &mut reused, (sx, sy), (tx, ty), SearchBudget::default(), now, &mut a);
+                let f = search(&g, &mut SearchWorkspace::new(), (sx, sy), (tx, ty), SearchBudget::default(), now, &mut b);
+                prop_assert_eq!(r.status, f.status);
+                prop_assert_eq!(r.cost.to_bits(), f.cost.to_bits());
+                prop_assert_eq!(r.expansions, f.expansions);
+                prop_assert_eq!(&a, &b);
+                if r.status == SearchStatus::Found {
+                    prop_assert_eq!(a.first(), Some(&Cell::new(sx, sy)));
+                    prop_assert_eq!(a.last(), Some(&Cell::new(tx, ty)));
+                }
+            }
         }
 
         /// The row pass builds the same move masks as the cell-by-cell rule.
