@@ -4,6 +4,8 @@
 //!   runs one benchmark case (`benches/local_planning.rs`: PARAMS `samples_20x20` or
 //!   `paper_parameters`, PROFILE `paper` or `safenav`, STATE `approach` or `cruise`) in a loop,
 //!   for `perf record`, and prints the time per cycle;
+//! - `... -- paced PARAMS PROFILE STATE CYCLES PERIOD_MS` runs the case as a robot's control loop
+//!   does, one cycle every PERIOD_MS, and prints the distribution of the cycle times;
 //! - `cargo run --release -p safenav --example dwa_loop -- digest [CYCLES]` runs thousands of
 //!   random cycles (several maps, both profiles, both samplings, robots that may reverse and keep
 //!   a margin, moving obstacles that appear, vanish or are hypothetical) and prints one line per
@@ -54,21 +56,20 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     match args.get(1).map(String::as_str) {
         Some("loop") => run_loop(&args[2..]),
+        Some("paced") => run_paced(&args[2..]),
         Some("digest") => digest(args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000)),
-        _ => eprintln!("usage: dwa_loop loop PARAMS PROFILE STATE SECONDS | digest [CYCLES]"),
+        _ => eprintln!(
+            "usage: dwa_loop loop PARAMS PROFILE STATE SECONDS | paced PARAMS PROFILE STATE \
+             CYCLES PERIOD_MS | digest [CYCLES]"
+        ),
     }
 }
 
-fn run_loop(args: &[String]) {
+/// The benchmark case named by `PARAMS PROFILE STATE` (the first three of `args`).
+fn case(args: &[String]) -> (String, Profile, DwaParams, RobotState) {
     let arg = |i: usize, d: &'static str| args.get(i).map(String::as_str).unwrap_or(d).to_owned();
     let (which, profile_name, state_name) =
         (arg(0, "samples_20x20"), arg(1, "safenav"), arg(2, "cruise"));
-    // "5": seconds; "2000x": exactly that many cycles (for callgrind).
-    let limit = arg(3, "5");
-    let (seconds, max_cycles) = match limit.strip_suffix('x') {
-        Some(n) => (f64::INFINITY, n.parse().unwrap_or(1000u64)),
-        None => (limit.parse().unwrap_or(5.0), u64::MAX),
-    };
     let profile = if profile_name == "paper" {
         Profile::Paper
     } else {
@@ -84,6 +85,22 @@ fn run_loop(args: &[String]) {
         .find(|(n, _)| *n == state_name)
         .map(|(_, s)| s)
         .expect("STATE: approach or cruise");
+    (
+        format!("{which}/{profile_name}/{state_name}"),
+        profile,
+        params,
+        state,
+    )
+}
+
+fn run_loop(args: &[String]) {
+    let (name, _, params, state) = case(args);
+    // "5": seconds; "2000x": exactly that many cycles (for callgrind).
+    let limit = args.get(3).map(String::as_str).unwrap_or("5");
+    let (seconds, max_cycles) = match limit.strip_suffix('x') {
+        Some(n) => (f64::INFINITY, n.parse().unwrap_or(1000u64)),
+        None => (limit.parse().unwrap_or(5.0), u64::MAX),
+    };
     let (g, cl, dynamic) = dwa_scene::scene();
     let view = ObstacleView::new(&g, &cl, &dynamic).unwrap();
     let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
@@ -101,10 +118,41 @@ fn run_loop(args: &[String]) {
     }
     let us = t0.elapsed().as_secs_f64() * 1e6 / cycles as f64;
     println!(
-        "{which}/{profile_name}/{state_name}: {us:.2} us per cycle over {cycles} cycles \
+        "{name}: {us:.2} us per cycle over {cycles} cycles \
          (admissible {}, tier {:?}; {sink:.3})",
         dwa.last_cycle().admissible_count,
         dwa.last_cycle().tier
+    );
+}
+
+/// One benchmark case paced like a robot's control loop: `CYCLES` cycles with `PERIOD_MS` of
+/// sleep between them (thread pools and caches go cold as they would on a robot), each cycle
+/// timed on its own; prints the median, p90, p99 and maximum.
+fn run_paced(args: &[String]) {
+    let (name, _, params, state) = case(args);
+    let cycles: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(200);
+    let period_ms: u64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(100);
+    let (g, cl, dynamic) = dwa_scene::scene();
+    let view = ObstacleView::new(&g, &cl, &dynamic).unwrap();
+    let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
+    let mut us = Vec::with_capacity(cycles);
+    for _ in 0..cycles.max(1) {
+        std::thread::sleep(std::time::Duration::from_millis(period_ms));
+        let t = Instant::now();
+        let request =
+            dwa_scene::request(std::hint::black_box(state), view, params.control_period_s);
+        std::hint::black_box(dwa.command(&request).unwrap());
+        us.push(t.elapsed().as_secs_f64() * 1e6);
+    }
+    us.sort_by(f64::total_cmp);
+    let at = |q: f64| us[((us.len() - 1) as f64 * q).round() as usize];
+    println!(
+        "{name} every {period_ms} ms: median {:.1} us, p90 {:.1}, p99 {:.1}, max {:.1} over {} cycles",
+        at(0.5),
+        at(0.9),
+        at(0.99),
+        at(1.0),
+        us.len()
     );
 }
 
