@@ -316,6 +316,9 @@ pub(crate) const MOVES: [(isize, isize); 8] = [
     (-1, -1),
 ];
 
+/// The index in [`MOVES`] of each move's opposite.
+const REVERSE: [u8; 8] = [1, 0, 3, 2, 7, 6, 5, 4];
+
 /// Step cost of each move (cells).
 pub(crate) const MOVE_COST: [f64; 8] = [1.0, 1.0, 1.0, 1.0, SQRT_2, SQRT_2, SQRT_2, SQRT_2];
 
@@ -454,13 +457,21 @@ fn search_mode<const MODE: u8>(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        stamps[i] |= CLOSED_BIT;
+        let stamp = stamps[i];
+        stamps[i] = stamp | CLOSED_BIT;
         expansions += 1;
         let g = gs[i];
         let y = rows.row(i);
         let x = i - y * pw;
 
-        let mut m = moves[i];
+        // The move back to the cell `i` was reached from leads to a closed cell: left out
+        // without reading its stamp (in a corridor, the one line of stamps it alone needs).
+        let back = if i == s {
+            0
+        } else {
+            1u8 << REVERSE[(stamp & !TAG_MASK) as usize]
+        };
+        let mut m = moves[i] & !back;
         while m != 0 {
             let k = m.trailing_zeros() as usize;
             m &= m - 1;
@@ -519,6 +530,14 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
+
+    /// Each move's opposite is the one [`REVERSE`] names.
+    #[test]
+    fn reverse_names_the_opposite_move() {
+        for (k, &(dx, dy)) in MOVES.iter().enumerate() {
+            assert_eq!(MOVES[REVERSE[k] as usize], (-dx, -dy), "move {k}");
+        }
+    }
 
     proptest! {
         /// The multiply-high row equals the integer division.
