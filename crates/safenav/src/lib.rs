@@ -103,7 +103,8 @@ pub use geometry::{Point2, Pose2, Rect, point_segment_distance, wrap_angle};
 pub use global::aco::{AntColony, AntColonyParams};
 pub use global::astar::{Heuristic, SearchBudget, SearchStatus, SearchWorkspace};
 pub use global::grid_planner::{
-    GridPlanner, GridPlannerParams, MAX_ENTRY_COST_CELLS, MAX_WEIGHT_A, ResolvedSafety,
+    GridPlanner, GridPlannerParams, MAX_ENTRY_COST_CELLS, MAX_WEIGHT_A, QueryBuffers,
+    ResolvedSafety,
 };
 pub use global::jps::JumpPointSearch;
 pub use global::line_of_sight::{line_of_sight, supercover};

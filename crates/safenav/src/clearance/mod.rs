@@ -180,8 +180,22 @@ impl ClearanceMap {
     /// Exact distance (m) from the closed segment `a`-`b` to the nearest occupied square or the
     /// map's outside: the minimum over the whole continuous segment, not only its ends.
     pub fn segment_clearance_m(&self, a: Point2, b: Point2) -> f64 {
+        self.segment_clearance_within_m(a, b, f64::INFINITY)
+    }
+
+    /// `min(segment_clearance_m(a, b), cap_m)`, the same bits, searching only the squares
+    /// within `cap_m` of the segment: for a caller that compares the clearance with a
+    /// threshold (a radius, a safety distance) the search of a leg through open space shrinks
+    /// from its whole clearance to the threshold. (Every square nearer than the cap is still
+    /// searched, with the same arithmetic, so below the cap the value is the exact one; at or
+    /// above it, nothing nearer is found and the cap is returned.) `cap_m <= 0` gives `cap_m`;
+    /// 0 for non-finite ends.
+    pub fn segment_clearance_within_m(&self, a: Point2, b: Point2, cap_m: f64) -> f64 {
         if !(a.is_finite() && b.is_finite()) {
             return 0.0;
+        }
+        if cap_m <= 0.0 {
+            return cap_m; // the clearance is >= 0
         }
         // Inside the convex map rectangle the distance to the outside is concave along the
         // segment, so its minimum is at an end.
@@ -189,12 +203,18 @@ impl ClearanceMap {
         if best <= 0.0 {
             return 0.0;
         }
+        // (`min` keeps `best` for a NaN cap: no cap.)
+        best = best.min(cap_m);
         let len = a.distance(b);
         let pieces = ((len / self.resolution_m).ceil() as usize).max(1);
         let at = |t: f64| Point2::new(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t);
         // Upper bound from every piece's midpoint cell, then exact search only where a piece's
-        // lower bound (Lipschitz) can still beat it. Two passes that recompute each piece instead
-        // of storing them: the query allocates nothing (planners call it on their hot path).
+        // lower bound (Lipschitz) can still beat it. Two passes; the first keeps the first
+        // `KEPT` pieces on the stack for the second, which recomputes only the rest: the query
+        // allocates nothing (planners call it on their hot path), and a leg of up to `KEPT`
+        // cells computes each piece once.
+        const KEPT: usize = 64;
+        let mut kept = [(Point2::default(), Point2::default(), 0.0f64); KEPT];
         let piece = |i: usize| {
             let (p0, p1) = (
                 at(i as f64 / pieces as f64),
@@ -209,14 +229,21 @@ impl ClearanceMap {
             Some((p0, p1, centre_clear - far, upper))
         };
         for i in 0..pieces {
-            let Some((_, _, _, upper)) = piece(i) else {
+            let Some((p0, p1, lb, upper)) = piece(i) else {
                 return 0.0;
             };
+            if let Some(k) = kept.get_mut(i) {
+                *k = (p0, p1, lb);
+            }
             best = best.min(upper);
         }
         for i in 0..pieces {
-            let Some((p0, p1, lb, _)) = piece(i) else {
-                return 0.0;
+            let (p0, p1, lb) = match kept.get(i) {
+                Some(&k) => k,
+                None => match piece(i) {
+                    Some((p0, p1, lb, _)) => (p0, p1, lb),
+                    None => return 0.0,
+                },
             };
             if lb >= best {
                 continue;
@@ -305,5 +332,36 @@ mod tests {
         );
         // Outside the map.
         assert_eq!(c.point_clearance_m(Point2::new(-1.0, 1.0)), 0.0);
+    }
+
+    proptest::proptest! {
+        /// The capped segment clearance is the uncapped one capped, bit for bit, on random
+        /// maps, segments and caps (below, at and above the clearance).
+        #[test]
+        fn capped_segment_clearance_is_the_capped_value(
+            cells in proptest::collection::vec(proptest::bool::weighted(0.15), 30 * 20),
+            ends in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), 12),
+            caps in proptest::collection::vec(0.0f64..2.0, 4),
+        ) {
+            let mut g = OccupancyGrid::new(30, 20, 0.15, Point2::new(-1.0, 2.0)).unwrap();
+            for (i, &b) in cells.iter().enumerate() {
+                if b {
+                    g.set(Cell::new(i % 30, i / 30), CellState::Occupied).unwrap();
+                }
+            }
+            let c = ClearanceMap::new(&g);
+            let at = |fx: f64, fy: f64| Point2::new(-1.2 + 4.9 * fx, 1.8 + 3.4 * fy);
+            for &(ax, ay, bx, by) in &ends {
+                let (a, b) = (at(ax, ay), at(bx, by));
+                let full = c.segment_clearance_m(a, b);
+                let mut tried = caps.clone();
+                tried.extend([full, full * 0.5, full + 1e-9, f64::INFINITY, -0.5]);
+                for cap in tried {
+                    let got = c.segment_clearance_within_m(a, b, cap);
+                    proptest::prop_assert_eq!(got.to_bits(), full.min(cap).to_bits(),
+                        "{:?} {:?} cap {}: {} vs {}", a, b, cap, got, full);
+                }
+            }
+        }
     }
 }

@@ -16,11 +16,12 @@ pub(crate) enum LegRule {
 }
 
 impl LegRule {
+    /// (The clearance is searched only as far as the rule reads it:
+    /// `segment_clearance_within_m`, the same answer.)
     fn holds(self, clearance: &ClearanceMap, a: Point2, b: Point2) -> bool {
-        let c = clearance.segment_clearance_m(a, b);
         match self {
-            LegRule::Point => c > 0.0,
-            LegRule::Disc(r) => c >= r,
+            LegRule::Point => clearance.segment_clearance_within_m(a, b, f64::MIN_POSITIVE) > 0.0,
+            LegRule::Disc(r) => clearance.segment_clearance_within_m(a, b, r) >= r,
         }
     }
 }

@@ -162,13 +162,20 @@ pub struct GridPlanner {
     clearance: OnceLock<ClearanceMap>,
     graph: SearchGraph,
     safety: Option<ResolvedSafety>,
-    workspace: SearchWorkspace,
-    /// Scratch of the key node extraction and its kept indices, reused across queries.
-    turning: TurningBuffers,
-    keep: Vec<usize>,
+    buffers: QueryBuffers,
     /// Row-major costs of entering each cell added by [`GridPlanner::add_entry_cost`] (empty
     /// for none); kept here so that safety-term updates keep them.
     entry_cost: Vec<f64>,
+}
+
+/// A grid planner's per-query buffers: the search's workspace and the key node extraction's
+/// scratch. A planner has its own; [`GridPlanner::swap_buffers`] lends it others.
+#[derive(Debug, Clone, Default)]
+pub struct QueryBuffers {
+    workspace: SearchWorkspace,
+    turning: TurningBuffers,
+    /// The indices of the path's cells kept as waypoints.
+    keep: Vec<usize>,
 }
 
 impl GridPlanner {
@@ -292,8 +299,8 @@ impl GridPlanner {
         });
         // Sized now, with the rest of the O(cells) set-up: the first query is then as bounded by
         // a deadline as every other.
-        let mut workspace = SearchWorkspace::new();
-        workspace.size_for(graph.passable.len());
+        let mut buffers = QueryBuffers::default();
+        buffers.workspace.size_for(graph.passable.len());
         Ok(Self {
             name,
             params,
@@ -301,11 +308,19 @@ impl GridPlanner {
             clearance,
             graph,
             safety,
-            workspace,
-            turning: TurningBuffers::default(),
-            keep: Vec::new(),
+            buffers,
             entry_cost: Vec::new(),
         })
+    }
+
+    /// Exchanges this planner's query buffers with `other`. A caller that builds a planner per
+    /// query (a navigator replanning on a map that changed) keeps one set warm across the
+    /// planners this way, instead of each new planner's first query paying for cold, freshly
+    /// grown buffers (on a small map most of a replan's search time). Results do not depend on
+    /// the buffers a planner has: a reused workspace answers as a fresh one (tested), and
+    /// buffers sized for another map are resized at the next query.
+    pub fn swap_buffers(&mut self, other: &mut QueryBuffers) {
+        std::mem::swap(&mut self.buffers, other);
     }
 
     /// The parameters.
@@ -466,7 +481,7 @@ impl GridPlanner {
         self.check_endpoint(goal, false)?;
         let result = search(
             &self.graph,
-            &mut self.workspace,
+            &mut self.buffers.workspace,
             (start.x, start.y),
             (goal.x, goal.y),
             self.params.budget,
@@ -483,16 +498,20 @@ impl GridPlanner {
                 self.clearance.get(),
                 rule,
                 self.params.safety_distance_m,
-                &mut self.turning,
-                &mut self.keep,
+                &mut self.buffers.turning,
+                &mut self.buffers.keep,
             ),
             _ => {
-                self.keep.clear();
-                self.keep.extend(0..cells.len());
+                self.buffers.keep.clear();
+                self.buffers.keep.extend(0..cells.len());
             }
         }
-        plan.waypoint_cells
-            .extend(self.keep.iter().filter_map(|&i| cells.get(i).copied()));
+        plan.waypoint_cells.extend(
+            self.buffers
+                .keep
+                .iter()
+                .filter_map(|&i| cells.get(i).copied()),
+        );
         plan.waypoints.extend(
             plan.waypoint_cells
                 .iter()
@@ -571,6 +590,18 @@ mod tests {
                 prop_assert_eq!(&inc.graph.penalty, &full.graph.penalty);
                 let (s, t) = (Cell::new(0, 0), Cell::new(w - 1, h - 1));
                 let (a, b) = (inc.plan(s, t), full.plan(s, t));
+                // Buffers lent by a planner of another map (used, and sized for 7 x 5 cells)
+                // give the same plan, waypoints and expansions as the planner's own.
+                let small = OccupancyGrid::new(7, 5, 0.05, Point2::default()).unwrap();
+                let mut other = GridPlanner::new("q", &small, params).unwrap();
+                let _ = other.plan(Cell::new(0, 0), Cell::new(6, 4));
+                let mut lent = QueryBuffers::default();
+                other.swap_buffers(&mut lent);
+                let mut borrower = GridPlanner::new("p", &after, params).unwrap();
+                borrower.swap_buffers(&mut lent);
+                let key = |p: Plan| (p.cells, p.waypoints, p.cost.to_bits(), p.expansions);
+                let c = borrower.plan(s, t);
+                prop_assert_eq!(c.map(key), full.plan(s, t).map(key));
                 prop_assert_eq!(a.map(|p| (p.cells, p.cost.to_bits())), b.map(|p| (p.cells, p.cost.to_bits())));
             }
         }

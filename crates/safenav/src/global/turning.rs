@@ -111,13 +111,20 @@ pub(crate) fn key_turning_nodes_into(
     let leg_clearance = &mut buffers.leg_clearance;
     leg_clearance.clear();
     // The plain rule reads no clearance; the clearance-preserving one always gets one, and
-    // without it would keep every turning node (an infinite requirement).
-    let segment = |a, b| clearance.map_or(f64::NEG_INFINITY, |c| c.segment_clearance_m(a, b));
+    // without it would keep every turning node (an infinite requirement). Every clearance below
+    // is compared with a requirement of at most `L`, so it is searched only up to the
+    // requirement (`segment_clearance_within_m`: the same decisions, without searching the
+    // whole clearance of a leg through open space): a leg's enters only `min(L, ...)`.
+    let segment = |a, b, cap_m| {
+        clearance.map_or(f64::NEG_INFINITY, |c| {
+            c.segment_clearance_within_m(a, b, cap_m)
+        })
+    };
     if rule == KeyNodeRule::ClearancePreserving {
         leg_clearance.extend(
             turning
                 .windows(2)
-                .map(|w| segment(centre(w[0]), centre(w[1]))),
+                .map(|w| segment(centre(w[0]), centre(w[1]), safety_distance_m)),
         );
     }
 
@@ -131,7 +138,7 @@ pub(crate) fn key_turning_nodes_into(
         if allowed && rule == KeyNodeRule::ClearancePreserving {
             let sub = replaced_min.min(leg_clearance[k - 1]).min(leg_clearance[k]);
             let needed = safety_distance_m.min(sub);
-            allowed = segment(centre(from), centre(next)) >= needed - 1e-12;
+            allowed = segment(centre(from), centre(next), needed) >= needed - 1e-12;
         }
         if allowed {
             if rule == KeyNodeRule::ClearancePreserving {

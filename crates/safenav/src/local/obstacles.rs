@@ -309,8 +309,7 @@ impl<'a> ObstacleView<'a> {
             .map(|o| o.distance_to_moving_point(a, 0.0, b, 0.0))
             .fold(f64::INFINITY, f64::min);
         self.clearance
-            .segment_clearance_m(a, b)
-            .min(cap_m)
+            .segment_clearance_within_m(a, b, cap_m)
             .min(dynamic)
     }
 }

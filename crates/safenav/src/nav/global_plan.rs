@@ -6,7 +6,7 @@ use crate::geometry::Point2;
 use crate::global::aco::AntColony;
 use crate::global::astar::SearchStatus;
 use crate::global::exact_endpoints::{LegRule, exact_waypoints};
-use crate::global::grid_planner::GridPlanner;
+use crate::global::grid_planner::{GridPlanner, QueryBuffers};
 use crate::global::plan::{GlobalPlanner, Plan};
 use crate::global::safety::SafetyCheck;
 use crate::grid::{Cell, OccupancyGrid};
@@ -35,25 +35,30 @@ pub(crate) struct EntryCost<'a> {
 
 /// Plans from `from` to `goal` on `known` with the global planner of `params` (`None` for
 /// [`GlobalChoice::None`]). With `seen` and [`NavigatorParams::unknown_space`], a grid planner
-/// charges the unknown cells' entry cost (the ant colony plans on `known` alone).
+/// charges the unknown cells' entry cost (the ant colony plans on `known` alone). A grid
+/// planner is built for each plan (the map changes between them) and searches with `buffers`,
+/// the caller's, kept warm across plans.
 pub(crate) fn plan(
     params: &NavigatorParams,
     known: &OccupancyGrid,
     clearance: &ClearanceMap,
     seen: Option<&OccupancyLayer>,
+    buffers: &mut QueryBuffers,
     from: Point2,
     goal: Point2,
 ) -> Result<Option<GlobalPath>, NavError> {
-    plan_costed(params, known, clearance, seen, from, goal, None)
+    plan_costed(params, known, clearance, seen, buffers, from, goal, None)
 }
 
 /// [`plan`], a grid planner also charging `extra`'s entry cost (the ant colony cannot: an
 /// error).
+#[allow(clippy::too_many_arguments)] // plan's inputs and the one extra
 pub(crate) fn plan_costed(
     params: &NavigatorParams,
     known: &OccupancyGrid,
     clearance: &ClearanceMap,
     seen: Option<&OccupancyLayer>,
+    buffers: &mut QueryBuffers,
     from: Point2,
     goal: Point2,
     extra: Option<EntryCost<'_>>,
@@ -82,7 +87,10 @@ pub(crate) fn plan_costed(
             if let Some(e) = &extra {
                 planner.add_entry_cost(e.cost_cells, e.costed)?;
             }
-            let plan = planner.plan_between(from, goal)?;
+            planner.swap_buffers(buffers);
+            let plan = planner.plan_between(from, goal);
+            planner.swap_buffers(buffers);
+            let plan = plan?;
             let risk = planner.safety().map(|s| RiskSpec {
                 weight_a: s.weight_a,
                 window_d: s.window_d,

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use crate::clearance::ClearanceMap;
 use crate::geometry::{Point2, Pose2};
+use crate::global::grid_planner::QueryBuffers;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::local::adaptive::{AdaptiveWeights, WeightMode};
 use crate::local::apf::Apf;
@@ -95,6 +96,8 @@ pub struct Navigator {
     patrol: PatrolTracker,
     /// Scratch: the cells of one `add_obstacle_cells` call that were not occupied yet.
     fresh: Vec<Cell>,
+    /// The grid planner's query buffers, kept warm across the planners of successive plans.
+    plan_buffers: QueryBuffers,
     global_planning_time: Duration,
     replans: usize,
     /// Obstacles the map did not show were learned since the last global plan.
@@ -149,6 +152,7 @@ impl Navigator {
             dynamic_with_turns: Vec::new(),
             patrol: PatrolTracker::new(),
             fresh: Vec::new(),
+            plan_buffers: QueryBuffers::default(),
             global_planning_time: Duration::ZERO,
             replans: 0,
             learned_since_plan: false,
@@ -250,6 +254,7 @@ impl Navigator {
             &self.known,
             &self.clearance,
             self.seen.as_ref(),
+            &mut self.plan_buffers,
             from,
             self.goal,
         )?;

@@ -624,7 +624,7 @@ fn room_behind(s: &Situation<'_>) -> bool {
     let keep = (l.radius_m + l.clearance_margin_m).min(now).max(l.radius_m);
     // Back the way it faces; the trail steering turns it only slowly, so the straight stretch
     // behind is the one it enters.
-    if s.clearance.segment_clearance_m(p, back) < keep - 1e-9 {
+    if s.clearance.segment_clearance_within_m(p, back, keep - 1e-9) < keep - 1e-9 {
         return false;
     }
     let gap = l.radius_m + l.clearance_margin_m;

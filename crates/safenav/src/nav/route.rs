@@ -127,7 +127,8 @@ impl Route {
     pub(crate) fn blocked(&self, clearance: &ClearanceMap, from: Point2, radius_m: f64) -> bool {
         let mut a = from;
         for &b in &self.waypoints[self.goal_index..] {
-            if clearance.segment_clearance_m(a, b) < radius_m {
+            // Searched only up to the radius (`segment_clearance_within_m`): the same answer.
+            if clearance.segment_clearance_within_m(a, b, radius_m) < radius_m {
                 return true;
             }
             a = b;

@@ -94,6 +94,7 @@ impl Navigator {
             &grid,
             &clearance,
             self.seen.as_ref(),
+            &mut self.plan_buffers,
             position,
             self.goal,
         );
@@ -115,7 +116,7 @@ impl Navigator {
     /// [`SWEEP_CELL_COST_CELLS`] per sweep cell, when it spends at least a cell's length less
     /// inside the sweeps than the rest of the current route does (else the robot keeps its
     /// route and waits for the way to clear).
-    fn crossing(&self, sweeps: &[Sweep], position: Point2) -> Option<GlobalPath> {
+    fn crossing(&mut self, sweeps: &[Sweep], position: Point2) -> Option<GlobalPath> {
         let w = self.known.width();
         let mut costed = vec![false; w * self.known.height()];
         for c in sweep_cells(&self.known, sweeps) {
@@ -127,6 +128,7 @@ impl Navigator {
             &self.known,
             &self.clearance,
             self.seen.as_ref(),
+            &mut self.plan_buffers,
             position,
             self.goal,
             Some(EntryCost {

@@ -72,6 +72,7 @@ impl Navigator {
             &self.known,
             &self.clearance,
             self.seen.as_ref(),
+            &mut self.plan_buffers,
             position,
             self.goal,
         );
@@ -109,6 +110,7 @@ impl Navigator {
             &self.known,
             &self.clearance,
             self.seen.as_ref(),
+            &mut self.plan_buffers,
             position,
             self.goal,
         ) {
