@@ -190,7 +190,13 @@ impl GridPlanner {
         if Self::needs_clearance(&params) {
             let _ = clearance.set(ClearanceMap::new(grid));
         }
-        Self::build(name.into(), grid, clearance, params)
+        Self::build(
+            name.into(),
+            grid,
+            clearance,
+            params,
+            QueryBuffers::default(),
+        )
     }
 
     /// Whether the search itself reads the clearance (else only reports do, lazily).
@@ -209,6 +215,20 @@ impl GridPlanner {
         clearance: ClearanceMap,
         params: GridPlannerParams,
     ) -> Result<Self, PlanError> {
+        Self::with_clearance_and_buffers(name, grid, clearance, params, QueryBuffers::default())
+    }
+
+    /// [`GridPlanner::with_clearance`] with `buffers` as its query buffers (sized for `grid` now,
+    /// which costs nothing when they were last used on a map of its size): a caller that builds
+    /// a planner per plan passes the buffers of the last one ([`GridPlanner::swap_buffers`]
+    /// takes them back), and the new planner neither allocates nor grows its own.
+    pub fn with_clearance_and_buffers(
+        name: impl Into<String>,
+        grid: &OccupancyGrid,
+        clearance: ClearanceMap,
+        params: GridPlannerParams,
+        buffers: QueryBuffers,
+    ) -> Result<Self, PlanError> {
         params.validate()?;
         if clearance.width() != grid.width() || clearance.height() != grid.height() {
             return Err(PlanError::InvalidParameter {
@@ -216,7 +236,13 @@ impl GridPlanner {
                 reason: "computed for a grid of another size".into(),
             });
         }
-        Self::build(name.into(), grid, OnceLock::from(clearance), params)
+        Self::build(
+            name.into(),
+            grid,
+            OnceLock::from(clearance),
+            params,
+            buffers,
+        )
     }
 
     fn build(
@@ -224,6 +250,7 @@ impl GridPlanner {
         grid: &OccupancyGrid,
         clearance: OnceLock<ClearanceMap>,
         params: GridPlannerParams,
+        mut buffers: QueryBuffers,
     ) -> Result<Self, PlanError> {
         let cells = grid.cells();
         let mut graph = match (params.radius_limit, clearance.get()) {
@@ -299,7 +326,6 @@ impl GridPlanner {
         });
         // Sized now, with the rest of the O(cells) set-up: the first query is then as bounded by
         // a deadline as every other.
-        let mut buffers = QueryBuffers::default();
         buffers.workspace.size_for(graph.passable.len());
         Ok(Self {
             name,
@@ -315,10 +341,11 @@ impl GridPlanner {
 
     /// Exchanges this planner's query buffers with `other`. A caller that builds a planner per
     /// query (a navigator replanning on a map that changed) keeps one set warm across the
-    /// planners this way, instead of each new planner's first query paying for cold, freshly
-    /// grown buffers (on a small map most of a replan's search time). Results do not depend on
-    /// the buffers a planner has: a reused workspace answers as a fresh one (tested), and
-    /// buffers sized for another map are resized at the next query.
+    /// planners this way ([`GridPlanner::with_clearance_and_buffers`] lends them, this takes
+    /// them back), instead of each new planner's first query paying for cold, freshly grown
+    /// buffers (on a small map most of a replan's search time). Results do not depend on the
+    /// buffers a planner has: a reused workspace answers as a fresh one (tested), and buffers
+    /// sized for another map are resized at the next query.
     pub fn swap_buffers(&mut self, other: &mut QueryBuffers) {
         std::mem::swap(&mut self.buffers, other);
     }

@@ -78,17 +78,26 @@ pub(crate) fn plan_costed(
         GlobalChoice::None => return Ok(None),
         GlobalChoice::Grid(base) => {
             let p = params.grid_params(base);
-            let mut planner = GridPlanner::with_clearance("global", known, clearance.clone(), p)?;
-            if let (Some(space), Some(layer)) = (params.unknown_space, seen)
-                && layer.unknown_cells() > 0
-            {
-                planner.add_entry_cost(space.cost_cells, |c| layer.is_unknown(c))?;
-            }
-            if let Some(e) = &extra {
-                planner.add_entry_cost(e.cost_cells, e.costed)?;
-            }
-            planner.swap_buffers(buffers);
-            let plan = planner.plan_between(from, goal);
+            let mut planner = GridPlanner::with_clearance_and_buffers(
+                "global",
+                known,
+                clearance.clone(),
+                p,
+                std::mem::take(buffers),
+            )?;
+            let mut costed_plan = || {
+                if let (Some(space), Some(layer)) = (params.unknown_space, seen)
+                    && layer.unknown_cells() > 0
+                {
+                    planner.add_entry_cost(space.cost_cells, |c| layer.is_unknown(c))?;
+                }
+                if let Some(e) = &extra {
+                    planner.add_entry_cost(e.cost_cells, e.costed)?;
+                }
+                planner.plan_between(from, goal)
+            };
+            let plan = costed_plan();
+            // The buffers back, whether it planned or failed.
             planner.swap_buffers(buffers);
             let plan = plan?;
             let risk = planner.safety().map(|s| RiskSpec {
