@@ -340,7 +340,7 @@ fn digest(cycles: usize) {
                                     "{c:?}{:?}{:?}{:?}",
                                     dwa.last_cycle(),
                                     dwa.predicted_trajectory(),
-                                    dwa.last_samples()
+                                    scored_records(dwa.last_samples())
                                 );
                             }
                             Err(e) => {
@@ -358,4 +358,19 @@ fn digest(cycles: usize) {
             }
         }
     }
+}
+
+/// The records as the digest hashes them: the heading of a sample outside the class the cycle
+/// scored (its normalised terms and total all 0) is not computed, so it is left out.
+fn scored_records(records: &[safenav::SampleEvaluation]) -> Vec<safenav::SampleEvaluation> {
+    records
+        .iter()
+        .map(|s| {
+            let mut s = *s;
+            if s.scores.total == 0.0 && s.scores.normalised == safenav::ScoreTerms::default() {
+                s.scores.raw.heading = 0.0;
+            }
+            s
+        })
+        .collect()
 }

@@ -40,6 +40,50 @@ pub(super) struct Scratch {
     passive_fan: PassiveFan,
     /// Per ω: the steps each moving obstacle may touch ([`DynamicSweep`]).
     sweep: DynamicSweep,
+    /// Per ω of the cycle: where its heading term is measured ([`HeadingFrames`]).
+    pub(super) headings: HeadingFrames,
+}
+
+/// The heading pose of one ω: yaw (rad) and unit path `U_h` at the heading step, so that the
+/// heading position of a sample is `start + v dt U_h`.
+#[derive(Debug, Clone, Copy)]
+struct HeadingFrame {
+    yaw_rad: f64,
+    unit: Point2,
+}
+
+/// Every ω's [`HeadingFrame`] of the last evaluation, in the records' order (ω-major), so that
+/// the heading term (eq 13) of any record can be computed after the traces, only for the
+/// records a cycle scores: one `atan2` each, where computing it for every sample cost a tenth
+/// of the cycle and a choice reads it only within the scored class.
+#[derive(Debug, Clone, Default)]
+pub(super) struct HeadingFrames {
+    frames: Vec<HeadingFrame>,
+    /// Samples per ω.
+    per_omega: usize,
+    start: Point2,
+    dt_s: f64,
+}
+
+impl HeadingFrames {
+    fn clear(&mut self, per_omega: usize, start: Point2, dt_s: f64) {
+        self.frames.clear();
+        self.per_omega = per_omega;
+        self.start = start;
+        self.dt_s = dt_s;
+    }
+
+    fn push(&mut self, frame: HeadingFrame) {
+        self.frames.push(frame);
+    }
+
+    /// The raw heading term `H` of record `i` (speed `v_m_s`) toward `goal`: the same bits as
+    /// when it was computed beside the trace.
+    pub(super) fn heading(&self, i: usize, v_m_s: f64, goal: Point2) -> f64 {
+        let f = self.frames[i / self.per_omega.max(1)];
+        let at = pose_point(self.start, v_m_s * self.dt_s, f.unit);
+        heading_score(at, f.yaw_rad, goal)
+    }
 }
 
 /// An exact static clearance computed at pose k of one sample of the current ω, which bounds
@@ -76,6 +120,7 @@ impl Scratch {
             static_from: 0,
             passive_fan: PassiveFan::default(),
             sweep: DynamicSweep::default(),
+            headings: HeadingFrames::default(),
         }
     }
 }
@@ -415,7 +460,8 @@ pub(super) fn first_bet_with_exit(
 }
 
 /// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):
-/// admissibility, first contact and the raw terms of eqs 13-16 and 21. Fails when the global
+/// admissibility, first contact and the raw terms of eqs 14-16 and 21 (the heading's, eq 13, is
+/// left to [`HeadingFrames`]). Fails when the global
 /// cost returns NaN, an infinity or a negative number.
 pub(super) fn evaluate_samples(
     query: &StaticQuery<'_>,
@@ -436,6 +482,7 @@ pub(super) fn evaluate_samples(
         };
     }
     records.clear();
+    scratch.headings.clear(v_samples.len(), cfg.start, cfg.dt);
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.fill(Known::NONE);
@@ -458,21 +505,18 @@ pub(super) fn evaluate_samples(
                 scratch.sweep.reset(dynamic, cfg, (v_lo, v_hi), thr_dynamic);
             }
         }
-        let yaw_heading = yaw + w * cfg.dt * cfg.heading_step as f64;
-        let first = records.len();
-        // The ω's headings after its traces, in a loop of their own: libm's `atan2` then runs
-        // back to back (its code and branches warm) instead of between the traces.
-        let headings = |records: &mut [SampleEvaluation], unit: &[Point2]| {
-            for r in records {
-                let at = pose_point(cfg.start, r.v_m_s * cfg.dt, unit[cfg.heading_step]);
-                r.scores.raw.heading = heading_score(at, yaw_heading, request.local_goal);
-            }
-        };
+        // The heading term is computed later, for the samples of the class that is scored
+        // ([`HeadingFrames::heading`]): its `atan2` was a tenth of the cycle, mostly spent on
+        // samples no choice reads.
+        scratch.headings.push(HeadingFrame {
+            yaw_rad: yaw + w * cfg.dt * cfg.heading_step as f64,
+            unit: scratch.unit[cfg.heading_step],
+        });
         for &v in v_samples {
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
             let mut raw = ScoreTerms {
-                heading: 0.0, // below
+                heading: 0.0, // for the scored class only: `HeadingFrames`
                 velocity: v.abs(),
                 obstacle: e.obstacle_m,
                 global: 0.0,
@@ -482,8 +526,6 @@ pub(super) fn evaluate_samples(
             {
                 let g = f(end);
                 if !(g.is_finite() && g >= 0.0) {
-                    // The records so far as they were.
-                    headings(&mut records[first..], &scratch.unit);
                     return Err(LocalError::InvalidGlobalCost { at: end, value: g });
                 }
                 raw.global = g;
@@ -507,7 +549,6 @@ pub(super) fn evaluate_samples(
                 },
             });
         }
-        headings(&mut records[first..], &scratch.unit);
     }
     Ok(())
 }

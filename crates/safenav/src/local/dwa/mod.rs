@@ -333,12 +333,17 @@ impl LocalPlanner for Dwa {
                 &mut self.records,
             )?;
             let mut tier = score::best_tier(&self.records, pref);
+            let frames = &self.scratch.headings;
+            let heading = |i: usize, s: &SampleEvaluation| {
+                frames.heading(i, s.v_m_s, request.local_goal)
+            };
             let mut admissible_count = score::normalise(
                 &mut self.records,
                 &weights,
                 request.global_cost.is_some(),
                 pref,
                 tier,
+                heading,
             );
             if tier == Some(4) && self.params.brake_before_blind_bets && pref.passive {
                 // Only bets on driving on are left: the best with an exit, else braking safely
@@ -353,12 +358,14 @@ impl LocalPlanner for Dwa {
                 );
                 if exit.is_none() {
                     tier = if score::brakes_safely_if_met(&self.records, pref) {
+                        let frames = &self.scratch.headings;
                         admissible_count = score::normalise(
                             &mut self.records,
                             &weights,
                             request.global_cost.is_some(),
                             pref,
                             Some(5),
+                            |i, s| frames.heading(i, s.v_m_s, request.local_goal),
                         );
                         Some(5)
                     } else {

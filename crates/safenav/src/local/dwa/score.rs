@@ -23,7 +23,8 @@ pub fn normalise_method_ii(value: f64, sum: f64) -> f64 {
 /// The four evaluation terms of one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ScoreTerms {
-    /// Heading H (raw: rad in `[0, π]`).
+    /// Heading H (raw: rad in `[0, π]`; computed for the scored class only, see
+    /// [`SampleEvaluation::scores`]).
     pub heading: f64,
     /// Velocity S (raw: `|v|`, m/s).
     pub velocity: f64,
@@ -86,8 +87,10 @@ pub struct SampleEvaluation {
     pub dynamic_contact: bool,
     /// Admissible when moving obstacles are left out (only these samples may evade).
     pub static_admissible: bool,
-    /// Scores (raw terms for every sample; normalised terms and total for admissible ones, else
-    /// 0).
+    /// Scores: raw velocity and obstacle terms for every sample, the global term for admissible
+    /// ones (else 0), the heading term, normalised terms and total for the samples of the class
+    /// the cycle scored ([`DwaCycle::tier`](crate::DwaCycle::tier): with every preference switch
+    /// off, the admissible ones), else 0. (The heading is not computed where nothing reads it.)
     pub scores: SampleScores,
 }
 
@@ -231,7 +234,8 @@ pub(super) fn best_tier(records: &[SampleEvaluation], pref: Preference) -> Optio
     records.iter().filter_map(|s| tier(s, pref)).min()
 }
 
-/// Normalises the raw terms across the samples of class `chosen` (H, S, D by method I, G' by
+/// Normalises the raw terms across the samples of class `chosen`, their heading first computed
+/// by `heading(index, record)` (H, S, D by method I, G' by
 /// method II when `with_global`) and sets each one's total `α H + β S + γ D (+ η G')` (the
 /// others keep 0); returns how many samples are admissible. With every preference switch off
 /// the class is the admissible set of eqs 13-16.
@@ -241,6 +245,7 @@ pub(super) fn normalise(
     with_global: bool,
     pref: Preference,
     chosen: Option<u8>,
+    heading: impl Fn(usize, &SampleEvaluation) -> f64,
 ) -> usize {
     let mut sums = ScoreTerms::default();
     let admissible_count = records.iter().filter(|s| s.admissible).count();
@@ -248,7 +253,11 @@ pub(super) fn normalise(
         return admissible_count;
     };
     let in_class = |s: &SampleEvaluation| tier(s, pref) == Some(chosen);
-    for s in records.iter().filter(|s| in_class(s)) {
+    for (i, s) in records.iter_mut().enumerate() {
+        if !in_class(s) {
+            continue;
+        }
+        s.scores.raw.heading = heading(i, s);
         sums.heading += s.scores.raw.heading;
         sums.velocity += s.scores.raw.velocity;
         sums.obstacle += s.scores.raw.obstacle;

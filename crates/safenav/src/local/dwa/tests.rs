@@ -455,6 +455,38 @@ fn scores_are_normalised_across_the_admissible_set() {
 }
 
 #[test]
+fn headings_are_computed_for_the_scored_samples_only() {
+    // A wall 1.2 m ahead at 0.3 m/s, the literal reading of eq 11: some samples are admissible,
+    // some are not.
+    let (g, c) = room(Some(10));
+    let view = ObstacleView::new(&g, &c, &[]).unwrap();
+    let params = DwaParams::paper_simulation().with_profile(Profile::Paper);
+    let mut dwa = Dwa::new(RobotLimits::paper_simulation(), params).unwrap();
+    let s = RobotState::new(Pose2::new(0.8, 2.0, 0.3), 0.3, 0.0);
+    let goal = Point2::new(3.0, 1.0);
+    ask(&mut dwa, &s, goal, &view, Weights::paper(), None, None).unwrap();
+    let xs = dwa.last_samples();
+    let n_ok = xs.iter().filter(|x| x.admissible).count();
+    assert!(n_ok > 0 && n_ok < xs.len(), "{n_ok} of {}", xs.len());
+    for x in xs {
+        if !x.admissible {
+            // Outside the scored class (every switch off: the admissible set), not computed.
+            assert_eq!(x.scores.raw.heading, 0.0);
+            assert_eq!(x.scores.total, 0.0);
+            continue;
+        }
+        // The end pose stepped independently (eq 8), and eq 13 at it.
+        let mut st = s;
+        for _ in 0..dwa.steps() {
+            st = crate::step(&st, x.v_m_s, x.omega_rad_s, params.dt_s);
+        }
+        let bearing = (goal.y - st.pose.y).atan2(goal.x - st.pose.x);
+        let h = std::f64::consts::PI - crate::geometry::wrap_angle(bearing - st.pose.yaw).abs();
+        assert!((x.scores.raw.heading - h).abs() < 1e-9, "{x:?} {h}");
+    }
+}
+
+#[test]
 fn all_zero_terms_contribute_nothing() {
     let (g, c) = room(None);
     let view = ObstacleView::new(&g, &c, &[]).unwrap();
