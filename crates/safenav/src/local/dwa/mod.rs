@@ -334,9 +334,8 @@ impl LocalPlanner for Dwa {
             )?;
             let mut tier = score::best_tier(&self.records, pref);
             let frames = &self.scratch.headings;
-            let heading = |i: usize, s: &SampleEvaluation| {
-                frames.heading(i, s.v_m_s, request.local_goal)
-            };
+            let heading =
+                |i: usize, s: &SampleEvaluation| frames.heading(i, s.v_m_s, request.local_goal);
             let mut admissible_count = score::normalise(
                 &mut self.records,
                 &weights,
