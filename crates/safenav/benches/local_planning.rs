@@ -4,7 +4,10 @@
 //! - `samples_20x20`: the same scene with 20 x 20 counted samples and a 3 s horizon;
 //! - both for the safenav and the paper profile, and from two states: `approach` (0.3 m/s, the
 //!   trajectories end at the wall ahead, so most of them need exact clearance near their end) and
-//!   `cruise` (0.6 m/s, 10° to the left: fewer trajectories admissible in the paper profile).
+//!   `cruise` (0.6 m/s, 10° to the left: fewer trajectories admissible in the paper profile);
+//! - `clutter_gaps/safenav`: issue 15's clutter robot (407 samples) threading the gaps of a
+//!   cluttered field, nearly every sample admissible and close to a block: the slow cycles of
+//!   the no-prior-map runs; one iteration is the scene's eight cycles.
 //!
 //! The scene is `common/dwa_scene.rs`, shared with `examples/dwa_loop.rs` (profiling and the
 //! record digest that checks a speed change for identical results).
@@ -38,5 +41,33 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+fn bench_clutter(c: &mut Criterion) {
+    let (g, cl, cycles) = dwa_scene::clutter_scene();
+    let view = ObstacleView::new(&g, &cl, &[]).unwrap();
+    let (limits, params) = dwa_scene::clutter_robot();
+    let mut dwa = Dwa::new(limits, params).unwrap();
+    c.bench_function("dwa_cycle/clutter_gaps/safenav", |b| {
+        b.iter(|| {
+            let mut admissible = 0;
+            for cycle in &cycles {
+                let goal = cycle.1;
+                let global = move |p: safenav::Point2| {
+                    ((p.x - goal.x).powi(2) + (p.y - goal.y).powi(2)).sqrt()
+                };
+                let request = dwa_scene::clutter_request(
+                    black_box(cycle),
+                    view,
+                    &global,
+                    limits.clearance_margin_m,
+                    params.control_period_s,
+                );
+                dwa.command(&request).unwrap();
+                admissible += dwa.last_cycle().admissible_count;
+            }
+            black_box(admissible)
+        })
+    });
+}
+
+criterion_group!(benches, bench, bench_clutter);
 criterion_main!(benches);

@@ -6,6 +6,9 @@
 //!   for `perf record`, and prints the time per cycle;
 //! - `... -- paced PARAMS PROFILE STATE CYCLES PERIOD_MS` runs the case as a robot's control loop
 //!   does, one cycle every PERIOD_MS, and prints the distribution of the cycle times;
+//! - `... -- clutter SECONDS` runs the eight cycles of the clutter scene (the slow cycles of the
+//!   no-prior-map clutter runs: the robot threading gaps, nearly every sample admissible) in a
+//!   loop and prints the time per cycle and each cycle's admissible count;
 //! - `cargo run --release -p safenav --example dwa_loop -- digest [CYCLES]` runs thousands of
 //!   random cycles (several maps, both profiles, both samplings, robots that may reverse and keep
 //!   a margin, moving obstacles that appear, vanish or are hypothetical) and prints one line per
@@ -57,10 +60,11 @@ fn main() {
     match args.get(1).map(String::as_str) {
         Some("loop") => run_loop(&args[2..]),
         Some("paced") => run_paced(&args[2..]),
+        Some("clutter") => run_clutter(&args[2..]),
         Some("digest") => digest(args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000)),
         _ => eprintln!(
             "usage: dwa_loop loop PARAMS PROFILE STATE SECONDS | paced PARAMS PROFILE STATE \
-             CYCLES PERIOD_MS | digest [CYCLES]"
+             CYCLES PERIOD_MS | clutter SECONDS | digest [CYCLES]"
         ),
     }
 }
@@ -122,6 +126,46 @@ fn run_loop(args: &[String]) {
          (admissible {}, tier {:?}; {sink:.3})",
         dwa.last_cycle().admissible_count,
         dwa.last_cycle().tier
+    );
+}
+
+/// The clutter scene's cycles in a loop ("5": seconds; "200x": that many rounds of its cycles).
+fn run_clutter(args: &[String]) {
+    let limit = args.first().map(String::as_str).unwrap_or("5");
+    let (seconds, max_rounds) = match limit.strip_suffix('x') {
+        Some(n) => (f64::INFINITY, n.parse().unwrap_or(100u64)),
+        None => (limit.parse().unwrap_or(5.0), u64::MAX),
+    };
+    let (g, cl, cycles) = dwa_scene::clutter_scene();
+    let view = ObstacleView::new(&g, &cl, &[]).unwrap();
+    let (limits, params) = dwa_scene::clutter_robot();
+    let mut dwa = Dwa::new(limits, params).unwrap();
+    let mut admissible = vec![0usize; cycles.len()];
+    let t0 = Instant::now();
+    let mut rounds = 0u64;
+    let mut sink = 0.0;
+    while t0.elapsed().as_secs_f64() < seconds && rounds < max_rounds {
+        for (i, cycle) in cycles.iter().enumerate() {
+            let goal = cycle.1;
+            let global = move |p: Point2| ((p.x - goal.x).powi(2) + (p.y - goal.y).powi(2)).sqrt();
+            let request = dwa_scene::clutter_request(
+                std::hint::black_box(cycle),
+                view,
+                &global,
+                limits.clearance_margin_m,
+                params.control_period_s,
+            );
+            let c = dwa.command(&request).unwrap();
+            sink += c.v_m_s + c.omega_rad_s;
+            admissible[i] = dwa.last_cycle().admissible_count;
+        }
+        rounds += 1;
+    }
+    let n = rounds * cycles.len() as u64;
+    let us = t0.elapsed().as_secs_f64() * 1e6 / n as f64;
+    println!(
+        "clutter: {us:.2} us per cycle over {n} cycles ({} samples; admissible per cycle {admissible:?}; {sink:.3})",
+        dwa.last_samples().len()
     );
 }
 

@@ -90,3 +90,91 @@ pub fn param_sets(profile: Profile) -> [(&'static str, DwaParams); 2] {
     };
     [("paper_parameters", paper), ("samples_20x20", square)]
 }
+
+/// Issue 15's clutter robot (0.2 m radius, 0.5 m/s, 90°/s, 0.5 m/s², 180°/s²; the paper's
+/// sampling lattice, 0.01 m/s by 1°/s) in the safenav profile, as `bench clutter` drives it.
+pub fn clutter_robot() -> (safenav::RobotLimits, DwaParams) {
+    let mut limits = safenav::RobotLimits::paper_simulation();
+    limits.radius_m = 0.2;
+    limits.max_speed_m_s = 0.5;
+    limits.max_angular_speed_rad_s = 90f64.to_radians();
+    limits.linear_accel_m_s2 = 0.5;
+    limits.linear_decel_m_s2 = 0.5;
+    limits.angular_accel_rad_s2 = 180f64.to_radians();
+    (
+        limits.with_profile(Profile::Safenav),
+        DwaParams::paper_simulation().with_profile(Profile::Safenav),
+    )
+}
+
+/// A cycle of the clutter scene: the robot's state and its local goal.
+pub type GapCycle = (RobotState, Point2);
+
+/// The slow cycles of the no-prior-map clutter runs, reproducibly: a field of the clutter
+/// generator (`safenav::clutter_field`, seed 1, default parameters, every block known) and eight
+/// robot states threading its gaps: points whose clearance is 0.5-4 cm above the radius plus
+/// the margin, facing the field's goal with a local goal 1.5 m ahead, at 0.18 m/s (the speed at which the
+/// fusion drives there), where nearly every sample is admissible and passes close to a block
+/// (the cycles that set the pooled p99 in `docs/performance.md`).
+pub fn clutter_scene() -> (OccupancyGrid, ClearanceMap, Vec<GapCycle>) {
+    let field = safenav::clutter_field(1, &safenav::ClutterParams::default())
+        .expect("the default clutter parameters are valid");
+    let grid = field.grid;
+    let clearance = ClearanceMap::new(&grid);
+    let (limits, _) = clutter_robot();
+    let (lo, hi) = (
+        limits.radius_m + limits.clearance_margin_m + 0.005,
+        limits.radius_m + limits.clearance_margin_m + 0.04,
+    );
+    let goal = field.goal;
+    let mut cycles = Vec::new();
+    // Points on a 3 cm lattice, every 97th of those in the band: states spread over the field.
+    let (w_m, h_m) = (grid.width_m(), grid.height_m());
+    let o = grid.origin();
+    let (nx, ny) = ((w_m / 0.03) as usize, (h_m / 0.03) as usize);
+    let mut found = 0usize;
+    for i in 0..nx * ny {
+        let p = Point2::new(
+            o.x + 0.015 + 0.03 * (i % nx) as f64,
+            o.y + 0.015 + 0.03 * (i / nx) as f64,
+        );
+        if !(lo..=hi).contains(&clearance.point_clearance_m(p)) {
+            continue;
+        }
+        found += 1;
+        let (dx, dy) = (goal.x - p.x, goal.y - p.y);
+        let d = (dx * dx + dy * dy).sqrt();
+        if found % 97 != 1 || d < 1.5 {
+            continue;
+        }
+        let local_goal = Point2::new(p.x + 1.5 * dx / d, p.y + 1.5 * dy / d);
+        let state = RobotState::new(Pose2::new(p.x, p.y, dy.atan2(dx)), 0.18, 0.0);
+        cycles.push((state, local_goal));
+        if cycles.len() == 8 {
+            break;
+        }
+    }
+    (grid, clearance, cycles)
+}
+
+/// The clutter scene's request for one cycle: no moving obstacles, the paper's weights, the
+/// distance to the local goal as the global term (a norm, as the navigator's path term), 3 m of
+/// braking room, the robot's margin.
+pub fn clutter_request<'a>(
+    cycle: &GapCycle,
+    view: ObstacleView<'a>,
+    global_cost: &'a dyn Fn(Point2) -> f64,
+    margin_m: f64,
+    dt_s: f64,
+) -> LocalRequest<'a> {
+    LocalRequest {
+        state: cycle.0,
+        local_goal: cycle.1,
+        view,
+        weights: Some(Weights::paper()),
+        global_cost: Some(global_cost),
+        braking_room_m: Some(3.0),
+        dt_s,
+        clearance_margin_m: Some(margin_m),
+    }
+}
