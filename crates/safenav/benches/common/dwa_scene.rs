@@ -112,8 +112,9 @@ pub type GapCycle = (RobotState, Point2);
 
 /// The slow cycles of the no-prior-map clutter runs, reproducibly: a field of the clutter
 /// generator (`safenav::clutter_field`, seed 1, default parameters, every block known) and eight
-/// robot states threading its gaps: points whose clearance is 0.5-4 cm above the radius plus
-/// the margin, facing the field's goal with a local goal 1.5 m ahead, at 0.18 m/s (the speed at which the
+/// robot states threading its gaps: points whose clearance is 0.5-2 cm above the radius plus
+/// the margin, facing along the nearest block's face (the way nearer the field's goal) with a
+/// local goal 1.5 m ahead, at 0.18 m/s (the speed at which the
 /// fusion drives there), where nearly every sample is admissible and passes close to a block
 /// (the cycles that set the pooled p99 in `docs/performance.md`).
 pub fn clutter_scene() -> (OccupancyGrid, ClearanceMap, Vec<GapCycle>) {
@@ -124,7 +125,7 @@ pub fn clutter_scene() -> (OccupancyGrid, ClearanceMap, Vec<GapCycle>) {
     let (limits, _) = clutter_robot();
     let (lo, hi) = (
         limits.radius_m + limits.clearance_margin_m + 0.005,
-        limits.radius_m + limits.clearance_margin_m + 0.04,
+        limits.radius_m + limits.clearance_margin_m + 0.02,
     );
     let goal = field.goal;
     let mut cycles = Vec::new();
@@ -142,13 +143,27 @@ pub fn clutter_scene() -> (OccupancyGrid, ClearanceMap, Vec<GapCycle>) {
             continue;
         }
         found += 1;
-        let (dx, dy) = (goal.x - p.x, goal.y - p.y);
-        let d = (dx * dx + dy * dy).sqrt();
-        if found % 97 != 1 || d < 1.5 {
+        if found % 97 != 1 {
             continue;
         }
-        let local_goal = Point2::new(p.x + 1.5 * dx / d, p.y + 1.5 * dy / d);
-        let state = RobotState::new(Pose2::new(p.x, p.y, dy.atan2(dx)), 0.18, 0.0);
+        // Along the nearest block's face (across the clearance's gradient), the way that is
+        // nearer the goal's: the trajectories skim the block.
+        let e = 1e-3;
+        let c = |x: f64, y: f64| clearance.point_clearance_m(Point2::new(x, y));
+        let (gx, gy) = (
+            c(p.x + e, p.y) - c(p.x - e, p.y),
+            c(p.x, p.y + e) - c(p.x, p.y - e),
+        );
+        let (mut tx, mut ty) = (-gy, gx);
+        if tx * (goal.x - p.x) + ty * (goal.y - p.y) < 0.0 {
+            (tx, ty) = (gy, -gx);
+        }
+        let t = (tx * tx + ty * ty).sqrt();
+        if !(t > 0.0) {
+            continue;
+        }
+        let local_goal = Point2::new(p.x + 1.5 * tx / t, p.y + 1.5 * ty / t);
+        let state = RobotState::new(Pose2::new(p.x, p.y, ty.atan2(tx)), 0.18, 0.0);
         cycles.push((state, local_goal));
         if cycles.len() == 8 {
             break;
