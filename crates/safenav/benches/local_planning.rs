@@ -6,8 +6,8 @@
 //!   trajectories end at the wall ahead, so most of them need exact clearance near their end) and
 //!   `cruise` (0.6 m/s, 10° to the left: fewer trajectories admissible in the paper profile);
 //! - `clutter_gaps/safenav`: issue 15's clutter robot (407 samples) threading the gaps of a
-//!   cluttered field along its blocks, nearly every sample admissible and close to one: the slow cycles of
-//!   the no-prior-map runs; one iteration is the scene's eight cycles.
+//!   cluttered field along its blocks, nearly every sample admissible and close to one: the
+//!   slow cycles of the no-prior-map runs; one iteration is the scene's eight cycles.
 //!
 //! The scene is `common/dwa_scene.rs`, shared with `examples/dwa_loop.rs` (profiling and the
 //! record digest that checks a speed change for identical results).
