@@ -159,7 +159,7 @@ pub fn clutter_scene() -> (OccupancyGrid, ClearanceMap, Vec<GapCycle>) {
             (tx, ty) = (gy, -gx);
         }
         let t = (tx * tx + ty * ty).sqrt();
-        if !(t > 0.0) {
+        if t.is_nan() || t <= 0.0 {
             continue;
         }
         let local_goal = Point2::new(p.x + 1.5 * tx / t, p.y + 1.5 * ty / t);
