@@ -461,8 +461,8 @@ pub(super) fn first_bet_with_exit(
 
 /// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):
 /// admissibility, first contact and the raw terms of eqs 14-16 and 21 (the heading's, eq 13, is
-/// left to [`HeadingFrames`]). Fails when the global
-/// cost returns NaN, an infinity or a negative number.
+/// left to [`HeadingFrames`]). Fails when the global cost returns NaN, an infinity or a negative
+/// number.
 pub(super) fn evaluate_samples(
     query: &StaticQuery<'_>,
     request: &LocalRequest<'_>,
