@@ -19,16 +19,16 @@ use safenav_io::{
     GridFrame, LoadedMap, MapFormat, Scenario, parse_ascii_str, parse_scenario_str, to_ascii,
 };
 
-/// The clutter robot's disc radius (m).
-pub const ROBOT_RADIUS_M: f64 = 0.2;
+/// The clutter robot's disc radius (m), the library's ([`safenav::clutter_robot_limits`]).
+pub const ROBOT_RADIUS_M: f64 = safenav::CLUTTER_ROBOT_RADIUS_M;
 /// Its top speed (m/s).
-pub const MAX_SPEED_M_S: f64 = 0.5;
+pub const MAX_SPEED_M_S: f64 = safenav::CLUTTER_ROBOT_MAX_SPEED_M_S;
 /// Its top turn rate (°/s).
-pub const MAX_OMEGA_DEG_S: f64 = 90.0;
+pub const MAX_OMEGA_DEG_S: f64 = safenav::CLUTTER_ROBOT_MAX_OMEGA_DEG_S;
 /// Its linear acceleration and braking (m/s²).
-pub const ACCEL_M_S2: f64 = 0.5;
+pub const ACCEL_M_S2: f64 = safenav::CLUTTER_ROBOT_ACCEL_M_S2;
 /// Its angular acceleration (°/s²).
-pub const OMEGA_ACCEL_DEG_S2: f64 = 180.0;
+pub const OMEGA_ACCEL_DEG_S2: f64 = safenav::CLUTTER_ROBOT_OMEGA_ACCEL_DEG_S2;
 /// Its sensor range (m).
 pub const SENSOR_RANGE_M: f64 = 2.5;
 /// Simulated time limit of one run (s).

@@ -136,6 +136,10 @@ pub use nav::{
 pub use profile::Profile;
 pub use shape::ObstacleShape;
 pub use sim::{
+    CLUTTER_ROBOT_ACCEL_M_S2, CLUTTER_ROBOT_MAX_OMEGA_DEG_S, CLUTTER_ROBOT_MAX_SPEED_M_S,
+    CLUTTER_ROBOT_OMEGA_ACCEL_DEG_S2, CLUTTER_ROBOT_RADIUS_M, clutter_robot_limits,
+};
+pub use sim::{
     ClutterField, ClutterParams, CollisionWith, ComputeStats, ControlNote, MAX_CLUTTER_SIDE_CELLS,
     MAX_SIM_STEPS, MovingObstacle, PredictedTrajectory, RandomObstacleParams, SimConfig, SimError,
     SimOutcome, SimResult, TraceRow, World, clutter_field, random_moving_obstacles, simulate,

@@ -91,18 +91,11 @@ pub fn param_sets(profile: Profile) -> [(&'static str, DwaParams); 2] {
     [("paper_parameters", paper), ("samples_20x20", square)]
 }
 
-/// Issue 15's clutter robot (0.2 m radius, 0.5 m/s, 90°/s, 0.5 m/s², 180°/s²; the paper's
-/// sampling lattice, 0.01 m/s by 1°/s) in the safenav profile, as `bench clutter` drives it.
+/// Issue 15's clutter robot ([`safenav::clutter_robot_limits`]; the paper's sampling lattice,
+/// 0.01 m/s by 1°/s) in the safenav profile, as `bench clutter` drives it.
 pub fn clutter_robot() -> (safenav::RobotLimits, DwaParams) {
-    let mut limits = safenav::RobotLimits::paper_simulation();
-    limits.radius_m = 0.2;
-    limits.max_speed_m_s = 0.5;
-    limits.max_angular_speed_rad_s = 90f64.to_radians();
-    limits.linear_accel_m_s2 = 0.5;
-    limits.linear_decel_m_s2 = 0.5;
-    limits.angular_accel_rad_s2 = 180f64.to_radians();
     (
-        limits.with_profile(Profile::Safenav),
+        safenav::clutter_robot_limits(Profile::Safenav),
         DwaParams::paper_simulation().with_profile(Profile::Safenav),
     )
 }

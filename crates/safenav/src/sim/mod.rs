@@ -5,6 +5,7 @@
 
 pub(crate) mod audit;
 pub(crate) mod clutter;
+pub(crate) mod clutter_robot;
 pub(crate) mod collision;
 pub(crate) mod config;
 pub(crate) mod contact;
@@ -19,6 +20,10 @@ pub(crate) mod world;
 
 pub use audit::{audit_result, audit_stuck};
 pub use clutter::{ClutterField, ClutterParams, MAX_CLUTTER_SIDE_CELLS, clutter_field};
+pub use clutter_robot::{
+    CLUTTER_ROBOT_ACCEL_M_S2, CLUTTER_ROBOT_MAX_OMEGA_DEG_S, CLUTTER_ROBOT_MAX_SPEED_M_S,
+    CLUTTER_ROBOT_OMEGA_ACCEL_DEG_S2, CLUTTER_ROBOT_RADIUS_M, clutter_robot_limits,
+};
 pub use config::{MAX_SIM_STEPS, SimConfig};
 pub use contact::{CollisionKind, CollisionReport, MOVING_INTO_THRESHOLD_M_S};
 pub use error::SimError;
