@@ -69,7 +69,8 @@ impl ClearanceMap {
         self.resolution_m
     }
 
-    /// Row-major clearances (m), row 0 at the bottom; 0 for blocked cells.
+    /// Row-major clearances (m), row 0 at the bottom; 0 for blocked cells, at least half a cell
+    /// for free ones (the DWA's exact query reads "blocked" from the value).
     pub fn values_m(&self) -> &[f64] {
         &self.clearance_m
     }

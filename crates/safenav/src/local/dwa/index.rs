@@ -94,14 +94,24 @@ impl StaticIndex {
         }
         StaticQuery {
             g,
-            window_bottom_m: y0 as f64 * g.r,
-            window_top_m: (y1 + 1) as f64 * g.r,
+            // Infinite where the window reaches the map's edge: no test needed there.
+            window_bottom_m: if y0 == 0 {
+                f64::NEG_INFINITY
+            } else {
+                y0 as f64 * g.r
+            },
+            window_top_m: if y1 + 1 == g.height {
+                f64::INFINITY
+            } else {
+                (y1 + 1) as f64 * g.r
+            },
             profile: &self.profile,
             wx0: x0,
-            wx1: x1,
             wy0: y0,
-            wy1: y1,
             ww,
+            wh,
+            more_left: x0 > 0,
+            more_right: x1 + 1 < g.width,
         }
     }
 }
@@ -110,14 +120,19 @@ impl StaticIndex {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct StaticQuery<'a> {
     g: MapGeometry<'a>,
+    /// The window's bottom and top edges (m, map-relative), -inf / +inf where it reaches the
+    /// map's edge.
     window_bottom_m: f64,
     window_top_m: f64,
     profile: &'a [[f64; 2]],
+    /// The window's first column and row, and its size in cells.
     wx0: usize,
-    wx1: usize,
     wy0: usize,
-    wy1: usize,
     ww: usize,
+    wh: usize,
+    /// The map has columns left of the window, right of it.
+    more_left: bool,
+    more_right: bool,
 }
 
 impl StaticQuery<'_> {
@@ -137,8 +152,12 @@ impl StaticQuery<'_> {
         let Some((cx, cy)) = g.cell(px, py) else {
             return 0.0;
         };
-        let i = cy * g.width + cx;
-        if g.blocked[i] {
+        // A blocked cell's clearance is 0 and a free cell's at least half a cell
+        // (`ClearanceMap::values_m`): the value alone says blocked, without the mask's load.
+        let Some(&at) = g.values.get(cy * g.width + cx) else {
+            return 0.0;
+        };
+        if !(at > 0.0) {
             return 0.0;
         }
         // The map's edge (`MapGeometry::boundary` without its NaN care: `p` is in the map).
@@ -152,26 +171,25 @@ impl StaticQuery<'_> {
         let dx = px - (left + 0.5 * g.r);
         let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
         let delta = norm(dx, dy);
-        let at = g.values[i];
         if at - delta >= best {
             return best;
         }
         best = fmin(best, at + delta);
         let fallback = || g.map.point_clearance_m(p).min(cap);
-        if cx < self.wx0 || cx > self.wx1 || cy < self.wy0 || cy > self.wy1 {
+        // Window-relative column and row: a cell left of or below the window wraps around to
+        // an index past its size, so one comparison per axis tests both sides.
+        let (ic, ir) = (cx.wrapping_sub(self.wx0), cy.wrapping_sub(self.wy0));
+        if ic >= self.ww || ir >= self.wh {
             return fallback();
         }
-        let start = (cy - self.wy0) * self.ww;
-        let Some(row) = self.profile.get(start..start + self.ww) else {
+        let Some(row) = self.profile.get(ir * self.ww..(ir + 1) * self.ww) else {
             return fallback();
         };
         let vertical = |&[below_top, above_bottom]: &[f64; 2]| {
             fmax(fmin(py - below_top, above_bottom - py), 0.0)
         };
-        let ic = cx - self.wx0;
-        let (Some(own), Some(lefts), Some(rights)) =
-            (row.get(ic), row.get(..ic), row.get(ic + 1..))
-        else {
+        let (lefts, rest) = row.split_at(ic);
+        let Some((own, rights)) = rest.split_first() else {
             return fallback();
         };
         let v = vertical(own);
@@ -193,7 +211,7 @@ impl StaticQuery<'_> {
         }
         // Past the window's last column, a column of the map the scan would still reach: the
         // window was too small.
-        if open && self.wx0 > 0 {
+        if open && self.more_left {
             let gx = px - edge;
             if gx * gx < best2 {
                 return fallback();
@@ -212,7 +230,7 @@ impl StaticQuery<'_> {
             let v = vertical(column);
             best2 = fmin(best2, gx2 + v * v);
         }
-        if open && self.wx1 + 1 < g.width {
+        if open && self.more_right {
             let gx = edge - px;
             if gx * gx < best2 {
                 return fallback();
@@ -220,10 +238,9 @@ impl StaticQuery<'_> {
         }
         let best = best2.sqrt();
         // A column without a blocked square inside the window reports the window's edge as if it
-        // were one (conservative); if that edge is within reach, the window was too small.
-        if (self.wy0 > 0 && py - self.window_bottom_m <= best)
-            || (self.wy1 + 1 < g.height && self.window_top_m - py <= best)
-        {
+        // were one (conservative); if that edge is within reach, the window was too small (the
+        // edges are infinite where the window reaches the map's edge).
+        if py - self.window_bottom_m <= best || self.window_top_m - py <= best {
             return fallback();
         }
         best
