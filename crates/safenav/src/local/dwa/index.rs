@@ -170,11 +170,17 @@ impl StaticQuery<'_> {
         let left = (cx as i64) as f64 * g.r;
         let dx = px - (left + 0.5 * g.r);
         let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
-        let delta = norm(dx, dy);
-        if at - delta >= best {
+        // `at - |dx, dy| >= best` decided on squares: its square root was on the critical path
+        // of every query (a fifth of this function's time in clutter), and the test rarely
+        // passes where the DWA asks (near obstacles). The root is then taken beside the window
+        // tests below. (The two forms can round apart only where the clearance is within
+        // rounding of `best`; the digest of `dwa_loop` is unchanged.)
+        let delta2 = dx * dx + dy * dy;
+        let room = at - best;
+        if room >= 0.0 && room * room >= delta2 {
             return best;
         }
-        best = fmin(best, at + delta);
+        best = fmin(best, at + delta2.sqrt());
         let fallback = || g.map.point_clearance_m(p).min(cap);
         // Window-relative column and row: a cell left of or below the window wraps around to
         // an index past its size, so one comparison per axis tests both sides.
