@@ -229,9 +229,13 @@ impl StaticQuery<'_> {
         best
     }
 
-    /// `min(exact static clearance of the segment a-b, cap)`: [`capped_segment`].
+    /// `min(exact static clearance of the segment a-b, cap)` for a caller that compares it with
+    /// `cap`: exactly `cap` where [`capped_segment`] gives `cap`, and below `cap` exactly where
+    /// it does (there the value is the clearance, to rounding). A step of a trace (shorter
+    /// than a cell) is answered from the column profile ([`segment_from_profile`]), the rest by
+    /// [`capped_segment`].
     pub(crate) fn segment_exact(&self, a: Point2, b: Point2, cap: f64) -> f64 {
-        capped_segment(&self.g, a, b, cap)
+        segment_from_profile(self, a, b, cap).unwrap_or_else(|| capped_segment(&self.g, a, b, cap))
     }
 }
 
@@ -292,6 +296,105 @@ fn capped_segment(g: &MapGeometry<'_>, a: Point2, b: Point2, cap: f64) -> f64 {
         }
     }
     best
+}
+
+/// [`StaticQuery::segment_exact`] from the column profile, for a segment no longer than a cell
+/// whose search stays inside the window: `None` where it cannot answer.
+///
+/// Per column, only two blocked squares can be the nearest to a segment spanning at most two
+/// rows `y0 <= y1 <= y0 + 1`: the nearest at or below `y0` and the nearest at or above `y1`
+/// (the profile's two edges); a square further down (up) the same column spans the same `x`
+/// and is further from every point of the segment. So the clearance `D` is the least of the
+/// map edge's distance at the ends (the outside is convex) and these squares' distances, over
+/// the columns within reach: a few [`square_segment_distance`]s instead of a box of cells
+/// (~850 instructions a call, `samples_20x20 safenav cruise`).
+///
+/// Its value differs from [`capped_segment`]'s by rounding (squares taken from the profile's
+/// edges, the segment's rows rounded), far below `slack`; so the answer is given only away
+/// from the cap: at `D >= cap + slack` [`capped_segment`] returns `cap` (each of its terms is
+/// the distance to something at least `D` away, to rounding), and at `D < cap - slack` a value
+/// below `cap` (the nearest square is within its Lipschitz tests' and its grown box's reach,
+/// so it computes that square's distance, to rounding `D`); in between (or for a NaN) it is
+/// left to [`capped_segment`].
+fn segment_from_profile(q: &StaticQuery<'_>, a: Point2, b: Point2, cap: f64) -> Option<f64> {
+    let g = &q.g;
+    let p0 = Point2::new(a.x - g.origin.x, a.y - g.origin.y);
+    let p1 = Point2::new(b.x - g.origin.x, b.y - g.origin.y);
+    // 1 nm and 1e-12 of the coordinates: far above the rounding of either computation (about
+    // 1e-16 of them). NaN fails every test below.
+    let slack = 1e-9 + 1e-12 * (p0.x.abs() + p0.y.abs() + p1.x.abs() + p1.y.abs() + cap.abs());
+    let lo = Point2::new(fmin(p0.x, p1.x), fmin(p0.y, p1.y));
+    let hi = Point2::new(fmax(p0.x, p1.x), fmax(p0.y, p1.y));
+    if !(cap > slack && hi.x - lo.x <= g.r && hi.y - lo.y <= g.r) {
+        return None;
+    }
+    let edge = fmin(g.boundary(p0.x, p0.y), g.boundary(p1.x, p1.y));
+    // (Not NaN: the coordinates passed the test above.)
+    if edge <= 0.0 {
+        return None; // an end outside the map (or on its edge)
+    }
+    let mut best = edge;
+    let mut reach = fmin(edge, cap + slack);
+    // The segment's rows, and the columns within reach (clipped to the map: its outside is the
+    // edge term), all inside the window; the ends are inside the map, so truncation is floor.
+    let (y0, y1) = (
+        (lo.y * g.inv_r) as i64 as usize,
+        (hi.y * g.inv_r) as i64 as usize,
+    );
+    let column = |x: f64| {
+        let c = x * g.inv_r;
+        if c < 0.0 {
+            0
+        } else {
+            (c as i64 as usize).min(g.width - 1)
+        }
+    };
+    let (x0, x1) = (column(lo.x - reach), column(hi.x + reach));
+    if y1 > y0 + 1 || y0 < q.wy0 || y1 > q.wy1 || x0 < q.wx0 || x1 > q.wx1 {
+        return None;
+    }
+    // A column without a blocked square inside the window reports the window's edge as one:
+    // harmless (no nearer than the real one) unless a square beyond it could be within reach.
+    if (q.wy0 > 0 && lo.y - q.window_bottom_m <= reach)
+        || (q.wy1 + 1 < g.height && q.window_top_m - hi.y <= reach)
+    {
+        return None;
+    }
+    let row = |y: usize| {
+        let start = (y - q.wy0) * q.ww + (x0 - q.wx0);
+        q.profile.get(start..start + (x1 - x0 + 1))
+    };
+    let (Some(low), Some(high)) = (row(y0), row(y1)) else {
+        return None;
+    };
+    let mut left = x0 as f64 * g.r;
+    for (&[below_top, _], &[_, above_bottom]) in low.iter().zip(high) {
+        let right = left + g.r;
+        let gx = fmax(fmax(left - hi.x, lo.x - right), 0.0);
+        // The two candidates' boxes, by their vertical extents (an infinite edge: none).
+        for (bottom, top) in [
+            (below_top - g.r, below_top),
+            (above_bottom, above_bottom + g.r),
+        ] {
+            let gy = fmax(fmax(bottom - hi.y, lo.y - top), 0.0);
+            if gx * gx + gy * gy < reach * reach {
+                let sq = Rect {
+                    min: Point2::new(left, bottom),
+                    max: Point2::new(right, top),
+                };
+                best = fmin(best, square_segment_distance(&sq, p0, p1));
+                reach = fmin(reach, best);
+            }
+        }
+        left = right;
+    }
+    if best >= cap + slack {
+        Some(cap)
+    } else if best < cap - slack {
+        Some(best)
+    } else {
+        None
+    }
 }
 
 /// Centre of cell `(x, y)`, map-relative.
@@ -449,6 +552,58 @@ mod tests {
                     (own - seg.min(cap)).abs() < 1e-12,
                     "{p:?}-{b:?} cap {cap}: {own} vs {seg}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn the_profile_answers_a_step_as_the_box_search_does() {
+        let g = grid();
+        let cl = ClearanceMap::new(&g);
+        let view = ObstacleView::new(&g, &cl, &[]).unwrap();
+        let mut index = StaticIndex::default();
+        let mut state = 777u64;
+        let mut rnd = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % 1_000_000) as f64 / 1_000_000.0
+        };
+        // A window over the whole map, and one too small for most queries (the fallback).
+        for half in [10.0, 0.5] {
+            let q = index.prepare(&view, Point2::new(1.0, 2.5), half);
+            for _ in 0..4000 {
+                let a = Point2::new(-1.1 + 4.2 * rnd(), 0.4 + 4.2 * rnd());
+                // Steps up to a little over a cell.
+                let b = Point2::new(a.x + 0.3 * (rnd() - 0.5), a.y + 0.3 * (rnd() - 0.5));
+                let d = capped_segment(&q.g, a, b, f64::INFINITY);
+                // Caps at, around and far from the clearance, where the answer turns.
+                for cap in [
+                    d,
+                    d + 1e-12,
+                    d - 1e-12,
+                    d + 1e-8,
+                    d - 1e-8,
+                    d + 0.01,
+                    d - 0.01,
+                    0.3,
+                ] {
+                    if cap <= 0.0 {
+                        continue;
+                    }
+                    let want = capped_segment(&q.g, a, b, cap);
+                    let got = q.segment_exact(a, b, cap);
+                    assert_eq!(
+                        got < cap,
+                        want < cap,
+                        "{a:?}-{b:?} cap {cap}: {got} vs {want}"
+                    );
+                    if want >= cap {
+                        assert_eq!(got.to_bits(), cap.to_bits());
+                    } else {
+                        assert!((got - want).abs() < 1e-12, "{a:?}-{b:?}: {got} vs {want}");
+                    }
+                }
             }
         }
     }
