@@ -11,9 +11,11 @@ use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
 use crate::local::{LocalError, LocalRequest};
 
+mod chord;
 mod contact;
 mod passive;
 mod sweep;
+use chord::ChordCache;
 use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
 use passive::{PassiveFan, brakes_safely, held_meets_turn_back, is_blind_bet};
 use sweep::DynamicSweep;
@@ -40,6 +42,8 @@ pub(super) struct Scratch {
     passive_fan: PassiveFan,
     /// Per ω: the steps each moving obstacle may touch ([`DynamicSweep`]).
     sweep: DynamicSweep,
+    /// Per ω: the unit path's deviation from its chords ([`ChordCache`]).
+    chords: ChordCache,
     /// Per ω of the cycle: where its heading term is measured ([`HeadingFrames`]).
     pub(super) headings: HeadingFrames,
 }
@@ -107,6 +111,24 @@ impl Known {
         step_m: 0.0,
         exact: false,
     };
+
+    /// (lower, upper) bounds of the clearance at pose `k` of sample `s` from this value (`slack`:
+    /// [`EvalConfig::known_slack`]); (0, ∞) for none.
+    #[inline]
+    fn bounds(&self, s: &Sample, k: usize, slack: f64) -> (f64, f64) {
+        if self.value < 0.0 {
+            return (0.0, f64::INFINITY);
+        }
+        let d = (s.step_m - self.step_m).abs() * k as f64 * (1.0 + 1e-9) + slack;
+        (
+            self.value - d,
+            if self.exact {
+                self.value + d
+            } else {
+                f64::INFINITY
+            },
+        )
+    }
 }
 
 impl Scratch {
@@ -120,6 +142,7 @@ impl Scratch {
             static_from: 0,
             passive_fan: PassiveFan::default(),
             sweep: DynamicSweep::default(),
+            chords: ChordCache::default(),
             headings: HeadingFrames::default(),
         }
     }
@@ -486,6 +509,7 @@ pub(super) fn evaluate_samples(
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.fill(Known::NONE);
+        scratch.chords.next_omega(cfg.steps);
         if let (Some(&v_lo), Some(&v_hi)) = (v_samples.first(), v_samples.last()) {
             // Passive safety traces each sample with its contact threshold, the largest at an
             // end of the ascending v axis.

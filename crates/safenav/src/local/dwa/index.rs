@@ -9,6 +9,8 @@ use crate::geometry::{Point2, Rect, norm};
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{MapGeometry, ObstacleView};
 
+mod chord;
+
 /// The DWA's reusable static-obstacle index: a column profile of the cells the robot can reach
 /// in one cycle. For each cell of the window it stores the top edge of the nearest blocked square
 /// at or below it in its column and the bottom edge of the nearest one at or above it, so the
@@ -136,6 +138,12 @@ pub(crate) struct StaticQuery<'a> {
 }
 
 impl StaticQuery<'_> {
+    /// The map's cell side (m).
+    #[inline]
+    pub(crate) fn resolution_m(&self) -> f64 {
+        self.g.r
+    }
+
     /// The conservative O(1) bound `clearance(cell) - |p - centre|` (clearance is 1-Lipschitz,
     /// clamped at 0; exact 0 outside the map and inside a blocked cell) where it may reach
     /// `floor` (m), else 0 ([`MapGeometry::lower_bound_reaching`]).
@@ -157,7 +165,7 @@ impl StaticQuery<'_> {
         let Some(&at) = g.values.get(cy * g.width + cx) else {
             return 0.0;
         };
-        if !(at > 0.0) {
+        if at.is_nan() || at <= 0.0 {
             return 0.0;
         }
         // The map's edge (`MapGeometry::boundary` without its NaN care: `p` is in the map).
@@ -373,14 +381,17 @@ fn segment_from_profile(q: &StaticQuery<'_>, a: Point2, b: Point2, cap: f64) -> 
         }
     };
     let (x0, x1) = (column(lo.x - reach), column(hi.x + reach));
-    if y1 > y0 + 1 || y0 < q.wy0 || y1 > q.wy1 || x0 < q.wx0 || x1 > q.wx1 {
+    // (Window-relative through wrapping, as in `StaticQuery::exact`: below or left of the
+    // window wraps past its size.)
+    let (wy0, wy1) = (y0.wrapping_sub(q.wy0), y1.wrapping_sub(q.wy0));
+    let (wx0, wx1) = (x0.wrapping_sub(q.wx0), x1.wrapping_sub(q.wx0));
+    if y1 > y0 + 1 || wy0 >= q.wh || wy1 >= q.wh || wx0 >= q.ww || wx1 >= q.ww {
         return None;
     }
     // A column without a blocked square inside the window reports the window's edge as one:
     // harmless (no nearer than the real one) unless a square beyond it could be within reach.
-    if (q.wy0 > 0 && lo.y - q.window_bottom_m <= reach)
-        || (q.wy1 + 1 < g.height && q.window_top_m - hi.y <= reach)
-    {
+    // (The window's edges are infinite where it reaches the map's.)
+    if lo.y - q.window_bottom_m <= reach || q.window_top_m - hi.y <= reach {
         return None;
     }
     let row = |y: usize| {

@@ -3,10 +3,12 @@
 //! contact with a moving obstacle, and the paper's clearance term `D`. A child of [`super`] for
 //! its scratch and per-cycle constants.
 
+use super::chord::{CHORD_STEPS, chord_clear_steps, chords_may_pay};
 use super::sweep::DynamicSweep;
 use super::{EvalConfig, Known, Sample, Scratch, StepLen};
 use crate::geometry::norm;
 use crate::local::dwa::index::StaticQuery;
+use crate::local::dwa::params::ObstacleTerm;
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
 
@@ -98,7 +100,15 @@ pub(super) fn first_static_contact(
             return Some(from_step);
         }
     }
-    trace_static_contact(q, sc, cfg, s, from_step)
+    // Chords only where the obstacle term does not read every pose's exact clearance anyway
+    // (the paper's `D`) and a cell holds enough steps for one to pay; two builds of the trace,
+    // so that the other keeps its loop as lean as it was (the chord's state cost the paper
+    // profile's benchmark cycle 5% more instructions).
+    if cfg.obstacle_term == ObstacleTerm::ArcToContact && chords_may_pay(q, s) {
+        trace_static_contact::<true>(q, sc, cfg, s, from_step)
+    } else {
+        trace_static_contact::<false>(q, sc, cfg, s, from_step)
+    }
 }
 
 /// Whether lower bounds `e0`, `e1` of the static clearance at a step's two ends prove its
@@ -118,9 +128,10 @@ pub(super) fn segment_certified(e0: f64, e1: f64, s: &Sample) -> bool {
     0.5 * (e0 + e1 - s.len) >= s.thr || (m >= s.thr && m * m >= s.seg_thr2)
 }
 
-/// [`first_static_contact`] by tracing.
+/// [`first_static_contact`] by tracing; `CHORDS`: runs of steps just clear of the threshold
+/// are tried with one chord query ([`chord_clear_steps`]).
 #[inline(never)]
-fn trace_static_contact(
+fn trace_static_contact<const CHORDS: bool>(
     q: &StaticQuery<'_>,
     sc: &mut Scratch,
     cfg: &EvalConfig,
@@ -132,6 +143,11 @@ fn trace_static_contact(
     let unit = &sc.unit[..=n];
     let exact = &mut sc.exact[..=n];
     let known = &mut sc.known[..=n];
+    let chords = &mut sc.chords;
+    // Chords are tried in runs of steps that each needed their end's value (threading a gap),
+    // and after one fails, not again for as many steps.
+    let mut stepped = false;
+    let mut chord_from = 0;
     let pt = |k: usize| s.at(cfg, unit, k);
     let exact_at = |k: usize, exact: &mut [f64], known: &mut [Known]| {
         if exact[k] < 0.0 {
@@ -146,19 +162,11 @@ fn trace_static_contact(
         exact[k]
     };
     // (lower, upper) bounds of the clearance at pose k from a known value.
-    let bounds = |k: usize, known: &[Known]| {
-        let e = known[k];
-        if e.value < 0.0 {
-            return (0.0, f64::INFINITY);
-        }
-        let d = (s.step_m - e.step_m).abs() * k as f64 * (1.0 + 1e-9) + cfg.known_slack;
-        (
-            e.value - d,
-            if e.exact { e.value + d } else { f64::INFINITY },
-        )
-    };
+    let bounds = |k: usize, known: &[Known]| known[k].bounds(s, k, cfg.known_slack);
     let mut k = from_step;
     while k < n {
+        let after_step = stepped;
+        stepped = false;
         let (lo0, hi0) = bounds(k, known);
         // A value known here (from this sample or another of this ω) may skip on its own,
         // without the cell bound.
@@ -215,6 +223,14 @@ fn trace_static_contact(
         if len == 0.0 {
             return None;
         }
+        if CHORDS && after_step && k >= chord_from {
+            let m = chord_clear_steps(q, chords, unit, known, cfg, s, k, (exact[k], exact[k - 1]));
+            if m > 0 {
+                k += m;
+                continue;
+            }
+            chord_from = k + CHORD_STEPS;
+        }
         let (lo1, hi1) = bounds(k + 1, known);
         if hi1 < thr {
             return Some(k);
@@ -236,6 +252,7 @@ fn trace_static_contact(
                 return Some(k);
             }
         }
+        stepped = true;
         k += 1;
     }
     None
