@@ -5,7 +5,7 @@
 
 use super::sweep::DynamicSweep;
 use super::{EvalConfig, Known, Sample, Scratch, StepLen};
-use crate::geometry::norm;
+use crate::geometry::{Point2, norm};
 use crate::local::dwa::index::StaticQuery;
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
@@ -260,12 +260,19 @@ pub(super) fn first_dynamic_contact(
     if dynamic.is_empty() || (cfg.predict_dynamic && sc.sweep.all_clear_before(limit)) {
         return (static_contact, false);
     }
-    trace_dynamic_contact(dynamic, sc, cfg, s, static_contact)
+    if cfg.predict_dynamic {
+        trace_swept_contact(dynamic, sc, cfg, s, static_contact)
+    } else {
+        trace_held_contact(dynamic, sc, cfg, s, static_contact)
+    }
 }
 
-/// [`first_dynamic_contact`] by tracing.
+/// [`first_dynamic_contact`] by tracing, with obstacles predicted to move: only the steps the
+/// ω's broad phase leaves open are tested (the others are clear for every sample of this ω:
+/// the exact test of each would say so). The relative point then moves `len + |u| dt` per
+/// step, so bounds skipped little, and near the obstacle every step was tested.
 #[inline(never)]
-fn trace_dynamic_contact(
+fn trace_swept_contact(
     dynamic: &[DynamicObstacle],
     sc: &mut Scratch,
     cfg: &EvalConfig,
@@ -279,47 +286,86 @@ fn trace_dynamic_contact(
     if limit == 0 {
         return (contact, false); // a static contact at the start: no step left to test
     }
-    // Obstacles predicted to move: only the steps the ω's broad phase leaves open are
-    // tested (the others are clear for every sample of this ω: the exact test of each
-    // would say so). The relative point then moves `len + |u| dt` per step, so bounds
-    // skipped little, and near the obstacle every step was tested. Obstacles held where
-    // they are (the paper profile): a distance bound skips to the first step near it, in
-    // about one skip, cheaper than the broad phase (`dwa_loop` user time).
-    let sweep = cfg.predict_dynamic;
     for (i, o) in dynamic.iter().enumerate().filter(|(_, o)| !o.hypothetical) {
         // Every step before the limit already cleared for this ω: nothing to test.
-        if sweep && sc.sweep.clear_before(i, limit) {
+        if sc.sweep.clear_before(i, limit) {
             continue;
         }
-        let rel_step = StepLen::new(if sweep {
-            0.0 // unused: the broad phase replaces the distance bound
-        } else {
-            relative_step(cfg, o, s.len)
-        });
+        // A predicted future obstacle counts from the step during which it appears.
+        let Some(mut k) = first_step_existing(o, &sc.times, n) else {
+            continue;
+        };
+        // The relative point at the end of the last step tested (`(step, point)`): the start
+        // of the next step when that one is open too, the same expression, so the same bits.
+        let mut end_point = (usize::MAX, Point2::default());
+        'scan: while k < limit {
+            let Some((base, mut bits, end)) = DynamicSweep::open_steps(sc, cfg, i, o, k, limit)
+            else {
+                break;
+            };
+            let (unit, times) = (&sc.unit[..=n], &sc.times[..=n]);
+            while bits != 0 {
+                let j = base + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                if times[j] >= o.vanishes_at_s {
+                    break 'scan; // turned back: its mirror image goes on
+                }
+                let ra = if end_point.0 == j {
+                    end_point.1
+                } else {
+                    o.relative(s.at(cfg, unit, j), times[j])
+                };
+                let rb = o.relative(s.at(cfg, unit, j + 1), times[j + 1]);
+                if o.shape.centred_segment_within(ra, rb, s.thr) {
+                    contact = Some(j);
+                    limit = j;
+                    dynamic_contact = true;
+                    break 'scan;
+                }
+                end_point = (j + 1, rb);
+            }
+            k = end;
+        }
+    }
+    (contact, dynamic_contact)
+}
+
+/// [`first_dynamic_contact`] by tracing, with obstacles held where they are (the paper
+/// profile): a distance bound skips to the first step near it, in about one skip, cheaper than
+/// the broad phase (`dwa_loop` user time).
+#[inline(never)]
+fn trace_held_contact(
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    s: &Sample,
+    static_contact: Option<usize>,
+) -> (Option<usize>, bool) {
+    let n = cfg.steps;
+    let mut contact = static_contact;
+    let mut limit = contact.unwrap_or(n);
+    let mut dynamic_contact = false;
+    if limit == 0 {
+        return (contact, false); // a static contact at the start: no step left to test
+    }
+    for o in dynamic.iter().filter(|o| !o.hypothetical) {
+        let rel_step = StepLen::new(relative_step(cfg, o, s.len));
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
         let Some(mut k) = first_step_existing(o, &sc.times, n) else {
             continue;
         };
         while k < limit {
-            if sweep {
-                match DynamicSweep::next(sc, cfg, i, o, k, limit) {
-                    Some(j) => k = j,
-                    None => break,
-                }
-            }
             let (unit, times) = (&sc.unit[..=n], &sc.times);
             if times[k] >= o.vanishes_at_s {
                 break; // turned back: its mirror image goes on
             }
             let ra = o.relative(s.at(cfg, unit, k), times[k]);
-            if !sweep {
-                let bound = norm(ra.x, ra.y) - circ;
-                let skip = rel_step.within(bound - s.thr);
-                if skip > 0 {
-                    k += skip;
-                    continue;
-                }
+            let bound = norm(ra.x, ra.y) - circ;
+            let skip = rel_step.within(bound - s.thr);
+            if skip > 0 {
+                k += skip;
+                continue;
             }
             let rb = o.relative(s.at(cfg, unit, k + 1), times[k + 1]);
             if o.shape.centred_segment_within(ra, rb, s.thr) {

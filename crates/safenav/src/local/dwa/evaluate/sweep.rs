@@ -82,17 +82,20 @@ impl DynamicSweep {
         self.clear_to.iter().all(|&c| c >= to)
     }
 
-    /// The first step in `[from, to)` (`to <= steps`) of obstacle `o` (index `i`) that the box
-    /// test leaves open, deciding the chunks on the way.
+    /// The open steps of obstacle `o` (index `i`) in the first chunk from step `from` on that
+    /// has any before `to` (`to <= steps`), deciding the chunks on the way: `(base, bits, end)`,
+    /// bit m of `bits` set when step `base + m` is open (every one in `[from, to)`), and `end`
+    /// the step after the chunk's last (or `to`), where the scan goes on. A trace walks the
+    /// bits of a run of open steps itself, without a call per step.
     #[inline]
-    pub(super) fn next(
+    pub(super) fn open_steps(
         sc: &mut Scratch,
         cfg: &EvalConfig,
         i: usize,
         o: &DynamicObstacle,
         from: usize,
         to: usize,
-    ) -> Option<usize> {
+    ) -> Option<(usize, u64, usize)> {
         let base = i * sc.sweep.words;
         let mut k = from;
         while k < to {
@@ -107,7 +110,7 @@ impl DynamicSweep {
             if bits != 0 {
                 let j = k + bits.trailing_zeros() as usize;
                 Self::extend_clear(&mut sc.sweep.clear_to[i], from, j);
-                return Some(j);
+                return Some((k, bits, end));
             }
             k = end;
         }
