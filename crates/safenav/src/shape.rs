@@ -144,6 +144,23 @@ impl ObstacleShape {
             // test decides the same.
             let slack =
                 1e-9 + 1e-12 * (a.x.abs() + a.y.abs() + b.x.abs() + b.y.abs() + h + threshold_m);
+            // An end within the threshold: the exact distance is the least of parts that
+            // include each end's distance to the square, `norm` of the same two terms whose
+            // squares are summed here (or 0 when they meet), so a sum below
+            // `(threshold - slack)²` makes it say "within" too (the slack is far above the
+            // rounding of the root and of the square). A trace's first contact mostly ends
+            // inside the threshold, where its crossing of a corner's region left the disc
+            // tests below undecided and the exact distance was taken (145 of 188 a cycle in
+            // `samples_20x20 safenav approach`, with 4 exact tests that cleared).
+            let end2 = |p: Point2| {
+                let dx = (p.x.abs() - h).max(0.0);
+                let dy = (p.y.abs() - h).max(0.0);
+                dx * dx + dy * dy
+            };
+            let near = threshold_m - slack;
+            if threshold_m > slack && (end2(b) < near * near || end2(a) < near * near) {
+                return true;
+            }
             let d2 = origin_segment_distance_squared(a, b);
             let outer = h * std::f64::consts::SQRT_2 + threshold_m + slack;
             if d2 >= outer * outer {
@@ -279,6 +296,28 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn segment_within_agrees_with_the_exact_distance_near_the_corners() {
+        // Short segments (trace steps) ending all around a square's threshold zone, the
+        // corners' rounded parts included: every shortcut must answer as the exact distance.
+        let sq = ObstacleShape::Square { half_side_m: 0.1 };
+        let thr = 0.25;
+        let mut disagree = 0;
+        for i in 0..=120 {
+            for j in 0..=120 {
+                let b = Point2::new(-0.6 + 0.01 * i as f64, -0.6 + 0.01 * j as f64);
+                for (dx, dy) in [(0.03, 0.0), (0.0, -0.03), (-0.021, 0.021), (0.3, 0.1)] {
+                    let a = Point2::new(b.x - dx, b.y - dy);
+                    for (p, q) in [(a, b), (b, a)] {
+                        let exact = sq.centred_distance_to_segment_m(p, q) < thr;
+                        disagree += usize::from(sq.centred_segment_within(p, q, thr) != exact);
+                    }
+                }
+            }
+        }
+        assert_eq!(disagree, 0);
     }
 
     #[test]
