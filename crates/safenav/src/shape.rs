@@ -122,7 +122,7 @@ impl ObstacleShape {
 
     /// True when the closed segment `a`-`b` comes closer than `threshold_m` to the shape centred
     /// at the origin (exact; a bounding-box gap test answers far segments first).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn centred_segment_within(self, a: Point2, b: Point2, threshold_m: f64) -> bool {
         let h = match self {
             ObstacleShape::Square { half_side_m } => half_side_m,
@@ -134,6 +134,14 @@ impl ObstacleShape {
         if gx * gx + gy * gy >= threshold_m * threshold_m {
             return false;
         }
+        self.centred_segment_within_near(a, b, threshold_m)
+    }
+
+    /// [`Self::centred_segment_within`] past its box test: out of line, so that the box test,
+    /// which answers most of a trace's steps, is inlined at the call without the spills of a
+    /// call around it.
+    #[inline(never)]
+    fn centred_segment_within_near(self, a: Point2, b: Point2, threshold_m: f64) -> bool {
         if let ObstacleShape::Square { half_side_m: h } = self {
             // The square lies between its inscribed disc (radius h) and its circumscribed one
             // (h √2): the segment's distance d from the centre decides the test when
