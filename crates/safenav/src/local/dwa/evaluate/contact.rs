@@ -291,10 +291,12 @@ fn trace_swept_contact(
         if sc.sweep.clear_before(i, limit) {
             continue;
         }
-        // A predicted future obstacle counts from the step during which it appears.
+        // A predicted future obstacle counts from the step during which it appears; the scan
+        // starts past the steps already found clear for this ω.
         let Some(mut k) = first_step_existing(o, &sc.times, n) else {
             continue;
         };
+        k = k.max(sc.sweep.clear_to(i));
         // The relative point at the end of the last step tested (`(step, point)`): the start
         // of the next step when that one is open too, the same expression, so the same bits.
         let mut end_point = (usize::MAX, Point2::default());

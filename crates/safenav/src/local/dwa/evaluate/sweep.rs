@@ -76,6 +76,13 @@ impl DynamicSweep {
         self.clear_to.get(i).is_some_and(|&c| c >= to)
     }
 
+    /// The steps before this one are decided clear for obstacle `i`: a trace may start its
+    /// scan there (it would find no open step before it).
+    #[inline]
+    pub(super) fn clear_to(&self, i: usize) -> usize {
+        self.clear_to.get(i).copied().unwrap_or(0)
+    }
+
     /// Whether every step before `to` is decided clear for every obstacle.
     #[inline]
     pub(super) fn all_clear_before(&self, to: usize) -> bool {
