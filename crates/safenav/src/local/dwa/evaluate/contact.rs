@@ -260,11 +260,15 @@ pub(super) fn first_dynamic_contact(
     if dynamic.is_empty() || (cfg.predict_dynamic && sc.sweep.all_clear_before(limit)) {
         return (static_contact, false);
     }
-    if cfg.predict_dynamic {
-        trace_swept_contact(dynamic, sc, cfg, s, static_contact)
+    // One call site for both traces: two, in this function inlined into the sample's
+    // evaluation, changed that code's registers for every cycle (clutter, which never traces
+    // a moving obstacle, took 0.3% more instructions).
+    let trace = if cfg.predict_dynamic {
+        trace_swept_contact
     } else {
-        trace_held_contact(dynamic, sc, cfg, s, static_contact)
-    }
+        trace_held_contact
+    };
+    trace(dynamic, sc, cfg, s, static_contact)
 }
 
 /// [`first_dynamic_contact`] by tracing, with obstacles predicted to move: only the steps the
@@ -338,7 +342,7 @@ fn trace_swept_contact(
 #[inline(never)]
 fn trace_held_contact(
     dynamic: &[DynamicObstacle],
-    sc: &Scratch,
+    sc: &mut Scratch,
     cfg: &EvalConfig,
     s: &Sample,
     static_contact: Option<usize>,
