@@ -326,8 +326,91 @@ pub(super) fn is_blind_bet(
     true
 }
 
+/// One sample's braking manoeuvre after a hold of `cfg.period`: when it stops, where it is on
+/// the way and at rest.
+struct Braking<'a> {
+    cfg: &'a EvalConfig,
+    s: &'a Sample,
+    unit: &'a [Point2],
+    n: usize,
+    t_brake: f64,
+    t_stop: f64,
+    t_end: f64,
+    /// The arc driven by `t_stop`.
+    arc_total: f64,
+    /// Where the robot rests.
+    rest: Point2,
+    va: f64,
+}
+
+impl<'a> Braking<'a> {
+    #[inline]
+    fn new(cfg: &'a EvalConfig, s: &'a Sample, unit: &'a [Point2], v: f64) -> Self {
+        let va = v.abs();
+        let t_brake = va / cfg.decel;
+        let t_stop = cfg.period + t_brake;
+        let mut b = Self {
+            cfg,
+            s,
+            unit,
+            n: cfg.steps,
+            t_brake,
+            t_stop,
+            t_end: t_stop + cfg.rest_s,
+            arc_total: 0.0,
+            rest: cfg.start,
+            va,
+        };
+        b.arc_total = b.arc_at(t_stop);
+        b.rest = b.at_arc(b.arc_total);
+        b
+    }
+
+    /// Arc length driven by time t.
+    #[inline]
+    fn arc_at(&self, t: f64) -> f64 {
+        let (cfg, va) = (self.cfg, self.va);
+        if t <= cfg.period {
+            va * t
+        } else {
+            let tb = (t - cfg.period).min(self.t_brake);
+            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
+        }
+    }
+
+    /// Position at arc length `a` along the sample's unit path (linear between its poses).
+    #[inline]
+    fn at_arc(&self, a: f64) -> Point2 {
+        let (s, n, unit) = (self.s, self.n, self.unit);
+        if s.len <= 0.0 {
+            return self.cfg.start;
+        }
+        let kf = (a / s.len).min(n as f64);
+        let k = (kf as usize).min(n.saturating_sub(1));
+        let f = kf - k as f64;
+        let (u0, u1) = (unit[k], unit[(k + 1).min(n)]);
+        pose_point(
+            self.cfg.start,
+            s.step_m,
+            Point2::new(u0.x + (u1.x - u0.x) * f, u0.y + (u1.y - u0.y) * f),
+        )
+    }
+
+    /// Bounded work for any input: a stop that takes longer than four horizons (an absurd
+    /// control period or speed) is checked over that long only, and then as if at rest.
+    #[inline]
+    fn max_steps(&self) -> usize {
+        4 * self.n.max(1)
+    }
+}
+
 /// [`brakes_safely`] with the hold `cfg.period`, with what the per-ω `fan` decided (only for
 /// the one-period hold it was decided for).
+///
+/// The common case (the fan cleared the braking motion, the obstacle is not a hypothetical
+/// turn, the rest is clear) runs here; the step-by-step traces are apart
+/// ([`braking_contact`], [`turn_back_at_rest`], [`rest_contact`]), so that their registers
+/// do not spill around that path (a third of this function's instructions).
 fn brakes_safely_after(
     dynamic: &[DynamicObstacle],
     sc: &Scratch,
@@ -336,42 +419,9 @@ fn brakes_safely_after(
     v: f64,
     fan: Option<&PassiveFan>,
 ) -> f64 {
-    let n = cfg.steps;
-    let unit = &sc.unit[..=n];
-    let va = v.abs();
-    let t_brake = va / cfg.decel;
-    let t_stop = cfg.period + t_brake;
-    let t_end = t_stop + cfg.rest_s;
-    // Arc length driven by time t.
-    let arc_at = |t: f64| {
-        if t <= cfg.period {
-            va * t
-        } else {
-            let tb = (t - cfg.period).min(t_brake);
-            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
-        }
-    };
-    // Position at arc length `a` along the sample's unit path (linear between its poses).
-    let at_arc = |a: f64| {
-        if s.len <= 0.0 {
-            return cfg.start;
-        }
-        let kf = (a / s.len).min(n as f64);
-        let k = (kf as usize).min(n.saturating_sub(1));
-        let f = kf - k as f64;
-        let (u0, u1) = (unit[k], unit[(k + 1).min(n)]);
-        pose_point(
-            cfg.start,
-            s.step_m,
-            Point2::new(u0.x + (u1.x - u0.x) * f, u0.y + (u1.y - u0.y) * f),
-        )
-    };
-    let arc_total = arc_at(t_stop);
-    let rest = at_arc(arc_total);
-    // Bounded work for any input: a stop that takes longer than four horizons (an absurd control
-    // period or speed) is checked over that long only, and then as if at rest.
-    let max_steps = 4 * n.max(1);
-    let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
+    let unit = &sc.unit[..=cfg.steps];
+    let b = Braking::new(cfg, s, unit, v);
+    let (t_stop, t_end) = (b.t_stop, b.t_end);
     let mut first = f64::INFINITY;
     // With the per-ω fan (the one-period hold it was decided for): the obstacles it skips, and
     // those whose braking motion its step boxes cleared.
@@ -386,132 +436,155 @@ fn brakes_safely_after(
             norm(r.x, r.y) - circ - s.thr
         };
         // Out of reach over the whole manoeuvre: the relative point moves at most this far.
-        if gap > arc_total + speed * t_end {
+        if gap > b.arc_total + speed * t_end {
             continue;
         }
         // The ω's step boxes cleared the whole braking motion: only the rest is left.
         if !braking_clear {
-            // Steps certified clear by a distance bound are skipped: the robot's point and the
-            // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
-            let rel_step = StepLen::new((va + speed) * cfg.dt);
-            // Near the stop the robot has little arc left: a bound beyond that arc certifies the
-            // steps the obstacle alone needs to close the rest (braking, the robot slows down
-            // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
-            let obstacle_step = StepLen::new(speed * cfg.dt);
-            let mut j = 0usize;
-            let mut t0 = 0.0_f64;
-            let mut a0 = 0.0_f64;
-            let mut p0 = cfg.start;
-            while j < moving_steps {
-                if t0 >= first {
-                    break;
-                }
-                let c0 = if o.hypothetical {
-                    o.position
-                } else {
-                    o.position_at(t0)
-                };
-                let reach = if o.hypothetical { speed * t0 } else { 0.0 };
-                let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
-                // (A bound barely above one step may certify none: rounding; then step normally.)
-                // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
-                // length; 1 nm and more of slack for the rounding of the arc lengths).
-                let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
-                let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
-                    moving_steps
-                } else {
-                    rel_step.within(bound).max(obstacle_step.within(beyond_arc))
-                };
-                if skip > 0 {
-                    j = j.saturating_add(skip).min(moving_steps);
-                    if j == moving_steps {
-                        break; // the whole motion is clear: no next step to place
-                    }
-                    t0 = (j as f64 * cfg.dt).min(t_stop);
-                    a0 = arc_at(t0);
-                    p0 = at_arc(a0);
-                    continue;
-                }
-                let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
-                let a1 = arc_at(t1);
-                let p1 = at_arc(a1);
-                if o.hypothetical {
-                    // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
-                    // the robot anywhere on its step.
-                    let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
-                    if step_meets_turn_back(
-                        o.shape,
-                        o.relative(p0, 0.0),
-                        o.relative(p1, 0.0),
-                        w,
-                        s.thr,
-                    ) {
-                        first = t0;
-                        break;
-                    }
-                } else if o.exists_during(t0, t1) {
-                    // The part of the step during which it exists (the robot's end points kept:
-                    // conservative for the short step).
-                    let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
-                    if o.shape
-                        .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
-                    {
-                        first = t0;
-                        break;
-                    }
-                }
-                j += 1;
-                t0 = t1;
-                a0 = a1;
-                p0 = p1;
-            }
+            first = braking_contact(&b, o, circ, speed, first);
         }
-        // At rest, a hypothetical turn: by t the obstacle may be anywhere on `c ± u t`, a
-        // segment that only grows; the first step of the rest it reaches the robot at.
         if first > t_stop && o.hypothetical {
-            let r = o.relative(rest, 0.0);
-            let reaches = |t: f64| {
-                let (ux, uy) = (o.velocity_m_s.x * t, o.velocity_m_s.y * t);
-                o.shape.centred_segment_within(
-                    Point2::new(r.x - ux, r.y - uy),
-                    Point2::new(r.x + ux, r.y + uy),
-                    s.thr,
-                )
-            };
-            if reaches(t_end) {
-                let mut t = t_stop;
-                let mut left = max_steps;
-                while t < t_end && left > 0 && !reaches(t) {
-                    left -= 1;
-                    t = (t + cfg.dt).min(t_end);
-                }
-                first = first.min(t);
-            }
+            first = first.min(turn_back_at_rest(&b, o));
         }
         // At rest: the obstacle sweeps past a fixed point.
         if first > t_stop && !o.hypothetical && o.exists_during(t_stop, t_end) {
             let (ta, tb) = (t_stop.max(o.appears_at_s), t_end.min(o.vanishes_at_s));
+            let rest = b.rest;
             if o.shape
                 .centred_segment_within(o.relative(rest, ta), o.relative(rest, tb), s.thr)
             {
-                // When: step through the rest (only for a sample that is hit at all).
-                let mut t = ta;
-                let mut left = max_steps;
-                while t < tb && t < first && left > 0 {
-                    left -= 1;
-                    let t2 = (t + cfg.dt).min(tb);
-                    if o.shape.centred_segment_within(
-                        o.relative(rest, t),
-                        o.relative(rest, t2),
-                        s.thr,
-                    ) {
-                        first = first.min(t);
-                        break;
-                    }
-                    t = t2;
-                }
+                first = rest_contact(&b, o, (ta, tb), first);
             }
         }
+    }
+    first
+}
+
+/// The first step of `b`'s braking motion (its start time) on which `o` comes within the
+/// sample's threshold, or `first` when none before it does.
+#[inline(never)]
+fn braking_contact(b: &Braking<'_>, o: &DynamicObstacle, circ: f64, speed: f64, first: f64) -> f64 {
+    let (cfg, s) = (b.cfg, b.s);
+    let t_stop = b.t_stop;
+    let arc_total = b.arc_total;
+    let moving_steps = ceil_steps(t_stop / cfg.dt, b.max_steps());
+    // Steps certified clear by a distance bound are skipped: the robot's point and the
+    // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
+    let rel_step = StepLen::new((b.va + speed) * cfg.dt);
+    // Near the stop the robot has little arc left: a bound beyond that arc certifies the
+    // steps the obstacle alone needs to close the rest (braking, the robot slows down
+    // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
+    let obstacle_step = StepLen::new(speed * cfg.dt);
+    let mut j = 0usize;
+    let mut t0 = 0.0_f64;
+    let mut a0 = 0.0_f64;
+    let mut p0 = cfg.start;
+    while j < moving_steps {
+        if t0 >= first {
+            break;
+        }
+        let c0 = if o.hypothetical {
+            o.position
+        } else {
+            o.position_at(t0)
+        };
+        let reach = if o.hypothetical { speed * t0 } else { 0.0 };
+        let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
+        // (A bound barely above one step may certify none: rounding; then step normally.)
+        // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
+        // length; 1 nm and more of slack for the rounding of the arc lengths).
+        let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
+        let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
+            moving_steps
+        } else {
+            rel_step.within(bound).max(obstacle_step.within(beyond_arc))
+        };
+        if skip > 0 {
+            j = j.saturating_add(skip).min(moving_steps);
+            if j == moving_steps {
+                break; // the whole motion is clear: no next step to place
+            }
+            t0 = (j as f64 * cfg.dt).min(t_stop);
+            a0 = b.arc_at(t0);
+            p0 = b.at_arc(a0);
+            continue;
+        }
+        let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
+        let a1 = b.arc_at(t1);
+        let p1 = b.at_arc(a1);
+        if o.hypothetical {
+            // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
+            // the robot anywhere on its step.
+            let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
+            if step_meets_turn_back(
+                o.shape,
+                o.relative(p0, 0.0),
+                o.relative(p1, 0.0),
+                w,
+                s.thr,
+            ) {
+                return t0;
+            }
+        } else if o.exists_during(t0, t1) {
+            // The part of the step during which it exists (the robot's end points kept:
+            // conservative for the short step).
+            let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
+            if o.shape
+                .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
+            {
+                return t0;
+            }
+        }
+        j += 1;
+        t0 = t1;
+        a0 = a1;
+        p0 = p1;
+    }
+    first
+}
+
+/// At rest, a hypothetical turn: by t the obstacle may be anywhere on `c ± u t`, a segment
+/// that only grows; the first step of the rest it reaches the robot at (infinite: none).
+#[inline(never)]
+fn turn_back_at_rest(b: &Braking<'_>, o: &DynamicObstacle) -> f64 {
+    let r = o.relative(b.rest, 0.0);
+    let reaches = |t: f64| {
+        let (ux, uy) = (o.velocity_m_s.x * t, o.velocity_m_s.y * t);
+        o.shape.centred_segment_within(
+            Point2::new(r.x - ux, r.y - uy),
+            Point2::new(r.x + ux, r.y + uy),
+            b.s.thr,
+        )
+    };
+    if !reaches(b.t_end) {
+        return f64::INFINITY;
+    }
+    let mut t = b.t_stop;
+    let mut left = b.max_steps();
+    while t < b.t_end && left > 0 && !reaches(t) {
+        left -= 1;
+        t = (t + b.cfg.dt).min(b.t_end);
+    }
+    t
+}
+
+/// When a robot resting at `b.rest` is met by `o` during `[ta, tb]` (where it is met at all):
+/// the start of the first step of the rest that meets it, or `first` when none before it
+/// does.
+#[inline(never)]
+fn rest_contact(b: &Braking<'_>, o: &DynamicObstacle, (ta, tb): (f64, f64), first: f64) -> f64 {
+    let rest = b.rest;
+    let mut t = ta;
+    let mut left = b.max_steps();
+    while t < tb && t < first && left > 0 {
+        left -= 1;
+        let t2 = (t + b.cfg.dt).min(tb);
+        if o.shape
+            .centred_segment_within(o.relative(rest, t), o.relative(rest, t2), b.s.thr)
+        {
+            return first.min(t);
+        }
+        t = t2;
     }
     first
 }
