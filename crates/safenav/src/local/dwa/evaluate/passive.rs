@@ -184,11 +184,7 @@ fn braking_clear(
     let limit = thr + slack;
     let (s_lo, s_hi) = (v_lo * cfg.dt, v_hi * cfg.dt);
     let speed = (o.velocity_m_s.x.abs(), o.velocity_m_s.y.abs());
-    // Far from the obstacle one box clears several steps: every sample's point relative to it
-    // moves at most `(|v|max + |u|) dt` per step (for a hypothetical turn, its reach grows as
-    // fast), so a box `g` clear of the shape's box keeps the next `(g - limit) / that` steps
-    // clear too, whatever their boxes.
-    let rel_step = StepLen::new((va_max + norm(speed.0, speed.1)) * cfg.dt * (1.0 + 1e-9));
+    let u_abs = norm(speed.0, speed.1);
     let mut j = 0;
     while j < steps {
         let t0 = (j as f64 * cfg.dt).min(t_stop_min);
@@ -241,7 +237,29 @@ fn braking_clear(
         if !clear {
             return false;
         }
-        j += 1 + rel_step.within(g2.sqrt() - limit);
+        let free = g2.sqrt() - limit;
+        // Far from the obstacle one box clears several steps. The box holds every sample's
+        // point relative to it at `t1`; after `t1` no sample drives faster than the fastest
+        // does at `t1`, `v1` (its speed is the highest at every moment, and only falls while
+        // braking), and the obstacle (or the reach of a hypothetical turn) moves at `|u|`. So
+        // the next `m` steps stay clear while `(v1 + |u|) m dt` keeps within `free`, less
+        // `slack` for the rounding of the speeds (the factors as `StepLen::within`'s). (The
+        // full speed `|v|max` in place of `v1`, as before, cleared fewer steps per box near
+        // the stop: 11 boxes a call instead of 5, `samples_20x20 safenav cruise`.)
+        let v1 = if t1 <= cfg.period {
+            va_max
+        } else {
+            fmax(va_max - cfg.decel * (t1 - cfg.period), 0.0)
+        };
+        let rate = (v1 + u_abs) * cfg.dt * (1.0 + 1e-9);
+        let m = if rate > 0.0 {
+            let q = (free - slack) / rate * (1.0 - 1e-12);
+            // Non-negative, so truncation is floor.
+            if q >= 1.0 { q.min(1e9) as usize } else { 0 }
+        } else {
+            steps // neither moves any more: every later step is this one's
+        };
+        j += 1 + m;
     }
     true
 }
@@ -516,13 +534,7 @@ fn braking_contact(b: &Braking<'_>, o: &DynamicObstacle, circ: f64, speed: f64, 
             // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
             // the robot anywhere on its step.
             let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
-            if step_meets_turn_back(
-                o.shape,
-                o.relative(p0, 0.0),
-                o.relative(p1, 0.0),
-                w,
-                s.thr,
-            ) {
+            if step_meets_turn_back(o.shape, o.relative(p0, 0.0), o.relative(p1, 0.0), w, s.thr) {
                 return t0;
             }
         } else if o.exists_during(t0, t1) {
