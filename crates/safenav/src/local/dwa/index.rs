@@ -458,7 +458,7 @@ fn point_segment_norm(p: Point2, a: Point2, b: Point2) -> f64 {
 /// [`Rect::distance_to_segment`] with [`norm`] for `hypot`: 0 when they meet, else the least
 /// of the ends' distances to the square and the corners' distances to the segment (disjoint
 /// convex sets).
-fn square_segment_distance(sq: &Rect, a: Point2, b: Point2) -> f64 {
+pub(crate) fn square_segment_distance(sq: &Rect, a: Point2, b: Point2) -> f64 {
     if sq.intersects_segment(a, b) {
         return 0.0;
     }

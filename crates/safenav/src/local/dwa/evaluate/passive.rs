@@ -5,6 +5,7 @@
 
 use super::{EvalConfig, Sample, Scratch, StepLen, pose_point};
 use crate::geometry::{Point2, Rect, norm};
+use crate::local::dwa::index::square_segment_distance;
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
 use crate::shape::ObstacleShape;
@@ -114,9 +115,8 @@ impl PassiveFan {
             let slack = 1e-9 + 1e-12 * scale;
             let moving = gap - circ - thr - arc_max - speed * t_stop_max >= slack;
             let rest = o.hypothetical || {
-                let a = o.position_at(t_stop_min);
-                let b = o.position_at(t_end_max);
-                rest_box.distance_to_segment(a, b) - circ - thr >= slack
+                let (a, b) = (o.position_at(t_stop_min), o.position_at(t_end_max));
+                rest_keeps(&rest_box, (a, b), circ, thr, slack)
             };
             // The single bound above assumes the robot and the obstacle close in head on
             // over the whole stop; step by step they rarely do.
@@ -262,6 +262,22 @@ fn braking_clear(
         j += 1 + m;
     }
     true
+}
+
+/// The fan's test at rest, `rest_box.distance_to_segment(a, b) - circ - thr >= slack`,
+/// decided from the distance with [`norm`]s for libm's `hypot` where that is at least `slack`
+/// from the test's edge (the two distances differ by an ulp or two of the coordinates, far
+/// below `slack`: 1 nm and 1e-12 of them), else by the test itself. Its six `hypot`s were a
+/// sixth of the fan's decision (`samples_20x20 safenav cruise`).
+fn rest_keeps(rest_box: &Rect, (a, b): (Point2, Point2), circ: f64, thr: f64, slack: f64) -> bool {
+    let room = square_segment_distance(rest_box, a, b) - circ - thr;
+    if room >= 2.0 * slack {
+        true
+    } else if room < 0.0 {
+        false
+    } else {
+        rest_box.distance_to_segment(a, b) - circ - thr >= slack
+    }
 }
 
 /// `(min, max)` of `|v|` over the samples of one ω, whose `v` spans `[v_lo, v_hi]`.
@@ -583,15 +599,43 @@ fn turn_back_at_rest(b: &Braking<'_>, o: &DynamicObstacle) -> f64 {
 /// When a robot resting at `b.rest` is met by `o` during `[ta, tb]` (where it is met at all):
 /// the start of the first step of the rest that meets it, or `first` when none before it
 /// does.
+///
+/// Steps certified clear by a distance bound are not tested: from a step's start `t` the
+/// obstacle's centre moves `|u|` a second, so its relative segment over every later step
+/// ending by `t + k dt` stays within `|u| k dt` of the point at `t`, and the test of each says
+/// "clear" while that keeps `thr` (and `slack` for the rounding of the positions and of the
+/// times' sums) from the shape's circumscribed disc. The loop and its times are the same.
 #[inline(never)]
 fn rest_contact(b: &Braking<'_>, o: &DynamicObstacle, (ta, tb): (f64, f64), first: f64) -> f64 {
     let rest = b.rest;
+    let circ = o.shape.bounding_radius_m();
+    let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
+    let slack = 1e-9
+        + 1e-12
+            * (rest.x.abs() + rest.y.abs() + o.position.x.abs() + o.position.y.abs() + speed * tb);
+    let obstacle_step = StepLen::new(speed * b.cfg.dt * (1.0 + 1e-9));
+    // Steps from the current one on that the last bound certified.
+    let mut certified = 0usize;
     let mut t = ta;
     let mut left = b.max_steps();
     while t < tb && t < first && left > 0 {
         left -= 1;
         let t2 = (t + b.cfg.dt).min(tb);
-        if o.shape
+        if certified == 0 {
+            let r = o.relative(rest, t);
+            let free = norm(r.x, r.y) - circ - b.s.thr - slack;
+            certified = if obstacle_step.m > 0.0 {
+                obstacle_step.within(free)
+            } else if free >= 0.0 {
+                usize::MAX // it does not move: clear for good
+            } else {
+                0
+            };
+        }
+        if certified > 0 {
+            certified -= 1;
+        } else if o
+            .shape
             .centred_segment_within(o.relative(rest, t), o.relative(rest, t2), b.s.thr)
         {
             return first.min(t);
