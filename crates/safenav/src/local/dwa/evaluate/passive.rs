@@ -139,7 +139,8 @@ impl<'a> Braking<'a> {
         if t <= cfg.period {
             va * t
         } else {
-            let tb = (t - cfg.period).min(self.t_brake);
+            // (`fmin`: `f64::min` without its NaN test, the same value for these numbers.)
+            let tb = fmin(t - cfg.period, self.t_brake);
             va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
         }
     }
@@ -151,8 +152,9 @@ impl<'a> Braking<'a> {
         if s.len <= 0.0 {
             return self.cfg.start;
         }
-        let kf = (a / s.len).min(n as f64);
-        let k = (kf as usize).min(n.saturating_sub(1));
+        let kf = fmin(a / s.len, n as f64);
+        // In `[0, n]`: through i64, one conversion instruction, the same index.
+        let k = (kf as i64 as usize).min(n.saturating_sub(1));
         let f = kf - k as f64;
         let (u0, u1) = (unit[k], unit[(k + 1).min(n)]);
         pose_point(
@@ -214,7 +216,7 @@ fn brakes_safely_after(
         }
         // At rest: the obstacle sweeps past a fixed point.
         if first > t_stop && !o.hypothetical && o.exists_during(t_stop, t_end) {
-            let (ta, tb) = (t_stop.max(o.appears_at_s), t_end.min(o.vanishes_at_s));
+            let (ta, tb) = (fmax(t_stop, o.appears_at_s), fmin(t_end, o.vanishes_at_s));
             let rest = b.rest;
             if o.shape
                 .centred_segment_within(o.relative(rest, ta), o.relative(rest, tb), s.thr)

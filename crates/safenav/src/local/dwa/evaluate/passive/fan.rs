@@ -191,7 +191,7 @@ fn braking_clear(
     let u_abs = norm(speed.0, speed.1);
     let mut j = 0;
     while j < steps {
-        let t0 = (j as f64 * cfg.dt).min(t_stop_min);
+        let t0 = fmin(j as f64 * cfg.dt, t_stop_min);
         let t1 = (j + 1) as f64 * cfg.dt;
         let (kf0, kf1) = (
             pose_index(va_min, inv_min, t0),
@@ -201,9 +201,12 @@ fn braking_clear(
         if !ordered {
             return false; // not a number: undecided
         }
-        // Truncation is floor here (non-negative), without libm.
-        let k0 = (kf0 as usize).saturating_sub(1).min(n);
-        let k1 = (kf1 as usize).saturating_add(2).min(n);
+        // Truncation is floor here (non-negative), without libm; capped at `n` first (the
+        // indices are capped there anyway) so that it can go through i64, one conversion
+        // instruction.
+        let nf = n as f64;
+        let k0 = (fmin(kf0, nf) as i64 as usize).saturating_sub(1).min(n);
+        let k1 = (fmin(kf1, nf) as i64 as usize).saturating_add(2).min(n);
         let (mut ux0, mut uy0, mut ux1, mut uy1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
         for u in &unit[k0..=k1] {
             (ux0, uy0) = (fmin(ux0, u.x), fmin(uy0, u.y));
