@@ -77,15 +77,43 @@ impl PassiveFan {
         let t_end_max = t_stop_max + cfg.rest_s;
         let arc_max = va_max * cfg.period + va_max * va_max / (2.0 * cfg.decel);
         // The rest position is on the unit path at `kf = (T + |v| / 2 v̇_b) / dt` (a pose
-        // index, rounded either way by a step for safety), scaled by `v dt`.
-        let kf = |va: f64| (cfg.period + va / (2.0 * cfg.decel)) / cfg.dt;
-        let k_lo = (kf(va_min).floor() - 1.0).clamp(0.0, n as f64) as usize;
-        let k_hi = (kf(va_max).ceil() + 1.0).clamp(0.0, n as f64) as usize;
+        // index; the sample's `arc / (|v| dt)`, equal but for rounding, and capped at `n`),
+        // interpolated between its poses, scaled by `v dt`. `U` is piecewise linear, so over
+        // `[kf(|v|min), kf(|v|max)]` it stays in the box of its values at the two ends and at
+        // the poses between; it is 1-Lipschitz in the index, so the rounding of `kf` moves a
+        // sample's point by about 1e-15 of a step, which the box's growth `grow` (1 nm and
+        // 1e-12 of the coordinates) covers with the products' and sums' rounding. (The whole
+        // poses a step either side, as before, made the box about three steps long.)
+        let kf = |va: f64| fmin((cfg.period + va / (2.0 * cfg.decel)) / cfg.dt, n as f64);
+        let (kf_lo, kf_hi) = (kf(va_min), kf(va_max));
         let (mut ux0, mut uy0, mut ux1, mut uy1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for u in &sc.unit[k_lo..=k_hi] {
+        let mut add = |u: Point2| {
             (ux0, uy0) = (fmin(ux0, u.x), fmin(uy0, u.y));
             (ux1, uy1) = (fmax(ux1, u.x), fmax(uy1, u.y));
+        };
+        if n > 0 && kf_lo >= 0.0 && kf_hi >= kf_lo {
+            let unit = &sc.unit[..=n];
+            // In `[0, n]`: truncation is floor, through i64.
+            let at = |kf: f64| {
+                let k = (kf as i64 as usize).min(n - 1);
+                let f = kf - k as f64;
+                let (u0, u1) = (unit[k], unit[k + 1]);
+                Point2::new(u0.x + (u1.x - u0.x) * f, u0.y + (u1.y - u0.y) * f)
+            };
+            add(at(kf_lo));
+            add(at(kf_hi));
+            for &u in &unit[(kf_lo as i64 as usize + 1).min(n)..=kf_hi as i64 as usize] {
+                add(u);
+            }
+        } else {
+            // No steps (or, inputs being validated, never: not a number): every pose.
+            for &u in &sc.unit[..=n] {
+                add(u);
+            }
         }
+        let grow =
+            1e-9 + 1e-12 * (1.0 + cfg.start.x.abs() + cfg.start.y.abs() + arc_max + n as f64);
+        (ux0, uy0, ux1, uy1) = (ux0 - grow, uy0 - grow, ux1 + grow, uy1 + grow);
         let (s_lo, s_hi) = (v_lo * cfg.dt, v_hi * cfg.dt);
         let span = |a: f64, b: f64| {
             let c = [s_lo * a, s_lo * b, s_hi * a, s_hi * b];
