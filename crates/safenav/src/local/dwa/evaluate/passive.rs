@@ -337,12 +337,12 @@ fn turn_back_at_rest(b: &Braking<'_>, o: &DynamicObstacle) -> f64 {
 /// Steps certified clear by a distance bound are not tested: from a step's start `t` the
 /// obstacle's centre moves `|u|` a second, so its relative segment over every later step
 /// ending by `t + k dt` stays within `|u| k dt` of the point at `t`, and the test of each says
-/// "clear" while that keeps `thr` (and `slack` for the rounding of the positions and of the
-/// times' sums) from the shape's circumscribed disc. The loop and its times are the same.
+/// "clear" while the point's distance to the shape (1-Lipschitz) less that keeps `thr` (and
+/// `slack` for the rounding of the positions and of the times' sums). The loop and its times
+/// are the same.
 #[inline(never)]
 fn rest_contact(b: &Braking<'_>, o: &DynamicObstacle, (ta, tb): (f64, f64), first: f64) -> f64 {
     let rest = b.rest;
-    let circ = o.shape.bounding_radius_m();
     let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
     let slack = 1e-9
         + 1e-12
@@ -357,7 +357,7 @@ fn rest_contact(b: &Braking<'_>, o: &DynamicObstacle, (ta, tb): (f64, f64), firs
         let t2 = (t + b.cfg.dt).min(tb);
         if certified == 0 {
             let r = o.relative(rest, t);
-            let free = norm(r.x, r.y) - circ - b.s.thr - slack;
+            let free = o.shape.centred_distance_to_point_m(r) - b.s.thr - slack;
             certified = if obstacle_step.m > 0.0 {
                 obstacle_step.within(free)
             } else if free >= 0.0 {
