@@ -1,250 +1,16 @@
 //! Passive safety of one DWA sample (Fraichard & Asama 2004, read for a braking robot): can the
 //! robot, after holding the sample one control period, brake to rest along its arc and stay
 //! there untouched by every tracked moving obstacle? A child of [`super`] for its scratch and
-//! per-cycle constants.
+//! per-cycle constants; the per-ω part ([`PassiveFan`]) in [`fan`].
 
 use super::{EvalConfig, Sample, Scratch, StepLen, pose_point};
-use crate::geometry::{Point2, Rect, norm};
+use crate::geometry::{Point2, norm};
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
 use crate::shape::ObstacleShape;
 
-/// The moving obstacles that no sample of the current ω can meet while braking or at rest,
-/// decided once per ω from bounds that hold for every sample of it (its `v` in `[v_lo, v_hi]`):
-/// [`brakes_safely`] skips them, and where all are skipped it has nothing to do. Most samples
-/// of a cycle are passively safe with room to spare, and the samples of one ω brake along
-/// nearly the same arc.
-///
-/// An obstacle is skipped when both hold, with 1 nm (and 1e-12 of the coordinates) of slack
-/// above the rounding of the positions, so that every exact test the sample would make says
-/// "clear" and the result is the one the sample's own trace finds:
-/// - while the robot moves (at most `arc_total` from the start, by `t_stop`), the obstacle's
-///   centre stays within `|u| t_stop` of where it is now (of its hypothetical turns too): the
-///   start's distance to it, less both, keeps the threshold;
-/// - at rest (not for a hypothetical obstacle), the box of the rest positions of all samples
-///   keeps the threshold from the obstacle's path over `[t_stop, t_end]` of all samples.
-#[derive(Debug, Clone, Default)]
-pub(super) struct PassiveFan {
-    /// `(v_lo, v_hi, threshold)` of the current ω until it is decided (on its first sample
-    /// that needs passive safety).
-    pending: Option<(f64, f64, f64)>,
-    /// Per obstacle: skipped for the current ω.
-    clear: Vec<bool>,
-    /// Per obstacle: no sample of the current ω can meet it while braking (its rest is left to
-    /// each sample; [`moving_clear`]).
-    moving: Vec<bool>,
-    /// Every obstacle is skipped.
-    all: bool,
-}
-
-impl PassiveFan {
-    /// Starts a new ω, decided when first needed ([`Self::ensure`]).
-    pub(super) fn reset(&mut self, v_lo: f64, v_hi: f64, thr_max: f64) {
-        self.pending = Some((v_lo, v_hi, thr_max));
-        self.all = false;
-    }
-
-    /// Decides the current ω unless done.
-    #[inline]
-    pub(super) fn ensure(sc: &mut Scratch, dynamic: &[DynamicObstacle], cfg: &EvalConfig) {
-        if let Some((v_lo, v_hi, thr)) = sc.passive_fan.pending.take() {
-            Self::decide(sc, dynamic, cfg, v_lo, v_hi, thr);
-        }
-    }
-
-    fn decide(
-        sc: &mut Scratch,
-        dynamic: &[DynamicObstacle],
-        cfg: &EvalConfig,
-        v_lo: f64,
-        v_hi: f64,
-        thr: f64,
-    ) {
-        let n = cfg.steps;
-        let fan = &mut sc.passive_fan;
-        fan.clear.clear();
-        fan.clear.resize(dynamic.len(), false);
-        fan.moving.clear();
-        fan.moving.resize(dynamic.len(), false);
-        let (va_min, va_max) = abs_speed_range(v_lo, v_hi);
-        let t_stop_min = cfg.period + va_min / cfg.decel;
-        let t_stop_max = cfg.period + va_max / cfg.decel;
-        let t_end_max = t_stop_max + cfg.rest_s;
-        let arc_max = va_max * cfg.period + va_max * va_max / (2.0 * cfg.decel);
-        // The rest position is on the unit path at `kf = (T + |v| / 2 v̇_b) / dt` (a pose
-        // index, rounded either way by a step for safety), scaled by `v dt`.
-        let kf = |va: f64| (cfg.period + va / (2.0 * cfg.decel)) / cfg.dt;
-        let k_lo = (kf(va_min).floor() - 1.0).clamp(0.0, n as f64) as usize;
-        let k_hi = (kf(va_max).ceil() + 1.0).clamp(0.0, n as f64) as usize;
-        let (mut ux0, mut uy0, mut ux1, mut uy1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for u in &sc.unit[k_lo..=k_hi] {
-            (ux0, uy0) = (fmin(ux0, u.x), fmin(uy0, u.y));
-            (ux1, uy1) = (fmax(ux1, u.x), fmax(uy1, u.y));
-        }
-        let (s_lo, s_hi) = (v_lo * cfg.dt, v_hi * cfg.dt);
-        let span = |a: f64, b: f64| {
-            let c = [s_lo * a, s_lo * b, s_hi * a, s_hi * b];
-            (
-                fmin(fmin(c[0], c[1]), fmin(c[2], c[3])),
-                fmax(fmax(c[0], c[1]), fmax(c[2], c[3])),
-            )
-        };
-        let ((x0, x1), (y0, y1)) = (span(ux0, ux1), span(uy0, uy1));
-        let rest_box = Rect {
-            min: Point2::new(cfg.start.x + x0, cfg.start.y + y0),
-            max: Point2::new(cfg.start.x + x1, cfg.start.y + y1),
-        };
-        let mut all = true;
-        let unit = &sc.unit[..=n];
-        for ((o, clear), moving_ok) in dynamic
-            .iter()
-            .zip(fan.clear.iter_mut())
-            .zip(fan.moving.iter_mut())
-        {
-            let circ = o.shape.bounding_radius_m();
-            let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
-            let gap = norm(cfg.start.x - o.position.x, cfg.start.y - o.position.y);
-            let scale = 1.0
-                + cfg.start.x.abs()
-                + cfg.start.y.abs()
-                + o.position.x.abs()
-                + o.position.y.abs()
-                + speed * t_end_max
-                + arc_max;
-            let slack = 1e-9 + 1e-12 * scale;
-            let moving = gap - circ - thr - arc_max - speed * t_stop_max >= slack;
-            let rest = o.hypothetical || {
-                let a = o.position_at(t_stop_min);
-                let b = o.position_at(t_end_max);
-                rest_box.distance_to_segment(a, b) - circ - thr >= slack
-            };
-            // The single bound above assumes the robot and the obstacle close in head on
-            // over the whole stop; step by step they rarely do.
-            *moving_ok = moving || braking_clear(unit, cfg, o, (v_lo, v_hi), thr, slack);
-            // (A hypothetical turn is skipped on the single bound alone, as before: its check
-            // at rest is the sample's.)
-            *clear = if o.hypothetical {
-                moving
-            } else {
-                *moving_ok && rest
-            };
-            all &= *clear;
-        }
-        fan.all = all;
-    }
-}
-
-/// Whether no sample of an ω (`v` in `[v_lo, v_hi]`, unit path `unit`) comes within `thr`
-/// (with `slack`, see [`PassiveFan`]) of `o` on any step of its braking motion, so that each
-/// step test of [`brakes_safely`] would say "clear".
-///
-/// A sample tests step j (`j < ceil(t_stop / dt)`) from its position at `t0 = j dt` to the
-/// one at `t1 = min((j + 1) dt, t_stop)`, against the obstacle during `[t0, t1]`. Its position
-/// at `t` is `start + v dt U(κ)`, `U` the unit path interpolated at the pose index `κ = arc(t) /
-/// (|v| dt)`, which grows with `t` and with `|v|` (holding: `t / dt`; braking: `(T + τ - v̇_b
-/// τ² / 2|v|) / dt` for the braking time `τ`, or `(T + |v| / 2v̇_b) / dt` once stopped). So on
-/// step j every sample is within the box of `U` over the poses from `κ(|v|_min, j dt)` to
-/// `κ(|v|_max, (j + 1) dt)` (a pose more on either side for rounding), scaled by `v dt` over the
-/// ω, and the obstacle within the box of its centres at the step's ends (of its reach, for a
-/// hypothetical turn); the step is clear when the difference box keeps `thr + slack` from the
-/// shape's box, the first test of every exact one.
-fn braking_clear(
-    unit: &[Point2],
-    cfg: &EvalConfig,
-    o: &DynamicObstacle,
-    (v_lo, v_hi): (f64, f64),
-    thr: f64,
-    slack: f64,
-) -> bool {
-    let n = unit.len() - 1;
-    let (va_min, va_max) = abs_speed_range(v_lo, v_hi);
-    let t_stop_min = cfg.period + va_min / cfg.decel;
-    // The most steps any sample tests: its count grows with its stopping time.
-    let steps = ceil_steps((cfg.period + va_max / cfg.decel) / cfg.dt, 4 * n.max(1));
-    // (A product by the reciprocal: within a few ulps of the sample's quotient, and the
-    // poses taken reach one further on either side.)
-    let pose_index = |va: f64, inv: f64, t: f64| {
-        if va <= 0.0 {
-            return 0.0; // at the start: the unit path's first pose
-        }
-        let a = if t <= cfg.period {
-            va * t
-        } else {
-            let tb = fmin(t - cfg.period, va / cfg.decel);
-            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
-        };
-        a * inv
-    };
-    let inv = |va: f64| if va > 0.0 { 1.0 / (va * cfg.dt) } else { 0.0 };
-    let (inv_min, inv_max) = (inv(va_min), inv(va_max));
-    let h = match o.shape {
-        ObstacleShape::Square { half_side_m } => half_side_m,
-        ObstacleShape::Disc { radius_m } => radius_m,
-    };
-    let limit = thr + slack;
-    let (s_lo, s_hi) = (v_lo * cfg.dt, v_hi * cfg.dt);
-    let speed = (o.velocity_m_s.x.abs(), o.velocity_m_s.y.abs());
-    // Far from the obstacle one box clears several steps: every sample's point relative to it
-    // moves at most `(|v|max + |u|) dt` per step (for a hypothetical turn, its reach grows as
-    // fast), so a box `g` clear of the shape's box keeps the next `(g - limit) / that` steps
-    // clear too, whatever their boxes.
-    let rel_step = StepLen::new((va_max + norm(speed.0, speed.1)) * cfg.dt * (1.0 + 1e-9));
-    let mut j = 0;
-    while j < steps {
-        let t0 = (j as f64 * cfg.dt).min(t_stop_min);
-        let t1 = (j + 1) as f64 * cfg.dt;
-        let (kf0, kf1) = (
-            pose_index(va_min, inv_min, t0),
-            pose_index(va_max, inv_max, t1),
-        );
-        let ordered = kf0 >= 0.0 && kf1 >= kf0;
-        if !ordered {
-            return false; // not a number: undecided
-        }
-        // Truncation is floor here (non-negative), without libm.
-        let k0 = (kf0 as usize).saturating_sub(1).min(n);
-        let k1 = (kf1 as usize).saturating_add(2).min(n);
-        let (mut ux0, mut uy0, mut ux1, mut uy1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for u in &unit[k0..=k1] {
-            (ux0, uy0) = (fmin(ux0, u.x), fmin(uy0, u.y));
-            (ux1, uy1) = (fmax(ux1, u.x), fmax(uy1, u.y));
-        }
-        let span = |a: f64, b: f64| {
-            let c = [s_lo * a, s_lo * b, s_hi * a, s_hi * b];
-            (
-                fmin(fmin(c[0], c[1]), fmin(c[2], c[3])),
-                fmax(fmax(c[0], c[1]), fmax(c[2], c[3])),
-            )
-        };
-        let ((px0, px1), (py0, py1)) = (span(ux0, ux1), span(uy0, uy1));
-        let ((cx0, cx1), (cy0, cy1)) = if o.hypothetical {
-            // Anywhere on `c ± u t` by t1.
-            let (rx, ry) = (speed.0 * t1, speed.1 * t1);
-            (
-                (o.position.x - rx, o.position.x + rx),
-                (o.position.y - ry, o.position.y + ry),
-            )
-        } else {
-            let (a, b) = (o.position_at(t0), o.position_at(t1));
-            (
-                (fmin(a.x, b.x), fmax(a.x, b.x)),
-                (fmin(a.y, b.y), fmax(a.y, b.y)),
-            )
-        };
-        // The relative box [start + p - c] against the shape's box [-h, h]²; a true comparison
-        // clears (NaN does not).
-        let gap = |p0: f64, p1: f64, c0: f64, c1: f64| fmax(fmax(p0 - c1 - h, c0 - p1 - h), 0.0);
-        let gx = gap(cfg.start.x + px0, cfg.start.x + px1, cx0, cx1);
-        let gy = gap(cfg.start.y + py0, cfg.start.y + py1, cy0, cy1);
-        let g2 = gx * gx + gy * gy;
-        let clear = g2 >= limit * limit;
-        if !clear {
-            return false;
-        }
-        j += 1 + rel_step.within(g2.sqrt() - limit);
-    }
-    true
-}
+mod fan;
+pub(super) use fan::PassiveFan;
 
 /// `(min, max)` of `|v|` over the samples of one ω, whose `v` spans `[v_lo, v_hi]`.
 fn abs_speed_range(v_lo: f64, v_hi: f64) -> (f64, f64) {
@@ -326,8 +92,93 @@ pub(super) fn is_blind_bet(
     true
 }
 
+/// One sample's braking manoeuvre after a hold of `cfg.period`: when it stops, where it is on
+/// the way and at rest.
+struct Braking<'a> {
+    cfg: &'a EvalConfig,
+    s: &'a Sample,
+    unit: &'a [Point2],
+    n: usize,
+    t_brake: f64,
+    t_stop: f64,
+    t_end: f64,
+    /// The arc driven by `t_stop`.
+    arc_total: f64,
+    /// Where the robot rests.
+    rest: Point2,
+    va: f64,
+}
+
+impl<'a> Braking<'a> {
+    #[inline]
+    fn new(cfg: &'a EvalConfig, s: &'a Sample, unit: &'a [Point2], v: f64) -> Self {
+        let va = v.abs();
+        let t_brake = va / cfg.decel;
+        let t_stop = cfg.period + t_brake;
+        let mut b = Self {
+            cfg,
+            s,
+            unit,
+            n: cfg.steps,
+            t_brake,
+            t_stop,
+            t_end: t_stop + cfg.rest_s,
+            arc_total: 0.0,
+            rest: cfg.start,
+            va,
+        };
+        b.arc_total = b.arc_at(t_stop);
+        b.rest = b.at_arc(b.arc_total);
+        b
+    }
+
+    /// Arc length driven by time t.
+    #[inline]
+    fn arc_at(&self, t: f64) -> f64 {
+        let (cfg, va) = (self.cfg, self.va);
+        if t <= cfg.period {
+            va * t
+        } else {
+            // (`fmin`: `f64::min` without its NaN test, the same value for these numbers.)
+            let tb = fmin(t - cfg.period, self.t_brake);
+            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
+        }
+    }
+
+    /// Position at arc length `a` along the sample's unit path (linear between its poses).
+    #[inline]
+    fn at_arc(&self, a: f64) -> Point2 {
+        let (s, n, unit) = (self.s, self.n, self.unit);
+        if s.len <= 0.0 {
+            return self.cfg.start;
+        }
+        let kf = fmin(a / s.len, n as f64);
+        // In `[0, n]`: through i64, one conversion instruction, the same index.
+        let k = (kf as i64 as usize).min(n.saturating_sub(1));
+        let f = kf - k as f64;
+        let (u0, u1) = (unit[k], unit[(k + 1).min(n)]);
+        pose_point(
+            self.cfg.start,
+            s.step_m,
+            Point2::new(u0.x + (u1.x - u0.x) * f, u0.y + (u1.y - u0.y) * f),
+        )
+    }
+
+    /// Bounded work for any input: a stop that takes longer than four horizons (an absurd
+    /// control period or speed) is checked over that long only, and then as if at rest.
+    #[inline]
+    fn max_steps(&self) -> usize {
+        4 * self.n.max(1)
+    }
+}
+
 /// [`brakes_safely`] with the hold `cfg.period`, with what the per-ω `fan` decided (only for
 /// the one-period hold it was decided for).
+///
+/// The common case (the fan cleared the braking motion, the obstacle is not a hypothetical
+/// turn, the rest is clear) runs here; the step-by-step traces are apart
+/// ([`braking_contact`], [`turn_back_at_rest`], [`rest_contact`]), so that their registers
+/// do not spill around that path (a third of this function's instructions).
 fn brakes_safely_after(
     dynamic: &[DynamicObstacle],
     sc: &Scratch,
@@ -336,42 +187,9 @@ fn brakes_safely_after(
     v: f64,
     fan: Option<&PassiveFan>,
 ) -> f64 {
-    let n = cfg.steps;
-    let unit = &sc.unit[..=n];
-    let va = v.abs();
-    let t_brake = va / cfg.decel;
-    let t_stop = cfg.period + t_brake;
-    let t_end = t_stop + cfg.rest_s;
-    // Arc length driven by time t.
-    let arc_at = |t: f64| {
-        if t <= cfg.period {
-            va * t
-        } else {
-            let tb = (t - cfg.period).min(t_brake);
-            va * cfg.period + va * tb - 0.5 * cfg.decel * tb * tb
-        }
-    };
-    // Position at arc length `a` along the sample's unit path (linear between its poses).
-    let at_arc = |a: f64| {
-        if s.len <= 0.0 {
-            return cfg.start;
-        }
-        let kf = (a / s.len).min(n as f64);
-        let k = (kf as usize).min(n.saturating_sub(1));
-        let f = kf - k as f64;
-        let (u0, u1) = (unit[k], unit[(k + 1).min(n)]);
-        pose_point(
-            cfg.start,
-            s.step_m,
-            Point2::new(u0.x + (u1.x - u0.x) * f, u0.y + (u1.y - u0.y) * f),
-        )
-    };
-    let arc_total = arc_at(t_stop);
-    let rest = at_arc(arc_total);
-    // Bounded work for any input: a stop that takes longer than four horizons (an absurd control
-    // period or speed) is checked over that long only, and then as if at rest.
-    let max_steps = 4 * n.max(1);
-    let moving_steps = ceil_steps(t_stop / cfg.dt, max_steps);
+    let unit = &sc.unit[..=cfg.steps];
+    let b = Braking::new(cfg, s, unit, v);
+    let (t_stop, t_end) = (b.t_stop, b.t_end);
     let mut first = f64::INFINITY;
     // With the per-ω fan (the one-period hold it was decided for): the obstacles it skips, and
     // those whose braking motion its step boxes cleared.
@@ -386,132 +204,177 @@ fn brakes_safely_after(
             norm(r.x, r.y) - circ - s.thr
         };
         // Out of reach over the whole manoeuvre: the relative point moves at most this far.
-        if gap > arc_total + speed * t_end {
+        if gap > b.arc_total + speed * t_end {
             continue;
         }
         // The ω's step boxes cleared the whole braking motion: only the rest is left.
         if !braking_clear {
-            // Steps certified clear by a distance bound are skipped: the robot's point and the
-            // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
-            let rel_step = StepLen::new((va + speed) * cfg.dt);
-            // Near the stop the robot has little arc left: a bound beyond that arc certifies the
-            // steps the obstacle alone needs to close the rest (braking, the robot slows down
-            // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
-            let obstacle_step = StepLen::new(speed * cfg.dt);
-            let mut j = 0usize;
-            let mut t0 = 0.0_f64;
-            let mut a0 = 0.0_f64;
-            let mut p0 = cfg.start;
-            while j < moving_steps {
-                if t0 >= first {
-                    break;
-                }
-                let c0 = if o.hypothetical {
-                    o.position
-                } else {
-                    o.position_at(t0)
-                };
-                let reach = if o.hypothetical { speed * t0 } else { 0.0 };
-                let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
-                // (A bound barely above one step may certify none: rounding; then step normally.)
-                // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
-                // length; 1 nm and more of slack for the rounding of the arc lengths).
-                let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
-                let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
-                    moving_steps
-                } else {
-                    rel_step.within(bound).max(obstacle_step.within(beyond_arc))
-                };
-                if skip > 0 {
-                    j = j.saturating_add(skip).min(moving_steps);
-                    if j == moving_steps {
-                        break; // the whole motion is clear: no next step to place
-                    }
-                    t0 = (j as f64 * cfg.dt).min(t_stop);
-                    a0 = arc_at(t0);
-                    p0 = at_arc(a0);
-                    continue;
-                }
-                let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
-                let a1 = arc_at(t1);
-                let p1 = at_arc(a1);
-                if o.hypothetical {
-                    // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
-                    // the robot anywhere on its step.
-                    let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
-                    if step_meets_turn_back(
-                        o.shape,
-                        o.relative(p0, 0.0),
-                        o.relative(p1, 0.0),
-                        w,
-                        s.thr,
-                    ) {
-                        first = t0;
-                        break;
-                    }
-                } else if o.exists_during(t0, t1) {
-                    // The part of the step during which it exists (the robot's end points kept:
-                    // conservative for the short step).
-                    let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
-                    if o.shape
-                        .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
-                    {
-                        first = t0;
-                        break;
-                    }
-                }
-                j += 1;
-                t0 = t1;
-                a0 = a1;
-                p0 = p1;
-            }
+            first = braking_contact(&b, o, circ, speed, first);
         }
-        // At rest, a hypothetical turn: by t the obstacle may be anywhere on `c ± u t`, a
-        // segment that only grows; the first step of the rest it reaches the robot at.
         if first > t_stop && o.hypothetical {
-            let r = o.relative(rest, 0.0);
-            let reaches = |t: f64| {
-                let (ux, uy) = (o.velocity_m_s.x * t, o.velocity_m_s.y * t);
-                o.shape.centred_segment_within(
-                    Point2::new(r.x - ux, r.y - uy),
-                    Point2::new(r.x + ux, r.y + uy),
-                    s.thr,
-                )
-            };
-            if reaches(t_end) {
-                let mut t = t_stop;
-                let mut left = max_steps;
-                while t < t_end && left > 0 && !reaches(t) {
-                    left -= 1;
-                    t = (t + cfg.dt).min(t_end);
-                }
-                first = first.min(t);
-            }
+            first = first.min(turn_back_at_rest(&b, o));
         }
         // At rest: the obstacle sweeps past a fixed point.
         if first > t_stop && !o.hypothetical && o.exists_during(t_stop, t_end) {
-            let (ta, tb) = (t_stop.max(o.appears_at_s), t_end.min(o.vanishes_at_s));
+            let (ta, tb) = (fmax(t_stop, o.appears_at_s), fmin(t_end, o.vanishes_at_s));
+            let rest = b.rest;
             if o.shape
                 .centred_segment_within(o.relative(rest, ta), o.relative(rest, tb), s.thr)
             {
-                // When: step through the rest (only for a sample that is hit at all).
-                let mut t = ta;
-                let mut left = max_steps;
-                while t < tb && t < first && left > 0 {
-                    left -= 1;
-                    let t2 = (t + cfg.dt).min(tb);
-                    if o.shape.centred_segment_within(
-                        o.relative(rest, t),
-                        o.relative(rest, t2),
-                        s.thr,
-                    ) {
-                        first = first.min(t);
-                        break;
-                    }
-                    t = t2;
-                }
+                first = rest_contact(&b, o, (ta, tb), first);
             }
         }
+    }
+    first
+}
+
+/// The first step of `b`'s braking motion (its start time) on which `o` comes within the
+/// sample's threshold, or `first` when none before it does.
+#[inline(never)]
+fn braking_contact(b: &Braking<'_>, o: &DynamicObstacle, circ: f64, speed: f64, first: f64) -> f64 {
+    let (cfg, s) = (b.cfg, b.s);
+    let t_stop = b.t_stop;
+    let arc_total = b.arc_total;
+    let moving_steps = ceil_steps(t_stop / cfg.dt, b.max_steps());
+    // Steps certified clear by a distance bound are skipped: the robot's point and the
+    // obstacle (or the reach of a hypothetical turn) close in by at most this per step.
+    let rel_step = StepLen::new((b.va + speed) * cfg.dt);
+    // Near the stop the robot has little arc left: a bound beyond that arc certifies the
+    // steps the obstacle alone needs to close the rest (braking, the robot slows down
+    // while `rel_step` assumes its full speed: skips by it alone shrink toward the stop).
+    let obstacle_step = StepLen::new(speed * cfg.dt);
+    let mut j = 0usize;
+    let mut t0 = 0.0_f64;
+    let mut a0 = 0.0_f64;
+    let mut p0 = cfg.start;
+    while j < moving_steps {
+        if t0 >= first {
+            break;
+        }
+        let c0 = if o.hypothetical {
+            o.position
+        } else {
+            o.position_at(t0)
+        };
+        let reach = if o.hypothetical { speed * t0 } else { 0.0 };
+        let bound = norm(p0.x - c0.x, p0.y - c0.y) - circ - s.thr - reach;
+        // (A bound barely above one step may certify none: rounding; then step normally.)
+        // The robot moves at most `arc_total - a0` more (the path is 1-Lipschitz in arc
+        // length; 1 nm and more of slack for the rounding of the arc lengths).
+        let beyond_arc = bound - (arc_total - a0) - cfg.known_slack;
+        let skip = if beyond_arc >= 0.0 && obstacle_step.m == 0.0 {
+            moving_steps
+        } else {
+            rel_step.within(bound).max(obstacle_step.within(beyond_arc))
+        };
+        if skip > 0 {
+            j = j.saturating_add(skip).min(moving_steps);
+            if j == moving_steps {
+                break; // the whole motion is clear: no next step to place
+            }
+            t0 = (j as f64 * cfg.dt).min(t_stop);
+            a0 = b.arc_at(t0);
+            p0 = b.at_arc(a0);
+            continue;
+        }
+        let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
+        let a1 = b.arc_at(t1);
+        let p1 = b.at_arc(a1);
+        if o.hypothetical {
+            // It may turn back at any moment: by t1 it can be anywhere on `c ± u t1`, and
+            // the robot anywhere on its step.
+            let w = Point2::new(o.velocity_m_s.x * t1, o.velocity_m_s.y * t1);
+            if step_meets_turn_back(o.shape, o.relative(p0, 0.0), o.relative(p1, 0.0), w, s.thr) {
+                return t0;
+            }
+        } else if o.exists_during(t0, t1) {
+            // The part of the step during which it exists (the robot's end points kept:
+            // conservative for the short step).
+            let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
+            if o.shape
+                .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
+            {
+                return t0;
+            }
+        }
+        j += 1;
+        t0 = t1;
+        a0 = a1;
+        p0 = p1;
+    }
+    first
+}
+
+/// At rest, a hypothetical turn: by t the obstacle may be anywhere on `c ± u t`, a segment
+/// that only grows; the first step of the rest it reaches the robot at (infinite: none).
+#[inline(never)]
+fn turn_back_at_rest(b: &Braking<'_>, o: &DynamicObstacle) -> f64 {
+    let r = o.relative(b.rest, 0.0);
+    let reaches = |t: f64| {
+        let (ux, uy) = (o.velocity_m_s.x * t, o.velocity_m_s.y * t);
+        o.shape.centred_segment_within(
+            Point2::new(r.x - ux, r.y - uy),
+            Point2::new(r.x + ux, r.y + uy),
+            b.s.thr,
+        )
+    };
+    if !reaches(b.t_end) {
+        return f64::INFINITY;
+    }
+    let mut t = b.t_stop;
+    let mut left = b.max_steps();
+    while t < b.t_end && left > 0 && !reaches(t) {
+        left -= 1;
+        t = (t + b.cfg.dt).min(b.t_end);
+    }
+    t
+}
+
+/// When a robot resting at `b.rest` is met by `o` during `[ta, tb]` (where it is met at all):
+/// the start of the first step of the rest that meets it, or `first` when none before it
+/// does.
+///
+/// Steps certified clear by a distance bound are not tested: from a step's start `t` the
+/// obstacle's centre moves `|u|` a second, so its relative segment over every later step
+/// ending by `t + k dt` stays within `|u| k dt` of the point at `t`, and the test of each says
+/// "clear" while the point's distance to the shape (1-Lipschitz) less that keeps `thr` (and
+/// `slack` for the rounding of the positions and of the times' sums). The loop and its times
+/// are the same.
+#[inline(never)]
+fn rest_contact(b: &Braking<'_>, o: &DynamicObstacle, (ta, tb): (f64, f64), first: f64) -> f64 {
+    let rest = b.rest;
+    let speed = norm(o.velocity_m_s.x, o.velocity_m_s.y);
+    let slack = 1e-9
+        + 1e-12
+            * (rest.x.abs() + rest.y.abs() + o.position.x.abs() + o.position.y.abs() + speed * tb);
+    let obstacle_step = StepLen::new(speed * b.cfg.dt * (1.0 + 1e-9));
+    // Steps from the current one on that the last bound certified.
+    let mut certified = 0usize;
+    let mut t = ta;
+    let mut left = b.max_steps();
+    while t < tb && t < first && left > 0 {
+        left -= 1;
+        let t2 = (t + b.cfg.dt).min(tb);
+        if certified == 0 {
+            let r = o.relative(rest, t);
+            let free = o.shape.centred_distance_to_point_m(r) - b.s.thr - slack;
+            certified = if obstacle_step.m > 0.0 {
+                obstacle_step.within(free)
+            } else if free >= 0.0 {
+                usize::MAX // it does not move: clear for good
+            } else {
+                0
+            };
+        }
+        if certified > 0 {
+            certified -= 1;
+        } else if o
+            .shape
+            .centred_segment_within(o.relative(rest, t), o.relative(rest, t2), b.s.thr)
+        {
+            return first.min(t);
+        }
+        t = t2;
     }
     first
 }
