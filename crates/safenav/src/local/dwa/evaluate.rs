@@ -5,7 +5,7 @@
 use crate::geometry::{Point2, Pose2, wrap_angle};
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
-use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms, heading_score};
+use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms};
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
@@ -13,10 +13,15 @@ use crate::local::{LocalError, LocalRequest};
 
 mod chord;
 mod contact;
+mod heading;
+mod known;
 mod passive;
 mod sweep;
 use chord::ChordCache;
 use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
+use heading::HeadingFrame;
+pub(super) use heading::HeadingFrames;
+use known::Known;
 use passive::{PassiveFan, brakes_safely, held_meets_turn_back, is_blind_bet};
 use sweep::DynamicSweep;
 
@@ -46,89 +51,6 @@ pub(super) struct Scratch {
     chords: ChordCache,
     /// Per ω of the cycle: where its heading term is measured ([`HeadingFrames`]).
     pub(super) headings: HeadingFrames,
-}
-
-/// The heading pose of one ω: yaw (rad) and unit path `U_h` at the heading step, so that the
-/// heading position of a sample is `start + v dt U_h`.
-#[derive(Debug, Clone, Copy)]
-struct HeadingFrame {
-    yaw_rad: f64,
-    unit: Point2,
-}
-
-/// Every ω's [`HeadingFrame`] of the last evaluation, in the records' order (ω-major), so that
-/// the heading term (eq 13) of any record can be computed after the traces, only for the
-/// records a cycle scores: one `atan2` each, where computing it for every sample cost a tenth
-/// of the cycle and a choice reads it only within the scored class.
-#[derive(Debug, Clone, Default)]
-pub(super) struct HeadingFrames {
-    frames: Vec<HeadingFrame>,
-    /// Samples per ω.
-    per_omega: usize,
-    start: Point2,
-    dt_s: f64,
-}
-
-impl HeadingFrames {
-    fn clear(&mut self, per_omega: usize, start: Point2, dt_s: f64) {
-        self.frames.clear();
-        self.per_omega = per_omega;
-        self.start = start;
-        self.dt_s = dt_s;
-    }
-
-    fn push(&mut self, frame: HeadingFrame) {
-        self.frames.push(frame);
-    }
-
-    /// The raw heading term `H` of record `i` (speed `v_m_s`) toward `goal`: the same bits as
-    /// when it was computed beside the trace.
-    pub(super) fn heading(&self, i: usize, v_m_s: f64, goal: Point2) -> f64 {
-        let f = self.frames[i / self.per_omega.max(1)];
-        let at = pose_point(self.start, v_m_s * self.dt_s, f.unit);
-        heading_score(at, f.yaw_rad, goal)
-    }
-}
-
-/// An exact static clearance computed at pose k of one sample of the current ω, which bounds
-/// the clearance at pose k of every other sample of that ω: their positions `start + v dt U_k`
-/// are `|Δv| dt |U_k| <= |Δv| dt k` apart (clearance is 1-Lipschitz). Neighbouring samples
-/// (adjacent v) decide most of their contact tests from it, without an exact query of their
-/// own: the v window of one cycle is narrow, so the bounds are tight.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Known {
-    /// `min(exact clearance, cap)`, or -1 for none.
-    value: f64,
-    /// `v dt` (m) of the sample it was computed for.
-    step_m: f64,
-    /// `value` is below its cap, i.e. exact (else only a lower bound).
-    exact: bool,
-}
-
-impl Known {
-    const NONE: Self = Self {
-        value: -1.0,
-        step_m: 0.0,
-        exact: false,
-    };
-
-    /// (lower, upper) bounds of the clearance at pose `k` of sample `s` from this value (`slack`:
-    /// [`EvalConfig::known_slack`]); (0, ∞) for none.
-    #[inline]
-    fn bounds(&self, s: &Sample, k: usize, slack: f64) -> (f64, f64) {
-        if self.value < 0.0 {
-            return (0.0, f64::INFINITY);
-        }
-        let d = (s.step_m - self.step_m).abs() * k as f64 * (1.0 + 1e-9) + slack;
-        (
-            self.value - d,
-            if self.exact {
-                self.value + d
-            } else {
-                f64::INFINITY
-            },
-        )
-    }
 }
 
 impl Scratch {

@@ -39,7 +39,7 @@ fn ceil_steps(x: f64, max: usize) -> usize {
 /// Passive safety against the moving obstacles (Fraichard & Asama's inevitable collision
 /// states, read for a braking robot): the command `(v, ω)` is held one control period, then the
 /// robot brakes at `v̇_b` along the same arc (the curvature kept, as the no-admissible fallback
-/// brakes) and rests where it stops for [`DwaParams::rest_horizon_s`]. True when no moving
+/// brakes) and rests where it stops for [`crate::DwaParams::rest_horizon_s`]. True when no moving
 /// obstacle, predicted with its velocity (and its turns, as mirror images), touches the disc
 /// on the way or at rest. A stop beyond the predicted arc is taken at the arc's end.
 pub(super) fn brakes_safely(

@@ -12,9 +12,9 @@ use crate::shape::ObstacleShape;
 
 /// The moving obstacles that no sample of the current ω can meet while braking or at rest,
 /// decided once per ω from bounds that hold for every sample of it (its `v` in `[v_lo, v_hi]`):
-/// [`super::brakes_safely`] skips them, and where all are skipped it has nothing to do. Most samples
-/// of a cycle are passively safe with room to spare, and the samples of one ω brake along
-/// nearly the same arc.
+/// [`super::brakes_safely`] skips them, and where all are skipped it has nothing to do. Most
+/// samples of a cycle are passively safe with room to spare, and the samples of one ω brake
+/// along nearly the same arc.
 ///
 /// An obstacle is skipped when both hold, with 1 nm (and 1e-12 of the coordinates) of slack
 /// above the rounding of the positions, so that every exact test the sample would make says
