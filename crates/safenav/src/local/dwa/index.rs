@@ -366,43 +366,9 @@ fn segment_from_profile(q: &StaticQuery<'_>, a: Point2, b: Point2, cap: f64) -> 
     }
     let mut best = edge;
     let mut reach = fmin(edge, cap + slack);
-    // The segment's rows, and the columns within reach (clipped to the map: its outside is the
-    // edge term), all inside the window; the ends are inside the map, so truncation is floor.
-    let (y0, y1) = (
-        (lo.y * g.inv_r) as i64 as usize,
-        (hi.y * g.inv_r) as i64 as usize,
-    );
-    let column = |x: f64| {
-        let c = x * g.inv_r;
-        if c < 0.0 {
-            0
-        } else {
-            (c as i64 as usize).min(g.width - 1)
-        }
-    };
-    let (x0, x1) = (column(lo.x - reach), column(hi.x + reach));
-    // (Window-relative through wrapping, as in `StaticQuery::exact`: below or left of the
-    // window wraps past its size.)
-    let (wy0, wy1) = (y0.wrapping_sub(q.wy0), y1.wrapping_sub(q.wy0));
-    let (wx0, wx1) = (x0.wrapping_sub(q.wx0), x1.wrapping_sub(q.wx0));
-    if y1 > y0 + 1 || wy0 >= q.wh || wy1 >= q.wh || wx0 >= q.ww || wx1 >= q.ww {
-        return None;
-    }
-    // A column without a blocked square inside the window reports the window's edge as one:
-    // harmless (no nearer than the real one) unless a square beyond it could be within reach.
-    // (The window's edges are infinite where it reaches the map's.)
-    if lo.y - q.window_bottom_m <= reach || q.window_top_m - hi.y <= reach {
-        return None;
-    }
-    let row = |y: usize| {
-        let start = (y - q.wy0) * q.ww + (x0 - q.wx0);
-        q.profile.get(start..start + (x1 - x0 + 1))
-    };
-    let (Some(low), Some(high)) = (row(y0), row(y1)) else {
-        return None;
-    };
-    let mut left = x0 as f64 * g.r;
-    for (&[below_top, _], &[_, above_bottom]) in low.iter().zip(high) {
+    let span = q.profile_span(lo, hi, reach)?;
+    let mut left = span.left_m;
+    for (&[below_top, _], &[_, above_bottom]) in span.low.iter().zip(span.high) {
         let right = left + g.r;
         let gx = fmax(fmax(left - hi.x, lo.x - right), 0.0);
         // The two candidates' boxes, by their vertical extents (an infinite edge: none).
@@ -429,6 +395,68 @@ fn segment_from_profile(q: &StaticQuery<'_>, a: Point2, b: Point2, cap: f64) -> 
     } else {
         None
     }
+}
+
+impl StaticQuery<'_> {
+    /// The column profile around the map-relative box `[lo, hi]` of a segment no longer than a
+    /// cell along each axis (so spanning at most two rows), out to `reach` (m): the columns
+    /// within reach of the box (clipped to the map: its outside is the callers' edge term), each
+    /// naming the nearest blocked square at or below the box's lower row and the nearest at or
+    /// above its upper row. Every blocked square of those columns in the box's rows is one of
+    /// them, and no other square of a column is nearer than they are. `None` where the box is
+    /// larger, leaves the window, or the window's edge is within reach (a column without a
+    /// square inside the window names that edge as one). `lo` must be inside the map.
+    #[inline(always)] // on both callers' hot paths (outlined, it cost the clutter scene 1%)
+    fn profile_span(&self, lo: Point2, hi: Point2, reach: f64) -> Option<ProfileSpan<'_>> {
+        let g = &self.g;
+        if !(hi.x - lo.x <= g.r && hi.y - lo.y <= g.r) {
+            return None;
+        }
+        // The box's rows (inside the map: truncation is floor), and the columns within reach.
+        let (y0, y1) = (
+            (lo.y * g.inv_r) as i64 as usize,
+            (hi.y * g.inv_r) as i64 as usize,
+        );
+        let column = |x: f64| {
+            let c = x * g.inv_r;
+            if c < 0.0 {
+                0
+            } else {
+                (c as i64 as usize).min(g.width - 1)
+            }
+        };
+        let (x0, x1) = (column(lo.x - reach), column(hi.x + reach));
+        // Window-relative through wrapping, as in `StaticQuery::exact`: below or left of the
+        // window wraps past its size.
+        let (wy0, wy1) = (y0.wrapping_sub(self.wy0), y1.wrapping_sub(self.wy0));
+        let (wx0, wx1) = (x0.wrapping_sub(self.wx0), x1.wrapping_sub(self.wx0));
+        if y1 > y0 + 1 || wy0 >= self.wh || wy1 >= self.wh || wx0 >= self.ww || wx1 >= self.ww {
+            return None;
+        }
+        // (The window's edges are infinite where it reaches the map's.)
+        if lo.y - self.window_bottom_m <= reach || self.window_top_m - hi.y <= reach {
+            return None;
+        }
+        let row = |r: usize| {
+            let start = r * self.ww + wx0;
+            self.profile.get(start..start + (wx1 - wx0 + 1))
+        };
+        Some(ProfileSpan {
+            left_m: x0 as f64 * g.r,
+            low: row(wy0)?,
+            high: row(wy1)?,
+        })
+    }
+}
+
+/// The columns of the profile around a segment's box ([`StaticQuery::profile_span`]): per
+/// column, the nearest blocked square at or below the box's lower row is `low[i][0]` (its top
+/// edge) and the nearest at or above its upper row is `high[i][1]` (its bottom edge), infinite
+/// for none; the first column's left edge is `left_m`.
+struct ProfileSpan<'a> {
+    left_m: f64,
+    low: &'a [[f64; 2]],
+    high: &'a [[f64; 2]],
 }
 
 /// Centre of cell `(x, y)`, map-relative.

@@ -33,40 +33,12 @@ impl StaticQuery<'_> {
         if edge.is_nan() || edge < need {
             return false;
         }
-        let (y0, y1) = (
-            (lo.y * g.inv_r) as i64 as usize,
-            (hi.y * g.inv_r) as i64 as usize,
-        );
-        let column = |x: f64| {
-            let c = x * g.inv_r;
-            if c < 0.0 {
-                0
-            } else {
-                (c as i64 as usize).min(g.width - 1)
-            }
-        };
-        let (x0, x1) = (column(lo.x - need), column(hi.x + need));
-        // Window-relative, through wrapping (below or left of the window wraps past its size).
-        let (ry0, ry1) = (y0.wrapping_sub(self.wy0), y1.wrapping_sub(self.wy0));
-        let (cx0, cx1) = (x0.wrapping_sub(self.wx0), x1.wrapping_sub(self.wx0));
-        if y1 > y0 + 1 || ry0 >= self.wh || ry1 >= self.wh || cx0 >= self.ww || cx1 >= self.ww {
-            return false;
-        }
-        // A column without a blocked square inside the window names the window's edge as one
-        // (no nearer than a real one), unless a square beyond the edge could be within reach.
-        if lo.y - self.window_bottom_m <= need || self.window_top_m - hi.y <= need {
-            return false;
-        }
-        let row = |r: usize| {
-            let start = r * self.ww + cx0;
-            self.profile.get(start..start + (cx1 - cx0 + 1))
-        };
-        let (Some(low), Some(high)) = (row(ry0), row(ry1)) else {
+        let Some(span) = self.profile_span(lo, hi, need) else {
             return false;
         };
         let need2 = need * need;
-        let mut left = x0 as f64 * g.r;
-        for (&[below_top, _], &[_, above_bottom]) in low.iter().zip(high) {
+        let mut left = span.left_m;
+        for (&[below_top, _], &[_, above_bottom]) in span.low.iter().zip(span.high) {
             let right = left + g.r;
             let gx = fmax(fmax(left - hi.x, lo.x - right), 0.0);
             // The two candidates, by their vertical extents (an infinite edge: none, whose gap
