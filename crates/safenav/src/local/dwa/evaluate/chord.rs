@@ -130,8 +130,11 @@ pub(super) fn chord_clear_steps(
         None => return 0,
     };
     let need = s.thr + s.step_m.abs() * dev * (1.0 + 1e-9) + cfg.known_slack;
-    // The chord starts at pose k: where its exact clearance is known and falls short of
-    // `need`, the query would fail.
+    // Queries spared (a chord not asked leaves its steps to their own tests, so these only
+    // save work): where the exact clearance at pose k, or an upper bound at pose k + m, falls
+    // short of `need`, the chord would fail (a capped value is at least the cap, far above
+    // `need`); where the last step's clearance, extrapolated over the chord, falls short, it
+    // most likely would (a path closing on a wall: the benchmark's cruise case).
     if e0_exact >= 0.0 && e0_exact < need {
         return 0;
     }
