@@ -383,6 +383,26 @@ impl NodeCore {
         out
     }
 
+    /// After a cycle's command was published: the replan the cycle asked for, and the new plan
+    /// to publish when it changed.
+    pub fn between_cycles(&mut self) -> Outputs {
+        let mut out = Outputs::default();
+        let Some(drive) = self.drive.as_mut() else {
+            return out;
+        };
+        let replans = drive.replans();
+        if let Some(note) = drive.between_cycles() {
+            if drive.replans() != replans {
+                out.plan = Some(drive.key_nodes().to_vec());
+                self.log
+                    .push(format!("replanned: {} key nodes", drive.key_nodes().len()));
+            } else {
+                self.log.push(note);
+            }
+        }
+        out
+    }
+
     /// The status line: `key=value` pairs, then `detail=` and free text to the end of the line.
     pub fn status_line(&self, now_s: f64) -> String {
         let phase = self.state.phase(now_s);

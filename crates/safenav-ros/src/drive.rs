@@ -225,6 +225,12 @@ impl Drive {
         self.nav.replans()
     }
 
+    /// The work the last cycle left for after its command was published (a replan); what was
+    /// done, or `None`.
+    pub fn between_cycles(&mut self) -> Option<String> {
+        self.nav.between_cycles().map(|w| w.note)
+    }
+
     /// One control cycle at `t_s` (s, monotonic): `new_cells` are static obstacle cells first
     /// seen now (cells already known are ignored), `tracked` the moving (or not yet classified)
     /// obstacles in view.

@@ -153,6 +153,9 @@ pub async fn run(cfg: NodeConfig, master_uri: &str) -> Result<(), String> {
                     if cycled {
                         core.record_latency_ms(received.elapsed().as_secs_f64() * 1e3);
                     }
+                    // After the command is out (and the latency taken): the cycle's replan.
+                    let out = core.between_cycles();
+                    pubs.send(&mut core, &cfg, out, start).await;
                 }
                 Some(Err(e)) => log(start, &bad(&t.odom, &e)),
                 None => { log(start, "odom subscription closed"); break; }
@@ -177,6 +180,8 @@ pub async fn run(cfg: NodeConfig, master_uri: &str) -> Result<(), String> {
             },
             _ = tick.tick() => {
                 let out = core.on_tick(now());
+                pubs.send(&mut core, &cfg, out, start).await;
+                let out = core.between_cycles();
                 pubs.send(&mut core, &cfg, out, start).await;
             }
             _ = sigterm.recv() => { log(start, "SIGTERM: stopping the robot"); break; }

@@ -129,7 +129,7 @@ pub use local::tracked::TrackedObstacle;
 pub use local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalRequest};
 pub use metrics::{PathMetrics, path_length_m, turns};
 pub use nav::{
-    ControlCommand, Controller, GlobalChoice, LocalChoice, NavAlgorithm, NavError, NavStatus,
+    BetweenCycles, ControlCommand, Controller, GlobalChoice, LocalChoice, NavAlgorithm, NavError, NavStatus,
     Navigator, NavigatorParams, Recovery, RecoveryCounts, RecoveryList, RecoveryParams, Sensed,
     StepInfo, UnknownSpace,
 };

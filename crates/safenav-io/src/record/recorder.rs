@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use foxglove::messages::log::Level;
 use foxglove::messages::{ArrowPrimitive, SceneUpdate, TextPrimitive};
 use safenav::{
-    Cell, CellState, ControlCommand, Controller, NavStatus, Navigator, OccupancyGrid, Point2,
+    BetweenCycles, Cell, CellState, ControlCommand, Controller, NavStatus, Navigator, OccupancyGrid, Point2,
     Pose2, RobotState, SampleEvaluation, Sensed, SimResult,
 };
 
@@ -434,5 +434,9 @@ impl Controller for Recorder<'_> {
             p.wait_until(t_s);
         }
         command
+    }
+
+    fn between_cycles(&mut self) -> Option<BetweenCycles> {
+        self.nav.between_cycles()
     }
 }

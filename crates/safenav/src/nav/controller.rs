@@ -159,6 +159,18 @@ impl ControlCommand {
     }
 }
 
+/// Work a controller did after its cycle's command was sent and before the next cycle (a
+/// replan the cycle asked for): outside the cycle's latency, inside its period.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BetweenCycles {
+    /// What was done ("replanned (12 waypoints)", "replanning failed: ...").
+    pub note: String,
+    /// Wall-clock time of the work.
+    pub compute_time: Duration,
+    /// Thread CPU time of the work (`None` where the platform has no per-thread CPU clock).
+    pub compute_cpu_time: Option<Duration>,
+}
+
 /// Anything that turns what a robot senses into a velocity command, once per control cycle:
 /// the [`crate::Navigator`], or a test's own controller.
 pub trait Controller {
@@ -175,6 +187,13 @@ pub trait Controller {
     fn gives_up_when_stuck(&self) -> bool {
         false
     }
+
+    /// Runs the work the last cycle left for after its command was sent; the host calls it
+    /// once the command is on its way (the simulator after each cycle, the ROS node after
+    /// publishing `/cmd_vel`). `None` when there was nothing to do. Default: nothing.
+    fn between_cycles(&mut self) -> Option<BetweenCycles> {
+        None
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for &mut C {
@@ -184,6 +203,9 @@ impl<C: Controller + ?Sized> Controller for &mut C {
     fn gives_up_when_stuck(&self) -> bool {
         (**self).gives_up_when_stuck()
     }
+    fn between_cycles(&mut self) -> Option<BetweenCycles> {
+        (**self).between_cycles()
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for Box<C> {
@@ -192,5 +214,8 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
     }
     fn gives_up_when_stuck(&self) -> bool {
         (**self).gives_up_when_stuck()
+    }
+    fn between_cycles(&mut self) -> Option<BetweenCycles> {
+        (**self).between_cycles()
     }
 }

@@ -41,7 +41,7 @@ pub(crate) mod presets;
 pub(crate) mod recovery;
 pub(crate) mod route;
 
-pub use controller::{ControlCommand, Controller, NavStatus, Sensed, StepInfo};
+pub use controller::{BetweenCycles, ControlCommand, Controller, NavStatus, Sensed, StepInfo};
 pub use error::NavError;
 pub use navigator::Navigator;
 pub use occupancy::UnknownSpace;

@@ -15,7 +15,9 @@ use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::patrol::PatrolTracker;
 use crate::local::robot::RobotState;
 use crate::local::{LocalOutcome, LocalPlanner, LocalRequest};
-use crate::nav::controller::{ControlCommand, Controller, NavStatus, Sensed, StepInfo};
+use crate::nav::controller::{
+    BetweenCycles, ControlCommand, Controller, NavStatus, Sensed, StepInfo,
+};
 use crate::nav::cpu_clock;
 use crate::nav::error::NavError;
 use crate::nav::global_plan;
@@ -29,6 +31,7 @@ use crate::nav::route::{Route, corner_speeds};
 mod crossing;
 mod detour;
 mod recovering;
+mod replanning;
 
 /// How much of the route's room the clearance margin leaves the DWA's constant-curvature arcs
 /// to follow a leg whose room is exactly the margin (m).
@@ -115,6 +118,10 @@ pub struct Navigator {
     /// False after [`Navigator::update_map`] failed to plan on the new map: the old route no
     /// longer describes the world, and `step` refuses to drive on it.
     route_valid: bool,
+    /// A replan a cycle asked for, to run between cycles.
+    pending_replan: Option<replanning::PendingReplan>,
+    /// The status and note of a replan run between cycles, for the next cycle to report.
+    replan_done: Option<(NavStatus, String)>,
 }
 
 impl Navigator {
@@ -163,6 +170,8 @@ impl Navigator {
             recoveries: params.recovery.map(Recoveries::new),
             seen,
             route_valid: true,
+            pending_replan: None,
+            replan_done: None,
         };
         nav.set_goal(start, goal)?;
         Ok(nav)
@@ -176,6 +185,7 @@ impl Navigator {
         check_point("start", from.position())?;
         let previous = self.goal;
         self.goal = goal;
+        self.forget_pending_replan();
         if let Err(e) = self.plan_global(from.position()) {
             self.goal = previous;
             return Err(e);
@@ -193,6 +203,7 @@ impl Navigator {
     /// map, `from` outside it) the new map is kept and [`Navigator::step`] refuses to drive on the
     /// old route ([`NavError::NoGlobalPath`]) until [`Navigator::set_goal`] succeeds.
     pub fn update_map(&mut self, map: &OccupancyGrid, from: Pose2) -> Result<(), NavError> {
+        self.forget_pending_replan();
         (self.known, self.seen) = known_and_seen(map, &self.params);
         self.clearance = ClearanceMap::new(&self.known);
         let planned = self.plan_global(from.position());
@@ -384,6 +395,8 @@ impl Navigator {
         dt_s: f64,
     ) -> Result<ControlCommand, NavError> {
         check_inputs(state, sensed, dt_s)?;
+        // The host did not run the last cycle's replan between cycles: run it before driving.
+        self.between_cycles();
         if !self.route_valid {
             return Err(NavError::NoGlobalPath {
                 status: "no path on the updated map",
@@ -587,50 +600,6 @@ impl Navigator {
         c.info.replans = self.replans;
         c
     }
-
-    /// Progress bookkeeping, and a replan from `position` when obstacles the map did not show
-    /// block the route and the robot made no progress for [`NavigatorParams::replan_after_s`]
-    /// (at once with [`NavigatorParams::replan_when_blocked`]).
-    fn replan_if_blocked(
-        &mut self,
-        t_s: f64,
-        position: Point2,
-        goal_distance_m: f64,
-    ) -> (NavStatus, Option<String>) {
-        if goal_distance_m < self.best_goal_distance_m - 0.05 {
-            self.best_goal_distance_m = goal_distance_m;
-            self.last_progress_t_s = t_s;
-        }
-        let Some(after) = self.params.replan_after_s else {
-            return (NavStatus::Driving, None);
-        };
-        if matches!(self.params.global, GlobalChoice::None)
-            || !self.learned_since_plan
-            || (t_s - self.last_progress_t_s < after && !self.params.replan_when_blocked)
-            || !self
-                .route
-                .blocked(&self.clearance, position, self.params.limits.radius_m)
-        {
-            return (NavStatus::Driving, None);
-        }
-        self.last_progress_t_s = t_s;
-        match self.plan_global(position) {
-            Ok(()) => {
-                self.replans += 1;
-                let n = self.route.waypoints().len();
-                (
-                    NavStatus::Replanned,
-                    Some(format!("replanned ({n} waypoints)")),
-                )
-            }
-            Err(e) => {
-                // Retried when something new is learned (or by a recovery), not every cycle:
-                // the same map gives the same answer.
-                self.learned_since_plan = false;
-                (NavStatus::Blocked, Some(format!("replanning failed: {e}")))
-            }
-        }
-    }
 }
 
 /// The known map a navigator plans and drives on, and what it has seen, from the `map` handed
@@ -683,6 +652,10 @@ impl Controller for Navigator {
         command.info.compute_cpu_time = cpu_clock::cpu_elapsed(cpu0, cpu_clock::thread_cpu_time());
         command.info.compute_time = t0.elapsed();
         command
+    }
+
+    fn between_cycles(&mut self) -> Option<BetweenCycles> {
+        Navigator::between_cycles(self)
     }
 
     fn gives_up_when_stuck(&self) -> bool {

@@ -103,6 +103,15 @@ pub struct NavigatorParams {
     /// blocked only brings it to a stop against it. Needs `replan_after_s`.
     #[serde(default)]
     pub replan_when_blocked: bool,
+    /// Run those replans between cycles (safenav): the cycle that finds the route blocked asks
+    /// for a replan and drives on the current route (its local planner already avoids what was
+    /// sensed), the replan runs after the command was sent ([`crate::Navigator::between_cycles`],
+    /// [`crate::Controller::between_cycles`]) and the next cycle drives on the new route. A
+    /// replan costs as much as a heavy cycle again; run inside the cycle, it doubles that
+    /// cycle's latency. false: replan inside the cycle. The recovery behaviours' replan runs in
+    /// the cycle either way (the robot is at rest).
+    #[serde(default)]
+    pub replan_between_cycles: bool,
     /// Head for a point on the current leg this many full-speed turning radii (`v_max / ω_max`)
     /// ahead of the robot's projection onto the leg (the leg's end when that is nearer), instead
     /// of for the leg's end (safenav: 2; `None`: the leg's end, the paper). A robot that drifted

@@ -65,8 +65,8 @@ impl NavigatorParams {
     ///
     /// The safenav switches: replanning after 2 s without progress, corner speeds, accepted
     /// risk not charged again, patrol turns predicted, stopping at the goal, detours around
-    /// patrols, replanning as soon as a learned obstacle blocks the route, a look-ahead point on
-    /// the leg and recovery behaviours (not for ac-apf, the paper's plan-once baseline); for the
+    /// patrols, replanning as soon as a learned obstacle blocks the route (between cycles), a
+    /// look-ahead point on the leg and recovery behaviours (not for ac-apf, the paper's plan-once baseline); for the
     /// grid planners also unknown space planned through as free but costed.
     pub fn preset(algorithm: NavAlgorithm, profile: Profile) -> Self {
         let safenav = profile == Profile::Safenav;
@@ -107,6 +107,7 @@ impl NavigatorParams {
             detour_patrols_after_s: (safenav && !ac_apf).then_some(4.0),
             cross_patrols: safenav && !ac_apf,
             replan_when_blocked: safenav && !ac_apf,
+            replan_between_cycles: safenav && !ac_apf,
             lookahead_turn_radii: (safenav && !ac_apf).then_some(2.0),
             recovery: (safenav && !ac_apf).then(RecoveryParams::default),
             unknown_space: (safenav && matches!(global, GlobalChoice::Grid(_)))

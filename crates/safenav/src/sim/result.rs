@@ -176,6 +176,14 @@ pub struct SimResult {
     /// preemption; `None` unless every control call reported one.
     #[serde(default)]
     pub compute_cpu: Option<ComputeStats>,
+    /// How many control calls left work for between cycles
+    /// ([`Controller::between_cycles`](crate::Controller::between_cycles): a replan).
+    #[serde(default)]
+    pub between_cycles_work: usize,
+    /// The CPU time of that work after each control call, zero where there was none (aligned
+    /// with `compute_times`): outside the cycle's latency, inside its period.
+    #[serde(default)]
+    pub between_cycles_cpu_times: Vec<Duration>,
     /// What went wrong that should not have (a command beyond the limits or not finite, a
     /// non-finite pose, the centre through a wall), at most [`MAX_VIOLATIONS`] messages.
     pub invariant_violations: Vec<String>,

@@ -214,6 +214,8 @@ pub fn simulate<C: Controller + ?Sized>(
                 progress_anchor = a;
             }
             rec.control_info(control_index, t0, cmd.info);
+            // The command is on its way: the work the cycle left for before the next one.
+            rec.between_cycles(controller.between_cycles());
             control_index += 1;
         }
         rec.row(world, t0, pose, v, w);
@@ -339,6 +341,9 @@ struct Recorder {
     compute_times: Vec<std::time::Duration>,
     /// The reported CPU times; `None` once a call reported none.
     compute_cpu_times: Option<Vec<std::time::Duration>>,
+    /// The CPU time of the work after each control call (zero for none).
+    between_cycles_cpu_times: Vec<std::time::Duration>,
+    between_cycles_work: usize,
     violations: Vec<String>,
     violation_count: usize,
     local_goal_index: Option<usize>,
@@ -364,6 +369,8 @@ impl Recorder {
             notes: Vec::new(),
             compute_times: Vec::new(),
             compute_cpu_times: Some(Vec::new()),
+            between_cycles_cpu_times: Vec::new(),
+            between_cycles_work: 0,
             violations: Vec::new(),
             violation_count: 0,
             local_goal_index: None,
@@ -440,6 +447,17 @@ impl Recorder {
         self.record_predicted(control_index, t_s, info.predicted);
     }
 
+    /// The work a controller did after a control call (`None`: nothing): its CPU time (the
+    /// wall-clock time where there is no CPU clock). Its note is the next call's to give (a
+    /// replan is reported by the cycle that drives on it).
+    fn between_cycles(&mut self, work: Option<crate::nav::BetweenCycles>) {
+        let t = work.map_or(std::time::Duration::ZERO, |w| {
+            self.between_cycles_work += 1;
+            w.compute_cpu_time.unwrap_or(w.compute_time)
+        });
+        self.between_cycles_cpu_times.push(t);
+    }
+
     /// Keeps every `stride`-th control call's trajectory; past the budget, drops every other one
     /// and doubles the stride.
     fn record_predicted(&mut self, control_index: usize, t_s: f64, poses: Vec<Pose2>) {
@@ -504,6 +522,8 @@ impl Recorder {
                 .filter(|t| !t.is_empty())
                 .map(|t| ComputeStats::of(t)),
             compute_cpu_times: self.compute_cpu_times.unwrap_or_default(),
+            between_cycles_work: self.between_cycles_work,
+            between_cycles_cpu_times: self.between_cycles_cpu_times,
             trace: self.trace,
             obstacle_positions: self.obstacle_positions,
             predicted: self.predicted,
