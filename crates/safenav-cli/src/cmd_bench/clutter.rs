@@ -18,7 +18,9 @@ use safenav::{ClutterParams, NavAlgorithm, Profile, RecoveryCounts, SimOutcome, 
 use safenav_io::{RunOptions, run_scenario};
 use serde::Serialize;
 
-use super::cycle_ms::{max_ms, ms, optional_ms, pooled_p99_ms};
+use super::cycle_ms::{
+    BetweenCyclesStats, PooledCpu, max_ms, ms, optional_ms, pooled_p99_ms, print_between,
+};
 
 use super::execute::collision_note;
 use super::jobs::{default_jobs, run_parallel};
@@ -111,6 +113,8 @@ struct Row {
     /// Every cycle's wall-clock and thread CPU time (the latter empty where not measured).
     cycle_times: Vec<Duration>,
     cpu_times: Vec<Duration>,
+    /// The CPU time of the work after each cycle (a replan between cycles; zero for none).
+    between_times: Vec<Duration>,
 }
 
 /// The counts of one (algorithm, mode).
@@ -157,6 +161,8 @@ pub struct GroupCounts {
     /// time.
     pub cycle_ms_p99_all: Option<f64>,
     pub cycle_cpu_ms_p99_all: Option<f64>,
+    /// The replans run between cycles, and each period's cycle plus that work.
+    pub between_cycles: BetweenCyclesStats,
     /// Field seeds of the first runs that did not reach the goal, for `safenav clutter --seed`.
     pub first_failed_field_seeds: Vec<u64>,
 }
@@ -275,6 +281,7 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
         cpu_p99_max: None,
         cycle_times: Vec::new(),
         cpu_times: Vec::new(),
+        between_times: Vec::new(),
     };
     let field = match clutter_field(job.field_seed, params) {
         Ok(f) => f,
@@ -332,6 +339,7 @@ fn one_run(job: &Job, params: &ClutterParams, profile: Profile) -> Row {
     row.cpu_p99_max = r.compute_cpu.map(|c| (c.p99, c.max));
     row.cycle_times.clone_from(&r.compute_times);
     row.cpu_times.clone_from(&r.compute_cpu_times);
+    row.between_times.clone_from(&r.between_cycles_cpu_times);
     row
 }
 
@@ -410,10 +418,11 @@ fn summarise(
                 cycle_cpu_ms_max: None,
                 cycle_ms_p99_all: None,
                 cycle_cpu_ms_p99_all: None,
+                between_cycles: BetweenCyclesStats::default(),
                 first_failed_field_seeds: Vec::new(),
             };
             let mut p50s = Vec::new();
-            let (mut all_wall, mut all_cpu) = (Vec::new(), Vec::new());
+            let (mut all_wall, mut all_cpu) = (Vec::new(), PooledCpu::default());
             let mut arrivals = Vec::new();
             for r in rows
                 .iter()
@@ -463,7 +472,7 @@ fn summarise(
                 if r.outcome != "error" {
                     p50s.push(r.cycle_p50);
                     all_wall.extend_from_slice(&r.cycle_times);
-                    all_cpu.extend_from_slice(&r.cpu_times);
+                    all_cpu.add(&r.cpu_times, &r.between_times);
                     g.cycle_ms_p99_max = g.cycle_ms_p99_max.max(ms(r.cycle_p99));
                     g.cycle_ms_max = g.cycle_ms_max.max(ms(r.cycle_max));
                     if let Some((p99, max)) = r.cpu_p99_max {
@@ -477,7 +486,8 @@ fn summarise(
             p50s.sort_unstable();
             g.cycle_ms_p50_median = p50s.get(p50s.len() / 2).map_or(0.0, |&d| ms(d));
             g.cycle_ms_p99_all = pooled_p99_ms(&all_wall);
-            g.cycle_cpu_ms_p99_all = pooled_p99_ms(&all_cpu);
+            g.cycle_cpu_ms_p99_all = all_cpu.cycle_p99_ms();
+            g.between_cycles = all_cpu.between_stats();
             g.reached_pct = if g.runs == 0 {
                 0.0
             } else {
@@ -576,6 +586,9 @@ fn print_table(r: &ClutterReport) -> Result<()> {
             g.cycle_ms_max,
             optional_ms(g.cycle_cpu_ms_max)
         )?;
+    }
+    for g in &r.groups {
+        print_between(&format!("{} {}", g.algorithm, g.mode), &g.between_cycles)?;
     }
     for g in &r.groups {
         let c = g.recoveries;

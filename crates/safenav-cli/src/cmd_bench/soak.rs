@@ -18,7 +18,9 @@ use safenav::{
 };
 use serde::Serialize;
 
-use super::cycle_ms::{max_ms, ms, optional_ms, pooled_p99_ms};
+use super::cycle_ms::{
+    BetweenCyclesStats, PooledCpu, max_ms, ms, optional_ms, pooled_p99_ms, print_between,
+};
 
 /// Largest `--runs`: a bound on the work one command line can ask for.
 const MAX_RUNS: usize = 1_000_000;
@@ -102,6 +104,8 @@ pub struct ProfileCounts {
     /// time: the per-cycle figure of the whole soak.
     pub cycle_ms_p99_all: Option<f64>,
     pub cycle_cpu_ms_p99_all: Option<f64>,
+    /// The replans run between cycles, and each period's cycle plus that work.
+    pub between_cycles: BetweenCyclesStats,
 }
 
 #[derive(Debug, Serialize)]
@@ -142,6 +146,8 @@ struct ProfileRun {
     /// Every cycle's wall-clock and thread CPU time (the latter empty where not measured).
     cycle_times: Vec<Duration>,
     cpu_times: Vec<Duration>,
+    /// The CPU time of the work after each cycle (a replan between cycles; zero for none).
+    between_times: Vec<Duration>,
     collision: Option<CollisionReport>,
     near_misses: usize,
     min_wall_gap_m: f64,
@@ -217,6 +223,7 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
         cpu_p99_max: None,
         cycle_times: Vec::new(),
         cpu_times: Vec::new(),
+        between_times: Vec::new(),
         collision: None,
         near_misses: 0,
         min_wall_gap_m: f64::INFINITY,
@@ -275,6 +282,7 @@ fn run_profile(s: &RandomScenario, profile: Profile, no_prior_map: bool) -> Prof
             cpu_p99_max: r.compute_cpu.map(|c| (c.p99, c.max)),
             cycle_times: r.compute_times,
             cpu_times: r.compute_cpu_times,
+            between_times: r.between_cycles_cpu_times,
             collision: r.collision,
             near_misses: r.near_misses,
             min_wall_gap_m: r.min_wall_gap_m,
@@ -288,7 +296,7 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
     let mut counts = [ProfileCounts::default(), ProfileCounts::default()];
     let mut p50s: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
     let mut all_wall: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
-    let mut all_cpu: [Vec<Duration>; 2] = [Vec::new(), Vec::new()];
+    let mut all_cpu: [PooledCpu; 2] = Default::default();
     let mut violations = Violations {
         count: 0,
         first: Vec::new(),
@@ -372,7 +380,7 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
             if pr.outcome.is_ok() {
                 p50s[k].push(pr.cycle_p50);
                 all_wall[k].extend_from_slice(&pr.cycle_times);
-                all_cpu[k].extend_from_slice(&pr.cpu_times);
+                all_cpu[k].add(&pr.cpu_times, &pr.between_times);
                 c.cycle_ms_p99_max = c.cycle_ms_p99_max.max(ms(pr.cycle_p99));
                 c.cycle_ms_max = c.cycle_ms_max.max(ms(pr.cycle_max));
                 if let Some((p99, max)) = pr.cpu_p99_max {
@@ -386,7 +394,8 @@ fn summarise(args: &SoakArgs, records: &[RunRecord], elapsed: Duration) -> SoakR
         p.sort_unstable();
         c.cycle_ms_p50_median = p.get(p.len() / 2).map_or(0.0, |&d| ms(d));
         c.cycle_ms_p99_all = pooled_p99_ms(&all_wall[k]);
-        c.cycle_cpu_ms_p99_all = pooled_p99_ms(&all_cpu[k]);
+        c.cycle_cpu_ms_p99_all = all_cpu[k].cycle_p99_ms();
+        c.between_cycles = all_cpu[k].between_stats();
     }
     let [first, second] = counts;
     let (safenav, paper) = if Profile::ALL[0] == Profile::Safenav {
@@ -421,7 +430,7 @@ fn print_cycles(name: &str, c: &ProfileCounts) -> Result<()> {
         c.cycle_ms_max,
         optional_ms(c.cycle_cpu_ms_max)
     )?;
-    Ok(())
+    print_between(name, &c.between_cycles)
 }
 
 fn print_table(r: &SoakReport) -> Result<()> {
