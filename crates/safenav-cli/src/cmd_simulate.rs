@@ -122,6 +122,11 @@ pub struct SimReport {
     pub cycle_cpu_ms_max: Option<f64>,
     pub control_cycles: usize,
     pub replans: usize,
+    /// Of those, the replans run between cycles (after a cycle's command,
+    /// `NavigatorParams::replan_between_cycles`), and the largest one's thread CPU time (ms;
+    /// null for none): outside the cycle times above.
+    pub replans_between_cycles: usize,
+    pub between_cycles_cpu_ms_max: Option<f64>,
     /// How many times each recovery behaviour ran (rotate, back_up, replan), and whether the
     /// run ended because the navigator gave up after all of them (a `stuck` outcome with
     /// `gave_up` false is the simulator's own no-motion rule).
@@ -212,6 +217,13 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         cycle_cpu_ms_max: r.compute_cpu.map(|c| ms(c.max)),
         control_cycles: r.compute.cycles,
         replans: out.replans,
+        replans_between_cycles: r.between_cycles_work,
+        between_cycles_cpu_ms_max: r
+            .between_cycles_cpu_times
+            .iter()
+            .max()
+            .filter(|d| !d.is_zero())
+            .map(|&d| ms(d)),
         recoveries: r.recoveries,
         gave_up: r.gave_up,
         moving_obstacles: out.prepared.moving.len(),
@@ -316,6 +328,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             report.cycle_cpu_ms_max,
         ) {
             outln!("  thread CPU time per cycle: p50 {p50:.3} / p99 {p99:.3} / max {max:.3} ms")?;
+        }
+        if let Some(max) = report.between_cycles_cpu_ms_max {
+            outln!(
+                "  replans between cycles: {} (after the cycle's command; thread CPU max {max:.3} ms)",
+                report.replans_between_cycles
+            )?;
         }
         if !scenario.unmapped_cells.is_empty() && report.sensor_range_m < report.braking_distance_m
         {

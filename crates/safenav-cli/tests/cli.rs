@@ -320,6 +320,8 @@ fn simulate_reports_honest_outcomes_deterministically() {
         "cycle_cpu_ms_p50",
         "cycle_cpu_ms_p99",
         "cycle_cpu_ms_max",
+        "replans_between_cycles",
+        "between_cycles_cpu_ms_max",
     ] {
         assert!(a.get(key).is_some(), "missing {key}: {a}");
     }
