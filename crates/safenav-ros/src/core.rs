@@ -627,6 +627,62 @@ mod tests {
     }
 
     #[test]
+    fn a_sensed_block_is_replanned_after_the_command_and_its_plan_published_then() {
+        let mut n = NodeCore::new(NodeConfig::default());
+        n.on_map(0.0, &map_msg());
+        n.on_odom(0.0, &odom(0.5, 1.5));
+        let out = n.on_goal(0.0, &goal(3.0, 1.5));
+        assert_eq!(out.plan.as_ref().map(Vec::len), Some(2), "straight line");
+        // A wall the map lacks, 1 m ahead, y 0.9-2.1 m; every other beam returns nothing.
+        let ranges: Vec<f32> = (0..720)
+            .map(|k| {
+                let a = std::f64::consts::TAU * f64::from(k) / 720.0;
+                let r = 1.0 / a.cos();
+                let y = 1.5 + r * a.sin();
+                if a.cos() > 0.1 && (0.9..=2.1).contains(&y) {
+                    r as f32
+                } else {
+                    f32::INFINITY
+                }
+            })
+            .collect();
+        let scan = sensor_msgs::LaserScan {
+            angle_min: 0.0,
+            angle_max: std::f32::consts::TAU * 719.0 / 720.0,
+            angle_increment: std::f32::consts::TAU / 720.0,
+            range_min: 0.05,
+            range_max: 3.5,
+            ranges,
+            ..Default::default()
+        };
+        // Still for enough scans to be static cells, then a control cycle learns them.
+        let mut t = 0.0;
+        let mut asked = None;
+        for _ in 0..40 {
+            t += 0.1;
+            n.on_scan(t, &scan);
+            let replans = n.drive().map_or(0, Drive::replans);
+            let out = n.on_odom(t, &odom(0.5, 1.5));
+            if out.local_plan.is_some()
+                && n.last.note.as_deref().is_some_and(|s| s.contains("between cycles"))
+            {
+                // The cycle's command went out on the old route; no plan yet.
+                assert!(out.plan.is_none());
+                assert_eq!(n.drive().map(Drive::replans), Some(replans));
+                asked = Some(replans);
+                break;
+            }
+            n.between_cycles();
+        }
+        let replans = asked.expect("the sensed wall blocked the route");
+        let out = n.between_cycles();
+        let plan = out.plan.expect("the replan's plan, published after the command");
+        assert!(plan.len() > 2, "around the wall: {plan:?}");
+        assert_eq!(n.drive().map(Drive::replans), Some(replans + 1));
+        assert!(n.between_cycles().plan.is_none(), "once");
+    }
+
+    #[test]
     fn a_new_goal_replaces_the_current_one_and_arrival_stops() {
         let mut n = NodeCore::new(NodeConfig::default());
         n.on_map(0.0, &map_msg());
