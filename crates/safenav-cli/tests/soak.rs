@@ -27,7 +27,11 @@ fn counts(v: &Value) -> Value {
         let c = o.get_mut(p).unwrap().as_object_mut().unwrap();
         c.retain(|k, _| !k.starts_with("cycle_ms") && !k.starts_with("cycle_cpu_ms"));
         // The replans between cycles: how many is a count, what they cost is timing.
-        let b = c.get_mut("between_cycles").unwrap().as_object_mut().unwrap();
+        let b = c
+            .get_mut("between_cycles")
+            .unwrap()
+            .as_object_mut()
+            .unwrap();
         b.retain(|k, _| k == "work");
     }
     v

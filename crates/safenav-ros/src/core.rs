@@ -664,7 +664,10 @@ mod tests {
             let replans = n.drive().map_or(0, Drive::replans);
             let out = n.on_odom(t, &odom(0.5, 1.5));
             if out.local_plan.is_some()
-                && n.last.note.as_deref().is_some_and(|s| s.contains("between cycles"))
+                && n.last
+                    .note
+                    .as_deref()
+                    .is_some_and(|s| s.contains("between cycles"))
             {
                 // The cycle's command went out on the old route; no plan yet.
                 assert!(out.plan.is_none());
@@ -676,7 +679,9 @@ mod tests {
         }
         let replans = asked.expect("the sensed wall blocked the route");
         let out = n.between_cycles();
-        let plan = out.plan.expect("the replan's plan, published after the command");
+        let plan = out
+            .plan
+            .expect("the replan's plan, published after the command");
         assert!(plan.len() > 2, "around the wall: {plan:?}");
         assert_eq!(n.drive().map(Drive::replans), Some(replans + 1));
         assert!(n.between_cycles().plan.is_none(), "once");

@@ -129,9 +129,9 @@ pub use local::tracked::TrackedObstacle;
 pub use local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalRequest};
 pub use metrics::{PathMetrics, path_length_m, turns};
 pub use nav::{
-    BetweenCycles, ControlCommand, Controller, GlobalChoice, LocalChoice, NavAlgorithm, NavError, NavStatus,
-    Navigator, NavigatorParams, Recovery, RecoveryCounts, RecoveryList, RecoveryParams, Sensed,
-    StepInfo, UnknownSpace,
+    BetweenCycles, ControlCommand, Controller, GlobalChoice, LocalChoice, NavAlgorithm, NavError,
+    NavStatus, Navigator, NavigatorParams, Recovery, RecoveryCounts, RecoveryList, RecoveryParams,
+    Sensed, StepInfo, UnknownSpace,
 };
 pub use profile::Profile;
 pub use shape::ObstacleShape;

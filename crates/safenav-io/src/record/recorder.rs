@@ -7,8 +7,8 @@ use std::collections::HashSet;
 use foxglove::messages::log::Level;
 use foxglove::messages::{ArrowPrimitive, SceneUpdate, TextPrimitive};
 use safenav::{
-    BetweenCycles, Cell, CellState, ControlCommand, Controller, NavStatus, Navigator, OccupancyGrid, Point2,
-    Pose2, RobotState, SampleEvaluation, Sensed, SimResult,
+    BetweenCycles, Cell, CellState, ControlCommand, Controller, NavStatus, Navigator,
+    OccupancyGrid, Point2, Pose2, RobotState, SampleEvaluation, Sensed, SimResult,
 };
 
 use super::convert::{
