@@ -99,6 +99,8 @@ pub struct Navigator {
     patrol: PatrolTracker,
     /// Scratch: the cells of one `add_obstacle_cells` call that were not occupied yet.
     fresh: Vec<Cell>,
+    /// Scratch: their centres (world metres).
+    fresh_centres: Vec<Point2>,
     /// The grid planner's query buffers, kept warm across the planners of successive plans.
     plan_buffers: QueryBuffers,
     global_planning_time: Duration,
@@ -159,6 +161,7 @@ impl Navigator {
             dynamic_with_turns: Vec::new(),
             patrol: PatrolTracker::new(),
             fresh: Vec::new(),
+            fresh_centres: Vec::new(),
             plan_buffers: QueryBuffers::default(),
             global_planning_time: Duration::ZERO,
             replans: 0,
@@ -242,7 +245,12 @@ impl Navigator {
         if self.fresh.is_empty() {
             return;
         }
-        self.route.forget_clearance();
+        self.fresh_centres.clear();
+        let known = &self.known;
+        self.fresh_centres
+            .extend(self.fresh.iter().map(|&c| known.world_from_cell(c)));
+        self.route
+            .learned(&self.fresh_centres, self.known.resolution_m());
         // Exact and equal to a rebuild, at the cost of the region whose clearance changes.
         match self.clearance.add_obstacle_cells(&self.fresh) {
             Ok(changed) => {

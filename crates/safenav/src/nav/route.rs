@@ -3,7 +3,7 @@
 //! needs to brake for the next corner or the goal.
 
 use crate::clearance::ClearanceMap;
-use crate::geometry::{Point2, wrap_angle};
+use crate::geometry::{Point2, point_segment_distance, wrap_angle};
 use crate::local::robot::RobotLimits;
 
 /// The local goals and the current one.
@@ -19,6 +19,12 @@ pub(crate) struct Route {
     /// Per leg (ending at waypoint i), its exact clearance (m), computed when first asked and
     /// forgotten when the known map changes; NaN until then.
     leg_clearance_m: Vec<f64>,
+    /// Per leg (ending at waypoint i), whether it passes closer than `blocked_radius_m` to a
+    /// known obstacle, `None` until asked ([`Route::blocked_on_known`]). The known map only
+    /// gains obstacles, so `Some(true)` stays; `Some(false)` is forgotten when a learned cell
+    /// comes near the leg ([`Route::learned`]).
+    leg_blocked: Vec<Option<bool>>,
+    blocked_radius_m: f64,
 }
 
 impl Route {
@@ -29,6 +35,8 @@ impl Route {
             goal_index: 1,
             corner_speed_m_s: vec![f64::INFINITY, 0.0],
             leg_clearance_m: vec![f64::NAN; 2],
+            leg_blocked: vec![None; 2],
+            blocked_radius_m: f64::NAN,
         }
     }
 
@@ -36,6 +44,8 @@ impl Route {
     pub(crate) fn along(waypoints: Vec<Point2>, corner_speed_m_s: Vec<f64>) -> Self {
         Self {
             leg_clearance_m: vec![f64::NAN; waypoints.len()],
+            leg_blocked: vec![None; waypoints.len()],
+            blocked_radius_m: f64::NAN,
             waypoints,
             goal_index: 1,
             corner_speed_m_s,
@@ -117,9 +127,55 @@ impl Route {
         room
     }
 
-    /// Forgets the legs' clearances (the known map changed).
-    pub(crate) fn forget_clearance(&mut self) {
+    /// The known map gained obstacle cells centred at `centres` (cells `cell_m` wide): forgets
+    /// the legs' clearances, and the legs found clear that such a cell may now block (its centre
+    /// within the radius plus half a cell's diagonal of the leg, with room for rounding: a
+    /// square nearer than the radius to the leg has its centre within that).
+    pub(crate) fn learned(&mut self, centres: &[Point2], cell_m: f64) {
         self.leg_clearance_m.fill(f64::NAN);
+        let reach_m = (self.blocked_radius_m + cell_m * std::f64::consts::FRAC_1_SQRT_2)
+            * (1.0 + 1e-9)
+            + 1e-9;
+        for i in 1..self.waypoints.len() {
+            let (a, b) = (self.waypoints[i - 1], self.waypoints[i]);
+            if self.leg_blocked[i] == Some(false)
+                && !centres
+                    .iter()
+                    .all(|&c| point_segment_distance(c, a, b) > reach_m)
+            {
+                self.leg_blocked[i] = None;
+            }
+        }
+    }
+
+    /// [`Route::blocked`] on the known map's `clearance`, the legs' answers kept until a learned
+    /// cell comes near them ([`Route::learned`] must hear of every cell the map gains): the
+    /// navigator asks every cycle while obstacles are being learned, and only the segment from
+    /// the robot to its local goal changes from cycle to cycle.
+    pub(crate) fn blocked_on_known(
+        &mut self,
+        clearance: &ClearanceMap,
+        from: Point2,
+        radius_m: f64,
+    ) -> bool {
+        if radius_m != self.blocked_radius_m {
+            self.leg_blocked.fill(None);
+            self.blocked_radius_m = radius_m;
+        }
+        let first = self.waypoints[self.goal_index];
+        if clearance.segment_clearance_within_m(from, first, radius_m) < radius_m {
+            return true;
+        }
+        for i in self.goal_index + 1..self.waypoints.len() {
+            let (a, b) = (self.waypoints[i - 1], self.waypoints[i]);
+            let blocked = *self.leg_blocked[i].get_or_insert_with(|| {
+                clearance.segment_clearance_within_m(a, b, radius_m) < radius_m
+            });
+            if blocked {
+                return true;
+            }
+        }
+        false
     }
 
     /// True when a remaining leg, from `from` on, passes closer than `radius_m` to a known
@@ -200,4 +256,68 @@ pub(crate) fn corner_speeds(
             limits.max_angular_speed_rad_s * cut / excess
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Cell, CellState, OccupancyGrid};
+    use crate::rng::{seeded, unit_f64};
+
+    /// The kept answers agree with a fresh search after every learned cell: random routes on
+    /// grids that gain random cells one batch at a time, robots of several radii.
+    #[test]
+    fn kept_leg_answers_agree_with_a_fresh_search_as_cells_are_learned() {
+        let mut rng = seeded(7);
+        let mut checked = (0, 0);
+        for trial in 0..40 {
+            let res = [0.1, 0.15, 0.05][trial % 3];
+            let (w, h) = (40, 30);
+            let mut grid = OccupancyGrid::new(w, h, res, Point2::new(-1.0, 0.5)).unwrap();
+            let mut clearance = ClearanceMap::new(&grid);
+            let mut at = |rng: &mut _| {
+                Point2::new(
+                    -1.0 + unit_f64(rng) * w as f64 * res,
+                    0.5 + unit_f64(rng) * h as f64 * res,
+                )
+            };
+            let waypoints: Vec<Point2> = (0..6).map(|_| at(&mut rng)).collect();
+            let mut route = Route::along(waypoints, vec![f64::INFINITY; 6]);
+            let radius_m = res * (0.5 + 2.0 * unit_f64(&mut rng));
+            for _ in 0..30 {
+                let from = at(&mut rng);
+                if unit_f64(&mut rng) < 0.2 {
+                    route.advance(route.local_goal(), 1e-6);
+                }
+                let kept = route.blocked_on_known(&clearance, from, radius_m);
+                assert_eq!(
+                    kept,
+                    route.blocked(&clearance, from, radius_m),
+                    "trial {trial}"
+                );
+                checked.0 += usize::from(kept);
+                checked.1 += 1;
+                // A few cells learned.
+                let cells: Vec<Cell> = (0..1 + trial % 3)
+                    .map(|_| {
+                        Cell::new(
+                            (unit_f64(&mut rng) * w as f64) as usize,
+                            (unit_f64(&mut rng) * h as f64) as usize,
+                        )
+                    })
+                    .collect();
+                for &c in &cells {
+                    grid.set(c, CellState::Occupied).unwrap();
+                }
+                clearance = ClearanceMap::new(&grid);
+                let centres: Vec<Point2> = cells.iter().map(|&c| grid.world_from_cell(c)).collect();
+                route.learned(&centres, res);
+            }
+        }
+        // Both answers occur often.
+        assert!(
+            checked.0 > 100 && checked.1 - checked.0 > 100,
+            "{checked:?}"
+        );
+    }
 }

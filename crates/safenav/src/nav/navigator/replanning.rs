@@ -75,7 +75,7 @@ impl Navigator {
             || (t_s - self.last_progress_t_s < after && !self.params.replan_when_blocked)
             || !self
                 .route
-                .blocked(&self.clearance, position, self.params.limits.radius_m)
+                .blocked_on_known(&self.clearance, position, self.params.limits.radius_m)
         {
             return (NavStatus::Driving, None);
         }
