@@ -21,7 +21,7 @@ use chord::ChordCache;
 use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
 use heading::HeadingFrame;
 pub(super) use heading::HeadingFrames;
-use known::Known;
+use known::{Known, KnownRows};
 use passive::{PassiveFan, brakes_safely, held_meets_turn_back, is_blind_bet};
 use sweep::DynamicSweep;
 
@@ -37,9 +37,9 @@ pub(super) struct Scratch {
     /// Per pose of the sample being evaluated: its exact static clearance capped at the
     /// sample's cap, or -1 while not computed.
     exact: Vec<f64>,
-    /// Per pose: the last exact static clearance computed there for any sample of the current
-    /// ω ([`Known`]).
-    known: Vec<Known>,
+    /// Per pose: the last exact static clearance computed there by an earlier sample
+    /// ([`KnownRows`]).
+    known: KnownRows,
     /// Per ω: the steps before this one are clear of static obstacles for every sample of it,
     /// even with the static margin ([`fan_clear_prefix`]).
     static_from: usize,
@@ -60,7 +60,7 @@ impl Scratch {
             unit: vec![Point2::default(); steps + 1],
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
-            known: vec![Known::NONE; steps + 1],
+            known: KnownRows::default(),
             static_from: 0,
             passive_fan: PassiveFan::default(),
             sweep: DynamicSweep::default(),
@@ -428,9 +428,10 @@ pub(super) fn evaluate_samples(
     }
     records.clear();
     scratch.headings.clear(v_samples.len(), cfg.start, cfg.dt);
+    scratch.known.new_cycle(cfg, v_samples, w_samples);
     for &w in w_samples {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
-        scratch.known.fill(Known::NONE);
+        scratch.known.next_omega();
         scratch.chords.next_omega(cfg.steps);
         if let (Some(&v_lo), Some(&v_hi)) = (v_samples.first(), v_samples.last()) {
             // Passive safety traces each sample with its contact threshold, the largest at an
@@ -458,7 +459,8 @@ pub(super) fn evaluate_samples(
             yaw_rad: yaw + w * cfg.dt * cfg.heading_step as f64,
             unit: scratch.unit[cfg.heading_step],
         });
-        for &v in v_samples {
+        for (j, &v) in v_samples.iter().enumerate() {
+            scratch.known.next_sample(j);
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
             let mut raw = ScoreTerms {

@@ -144,7 +144,8 @@ pub(super) fn chord_clear_steps(
     {
         return 0;
     }
-    if known[k + m].bounds(s, k + m, cfg.known_slack).1 < need {
+    let end = pose_point(cfg.start, s.step_m, unit[k + m]);
+    if known[k + m].bounds(end, cfg.known_slack).1 < need {
         return 0;
     }
     let a = pose_point(cfg.start, s.step_m, unit[k]);

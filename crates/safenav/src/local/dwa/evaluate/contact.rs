@@ -142,7 +142,7 @@ fn trace_static_contact<const CHORDS: bool>(
     let (len, thr, cap) = (s.len, s.thr, s.cap);
     let unit = &sc.unit[..=n];
     let exact = &mut sc.exact[..=n];
-    let known = &mut sc.known[..=n];
+    let known = &mut sc.known.current()[..=n];
     let chords = &mut sc.chords;
     // Chords are tried in runs of steps that each needed their end's value (threading a gap),
     // and after one fails, not again for as many steps.
@@ -155,20 +155,21 @@ fn trace_static_contact<const CHORDS: bool>(
             exact[k] = e;
             known[k] = Known {
                 value: e,
-                step_m: s.step_m,
+                at: pt(k),
                 exact: e < cap,
             };
         }
         exact[k]
     };
     // (lower, upper) bounds of the clearance at pose k from a known value.
-    let bounds = |k: usize, known: &[Known]| known[k].bounds(s, k, cfg.known_slack);
+    let bounds = |k: usize, known: &[Known]| known[k].bounds(pt(k), cfg.known_slack);
     let mut k = from_step;
     while k < n {
         let after_step = stepped;
         stepped = false;
         let (lo0, hi0) = bounds(k, known);
-        // A value known here (from this sample or another of this ω) may skip on its own,
+        // A value known here (from this sample or an earlier one, [`Known`]) may skip on its
+        // own,
         // without the cell bound.
         let skip = s.steps.within(fmax(exact[k], lo0) - thr);
         if skip > 0 {
@@ -182,19 +183,19 @@ fn trace_static_contact<const CHORDS: bool>(
         // (`StaticQuery::lower_bound_reaching`): only `bound >= thr + len` (a skip) and,
         // turning on the spot, `bound >= thr` read it.
         let known_bound = fmax(exact[k], lo0);
-        let bound = if hi0 < thr + len {
+        let bound = if hi0 < thr + len || known[k].within_step(thr + len) {
             known_bound
         } else {
             fmax(known_bound, q.lower_bound_reaching(pt(k), thr + len))
         };
         let skip = s.steps.within(bound - thr);
         if skip > 0 {
-            // Kept for the next samples of this ω (a lower bound only), unless an exact value
+            // Kept for the samples after this one (a lower bound only), unless an exact value
             // is known here.
             if !known[k].exact {
                 known[k] = Known {
                     value: bound,
-                    step_m: s.step_m,
+                    at: pt(k),
                     exact: false,
                 };
             }

@@ -1,19 +1,20 @@
-//! What one sample's static trace leaves for the other samples of its ω: the clearance it
-//! computed at each pose, a bound for theirs. A child of [`super`].
+//! What one sample's static trace leaves for the samples after it: the clearance it computed at
+//! each pose, a bound for theirs. A child of [`super`].
 
-use super::Sample;
+use super::EvalConfig;
+use crate::geometry::{Point2, norm};
 
-/// An exact static clearance computed at pose k of one sample of the current ω, which bounds
-/// the clearance at pose k of every other sample of that ω: their positions `start + v dt U_k`
-/// are `|Δv| dt |U_k| <= |Δv| dt k` apart (clearance is 1-Lipschitz). Neighbouring samples
-/// (adjacent v) decide most of their contact tests from it, without an exact query of their
-/// own: the v window of one cycle is narrow, so the bounds are tight.
+/// An exact static clearance computed at a pose of one sample, which bounds the clearance at
+/// any position `p` (clearance is 1-Lipschitz): within `|p - at|` of it. A sample's pose k
+/// reads the value last computed at pose k of its ω's previous v, or of its v's previous ω
+/// ([`previous_omega_is_nearer`]), and decides most of its contact tests from it without an
+/// exact query of its own.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Known {
     /// `min(exact clearance, cap)`, or -1 for none.
     pub(super) value: f64,
-    /// `v dt` (m) of the sample it was computed for.
-    pub(super) step_m: f64,
+    /// Where it was computed.
+    pub(super) at: Point2,
     /// `value` is below its cap, i.e. exact (else only a lower bound).
     pub(super) exact: bool,
 }
@@ -21,18 +22,19 @@ pub(super) struct Known {
 impl Known {
     pub(super) const NONE: Self = Self {
         value: -1.0,
-        step_m: 0.0,
+        at: Point2 { x: 0.0, y: 0.0 },
         exact: false,
     };
 
-    /// (lower, upper) bounds of the clearance at pose `k` of sample `s` from this value (`slack`:
-    /// [`super::EvalConfig::known_slack`]); (0, ∞) for none.
+    /// (lower, upper) bounds of the clearance at `p` from this value (`slack`:
+    /// [`super::EvalConfig::known_slack`], which covers the rounding of the positions); (0, ∞)
+    /// for none.
     #[inline]
-    pub(super) fn bounds(&self, s: &Sample, k: usize, slack: f64) -> (f64, f64) {
+    pub(super) fn bounds(&self, p: Point2, slack: f64) -> (f64, f64) {
         if self.value < 0.0 {
             return (0.0, f64::INFINITY);
         }
-        let d = (s.step_m - self.step_m).abs() * k as f64 * (1.0 + 1e-9) + slack;
+        let d = norm(p.x - self.at.x, p.y - self.at.y) * (1.0 + 1e-9) + slack;
         (
             self.value - d,
             if self.exact {
@@ -41,5 +43,150 @@ impl Known {
                 f64::INFINITY
             },
         )
+    }
+
+    /// An exact value short of `floor` (m): the pose it was computed at could not skip a step
+    /// from it.
+    #[inline]
+    pub(super) fn within_step(&self, floor: f64) -> bool {
+        self.exact && self.value < floor
+    }
+}
+
+/// One cycle's [`Known`] values: rows of `steps + 1`, one a pose. Row 0 is shared by the
+/// samples of an ω (cleared for each); rows `1..` are one a v sample, kept from ω to ω, where
+/// the previous ω's pose is the nearer ([`previous_omega_is_nearer`]).
+#[derive(Debug, Clone, Default)]
+pub(super) struct KnownRows {
+    values: Vec<Known>,
+    row_len: usize,
+    per_v: bool,
+    /// The current sample's row (its first index).
+    row: usize,
+}
+
+impl KnownRows {
+    /// A cycle sampling `v` × `w` (every value cleared; grown once to the most v samples a
+    /// cycle takes, so later cycles do not allocate).
+    pub(super) fn new_cycle(&mut self, cfg: &EvalConfig, v: &[f64], w: &[f64]) {
+        self.row_len = cfg.steps + 1;
+        self.per_v = previous_omega_is_nearer(cfg, v, w);
+        self.values.clear();
+        self.values
+            .resize((v.len() + 1) * self.row_len, Known::NONE);
+        self.row = 0;
+    }
+
+    /// The next ω of the cycle.
+    pub(super) fn next_omega(&mut self) {
+        if !self.per_v {
+            self.values[..self.row_len].fill(Known::NONE);
+        }
+    }
+
+    /// The sample of the `j`-th v of the current ω.
+    pub(super) fn next_sample(&mut self, j: usize) {
+        self.row = if self.per_v {
+            (j + 1) * self.row_len
+        } else {
+            0
+        };
+    }
+
+    /// The current sample's row, one value a pose.
+    pub(super) fn current(&mut self) -> &mut [Known] {
+        &mut self.values[self.row..self.row + self.row_len]
+    }
+}
+
+/// Whether every pose k of a sample `(v, ω)` is nearer pose k of `(v, ω')`, the previous ω of
+/// the cycle, than pose k of `(v', ω)`, the previous v: the samples then keep their values one
+/// row a v, carried from ω to ω, else one row an ω, shared by its v's.
+///
+/// Pose k is `start + v dt U_k`: `|Δv| dt |U_k|` (about `|Δv| dt k`) from the previous v's, and
+/// `|v| dt |U_k - U'_k|` (about `|v| dt² k² |Δω| / 2`) from the previous ω's, whose ratio grows
+/// with k: the last pose decides. At the clutter robot's slow speeds through a gap the
+/// previous ω's pose is the nearer (a fraction of a mm at mid-horizon, against a mm), and the
+/// path keeps only a few mm: its values decide most steps, the previous v's few (a fifth of
+/// the heavy cycles' instructions, `bench clutter` no-map runs); at speed with a coarse ω axis
+/// (the `samples_20x20` benchmark) it is the other way. Either way the values bound with their
+/// true distance: this chooses work, not results.
+fn previous_omega_is_nearer(cfg: &EvalConfig, v: &[f64], w: &[f64]) -> bool {
+    let (Some(&v_lo), Some(&v_hi), Some(&w_lo), Some(&w_hi)) =
+        (v.first(), v.last(), w.first(), w.last())
+    else {
+        return false;
+    };
+    if w.len() < 2 {
+        return false; // no previous ω
+    }
+    if v.len() < 2 {
+        return true; // no previous v
+    }
+    let dv = (v_hi - v_lo).abs() / (v.len() - 1) as f64;
+    let dw = (w_hi - w_lo).abs() / (w.len() - 1) as f64;
+    let k = cfg.steps as f64;
+    let top = v_lo.abs().max(v_hi.abs());
+    top * cfg.dt * k * dw * 0.5 < dv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clearance::ClearanceMap;
+    use crate::grid::{Cell, CellState, OccupancyGrid};
+
+    /// The bounds from a value computed elsewhere hold the clearance wherever they are asked
+    /// for, and are the value itself (to the slack) where it was computed.
+    #[test]
+    fn bounds_hold_the_clearance_at_any_position() {
+        let mut g = OccupancyGrid::new(30, 25, 0.15, Point2::new(-2.0, 1.0)).unwrap();
+        for (x, y) in [
+            (5, 5),
+            (6, 5),
+            (12, 14),
+            (12, 13),
+            (20, 8),
+            (21, 8),
+            (3, 20),
+        ] {
+            g.set(Cell::new(x, y), CellState::Occupied).unwrap();
+        }
+        let cl = ClearanceMap::new(&g);
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % 1_000_000) as f64 / 1_000_000.0
+        };
+        let slack = 1e-9;
+        let (mut tight_lo, mut tight_hi) = (0, 0);
+        for _ in 0..4000 {
+            let at = Point2::new(-2.0 + 4.5 * rnd(), 1.0 + 3.75 * rnd());
+            let cap = 0.1 + 0.5 * rnd();
+            let e = cl.point_clearance_m(at);
+            let known = Known {
+                value: e.min(cap),
+                at,
+                exact: e < cap,
+            };
+            let (lo, hi) = known.bounds(at, slack);
+            assert_eq!(lo, e.min(cap) - slack);
+            assert!(hi >= e);
+            // Nearby and farther positions, up to a metre away.
+            let r = [0.001, 0.01, 0.1, 1.0][(rnd() * 4.0) as usize % 4];
+            let p = Point2::new(at.x + r * (rnd() - 0.5), at.y + r * (rnd() - 0.5));
+            let c = cl.point_clearance_m(p);
+            let (lo, hi) = known.bounds(p, slack);
+            assert!(lo <= c && c <= hi, "{at:?} -> {p:?}: {lo} <= {c} <= {hi}");
+            tight_lo += usize::from(c - lo < 0.02);
+            tight_hi += usize::from(hi - c < 0.02);
+        }
+        assert!(tight_lo > 1000 && tight_hi > 1000, "{tight_lo} {tight_hi}");
+        assert_eq!(
+            Known::NONE.bounds(Point2::new(0.0, 0.0), slack),
+            (0.0, f64::INFINITY)
+        );
     }
 }
