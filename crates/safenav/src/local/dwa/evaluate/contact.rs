@@ -74,14 +74,13 @@ pub(super) fn fan_clear_prefix(
 const CERTIFY_STEPS_FAN: f64 = 16.0;
 
 /// The first step whose segment comes closer to a static obstacle than the threshold, caching
-/// the exact values it computes in `sc.exact` (and in `sc.known` for the other samples of this
-/// ω).
+/// the exact values it computes in `sc.exact` (and in `sc.known` for the samples after it).
 ///
 /// Each step is decided as by the bare algorithm (bounds skip, then the exact values of its
-/// ends, then the exact segment where the ends leave it open), except that a value another
-/// sample of this ω computed at the same pose ([`Known`]) stands in for an exact query where
-/// its bounds, with their slack, decide the test alone: the same test outcome, so the same
-/// contact step.
+/// ends, then the exact segment where the ends leave it open), except that a value an earlier
+/// sample computed at its own pose k ([`Known`]: the previous v's of this ω, or this v's of the
+/// previous ω) stands in for an exact query where its bounds, with their slack, decide the test
+/// alone: the same test outcome, so the same contact step.
 #[inline]
 pub(super) fn first_static_contact(
     q: &StaticQuery<'_>,
