@@ -103,10 +103,14 @@ pub(super) fn first_static_contact(
     // (the paper's `D`) and a cell holds enough steps for one to pay; two builds of the trace,
     // so that the other keeps its loop as lean as it was (the chord's state cost the paper
     // profile's benchmark cycle 5% more instructions).
-    if cfg.obstacle_term == ObstacleTerm::ArcToContact && chords_may_pay(q, s) {
-        trace_static_contact::<true>(q, sc, cfg, s, from_step)
-    } else {
-        trace_static_contact::<false>(q, sc, cfg, s, from_step)
+    // The known values' bound is a build of its own too (`BY_POSITION`, [`Known::bounds`]
+    // against [`Known::bounds_same_omega`]): a branch in the loop cost every case 3-10%.
+    let chords = cfg.obstacle_term == ObstacleTerm::ArcToContact && chords_may_pay(q, s);
+    match (chords, sc.known.per_v()) {
+        (true, true) => trace_static_contact::<true, true>(q, sc, cfg, s, from_step),
+        (true, false) => trace_static_contact::<true, false>(q, sc, cfg, s, from_step),
+        (false, true) => trace_static_contact::<false, true>(q, sc, cfg, s, from_step),
+        (false, false) => trace_static_contact::<false, false>(q, sc, cfg, s, from_step),
     }
 }
 
@@ -128,9 +132,10 @@ pub(super) fn segment_certified(e0: f64, e1: f64, s: &Sample) -> bool {
 }
 
 /// [`first_static_contact`] by tracing; `CHORDS`: runs of steps just clear of the threshold
-/// are tried with one chord query ([`chord_clear_steps`]).
+/// are tried with one chord query ([`chord_clear_steps`]); `BY_POSITION`: the known values
+/// come from other ω's ([`KnownRows::per_v`]) and bound by their true distance.
 #[inline(never)]
-fn trace_static_contact<const CHORDS: bool>(
+fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
     q: &StaticQuery<'_>,
     sc: &mut Scratch,
     cfg: &EvalConfig,
@@ -155,13 +160,22 @@ fn trace_static_contact<const CHORDS: bool>(
             known[k] = Known {
                 value: e,
                 at: pt(k),
+                step_m: s.step_m,
                 exact: e < cap,
             };
         }
         exact[k]
     };
-    // (lower, upper) bounds of the clearance at pose k from a known value.
-    let bounds = |k: usize, known: &[Known]| known[k].bounds(pt(k), cfg.known_slack);
+    // (lower, upper) bounds of the clearance at pose k from a known value: by the true distance
+    // where the values come from other ω's, else (the same ω's, pose k) by the step's change,
+    // which needs no square root.
+    let bounds = |k: usize, known: &[Known]| {
+        if BY_POSITION {
+            known[k].bounds(pt(k), cfg.known_slack)
+        } else {
+            known[k].bounds_same_omega(s.step_m, k, cfg.known_slack)
+        }
+    };
     let mut k = from_step;
     while k < n {
         let after_step = stepped;
@@ -195,6 +209,7 @@ fn trace_static_contact<const CHORDS: bool>(
                 known[k] = Known {
                     value: bound,
                     at: pt(k),
+                    step_m: s.step_m,
                     exact: false,
                 };
             }

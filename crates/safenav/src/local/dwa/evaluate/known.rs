@@ -15,6 +15,8 @@ pub(super) struct Known {
     pub(super) value: f64,
     /// Where it was computed.
     pub(super) at: Point2,
+    /// `v dt` (m) of the sample it was computed for (the per-ω rows bound by it).
+    pub(super) step_m: f64,
     /// `value` is below its cap, i.e. exact (else only a lower bound).
     pub(super) exact: bool,
 }
@@ -23,6 +25,7 @@ impl Known {
     pub(super) const NONE: Self = Self {
         value: -1.0,
         at: Point2 { x: 0.0, y: 0.0 },
+        step_m: 0.0,
         exact: false,
     };
 
@@ -35,6 +38,25 @@ impl Known {
             return (0.0, f64::INFINITY);
         }
         let d = norm(p.x - self.at.x, p.y - self.at.y) * (1.0 + 1e-9) + slack;
+        (
+            self.value - d,
+            if self.exact {
+                self.value + d
+            } else {
+                f64::INFINITY
+            },
+        )
+    }
+
+    /// [`Known::bounds`] at pose `k` of a sample of the same ω with step `step_m`: its position
+    /// `start + step_m U_k` is `|Δ step| |U_k| <= |Δ step| k` from where the value was computed
+    /// (the per-ω rows: the same bounds or looser, without the distance's square root).
+    #[inline]
+    pub(super) fn bounds_same_omega(&self, step_m: f64, k: usize, slack: f64) -> (f64, f64) {
+        if self.value < 0.0 {
+            return (0.0, f64::INFINITY);
+        }
+        let d = (step_m - self.step_m).abs() * k as f64 * (1.0 + 1e-9) + slack;
         (
             self.value - d,
             if self.exact {
@@ -91,6 +113,12 @@ impl KnownRows {
         } else {
             0
         };
+    }
+
+    /// Whether the rows are kept per v from ω to ω (the values then bound by position, else by
+    /// [`Known::bounds_same_omega`]).
+    pub(super) fn per_v(&self) -> bool {
+        self.per_v
     }
 
     /// The current sample's row, one value a pose.
@@ -169,6 +197,7 @@ mod tests {
             let known = Known {
                 value: e.min(cap),
                 at,
+                step_m: 0.0,
                 exact: e < cap,
             };
             let (lo, hi) = known.bounds(at, slack);
