@@ -275,7 +275,7 @@ mod tests {
             let (w, h) = (40, 30);
             let mut grid = OccupancyGrid::new(w, h, res, Point2::new(-1.0, 0.5)).unwrap();
             let mut clearance = ClearanceMap::new(&grid);
-            let mut at = |rng: &mut _| {
+            let at = |rng: &mut _| {
                 Point2::new(
                     -1.0 + unit_f64(rng) * w as f64 * res,
                     0.5 + unit_f64(rng) * h as f64 * res,
