@@ -54,13 +54,13 @@ pub(super) struct Scratch {
 }
 
 impl Scratch {
-    /// Buffers for trajectories of `steps` steps.
-    pub(super) fn new(steps: usize) -> Self {
+    /// Buffers for trajectories of `steps` steps, cycles of up to `max_v_samples` v samples.
+    pub(super) fn new(steps: usize, max_v_samples: usize) -> Self {
         Self {
             unit: vec![Point2::default(); steps + 1],
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
-            known: KnownRows::default(),
+            known: KnownRows::with_capacity(steps, max_v_samples),
             static_from: 0,
             passive_fan: PassiveFan::default(),
             sweep: DynamicSweep::default(),

@@ -227,7 +227,7 @@ impl Dwa {
             v_samples: Vec::with_capacity(nv),
             w_samples: Vec::with_capacity(nw),
             records: Vec::with_capacity(count),
-            scratch: Scratch::new(steps),
+            scratch: Scratch::new(steps, nv),
             index: StaticIndex::default(),
             trajectory: Vec::with_capacity(steps + 1),
             cycle: DwaCycle::default(),

@@ -88,6 +88,15 @@ pub(super) struct KnownRows {
 }
 
 impl KnownRows {
+    /// Room for every cycle of up to `max_v_samples` v samples of `steps` steps: no cycle
+    /// allocates.
+    pub(super) fn with_capacity(steps: usize, max_v_samples: usize) -> Self {
+        Self {
+            values: Vec::with_capacity((max_v_samples + 1) * (steps + 1)),
+            ..Self::default()
+        }
+    }
+
     /// A cycle sampling `v` × `w` (every value cleared; grown once to the most v samples a
     /// cycle takes, so later cycles do not allocate).
     pub(super) fn new_cycle(&mut self, cfg: &EvalConfig, v: &[f64], w: &[f64]) {
