@@ -37,15 +37,7 @@ impl Known {
         if self.value < 0.0 {
             return (0.0, f64::INFINITY);
         }
-        let d = norm(p.x - self.at.x, p.y - self.at.y) * (1.0 + 1e-9) + slack;
-        (
-            self.value - d,
-            if self.exact {
-                self.value + d
-            } else {
-                f64::INFINITY
-            },
-        )
+        self.at_distance(norm(p.x - self.at.x, p.y - self.at.y) * (1.0 + 1e-9) + slack)
     }
 
     /// [`Known::bounds`] at pose `k` of a sample of the same ω with step `step_m`: its position
@@ -56,15 +48,19 @@ impl Known {
         if self.value < 0.0 {
             return (0.0, f64::INFINITY);
         }
-        let d = (step_m - self.step_m).abs() * k as f64 * (1.0 + 1e-9) + slack;
-        (
-            self.value - d,
-            if self.exact {
-                self.value + d
-            } else {
-                f64::INFINITY
-            },
-        )
+        self.at_distance((step_m - self.step_m).abs() * k as f64 * (1.0 + 1e-9) + slack)
+    }
+
+    /// The bounds of the clearance `d` (m, the rounding allowance included) from where this
+    /// value was computed.
+    #[inline(always)]
+    fn at_distance(&self, d: f64) -> (f64, f64) {
+        let upper = if self.exact {
+            self.value + d
+        } else {
+            f64::INFINITY
+        };
+        (self.value - d, upper)
     }
 
     /// An exact value short of `floor` (m): the pose it was computed at could not skip a step
