@@ -21,7 +21,8 @@ pub(crate) struct StaticIndex {
     /// bottom edge of the nearest at or above), map-relative metres; -inf / +inf for none in
     /// the map (or the window's edge when the window does not reach the map's edge).
     profile: Vec<[f64; 2]>,
-    last: Vec<usize>,
+    /// Per window column, the edge of the nearest blocked square so far (m; scratch).
+    last: Vec<f64>,
 }
 
 impl StaticIndex {
@@ -52,46 +53,38 @@ impl StaticIndex {
         let wh = y1 - y0 + 1;
         self.profile.clear();
         self.profile.resize(ww * wh, [0.0, 0.0]);
-        const NONE: usize = usize::MAX;
-        self.last.clear();
-        self.last.resize(ww, NONE);
+        // Each column's edge so far, in metres (the window's or map's edge before any blocked
+        // cell): a select per cell, where a sentinel index and a branch on the cell mispredicted
+        // on scattered obstacles (2-3% of a benchmark cycle).
         let below_none = if y0 == 0 {
             f64::NEG_INFINITY
         } else {
             y0 as f64 * g.r
         };
+        self.last.clear();
+        self.last.resize(ww, below_none);
         for y in y0..=y1 {
             let row = &g.blocked[y * g.width + x0..y * g.width + x1 + 1];
             let out = &mut self.profile[(y - y0) * ww..(y - y0 + 1) * ww];
+            let top = (y + 1) as f64 * g.r;
             for ((b, last), o) in row.iter().zip(self.last.iter_mut()).zip(out.iter_mut()) {
-                if *b {
-                    *last = y;
-                }
-                o[0] = if *last == NONE {
-                    below_none
-                } else {
-                    (*last + 1) as f64 * g.r
-                };
+                *last = if *b { top } else { *last };
+                o[0] = *last;
             }
         }
-        self.last.fill(NONE);
         let above_none = if y1 + 1 == g.height {
             f64::INFINITY
         } else {
             (y1 + 1) as f64 * g.r
         };
+        self.last.fill(above_none);
         for y in (y0..=y1).rev() {
             let row = &g.blocked[y * g.width + x0..y * g.width + x1 + 1];
             let out = &mut self.profile[(y - y0) * ww..(y - y0 + 1) * ww];
+            let bottom = y as f64 * g.r;
             for ((b, last), o) in row.iter().zip(self.last.iter_mut()).zip(out.iter_mut()) {
-                if *b {
-                    *last = y;
-                }
-                o[1] = if *last == NONE {
-                    above_none
-                } else {
-                    *last as f64 * g.r
-                };
+                *last = if *b { bottom } else { *last };
+                o[1] = *last;
             }
         }
         StaticQuery {
