@@ -5,7 +5,7 @@
 use crate::geometry::{Point2, Pose2, wrap_angle};
 use crate::local::dwa::index::{StaticIndex, StaticQuery};
 use crate::local::dwa::params::{Admissibility, DwaParams, ObstacleTerm};
-use crate::local::dwa::score::{SampleEvaluation, SampleScores, ScoreTerms};
+use crate::local::dwa::score::{self, Preference, SampleEvaluation, SampleScores, ScoreTerms};
 use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::{DynamicObstacle, ObstacleView};
 use crate::local::robot::{RobotLimits, VelocityWindow};
@@ -406,7 +406,8 @@ pub(super) fn first_bet_with_exit(
 
 /// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):
 /// admissibility, first contact and the raw terms of eqs 14-16 and 21 (the heading's, eq 13, is
-/// left to [`HeadingFrames`]). Fails when the global cost returns NaN, an infinity or a negative
+/// left to [`HeadingFrames`]), and each record's class byte ([`score::class_byte`] under
+/// `pref`) into `classes`. Fails when the global cost returns NaN, an infinity or a negative
 /// number.
 pub(super) fn evaluate_samples(
     query: &StaticQuery<'_>,
@@ -415,7 +416,7 @@ pub(super) fn evaluate_samples(
     v_samples: &[f64],
     w_samples: &[f64],
     scratch: &mut Scratch,
-    records: &mut Vec<SampleEvaluation>,
+    (pref, records, classes): (Preference, &mut Vec<SampleEvaluation>, &mut Vec<u8>),
 ) -> Result<(), LocalError> {
     let yaw = request.state.pose.yaw;
     let dynamic = request.view.dynamic();
@@ -427,9 +428,14 @@ pub(super) fn evaluate_samples(
         };
     }
     records.clear();
+    // One class byte per record, written in place (a push per record cost the paper profile's
+    // cycle 1%: its classes are trivial).
+    classes.clear();
+    classes.resize(v_samples.len() * w_samples.len(), 0);
+    let mut class_rows = classes.chunks_exact_mut(v_samples.len().max(1));
     scratch.headings.clear(v_samples.len(), cfg.start, cfg.dt);
     scratch.known.new_cycle(cfg, v_samples, w_samples);
-    for &w in w_samples {
+    for (&w, class_row) in w_samples.iter().zip(&mut class_rows) {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.next_omega();
         scratch.chords.next_omega(cfg.steps);
@@ -459,7 +465,7 @@ pub(super) fn evaluate_samples(
             yaw_rad: yaw + w * cfg.dt * cfg.heading_step as f64,
             unit: scratch.unit[cfg.heading_step],
         });
-        for (j, &v) in v_samples.iter().enumerate() {
+        for ((j, &v), class) in v_samples.iter().enumerate().zip(class_row) {
             scratch.known.next_sample(j);
             let e = evaluate(query, dynamic, scratch, cfg, v, w);
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
@@ -478,7 +484,7 @@ pub(super) fn evaluate_samples(
                 }
                 raw.global = g;
             }
-            records.push(SampleEvaluation {
+            let record = SampleEvaluation {
                 v_m_s: v,
                 omega_rad_s: w,
                 admissible: e.admissible,
@@ -495,7 +501,9 @@ pub(super) fn evaluate_samples(
                     raw,
                     ..SampleScores::default()
                 },
-            });
+            };
+            *class = score::class_byte(&record, pref);
+            records.push(record);
         }
     }
     Ok(())

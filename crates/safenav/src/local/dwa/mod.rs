@@ -184,6 +184,8 @@ pub struct Dwa {
     v_samples: Vec<f64>,
     w_samples: Vec<f64>,
     records: Vec<SampleEvaluation>,
+    /// Each record's class ([`score::classify`]).
+    classes: Vec<u8>,
     scratch: Scratch,
     index: StaticIndex,
     trajectory: Vec<Pose2>,
@@ -227,6 +229,7 @@ impl Dwa {
             v_samples: Vec::with_capacity(nv),
             w_samples: Vec::with_capacity(nw),
             records: Vec::with_capacity(count),
+            classes: Vec::with_capacity(count),
             scratch: Scratch::new(steps, nv),
             index: StaticIndex::default(),
             trajectory: Vec::with_capacity(steps + 1),
@@ -330,17 +333,17 @@ impl LocalPlanner for Dwa {
                 &self.v_samples,
                 &self.w_samples,
                 &mut self.scratch,
-                &mut self.records,
+                (pref, &mut self.records, &mut self.classes),
             )?;
-            let mut tier = score::best_tier(&self.records, pref);
+            let mut tier = score::best_class(&self.classes);
             let frames = &self.scratch.headings;
             let heading =
                 |i: usize, s: &SampleEvaluation| frames.heading(i, s.v_m_s, request.local_goal);
             let mut admissible_count = score::normalise(
                 &mut self.records,
+                &self.classes,
                 &weights,
                 request.global_cost.is_some(),
-                pref,
                 tier,
                 heading,
             );
@@ -355,14 +358,16 @@ impl LocalPlanner for Dwa {
                     &mut self.records,
                     &self.bet_order,
                 );
+                // The blind bets found changed their records' class (4 to 6).
+                score::classify(&self.records, pref, &mut self.classes);
                 if exit.is_none() {
                     tier = if score::brakes_safely_if_met(&self.records, pref) {
                         let frames = &self.scratch.headings;
                         admissible_count = score::normalise(
                             &mut self.records,
+                            &self.classes,
                             &weights,
                             request.global_cost.is_some(),
-                            pref,
                             Some(5),
                             |i, s| frames.heading(i, s.v_m_s, request.local_goal),
                         );
@@ -377,6 +382,7 @@ impl LocalPlanner for Dwa {
             let hang_back = following_receding(state, request.view.dynamic());
             let choice = score::choose(
                 &self.records,
+                &self.classes,
                 pref,
                 tier,
                 cfg.strict_dynamic,

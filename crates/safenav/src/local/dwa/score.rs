@@ -229,21 +229,45 @@ pub(super) fn best_bets(
     }
 }
 
-/// The best class any sample reaches.
-pub(super) fn best_tier(records: &[SampleEvaluation], pref: Preference) -> Option<u8> {
-    records.iter().filter_map(|s| tier(s, pref)).min()
+/// The class byte of a sample of no class ([`class_byte`]).
+const NO_CLASS: u8 = u8::MAX;
+
+/// A sample's class ([`tier`]) as one byte, [`NO_CLASS`] for none: the evaluation keeps one per
+/// record, which [`normalise`] and [`choose`] read (each read the class of every record again,
+/// a few percent of a benchmark cycle).
+#[inline]
+pub(super) fn class_byte(s: &SampleEvaluation, pref: Preference) -> u8 {
+    tier(s, pref).unwrap_or(NO_CLASS)
 }
 
-/// Normalises the raw terms across the samples of class `chosen`, their heading first computed
-/// by `heading(index, record)` (H, S, D by method I, G' by
+/// Every record's class byte ([`class_byte`]) into `classes`, and the best class: after a
+/// record's flags changed.
+pub(super) fn classify(
+    records: &[SampleEvaluation],
+    pref: Preference,
+    classes: &mut Vec<u8>,
+) -> Option<u8> {
+    classes.clear();
+    classes.extend(records.iter().map(|s| class_byte(s, pref)));
+    best_class(classes)
+}
+
+/// The best class any sample reaches, from the class bytes.
+pub(super) fn best_class(classes: &[u8]) -> Option<u8> {
+    let best = classes.iter().copied().min().unwrap_or(NO_CLASS);
+    (best != NO_CLASS).then_some(best)
+}
+
+/// Normalises the raw terms across the samples of class `chosen` (`classes`: [`classify`]'s),
+/// their heading first computed by `heading(index, record)` (H, S, D by method I, G' by
 /// method II when `with_global`) and sets each one's total `α H + β S + γ D (+ η G')` (the
 /// others keep 0); returns how many samples are admissible. With every preference switch off
 /// the class is the admissible set of eqs 13-16.
 pub(super) fn normalise(
     records: &mut [SampleEvaluation],
+    classes: &[u8],
     weights: &Weights,
     with_global: bool,
-    pref: Preference,
     chosen: Option<u8>,
     heading: impl Fn(usize, &SampleEvaluation) -> f64,
 ) -> usize {
@@ -252,9 +276,8 @@ pub(super) fn normalise(
     let Some(chosen) = chosen else {
         return admissible_count;
     };
-    let in_class = |s: &SampleEvaluation| tier(s, pref) == Some(chosen);
-    for (i, s) in records.iter_mut().enumerate() {
-        if !in_class(s) {
+    for (i, (s, &c)) in records.iter_mut().zip(classes).enumerate() {
+        if c != chosen {
             continue;
         }
         s.scores.raw.heading = heading(i, s);
@@ -263,7 +286,7 @@ pub(super) fn normalise(
         sums.obstacle += s.scores.raw.obstacle;
         sums.global += s.scores.raw.global;
     }
-    for s in records.iter_mut().filter(|s| in_class(s)) {
+    for (s, _) in records.iter_mut().zip(classes).filter(|&(_, &c)| c == chosen) {
         let raw = s.scores.raw;
         let n = ScoreTerms {
             heading: normalise_method_i(raw.heading, sums.heading),
@@ -296,7 +319,7 @@ pub(super) enum Choice {
     None,
 }
 
-/// The sample of class `chosen` with the largest total ([`better`]); with `hang_back` and class
+/// The sample of class `chosen` (`classes`: [`classify`]'s) with the largest total ([`better`]); with `hang_back` and class
 /// 7, the one whose braked stop is met latest instead (ties: the least approach, then
 /// [`better`]). Failing that, with `evade`, the statically admissible sample touching a moving
 /// obstacle whose first contact comes latest.
@@ -309,6 +332,7 @@ pub(super) enum Choice {
 /// (ranking every class 7 cycle by the latest contact cost 4 reached runs of seeds 1-100).
 pub(super) fn choose(
     records: &[SampleEvaluation],
+    classes: &[u8],
     pref: Preference,
     chosen: Option<u8>,
     evade: bool,
@@ -317,8 +341,8 @@ pub(super) fn choose(
 ) -> Choice {
     let mut best: Option<usize> = None;
     let latest = hang_back && chosen == Some(7);
-    if chosen.is_some() {
-        for (i, s) in records.iter().enumerate() {
+    if let Some(chosen) = chosen {
+        for (i, (s, &c)) in records.iter().zip(classes).enumerate() {
             let wins = |b: usize| {
                 let o = &records[b];
                 if !latest {
@@ -331,7 +355,7 @@ pub(super) fn choose(
                     better(s, o)
                 }
             };
-            if tier(s, pref) == chosen && best.is_none_or(wins) {
+            if c == chosen && best.is_none_or(wins) {
                 best = Some(i);
             }
         }
