@@ -79,6 +79,20 @@ pub(crate) fn norm(x: f64, y: f64) -> f64 {
     (x * x + y * y).sqrt()
 }
 
+/// `min` without NaN handling: one instruction, where `f64::min` adds a NaN test to a latency
+/// chain of the hot path, which never sees NaN (inputs are validated). The same value as
+/// `f64::min` for numbers (up to the sign of a zero result).
+#[inline(always)]
+pub(crate) fn fmin(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
+}
+
+/// `max` without NaN handling (see [`fmin`]).
+#[inline(always)]
+pub(crate) fn fmax(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
 /// An axis-aligned closed rectangle `[min.x, max.x] x [min.y, max.y]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {

@@ -10,7 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Point2, Rect, norm, point_segment_distance};
+use crate::geometry::{Point2, Rect, fmax, fmin, norm, point_segment_distance};
 
 /// The footprint of a moving obstacle, centred on its position. Squares stay axis-aligned
 /// (obstacles translate, never rotate). Every distance below is the exact Euclidean distance
@@ -129,8 +129,10 @@ impl ObstacleShape {
             ObstacleShape::Disc { radius_m } => radius_m,
         };
         // The segment's box versus the shape's box [-h, h]²: its gap bounds the distance below.
-        let gx = (a.x.min(b.x) - h).max(-h - a.x.max(b.x)).max(0.0);
-        let gy = (a.y.min(b.y) - h).max(-h - a.y.max(b.y)).max(0.0);
+        // (`fmin` / `fmax`: inputs are validated, and `f64::min`'s NaN test cost the DWA's
+        // moving-obstacle traces 2% of a benchmark cycle.)
+        let gx = fmax(fmax(fmin(a.x, b.x) - h, -h - fmax(a.x, b.x)), 0.0);
+        let gy = fmax(fmax(fmin(a.y, b.y) - h, -h - fmax(a.y, b.y)), 0.0);
         if gx * gx + gy * gy >= threshold_m * threshold_m {
             return false;
         }
@@ -161,8 +163,8 @@ impl ObstacleShape {
             // tests below undecided and the exact distance was taken (145 of 188 a cycle in
             // `samples_20x20 safenav approach`, with 4 exact tests that cleared).
             let end2 = |p: Point2| {
-                let dx = (p.x.abs() - h).max(0.0);
-                let dy = (p.y.abs() - h).max(0.0);
+                let dx = fmax(p.x.abs() - h, 0.0);
+                let dy = fmax(p.y.abs() - h, 0.0);
                 dx * dx + dy * dy
             };
             let near = threshold_m - slack;
@@ -234,14 +236,14 @@ fn square_segment_distance(h: f64, a: Point2, b: Point2) -> f64 {
     }
     // Disjoint convex sets: the minimum is between an endpoint and the square or between a
     // corner and the segment.
-    let point = |p: Point2| norm((p.x.abs() - h).max(0.0), (p.y.abs() - h).max(0.0));
-    let mut best = point(a).min(point(b));
+    let point = |p: Point2| norm(fmax(p.x.abs() - h, 0.0), fmax(p.y.abs() - h, 0.0));
+    let mut best = fmin(point(a), point(b));
     for (cx, cy) in [(-h, -h), (h, -h), (h, h), (-h, h)] {
         let d = origin_segment_distance(
             Point2::new(a.x - cx, a.y - cy),
             Point2::new(b.x - cx, b.y - cy),
         );
-        best = best.min(d);
+        best = fmin(best, d);
     }
     best
 }

@@ -37,6 +37,10 @@ pub(super) struct Scratch {
     /// Per pose of the sample being evaluated: its exact static clearance capped at the
     /// sample's cap, or -1 while not computed.
     exact: Vec<f64>,
+    /// Every entry of `exact` from this pose on (to the last) is -1: each sample resets only
+    /// the poses before it that it reads, where resetting every pose it reads cost 3% of a
+    /// benchmark cycle (traces end at their contact, so they write few).
+    exact_clean_from: usize,
     /// Per pose: the last exact static clearance computed there by an earlier sample
     /// ([`KnownRows`]).
     known: KnownRows,
@@ -60,6 +64,7 @@ impl Scratch {
             unit: vec![Point2::default(); steps + 1],
             times: vec![0.0; steps + 1],
             exact: vec![0.0; steps + 1],
+            exact_clean_from: steps + 1,
             known: KnownRows::with_capacity(steps, max_v_samples),
             static_from: 0,
             passive_fan: PassiveFan::default(),
@@ -212,7 +217,7 @@ impl EvalConfig {
     fn threshold(&self, v: f64, w: f64) -> f64 {
         match self.admissibility {
             Admissibility::Literal => {
-                self.radius + (v * v / (2.0 * self.decel)).max(w * w / (2.0 * self.angular_decel))
+                self.radius + fmax(v * v / (2.0 * self.decel), w * w / (2.0 * self.angular_decel))
             }
             Admissibility::BrakingArc => self.radius,
         }
@@ -568,7 +573,7 @@ impl Sample {
             len,
             steps: StepLen::new(len),
             thr,
-            cap: thr + (CERTIFY_STEPS * len).max(1e-3),
+            cap: thr + fmax(CERTIFY_STEPS * len, 1e-3),
             seg_thr2: thr * thr + 0.25 * len * len + 1e-9,
         }
     }
@@ -598,13 +603,18 @@ fn evaluate(
     let s = Sample::new(cfg, v, w);
     let n = cfg.steps;
     // The static traces read the poses from the ω's clear prefix on, the clearance term all
-    // but the start: only those are reset (stores were 2% of the cycle).
+    // but the start: only those are reset (stores were 2% of the cycle), and of them only the
+    // ones an earlier sample may have written.
     let from = sc.static_from;
     let reset_from = match cfg.obstacle_term {
         ObstacleTerm::Clearance => 1,
         ObstacleTerm::ArcToContact => from.max(1),
-    };
-    sc.exact[reset_from.min(n)..=n].fill(-1.0);
+    }
+    .min(n);
+    if reset_from < sc.exact_clean_from {
+        sc.exact[reset_from..sc.exact_clean_from].fill(-1.0);
+        sc.exact_clean_from = reset_from;
+    }
     // The margin pass first: its threshold and cap are the larger, so the exact values it
     // caches (capped at its cap: "at least") stay valid lower bounds for the contact pass.
     // (A reference, not a copy: the copy's wide loads of the narrow stores that had just built
@@ -628,6 +638,10 @@ fn evaluate(
         let c = first_static_contact(q, sc, cfg, &s, from);
         (c, c)
     };
+    // The traces write exact values only at the poses of the steps they test, up to the end of
+    // the last one's contact step (the margin pass's contact comes first).
+    let written_to = static_contact.map_or(n + 1, |k| (k + 2).min(n + 1));
+    sc.exact_clean_from = sc.exact_clean_from.max(written_to);
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
     let dynamic_margin = if cfg.margin_dynamic > 0.0 && !dynamic.is_empty() {
         let sd = Sample::with_margin(cfg, v, w, cfg.margin_dynamic);

@@ -281,7 +281,7 @@ fn capped_segment(g: &MapGeometry<'_>, a: Point2, b: Point2, cap: f64) -> f64 {
         return 0.0;
     }
     // The map rectangle is convex: the distance to its outside is concave along the segment.
-    let mut best = cap.min(g.boundary(ax, ay)).min(g.boundary(bx, by));
+    let mut best = fmin(fmin(cap, g.boundary(ax, ay)), g.boundary(bx, by));
     if best.is_nan() || best <= 0.0 {
         return 0.0;
     }
@@ -302,7 +302,7 @@ fn capped_segment(g: &MapGeometry<'_>, a: Point2, b: Point2, cap: f64) -> f64 {
         };
         let c = centre(g, x, y);
         let v = g.values[y * g.width + x];
-        best = best.min(v + point_segment_norm(c, p0, p1));
+        best = fmin(best, v + point_segment_norm(c, p0, p1));
     }
     for i in 0..pieces {
         let (p0, p1, cell) = piece(i);
@@ -461,8 +461,8 @@ fn centre(g: &MapGeometry<'_>, x: usize, y: usize) -> Point2 {
 /// `min(best, distance from the map-relative segment p0-p1 to every blocked square in its
 /// bounding box grown by best)`.
 fn min_over_box(g: &MapGeometry<'_>, p0: Point2, p1: Point2, mut best: f64) -> f64 {
-    let lo = Point2::new(p0.x.min(p1.x), p0.y.min(p1.y));
-    let hi = Point2::new(p0.x.max(p1.x), p0.y.max(p1.y));
+    let lo = Point2::new(fmin(p0.x, p1.x), fmin(p0.y, p1.y));
+    let hi = Point2::new(fmax(p0.x, p1.x), fmax(p0.y, p1.y));
     let clampi = |v: f64, n: usize| (v * g.inv_r).floor().clamp(0.0, n as f64 - 1.0) as usize;
     let x0 = clampi(lo.x - best, g.width);
     let x1 = clampi(hi.x + best, g.width);
@@ -472,7 +472,7 @@ fn min_over_box(g: &MapGeometry<'_>, p0: Point2, p1: Point2, mut best: f64) -> f
         let row = &g.blocked[y * g.width..(y + 1) * g.width];
         let sy0 = y as f64 * g.r;
         // Vertical gap between this row and the segment's box: skip rows already too far.
-        let gy = (sy0 - hi.y).max(lo.y - (sy0 + g.r)).max(0.0);
+        let gy = fmax(fmax(sy0 - hi.y, lo.y - (sy0 + g.r)), 0.0);
         if gy >= best {
             continue;
         }
@@ -484,7 +484,7 @@ fn min_over_box(g: &MapGeometry<'_>, p0: Point2, p1: Point2, mut best: f64) -> f
             .filter(|(_, b)| **b)
         {
             let sx0 = x as f64 * g.r;
-            let gx = (sx0 - hi.x).max(lo.x - (sx0 + g.r)).max(0.0);
+            let gx = fmax(fmax(sx0 - hi.x, lo.x - (sx0 + g.r)), 0.0);
             if gx * gx + gy * gy >= best * best {
                 continue;
             }
@@ -492,7 +492,7 @@ fn min_over_box(g: &MapGeometry<'_>, p0: Point2, p1: Point2, mut best: f64) -> f
                 min: Point2::new(sx0, sy0),
                 max: Point2::new(sx0 + g.r, sy0 + g.r),
             };
-            best = best.min(square_segment_distance(&sq, p0, p1));
+            best = fmin(best, square_segment_distance(&sq, p0, p1));
         }
     }
     best

@@ -35,18 +35,7 @@ use score::Choice;
 const MARGIN_STEP_M: f64 = 0.001;
 const MARGIN_RETRIES: u32 = 6;
 
-/// `min` without NaN handling: one instruction, where `f64::min` adds a NaN test to a latency
-/// chain of the hot path, which never sees NaN (inputs are validated).
-#[inline(always)]
-fn fmin(a: f64, b: f64) -> f64 {
-    if a < b { a } else { b }
-}
-
-/// `max` without NaN handling (see [`fmin`]).
-#[inline(always)]
-fn fmax(a: f64, b: f64) -> f64 {
-    if a > b { a } else { b }
-}
+use crate::geometry::{fmax, fmin};
 
 /// What the last cycle sampled and found, beside its command ([`Dwa::last_cycle`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -212,7 +212,7 @@ fn brakes_safely_after(
             first = braking_contact(&b, o, circ, speed, first);
         }
         if first > t_stop && o.hypothetical {
-            first = first.min(turn_back_at_rest(&b, o));
+            first = fmin(first, turn_back_at_rest(&b, o));
         }
         // At rest: the obstacle sweeps past a fixed point.
         if first > t_stop && !o.hypothetical && o.exists_during(t_stop, t_end) {
@@ -272,12 +272,12 @@ fn braking_contact(b: &Braking<'_>, o: &DynamicObstacle, circ: f64, speed: f64, 
             if j == moving_steps {
                 break; // the whole motion is clear: no next step to place
             }
-            t0 = (j as f64 * cfg.dt).min(t_stop);
+            t0 = fmin(j as f64 * cfg.dt, t_stop);
             a0 = b.arc_at(t0);
             p0 = b.at_arc(a0);
             continue;
         }
-        let t1 = ((j + 1) as f64 * cfg.dt).min(t_stop);
+        let t1 = fmin((j + 1) as f64 * cfg.dt, t_stop);
         let a1 = b.arc_at(t1);
         let p1 = b.at_arc(a1);
         if o.hypothetical {
@@ -290,7 +290,7 @@ fn braking_contact(b: &Braking<'_>, o: &DynamicObstacle, circ: f64, speed: f64, 
         } else if o.exists_during(t0, t1) {
             // The part of the step during which it exists (the robot's end points kept:
             // conservative for the short step).
-            let (ta, tb) = (t0.max(o.appears_at_s), t1.min(o.vanishes_at_s));
+            let (ta, tb) = (fmax(t0, o.appears_at_s), fmin(t1, o.vanishes_at_s));
             if o.shape
                 .centred_segment_within(o.relative(p0, ta), o.relative(p1, tb), s.thr)
             {
@@ -325,7 +325,7 @@ fn turn_back_at_rest(b: &Braking<'_>, o: &DynamicObstacle) -> f64 {
     let mut left = b.max_steps();
     while t < b.t_end && left > 0 && !reaches(t) {
         left -= 1;
-        t = (t + b.cfg.dt).min(b.t_end);
+        t = fmin(t + b.cfg.dt, b.t_end);
     }
     t
 }
@@ -354,7 +354,7 @@ fn rest_contact(b: &Braking<'_>, o: &DynamicObstacle, (ta, tb): (f64, f64), firs
     let mut left = b.max_steps();
     while t < tb && t < first && left > 0 {
         left -= 1;
-        let t2 = (t + b.cfg.dt).min(tb);
+        let t2 = fmin(t + b.cfg.dt, tb);
         if certified == 0 {
             let r = o.relative(rest, t);
             let free = o.shape.centred_distance_to_point_m(r) - b.s.thr - slack;
@@ -372,7 +372,7 @@ fn rest_contact(b: &Braking<'_>, o: &DynamicObstacle, (ta, tb): (f64, f64), firs
             .shape
             .centred_segment_within(o.relative(rest, t), o.relative(rest, t2), b.s.thr)
         {
-            return first.min(t);
+            return fmin(first, t);
         }
         t = t2;
     }

@@ -6,7 +6,7 @@
 
 use super::{EvalConfig, Scratch, StepLen, pose_point};
 use crate::geometry::norm;
-use crate::local::dwa::fmax;
+use crate::local::dwa::{fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
 use crate::shape::ObstacleShape;
 
@@ -182,9 +182,9 @@ impl DynamicSweep {
             let (a1, b1, c1) = at(k + 1);
             // The relative box [min p - max c, max p - min c] against the shape's box [-h, h].
             let gap = |p: [f64; 4], c0: f64, c1: f64| {
-                let pmin = p[0].min(p[1]).min(p[2].min(p[3]));
-                let pmax = p[0].max(p[1]).max(p[2].max(p[3]));
-                (pmin - c0.max(c1) - h).max(c0.min(c1) - pmax - h).max(0.0)
+                let pmin = fmin(fmin(p[0], p[1]), fmin(p[2], p[3]));
+                let pmax = fmax(fmax(p[0], p[1]), fmax(p[2], p[3]));
+                fmax(fmax(pmin - fmax(c0, c1) - h, fmin(c0, c1) - pmax - h), 0.0)
             };
             let gx = gap([a0.x, a1.x, b0.x, b1.x], c0.x, c1.x);
             let gy = gap([a0.y, a1.y, b0.y, b1.y], c0.y, c1.y);
