@@ -386,8 +386,12 @@ fn trace_held_contact(
     if limit == 0 {
         return (contact, false); // a static contact at the start: no step left to test
     }
+    // Held obstacles do not move: the relative point moves by the sample's own step, whose
+    // reciprocal the sample already has (a division per sample and obstacle was on this
+    // trace's critical path).
+    debug_assert!(!cfg.predict_dynamic);
+    let rel_step = s.steps;
     for o in dynamic.iter().filter(|o| !o.hypothetical) {
-        let rel_step = StepLen::new(relative_step(cfg, o, s.len));
         let circ = o.shape.bounding_radius_m();
         // A predicted future obstacle counts from the step during which it appears.
         let Some(mut k) = first_step_existing(o, &sc.times, n) else {
