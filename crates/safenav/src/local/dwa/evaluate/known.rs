@@ -98,9 +98,11 @@ impl KnownRows {
     pub(super) fn new_cycle(&mut self, cfg: &EvalConfig, v: &[f64], w: &[f64]) {
         self.row_len = cfg.steps + 1;
         self.per_v = previous_omega_is_nearer(cfg, v, w);
+        // Row 0 only where the rows are per ω (clearing the per-v rows too wrote 26 kB a
+        // benchmark cycle for nothing).
+        let rows = if self.per_v { v.len() + 1 } else { 1 };
         self.values.clear();
-        self.values
-            .resize((v.len() + 1) * self.row_len, Known::NONE);
+        self.values.resize(rows * self.row_len, Known::NONE);
         self.row = 0;
     }
 
