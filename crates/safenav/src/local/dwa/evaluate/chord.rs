@@ -145,7 +145,7 @@ pub(super) fn chord_clear_steps(
         return 0;
     }
     let end = pose_point(cfg.start, s.step_m, unit[k + m]);
-    if known[k + m].bounds(end, cfg.known_slack).1 < need {
+    if known[k + m].upper_below(end, cfg.known_slack, need) {
         return 0;
     }
     let a = pose_point(cfg.start, s.step_m, unit[k]);

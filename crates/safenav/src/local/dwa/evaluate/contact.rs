@@ -176,11 +176,20 @@ fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
             known[k].bounds_same_omega(s.step_m, k, cfg.known_slack)
         }
     };
+    // With the bound by position, the bounds at pose k + 1 of a step taken are kept for the
+    // next iteration's pose k: the same value and position, unless an exact value was computed
+    // there after them (one bound a step, where each pose's took two: the position bound's
+    // square root is on this loop's critical path; the step bound is cheaper than the keeping,
+    // so it is recomputed).
+    let mut next_bounds: Option<(f64, f64)> = None;
     let mut k = from_step;
     while k < n {
         let after_step = stepped;
         stepped = false;
-        let (lo0, hi0) = bounds(k, known);
+        let (lo0, hi0) = match next_bounds.take() {
+            Some(b) => b,
+            None => bounds(k, known),
+        };
         // A value known here (from this sample or an earlier one, [`Known`]) may skip on its
         // own,
         // without the cell bound.
@@ -247,6 +256,7 @@ fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
             chord_from = k + CHORD_STEPS;
         }
         let (lo1, hi1) = bounds(k + 1, known);
+        let unknown1 = exact[k + 1] < 0.0;
         if hi1 < thr {
             return Some(k);
         }
@@ -266,6 +276,9 @@ fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
             if !segment_certified(e0, e1, s) && q.segment_exact(pt(k), pt(k + 1), thr) < thr {
                 return Some(k);
             }
+        }
+        if BY_POSITION && !(unknown1 && exact[k + 1] >= 0.0) {
+            next_bounds = Some((lo1, hi1));
         }
         stepped = true;
         k += 1;

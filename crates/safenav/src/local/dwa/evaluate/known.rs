@@ -63,6 +63,20 @@ impl Known {
         (self.value - d, upper)
     }
 
+    /// Whether the upper bound of [`Known::bounds`] at `p` falls below `need` (m), without the
+    /// distance's square root: for a filter that only spares work (its answer may differ from
+    /// the bound's comparison within rounding, never by more).
+    #[inline]
+    pub(super) fn upper_below(&self, p: Point2, slack: f64, need: f64) -> bool {
+        let room = need - self.value - slack;
+        if !self.exact || self.value < 0.0 || room <= 0.0 {
+            return false;
+        }
+        let (dx, dy) = (p.x - self.at.x, p.y - self.at.y);
+        const GROWTH2: f64 = (1.0 + 1e-9) * (1.0 + 1e-9);
+        (dx * dx + dy * dy) * GROWTH2 < room * room
+    }
+
     /// An exact value short of `floor` (m): the pose it was computed at could not skip a step
     /// from it.
     #[inline]
