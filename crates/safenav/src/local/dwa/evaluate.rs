@@ -217,7 +217,9 @@ impl EvalConfig {
     fn threshold(&self, v: f64, w: f64) -> f64 {
         match self.admissibility {
             Admissibility::Literal => {
-                self.radius + fmax(v * v / (2.0 * self.decel), w * w / (2.0 * self.angular_decel))
+                let brake = v * v / (2.0 * self.decel);
+                let turn = w * w / (2.0 * self.angular_decel);
+                self.radius + fmax(brake, turn)
             }
             Admissibility::BrakingArc => self.radius,
         }

@@ -22,7 +22,7 @@ pub use params::{
 };
 pub use score::{SampleEvaluation, SampleScores, ScoreTerms};
 
-use crate::geometry::Pose2;
+use crate::geometry::{Pose2, fmax, fmin};
 use crate::local::obstacles::DynamicObstacle;
 use crate::local::robot::{RobotLimits, RobotState, VelocityWindow};
 use crate::local::{LocalCommand, LocalError, LocalOutcome, LocalPlanner, LocalRequest};
@@ -34,8 +34,6 @@ use score::Choice;
 /// may make.
 const MARGIN_STEP_M: f64 = 0.001;
 const MARGIN_RETRIES: u32 = 6;
-
-use crate::geometry::{fmax, fmin};
 
 /// What the last cycle sampled and found, beside its command ([`Dwa::last_cycle`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -173,7 +171,8 @@ pub struct Dwa {
     v_samples: Vec<f64>,
     w_samples: Vec<f64>,
     records: Vec<SampleEvaluation>,
-    /// Each record's class ([`score::classify`]).
+    /// Each record's class, one byte a record ([`score::class_byte`]), written by the
+    /// evaluation.
     classes: Vec<u8>,
     scratch: Scratch,
     index: StaticIndex,

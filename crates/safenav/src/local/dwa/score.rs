@@ -258,8 +258,8 @@ pub(super) fn best_class(classes: &[u8]) -> Option<u8> {
     (best != NO_CLASS).then_some(best)
 }
 
-/// Normalises the raw terms across the samples of class `chosen` (`classes`: [`classify`]'s),
-/// their heading first computed by `heading(index, record)` (H, S, D by method I, G' by
+/// Normalises the raw terms across the samples of class `chosen` (`classes`: one byte a record,
+/// [`class_byte`]), their heading first computed by `heading(index, record)` (H, S, D by method I, G' by
 /// method II when `with_global`) and sets each one's total `α H + β S + γ D (+ η G')` (the
 /// others keep 0); returns how many samples are admissible. With every preference switch off
 /// the class is the admissible set of eqs 13-16.
@@ -286,7 +286,10 @@ pub(super) fn normalise(
         sums.obstacle += s.scores.raw.obstacle;
         sums.global += s.scores.raw.global;
     }
-    for (s, _) in records.iter_mut().zip(classes).filter(|&(_, &c)| c == chosen) {
+    for (s, &c) in records.iter_mut().zip(classes) {
+        if c != chosen {
+            continue;
+        }
         let raw = s.scores.raw;
         let n = ScoreTerms {
             heading: normalise_method_i(raw.heading, sums.heading),
@@ -319,9 +322,9 @@ pub(super) enum Choice {
     None,
 }
 
-/// The sample of class `chosen` (`classes`: [`classify`]'s) with the largest total ([`better`]); with `hang_back` and class
-/// 7, the one whose braked stop is met latest instead (ties: the least approach, then
-/// [`better`]). Failing that, with `evade`, the statically admissible sample touching a moving
+/// The sample of class `chosen` (`classes`: one byte a record, [`class_byte`]) with the largest
+/// total ([`better`]); with `hang_back` and class 7, the one whose braked stop is met latest
+/// instead (ties: the least approach, then [`better`]). Failing that, with `evade`, the statically admissible sample touching a moving
 /// obstacle whose first contact comes latest.
 ///
 /// `hang_back` (the robot follows an obstacle receding ahead whose end was never seen): every
