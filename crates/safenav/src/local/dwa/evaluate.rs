@@ -16,6 +16,7 @@ mod contact;
 mod heading;
 mod known;
 mod passive;
+mod sample;
 mod sweep;
 use chord::ChordCache;
 use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
@@ -23,6 +24,7 @@ use heading::HeadingFrame;
 pub(super) use heading::HeadingFrames;
 use known::{Known, KnownRows};
 use passive::{PassiveFan, brakes_safely, held_meets_turn_back, is_blind_bet};
+use sample::Sample;
 use sweep::DynamicSweep;
 
 /// Per-trajectory scratch, sized `steps + 1`.
@@ -536,54 +538,6 @@ pub(super) fn trace(
         if k < cfg.steps {
             yaw += w * cfg.dt;
         }
-    }
-}
-
-/// The constants of one sample's trajectory.
-#[derive(Debug, Clone, Copy)]
-struct Sample {
-    /// `v dt` (m, signed): pose k is `start + step_m U_k`.
-    step_m: f64,
-    /// `|v| dt` (m): the arc length of one step.
-    len: f64,
-    /// `len` for [`StepLen::within`].
-    steps: StepLen,
-    /// Contact threshold on the centre path's clearance.
-    thr: f64,
-    /// Exact values are computed up to this cap (a cached value equal to it means "at least"):
-    /// enough to decide a step and to certify the next few, small enough to keep the search
-    /// short.
-    cap: f64,
-    /// The square of the clearance both ends of a step need for the step's segment to be clear
-    /// of `thr` ([`contact::segment_certified`]): `thr² + len² / 4`, and 1e-9 m² (a few nm of
-    /// clearance) for rounding. A square: a root per sample costs more than the test saves in
-    /// an open field.
-    seg_thr2: f64,
-}
-
-impl Sample {
-    fn new(cfg: &EvalConfig, v: f64, w: f64) -> Self {
-        Self::with_margin(cfg, v, w, 0.0)
-    }
-
-    /// The sample with `margin_m` added to its contact threshold.
-    fn with_margin(cfg: &EvalConfig, v: f64, w: f64, margin_m: f64) -> Self {
-        let len = v.abs() * cfg.dt;
-        let thr = cfg.threshold(v, w) + margin_m;
-        Self {
-            step_m: v * cfg.dt,
-            len,
-            steps: StepLen::new(len),
-            thr,
-            cap: thr + fmax(CERTIFY_STEPS * len, 1e-3),
-            seg_thr2: thr * thr + 0.25 * len * len + 1e-9,
-        }
-    }
-
-    /// Pose k's position.
-    #[inline]
-    fn at(&self, cfg: &EvalConfig, unit: &[Point2], k: usize) -> Point2 {
-        pose_point(cfg.start, self.step_m, unit[k])
     }
 }
 

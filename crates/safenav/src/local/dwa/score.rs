@@ -259,10 +259,10 @@ pub(super) fn best_class(classes: &[u8]) -> Option<u8> {
 }
 
 /// Normalises the raw terms across the samples of class `chosen` (`classes`: one byte a record,
-/// [`class_byte`]), their heading first computed by `heading(index, record)` (H, S, D by method I, G' by
-/// method II when `with_global`) and sets each one's total `α H + β S + γ D (+ η G')` (the
-/// others keep 0); returns how many samples are admissible. With every preference switch off
-/// the class is the admissible set of eqs 13-16.
+/// [`class_byte`]), their heading first computed by `heading(index, record)` (H, S, D by
+/// method I, G' by method II when `with_global`) and sets each one's total
+/// `α H + β S + γ D (+ η G')` (the others keep 0); returns how many samples are admissible.
+/// With every preference switch off the class is the admissible set of eqs 13-16.
 pub(super) fn normalise(
     records: &mut [SampleEvaluation],
     classes: &[u8],
@@ -324,8 +324,8 @@ pub(super) enum Choice {
 
 /// The sample of class `chosen` (`classes`: one byte a record, [`class_byte`]) with the largest
 /// total ([`better`]); with `hang_back` and class 7, the one whose braked stop is met latest
-/// instead (ties: the least approach, then [`better`]). Failing that, with `evade`, the statically admissible sample touching a moving
-/// obstacle whose first contact comes latest.
+/// instead (ties: the least approach, then [`better`]). Failing that, with `evade`, the
+/// statically admissible sample touching a moving obstacle whose first contact comes latest.
 ///
 /// `hang_back` (the robot follows an obstacle receding ahead whose end was never seen): every
 /// sample there is a bet on the obstacle not turning back, and the best score drove on at the
