@@ -24,13 +24,13 @@ pub(super) fn chords_may_pay(q: &StaticQuery<'_>, s: &Sample) -> bool {
     s.len > 0.0 && q.resolution_m() * (1.0 - 1e-9) >= MIN_CHORD_STEPS as f64 * s.len
 }
 
-/// Per ω: the deviation of the unit path from its chords ([`chord_deviation`]), computed when
-/// first asked for and shared by the samples of the ω (their paths are the same unit path
-/// scaled by `v dt`).
+/// Per ω: the deviation of the unit path from its chords of m steps ([`chord_deviation`]),
+/// computed when first asked for and shared by the samples of the ω (their paths are the same
+/// unit path scaled by `v dt`) and by the chords' starts (the unit path from pose k is the one
+/// from pose 0 turned by `k ω dt`).
 #[derive(Debug, Clone, Default)]
 pub(super) struct ChordCache {
-    /// Per `(k, m)` (index `k * (CHORD_STEPS + 1) + m`): the ω stamp it was computed under, and
-    /// the deviation.
+    /// Per chord length m: the ω stamp it was computed under, and the deviation.
     deviation: Vec<(u32, f64)>,
     /// Per step k: the ω stamp under which a chord from pose k failed. The samples of an ω
     /// differ only in speed, so the next sample's chord from there would mostly fail too (a
@@ -44,7 +44,7 @@ pub(super) struct ChordCache {
 impl ChordCache {
     /// A new ω: every cached deviation is stale (a stamp, not a reset of the table).
     pub(super) fn next_omega(&mut self, steps: usize) {
-        let len = (steps + 1) * (CHORD_STEPS + 1);
+        let len = CHORD_STEPS + 1;
         if self.deviation.len() != len || self.failed.len() != steps + 1 {
             self.deviation.clear();
             self.deviation.resize(len, (0, 0.0));
@@ -64,13 +64,15 @@ impl ChordCache {
 
 /// An upper bound of the largest distance of the unit path's points `U_j`, `k < j < k + m`,
 /// from the chord `U_k U_{k+m}` (unit-path units; the steps between them are no farther:
-/// the distance to a segment is convex along a segment).
-fn chord_deviation(unit: &[Point2], k: usize, m: usize) -> f64 {
-    let (a, b) = (unit[k], unit[k + m]);
+/// the distance to a segment is convex along a segment), for any `k`: the unit path from pose k
+/// is the one from pose 0 turned by `k ω dt` (`U_{k+j} - U_k = R(k ω dt) (U_j - U_0)`), so the
+/// deviation from pose 0 is every start's, and [`chord_slack`] covers the rounding.
+fn chord_deviation(unit: &[Point2], m: usize) -> f64 {
+    let (a, b) = (unit[0], unit[m]);
     let (dx, dy) = (b.x - a.x, b.y - a.y);
     let len2 = dx * dx + dy * dy;
     let mut worst2 = 0.0f64;
-    for u in &unit[k + 1..k + m] {
+    for u in &unit[1..m] {
         let (px, py) = (u.x - a.x, u.y - a.y);
         let t = if len2 > 0.0 {
             ((px * dx + py * dy) / len2).clamp(0.0, 1.0)
@@ -80,9 +82,15 @@ fn chord_deviation(unit: &[Point2], k: usize, m: usize) -> f64 {
         let (ex, ey) = (px - t * dx, py - t * dy);
         worst2 = fmax(worst2, ex * ex + ey * ey);
     }
-    // The unit path's coordinates are at most `k + m`: 1e-12 of that is far above the
-    // rounding of the projection (about 1e-16 of it).
-    worst2.sqrt() * (1.0 + 1e-9) + 1e-12 * (k + m) as f64
+    worst2.sqrt() * (1.0 + 1e-9)
+}
+
+/// What [`chord_deviation`] leaves for the rounding of the unit path's points up to pose
+/// `k + m` and of the projection: the coordinates are at most `k + m`, and their rounding
+/// (about 1e-16 of them per step, accumulated over at most the horizon's steps) far below 1e-12
+/// of them.
+fn chord_slack(k: usize, m: usize) -> f64 {
+    1e-12 * (k + m) as f64
 }
 
 /// Steps from pose `k` on that one exact query of the chord from pose k to pose k + m clears
@@ -119,16 +127,15 @@ pub(super) fn chord_clear_steps(
     if cache.failed.get(k).is_none_or(|&f| f == stamp) {
         return 0;
     }
-    let slot = k * (CHORD_STEPS + 1) + m;
-    let dev = match cache.deviation.get_mut(slot) {
+    let dev = match cache.deviation.get_mut(m) {
         Some((st, d)) if *st == stamp => *d,
         Some(entry) => {
-            let d = chord_deviation(unit, k, m);
+            let d = chord_deviation(unit, m);
             *entry = (stamp, d);
             d
         }
         None => return 0,
-    };
+    } + chord_slack(k, m);
     let need = s.thr + s.step_m.abs() * dev * (1.0 + 1e-9) + cfg.known_slack;
     // Queries spared (a chord not asked leaves its steps to their own tests, so these only
     // save work): where the exact clearance at pose k, or an upper bound at pose k + m, falls
@@ -155,5 +162,52 @@ pub(super) fn chord_clear_steps(
     } else {
         cache.failed[k] = stamp;
         0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::point_segment_distance;
+    use crate::local::dwa::evaluate::unit_path;
+
+    /// The deviation measured from pose 0 bounds the chord from every other start: the unit
+    /// path's points from pose k stay within it (with the rounding slack) of their chord, for
+    /// any yaw, turn rate and period, and it is tight (the paths are arcs: every start's
+    /// deviation is the same up to rounding).
+    #[test]
+    fn the_deviation_from_pose_zero_bounds_every_start() {
+        let steps = 60;
+        let mut unit = vec![Point2::default(); steps + 1];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % 1_000_000) as f64 / 1_000_000.0
+        };
+        let (mut checked, mut tight) = (0, 0);
+        for _ in 0..300 {
+            let yaw = (rnd() - 0.5) * 14.0;
+            let w = (rnd() - 0.5) * 6.0;
+            let dt = 0.02 + 0.2 * rnd();
+            unit_path(yaw, w, dt, &mut unit);
+            for m in 2..=CHORD_STEPS {
+                let dev = chord_deviation(&unit, m);
+                for k in 0..=steps - m {
+                    let (a, b) = (unit[k], unit[k + m]);
+                    let worst = (k + 1..k + m)
+                        .map(|j| point_segment_distance(unit[j], a, b))
+                        .fold(0.0, f64::max);
+                    assert!(
+                        worst <= dev + chord_slack(k, m),
+                        "yaw {yaw} w {w} dt {dt} k {k} m {m}: {worst} > {dev}"
+                    );
+                    checked += 1;
+                    tight += usize::from(worst >= dev * (1.0 - 1e-6));
+                }
+            }
+        }
+        assert!(tight * 10 > checked * 9, "{tight} of {checked} tight");
     }
 }
