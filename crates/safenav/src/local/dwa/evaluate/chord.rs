@@ -179,13 +179,8 @@ mod tests {
     fn the_deviation_from_pose_zero_bounds_every_start() {
         let steps = 60;
         let mut unit = vec![Point2::default(); steps + 1];
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % 1_000_000) as f64 / 1_000_000.0
-        };
+        let mut rng = crate::rng::seeded(7);
+        let mut rnd = || crate::rng::unit_f64(&mut rng);
         let (mut checked, mut tight) = (0, 0);
         for _ in 0..300 {
             let yaw = (rnd() - 0.5) * 14.0;
