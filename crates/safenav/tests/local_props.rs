@@ -211,6 +211,32 @@ fn step_clearance(
         .fold(stat, f64::min)
 }
 
+/// The `steps + 1` poses of eq 8 from `state` under `(v, ω)`.
+fn predicted(state: &RobotState, v: f64, w: f64, dt: f64, steps: usize) -> Vec<RobotState> {
+    let mut poses = vec![*state];
+    for _ in 0..steps {
+        poses.push(step(poses.last().unwrap(), v, w, dt));
+    }
+    poses
+}
+
+/// [`step_clearance`] of each step of `poses` (step k from `k dt` to `(k + 1) dt`).
+fn step_clearances(
+    view: &ObstacleView<'_>,
+    poses: &[RobotState],
+    dt: f64,
+    predict: bool,
+) -> Vec<f64> {
+    poses
+        .windows(2)
+        .enumerate()
+        .map(|(k, p)| {
+            let (a, b) = (p[0].pose.position(), p[1].pose.position());
+            step_clearance(view, a, b, k as f64 * dt, (k + 1) as f64 * dt, predict)
+        })
+        .collect()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
@@ -297,21 +323,15 @@ proptest! {
         let predict = case.params.predict_dynamic_obstacles;
         for x in dwa.last_samples() {
             let (v, w) = (x.v_m_s, x.omega_rad_s);
-            let mut poses = vec![s.state];
-            for _ in 0..dwa.steps() {
-                poses.push(step(poses.last().unwrap(), v, w, dt));
-            }
+            let poses = predicted(&s.state, v, w, dt, dwa.steps());
             let thr = match case.params.admissibility {
                 Admissibility::Literal => l.radius_m
                     + (v * v / (2.0 * l.linear_decel_m_s2)).max(w * w / (2.0 * l.angular_accel_rad_s2)),
                 Admissibility::BrakingArc => l.radius_m,
             };
-            let clear: Vec<f64> = poses
-                .windows(2)
-                .enumerate()
-                .map(|(k, p)| step_clearance(&view, p[0].pose.position(), p[1].pose.position(),
-                    k as f64 * dt, (k + 1) as f64 * dt, predict))
-                .collect();
+            let clear = step_clearances(&view, &poses, dt, predict);
+            // (No margin is asked for: every step is searched.)
+            prop_assert!(!x.contact_search_cut);
             // The first contact is the first step whose exact clearance is below the threshold
             // (a 1e-9 band absorbs the rounding of two different but exact computations).
             match x.first_contact_step {
@@ -362,6 +382,67 @@ proptest! {
                     "D {} vs {want}", x.scores.raw.obstacle);
             } else {
                 prop_assert_eq!(x.scores.raw.obstacle, 0.0);
+            }
+        }
+    }
+
+    /// With a margin kept (safenav), a contact after the margin's is looked for only before the
+    /// first step that leaves room to brake: every sample whose search was cut has no contact
+    /// before that step by exact geometry, is admissible, and meets no moving obstacle; every
+    /// other sample's contact is exact.
+    #[test]
+    fn a_contact_search_cut_at_the_braking_step_misses_no_inadmissible_contact(
+        case in random_case(),
+        margin_m in 0.01f64..0.3,
+    ) {
+        let s = setup(&case);
+        let view = ObstacleView::new(&case.grid, &s.clearance, &case.dynamic).unwrap();
+        let params = case.params.with_profile(Profile::Safenav);
+        let mut dwa = Dwa::new(case.limits, params).unwrap();
+        let request = LocalRequest {
+            state: s.state,
+            local_goal: s.goal,
+            view,
+            weights: Some(Weights::paper()),
+            global_cost: None,
+            braking_room_m: None,
+            dt_s: params.control_period_s,
+            clearance_margin_m: Some(margin_m),
+        };
+        dwa.command(&request).unwrap();
+        let (l, dt, n) = (&case.limits, params.dt_s, dwa.steps());
+        for x in dwa.last_samples() {
+            let (v, w) = (x.v_m_s, x.omega_rad_s);
+            let clear = step_clearances(&view, &predicted(&s.state, v, w, dt, n), dt, true);
+            let thr = l.radius_m;
+            // Held one period, then braking, as the library's test is written (eq 11).
+            let stop_arc = v.abs() * (params.control_period_s + dt)
+                + v * v / (2.0 * l.linear_decel_m_s2);
+            let brakes = |k: usize| {
+                let d = k as f64 * (v.abs() * dt);
+                stop_arc <= d && w * w <= 2.0 * d * l.angular_accel_rad_s2
+            };
+            let first = |band: f64| clear.iter().position(|&c| c < thr + band);
+            if x.contact_search_cut {
+                let braking_step = (0..=n).find(|&k| brakes(k));
+                prop_assert!(braking_step.is_some_and(|k| k < n), "cut with no braking step");
+                let k_brake = braking_step.unwrap();
+                prop_assert_eq!(x.first_contact_step, None);
+                prop_assert!(clear[..k_brake].iter().all(|&c| c >= thr - 1e-9),
+                    "a contact before the braking step {k_brake}: {:?}", clear);
+                prop_assert!(x.admissible && x.static_admissible && !x.dynamic_contact);
+                // The true contact, where there is one, leaves room to brake.
+                if let Some(k) = first(-1e-9) {
+                    prop_assert!(brakes(k));
+                }
+            } else {
+                match x.first_contact_step {
+                    Some(k) => {
+                        prop_assert!(clear[k] < thr + 1e-9, "step {k}: {} vs {thr}", clear[k]);
+                        prop_assert!(clear[..k].iter().all(|&c| c >= thr - 1e-9));
+                    }
+                    None => prop_assert!(first(-1e-9).is_none(), "{:?} vs {thr}", clear),
+                }
             }
         }
     }

@@ -19,7 +19,10 @@ mod passive;
 mod sample;
 mod sweep;
 use chord::ChordCache;
-use contact::{clearance_term, fan_clear_prefix, first_dynamic_contact, first_static_contact};
+use contact::{
+    clearance_term, contact_search_end, fan_clear_prefix, first_dynamic_contact,
+    first_static_contact,
+};
 use heading::HeadingFrame;
 pub(super) use heading::HeadingFrames;
 use known::{Known, KnownRows};
@@ -118,6 +121,10 @@ pub(super) struct EvalConfig {
     margin_static: f64,
     /// The margin from moving obstacles (m); 0: no margin test.
     margin_dynamic: f64,
+    /// Nothing but admissibility reads a static contact's step when no moving obstacle can
+    /// meet a sample: eq 11 is read as the braking arc and `D` as the arc before the margin
+    /// ([`contact_search_end`]).
+    contact_to_braking: bool,
     /// [`DwaParams::passive_safety`], and how long a braked robot must stay untouched at rest
     /// ([`DwaParams::rest_horizon_s`]).
     passive: bool,
@@ -155,6 +162,8 @@ impl EvalConfig {
             margin_request: 0.0,
             margin_static: 0.0,
             margin_dynamic: 0.0,
+            contact_to_braking: params.admissibility == Admissibility::BrakingArc
+                && params.obstacle_term == ObstacleTerm::ArcToContact,
             passive: params.passive_safety && params.admissibility == Admissibility::BrakingArc,
             rest_s: params.rest_horizon_s,
         }
@@ -236,6 +245,8 @@ struct Evaluated {
     /// Admissible against the static obstacles alone.
     static_admissible: bool,
     first_contact_step: Option<usize>,
+    /// [`SampleEvaluation::contact_search_cut`].
+    contact_search_cut: bool,
     obstacle_m: f64,
     /// Admissible with the cycle's clearance margin added to the contact threshold (true when
     /// no margin is kept).
@@ -504,6 +515,7 @@ pub(super) fn evaluate_samples(
                 meets_turn_back: e.meets_turn_back,
                 blind_bet: false,
                 first_contact_step: e.first_contact_step,
+                contact_search_cut: e.contact_search_cut,
                 dynamic_contact: e.dynamic_contact,
                 static_admissible: e.static_admissible,
                 scores: SampleScores {
@@ -585,19 +597,34 @@ fn evaluate(
     // Every trajectory starts at the robot: its clearance is computed once per cycle.
     sc.exact[0] = fmin(cfg.start_clearance, sm.cap);
     // The ω's first steps are clear for every sample of it (with the margin too): the traces
-    // start after them.
-    let (static_margin, static_contact) = if cfg.margin_static > 0.0 {
-        let m = first_static_contact(q, sc, cfg, sm, from);
-        // No contact within the margin means none at all.
-        (m, m.and_then(|k| first_static_contact(q, sc, cfg, &s, k)))
+    // start after them. They write exact values only at the poses of the steps they test, up
+    // to the end of the last one's contact step (the margin pass's contact comes first), or of
+    // the steps searched; `cut`: [`SampleEvaluation::contact_search_cut`].
+    let (static_margin, static_contact, written_to, cut) = if cfg.margin_static > 0.0 {
+        match first_static_contact(q, sc, cfg, sm, (from, n)) {
+            // No contact within the margin means none at all.
+            None => (None, None, n + 1, false),
+            // After the margin's, a contact is looked for only where it could still make the
+            // sample inadmissible, when nothing else reads it.
+            Some(m) => {
+                // (Most often the margin is entered after that step: no search at all.)
+                let to = contact_search_end(sc, cfg, dynamic, &s, (v, w));
+                let contact = if m < to {
+                    first_static_contact(q, sc, cfg, &s, (m, to))
+                } else {
+                    None
+                };
+                match contact {
+                    Some(k) => (Some(m), Some(k), k + 2, false),
+                    None => (Some(m), None, m.max(to) + 2, to < n),
+                }
+            }
+        }
     } else {
-        let c = first_static_contact(q, sc, cfg, &s, from);
-        (c, c)
+        let c = first_static_contact(q, sc, cfg, &s, (from, n));
+        (c, c, c.map_or(n + 1, |k| k + 2), false)
     };
-    // The traces write exact values only at the poses of the steps they test, up to the end of
-    // the last one's contact step (the margin pass's contact comes first).
-    let written_to = static_contact.map_or(n + 1, |k| (k + 2).min(n + 1));
-    sc.exact_clean_from = sc.exact_clean_from.max(written_to);
+    sc.exact_clean_from = sc.exact_clean_from.max(written_to.min(n + 1));
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
     let dynamic_margin = if cfg.margin_dynamic > 0.0 && !dynamic.is_empty() {
         let sd = Sample::with_margin(cfg, v, w, cfg.margin_dynamic);
@@ -638,6 +665,7 @@ fn evaluate(
         dynamic_contact,
         static_admissible,
         first_contact_step: contact,
+        contact_search_cut: cut,
         obstacle_m,
         keeps_margin,
         margin_free_arc_m,

@@ -87,6 +87,14 @@ pub struct SampleEvaluation {
     pub dynamic_contact: bool,
     /// Admissible when moving obstacles are left out (only these samples may evade).
     pub static_admissible: bool,
+    /// Contacts were looked for only on the steps before the first one whose start leaves the
+    /// robot room to brake (eq 11 read as the braking arc: held one control period, then
+    /// braking; `first_contact_step` is `None` or before it), since a later contact cannot make
+    /// the sample inadmissible and nothing else read it: static obstacles only, `D` measured to
+    /// the margin, a margin kept and entered first. False: every step of the horizon was
+    /// searched.
+    #[serde(default)]
+    pub contact_search_cut: bool,
     /// Scores: raw velocity and obstacle terms for every sample, the global term for admissible
     /// ones (else 0), the heading term, normalised terms and total for the samples of the class
     /// the cycle scored ([`DwaCycle::tier`](crate::DwaCycle::tier): with every preference switch

@@ -73,8 +73,9 @@ pub(super) fn fan_clear_prefix(
 /// [`super::CERTIFY_STEPS`] for a sample.
 const CERTIFY_STEPS_FAN: f64 = 16.0;
 
-/// The first step whose segment comes closer to a static obstacle than the threshold, caching
-/// the exact values it computes in `sc.exact` (and in `sc.known` for the samples after it).
+/// The first step in `[from_step, to_step)` whose segment comes closer to a static obstacle
+/// than the threshold, caching the exact values it computes in `sc.exact` (and in `sc.known`
+/// for the samples after it).
 ///
 /// Each step is decided as by the bare algorithm (bounds skip, then the exact values of its
 /// ends, then the exact segment where the ends leave it open), except that a value an earlier
@@ -87,13 +88,14 @@ pub(super) fn first_static_contact(
     sc: &mut Scratch,
     cfg: &EvalConfig,
     s: &Sample,
-    from_step: usize,
+    (from_step, to_step): (usize, usize),
 ) -> Option<usize> {
     // An exact value already inside the threshold at the first step (the start, or where the
     // margin pass touched) is the contact, as the trace below finds (its bounds never exceed an
     // exact value): the common case at speed under the literal admissibility, answered without
     // the call.
-    if from_step < cfg.steps {
+    let to_step = to_step.min(cfg.steps);
+    if from_step < to_step {
         let e = sc.exact[from_step];
         if e >= 0.0 && e < s.thr {
             return Some(from_step);
@@ -106,12 +108,56 @@ pub(super) fn first_static_contact(
     // The known values' bound is a build of its own too (`BY_POSITION`, [`Known::bounds`]
     // against [`Known::bounds_same_omega`]): a branch in the loop cost every case 3-10%.
     let chords = cfg.obstacle_term == ObstacleTerm::ArcToContact && chords_may_pay(q, s);
+    let steps = (from_step, to_step);
     match (chords, sc.known.per_v()) {
-        (true, true) => trace_static_contact::<true, true>(q, sc, cfg, s, from_step),
-        (true, false) => trace_static_contact::<true, false>(q, sc, cfg, s, from_step),
-        (false, true) => trace_static_contact::<false, true>(q, sc, cfg, s, from_step),
-        (false, false) => trace_static_contact::<false, false>(q, sc, cfg, s, from_step),
+        (true, true) => trace_static_contact::<true, true>(q, sc, cfg, s, steps),
+        (true, false) => trace_static_contact::<true, false>(q, sc, cfg, s, steps),
+        (false, true) => trace_static_contact::<false, true>(q, sc, cfg, s, steps),
+        (false, false) => trace_static_contact::<false, false>(q, sc, cfg, s, steps),
     }
+}
+
+/// The end of the steps on which the contact pass after the margin's looks for a contact of
+/// the sample `s` of `(v, ω)`. When nothing but admissibility reads the contact
+/// (`EvalConfig::contact_to_braking`, and no moving obstacle the ω can meet, which would be
+/// traced up to it): the first step `K` whose start leaves room to brake
+/// ([`EvalConfig::brakes_within`] of `K len`), from which on a contact no longer makes the
+/// sample inadmissible. Otherwise, or when no step leaves room, the horizon. The traces past
+/// `K` were a fifth of the heaviest cluttered-field cycles (a robot threading a gap enters its
+/// margin early and meets its contact far ahead) and decided nothing.
+#[inline(never)]
+pub(super) fn contact_search_end(
+    sc: &mut Scratch,
+    cfg: &EvalConfig,
+    dynamic: &[DynamicObstacle],
+    s: &Sample,
+    (v, w): (f64, f64),
+) -> usize {
+    let n = cfg.steps;
+    if !cfg.contact_to_braking
+        || !(dynamic.is_empty()
+            || (cfg.predict_dynamic && DynamicSweep::clear_to_horizon(sc, cfg, dynamic)))
+    {
+        return n;
+    }
+    let stop_arc_m = cfg.stop_arc(v);
+    let brakes = |k: usize| cfg.brakes_within(stop_arc_m, w, k as f64 * s.len);
+    // The test is monotone in the arc: the first step from the quotient, then moved to where
+    // the test itself changes (the quotient's rounding); past the horizon, every step.
+    let need_m = fmax(stop_arc_m, w * w / (2.0 * cfg.angular_decel));
+    let q = need_m / s.len;
+    // (NaN too: the step is 0.)
+    if q.is_nan() || q > n as f64 {
+        return if s.len == 0.0 && brakes(0) { 0 } else { n };
+    }
+    let mut k = q.ceil() as usize;
+    while k > 0 && brakes(k - 1) {
+        k -= 1;
+    }
+    while k < n && !brakes(k) {
+        k += 1;
+    }
+    k
 }
 
 /// Whether lower bounds `e0`, `e1` of the static clearance at a step's two ends prove its
@@ -140,7 +186,7 @@ fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
     sc: &mut Scratch,
     cfg: &EvalConfig,
     s: &Sample,
-    from_step: usize,
+    (from_step, to_step): (usize, usize),
 ) -> Option<usize> {
     let n = cfg.steps;
     let (len, thr, cap) = (s.len, s.thr, s.cap);
@@ -183,7 +229,7 @@ fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
     // so it is recomputed).
     let mut next_bounds: Option<(f64, f64)> = None;
     let mut k = from_step;
-    while k < n {
+    while k < to_step {
         let after_step = stepped;
         stepped = false;
         let (lo0, hi0) = match next_bounds.take() {

@@ -41,6 +41,8 @@ pub(super) struct DynamicSweep {
     s_hi: f64,
     /// The largest contact threshold of the ω's dynamic traces (m).
     thr_max: f64,
+    /// [`DynamicSweep::clear_to_horizon`] once asked for this ω.
+    horizon_clear: Option<bool>,
 }
 
 impl DynamicSweep {
@@ -68,6 +70,7 @@ impl DynamicSweep {
         self.s_lo = v.0 * cfg.dt;
         self.s_hi = v.1 * cfg.dt;
         self.thr_max = thr;
+        self.horizon_clear = None;
     }
 
     /// Whether every step before `to` is decided clear for obstacle `i`.
@@ -123,6 +126,30 @@ impl DynamicSweep {
         }
         Self::extend_clear(&mut sc.sweep.clear_to[i], from, to);
         None
+    }
+
+    /// Whether no sample of the current ω can meet a moving obstacle on any step of the
+    /// horizon: every obstacle's steps decided (box tests) to the last and none open; the
+    /// answer is kept for the ω's other samples.
+    pub(super) fn clear_to_horizon(
+        sc: &mut Scratch,
+        cfg: &EvalConfig,
+        dynamic: &[DynamicObstacle],
+    ) -> bool {
+        if let Some(clear) = sc.sweep.horizon_clear {
+            return clear;
+        }
+        let n = cfg.steps;
+        let mut clear = true;
+        for (i, o) in dynamic.iter().enumerate() {
+            let from = sc.sweep.clear_to(i);
+            if from < n && Self::open_steps(sc, cfg, i, o, from, n).is_some() {
+                clear = false;
+                break;
+            }
+        }
+        sc.sweep.horizon_clear = Some(clear);
+        clear
     }
 
     /// Steps `[from, to)` were found decided and clear: with `[0, clear_to)` they make one
