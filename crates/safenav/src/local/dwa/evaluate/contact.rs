@@ -228,6 +228,8 @@ fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
     // square root is on this loop's critical path; the step bound is cheaper than the keeping,
     // so it is recomputed).
     let mut next_bounds: Option<(f64, f64)> = None;
+    // (Bounded by the horizon here, so that the loop's indexing needs no checks.)
+    let to_step = to_step.min(n);
     let mut k = from_step;
     while k < to_step {
         let after_step = stepped;
