@@ -89,10 +89,10 @@ pub struct SampleEvaluation {
     pub static_admissible: bool,
     /// Contacts were looked for only on the steps before the first one whose start leaves the
     /// robot room to brake (eq 11 read as the braking arc: held one control period, then
-    /// braking; `first_contact_step` is `None` or before it), since a later contact cannot make
-    /// the sample inadmissible and nothing else read it: static obstacles only, `D` measured to
-    /// the margin, a margin kept and entered first. False: every step of the horizon was
-    /// searched.
+    /// braking), and none was found there (`first_contact_step` is `None`): a later contact
+    /// cannot make the sample inadmissible, and nothing else read it (a margin kept and entered
+    /// first, `D` measured to the margin, no moving obstacle any sample of this ω can meet).
+    /// False: every step of the horizon was searched.
     #[serde(default)]
     pub contact_search_cut: bool,
     /// Scores: raw velocity and obstacle terms for every sample, the global term for admissible
