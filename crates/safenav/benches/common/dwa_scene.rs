@@ -41,9 +41,13 @@ pub fn scene() -> (OccupancyGrid, ClearanceMap, Vec<DynamicObstacle>) {
 /// The scene's local goal.
 pub const GOAL: Point2 = Point2 { x: 3.4, y: 3.2 };
 
-/// The fusion's global term along the current leg (eq 21) of the scene.
+/// The fusion's global term along the current leg (eq 21) of the scene, computed as the
+/// navigator's path term computes it (`nav/path_term.rs`): plain norms, not
+/// `Point2::distance`'s libm `hypot`, which was 2-4% of the benchmark's cycle and is not what
+/// a robot's cycle pays.
 pub fn global_cost(p: Point2) -> f64 {
-    p.distance(Point2::new(0.6, 1.0)) + p.distance(GOAL)
+    let norm = |q: Point2| ((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y)).sqrt();
+    norm(Point2::new(0.6, 1.0)) + norm(GOAL)
 }
 
 /// The benchmark's request from `state`: the scene's goal and global term, the paper's weights,
