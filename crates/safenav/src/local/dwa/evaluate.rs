@@ -455,6 +455,10 @@ pub(super) fn evaluate_samples(
     let mut class_rows = classes.chunks_exact_mut(v_samples.len().max(1));
     scratch.headings.clear(v_samples.len(), cfg.start, cfg.dt);
     scratch.known.new_cycle(cfg, v_samples, w_samples);
+    // A build of the sample's evaluation without the margin passes for cycles that keep none
+    // (their branches and the registers their values held cost 1-3% of every such cycle;
+    // `MARGIN` is only a promise that both margins are 0 when false).
+    let margins = cfg.margin_static > 0.0 || cfg.margin_dynamic > 0.0;
     for (&w, class_row) in w_samples.iter().zip(&mut class_rows) {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.next_omega();
@@ -487,7 +491,11 @@ pub(super) fn evaluate_samples(
         });
         for ((j, &v), class) in v_samples.iter().enumerate().zip(class_row) {
             scratch.known.next_sample(j);
-            let e = evaluate(query, dynamic, scratch, cfg, v, w);
+            let e = if margins {
+                evaluate::<true>(query, dynamic, scratch, cfg, v, w)
+            } else {
+                evaluate::<false>(query, dynamic, scratch, cfg, v, w)
+            };
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
             let mut raw = ScoreTerms {
                 heading: 0.0, // for the scored class only: `HeadingFrames`
@@ -560,7 +568,9 @@ pub(super) fn trace(
 /// point within arc length `c - threshold` as clear (the path is 1-Lipschitz in arc length and
 /// clearance is 1-Lipschitz in space), so whole runs of steps are skipped on one bound, and exact
 /// values are computed only where a bound cannot decide.
-fn evaluate(
+///
+/// `MARGIN`: the cycle may keep a margin; false only when both of `cfg`'s margins are 0.
+fn evaluate<const MARGIN: bool>(
     q: &StaticQuery<'_>,
     dynamic: &[DynamicObstacle],
     sc: &mut Scratch,
@@ -588,7 +598,7 @@ fn evaluate(
     // (A reference, not a copy: the copy's wide loads of the narrow stores that had just built
     // `s` stalled on store forwarding, 2-3% of the cycle.)
     let with_margin;
-    let sm = if cfg.margin_static > 0.0 {
+    let sm = if MARGIN && cfg.margin_static > 0.0 {
         with_margin = Sample::with_margin(cfg, v, w, cfg.margin_static);
         &with_margin
     } else {
@@ -600,7 +610,7 @@ fn evaluate(
     // start after them. They write exact values only at the poses of the steps they test, up
     // to the end of the last one's contact step (the margin pass's contact comes first), or of
     // the steps searched; `cut`: [`SampleEvaluation::contact_search_cut`].
-    let (static_margin, static_contact, written_to, cut) = if cfg.margin_static > 0.0 {
+    let (static_margin, static_contact, written_to, cut) = if MARGIN && cfg.margin_static > 0.0 {
         match first_static_contact(q, sc, cfg, sm, (from, n)) {
             // No contact within the margin means none at all.
             None => (None, None, n + 1, false),
@@ -626,7 +636,7 @@ fn evaluate(
     };
     sc.exact_clean_from = sc.exact_clean_from.max(written_to.min(n + 1));
     let (contact, dynamic_contact) = first_dynamic_contact(dynamic, sc, cfg, &s, static_contact);
-    let dynamic_margin = if cfg.margin_dynamic > 0.0 && !dynamic.is_empty() {
+    let dynamic_margin = if MARGIN && cfg.margin_dynamic > 0.0 && !dynamic.is_empty() {
         let sd = Sample::with_margin(cfg, v, w, cfg.margin_dynamic);
         first_dynamic_contact(dynamic, sc, cfg, &sd, None).0
     } else if dynamic_contact {
@@ -645,7 +655,7 @@ fn evaluate(
     };
     let keeps_margin = cfg.admissibility == Admissibility::Literal
         || (brakes_before(static_margin)
-            && (cfg.margin_dynamic <= 0.0 || dynamic_margin.is_none()));
+            && (!MARGIN || cfg.margin_dynamic <= 0.0 || dynamic_margin.is_none()));
     let passive_contact_s = if !cfg.passive || dynamic.is_empty() || !static_admissible {
         f64::INFINITY
     } else {
