@@ -458,7 +458,11 @@ pub(super) fn evaluate_samples(
     // A build of the sample's evaluation without the margin passes for cycles that keep none
     // (their branches and the registers their values held cost 1-3% of every such cycle;
     // `MARGIN` is only a promise that both margins are 0 when false).
-    let margins = cfg.margin_static > 0.0 || cfg.margin_dynamic > 0.0;
+    // The same for the admissibility (`BRAKING`): the literal reading's branches cost the
+    // paper profile's cycles 2-6%. (Margins are kept with the braking arc only,
+    // [`EvalConfig::set_margin`].)
+    let braking = cfg.admissibility == Admissibility::BrakingArc;
+    let margins = braking && (cfg.margin_static > 0.0 || cfg.margin_dynamic > 0.0);
     for (&w, class_row) in w_samples.iter().zip(&mut class_rows) {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.next_omega();
@@ -491,10 +495,10 @@ pub(super) fn evaluate_samples(
         });
         for ((j, &v), class) in v_samples.iter().enumerate().zip(class_row) {
             scratch.known.next_sample(j);
-            let e = if margins {
-                evaluate::<true>(query, dynamic, scratch, cfg, v, w)
-            } else {
-                evaluate::<false>(query, dynamic, scratch, cfg, v, w)
+            let e = match (margins, braking) {
+                (true, _) => evaluate::<true, true>(query, dynamic, scratch, cfg, v, w),
+                (false, true) => evaluate::<false, true>(query, dynamic, scratch, cfg, v, w),
+                (false, false) => evaluate::<false, false>(query, dynamic, scratch, cfg, v, w),
             };
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
             let mut raw = ScoreTerms {
@@ -570,7 +574,8 @@ pub(super) fn trace(
 /// values are computed only where a bound cannot decide.
 ///
 /// `MARGIN`: the cycle may keep a margin; false only when both of `cfg`'s margins are 0.
-fn evaluate<const MARGIN: bool>(
+/// `BRAKING`: `cfg`'s admissibility is [`Admissibility::BrakingArc`] (else the literal one).
+fn evaluate<const MARGIN: bool, const BRAKING: bool>(
     q: &StaticQuery<'_>,
     dynamic: &[DynamicObstacle],
     sc: &mut Scratch,
@@ -580,6 +585,12 @@ fn evaluate<const MARGIN: bool>(
 ) -> Evaluated {
     let s = Sample::new(cfg, v, w);
     let n = cfg.steps;
+    let adm = if BRAKING {
+        Admissibility::BrakingArc
+    } else {
+        Admissibility::Literal
+    };
+    debug_assert_eq!(adm, cfg.admissibility);
     // The static traces read the poses from the ω's clear prefix on, the clearance term all
     // but the start: only those are reset (stores were 2% of the cycle), and of them only the
     // ones an earlier sample may have written.
@@ -648,12 +659,12 @@ fn evaluate<const MARGIN: bool>(
     let stop_arc = cfg.stop_arc(v);
     let brakes_in = |d: f64| cfg.brakes_within(stop_arc, w, d);
     let brakes_before = |k: Option<usize>| k.is_none_or(|k| brakes_in(k as f64 * s.len));
-    let static_admissible = match (cfg.admissibility, static_contact) {
+    let static_admissible = match (adm, static_contact) {
         (_, None) => true,
         (Admissibility::Literal, Some(_)) => false,
         (Admissibility::BrakingArc, Some(k)) => brakes_in(k as f64 * s.len),
     };
-    let keeps_margin = cfg.admissibility == Admissibility::Literal
+    let keeps_margin = adm == Admissibility::Literal
         || (brakes_before(static_margin)
             && (!MARGIN || cfg.margin_dynamic <= 0.0 || dynamic_margin.is_none()));
     let passive_contact_s = if !cfg.passive || dynamic.is_empty() || !static_admissible {
@@ -687,7 +698,7 @@ fn evaluate<const MARGIN: bool>(
     // margin is kept): measured to the contact, nothing kept the robot from driving up to a
     // wall inside its margin, where standing still then scored best.
     let arc_term = || margin_free_arc_m;
-    let mut e = match (cfg.admissibility, contact) {
+    let mut e = match (adm, contact) {
         (Admissibility::Literal, Some(_)) => touched(false, 0.0),
         (Admissibility::BrakingArc, Some(k)) => {
             let d = k as f64 * s.len;
