@@ -145,6 +145,13 @@ impl StaticQuery<'_> {
         self.g.lower_bound_reaching(p, floor)
     }
 
+    /// [`Self::lower_bound_reaching`] out of line: for a loop that rarely asks for it, whose
+    /// every call would otherwise load and keep the map's geometry.
+    #[inline(never)]
+    pub(crate) fn lower_bound_reaching_cold(&self, p: Point2, floor: f64) -> f64 {
+        self.g.lower_bound_reaching(p, floor)
+    }
+
     /// `min(exact static clearance of p, cap)`.
     #[inline]
     pub(crate) fn exact(&self, p: Point2, cap: f64) -> f64 {

@@ -256,7 +256,19 @@ fn trace_static_contact<const CHORDS: bool, const BY_POSITION: bool>(
         let bound = if hi0 < thr + len || known[k].within_step(thr + len) {
             known_bound
         } else {
-            fmax(known_bound, q.lower_bound_reaching(pt(k), thr + len))
+            // Out of line with the per-ω rows (a robot at speed, whose previous v decides
+            // most steps near the contact: one iteration in seven asks, `samples_20x20`), so
+            // that the trace does not load and keep the map's geometry for it on every call
+            // (1-1.4% of those cycles); inline with the per-v rows, which ask often (a slow
+            // robot threading a gap).
+            fmax(
+                known_bound,
+                if BY_POSITION {
+                    q.lower_bound_reaching(pt(k), thr + len)
+                } else {
+                    q.lower_bound_reaching_cold(pt(k), thr + len)
+                },
+            )
         };
         let skip = s.steps.within(bound - thr);
         if skip > 0 {
