@@ -436,6 +436,34 @@ pub(super) fn evaluate_samples(
     v_samples: &[f64],
     w_samples: &[f64],
     scratch: &mut Scratch,
+    out: (Preference, &mut Vec<SampleEvaluation>, &mut Vec<u8>),
+) -> Result<(), LocalError> {
+    // A build of the sample's evaluation without the margin passes for cycles that keep none
+    // (their branches and the registers their values held cost 1-3% of every such cycle), and
+    // one per admissibility reading (the literal reading's branches cost the paper profile's
+    // cycles 2-6%); chosen once a cycle, so that the samples' loop has no dispatch either.
+    // (Margins are kept with the braking arc only, [`EvalConfig::set_margin`].)
+    let braking = cfg.admissibility == Admissibility::BrakingArc;
+    let margins = braking && (cfg.margin_static > 0.0 || cfg.margin_dynamic > 0.0);
+    let args = (query, request, cfg, v_samples, w_samples);
+    match (margins, braking) {
+        (true, _) => evaluate_samples_as::<true, true>(args, scratch, out),
+        (false, true) => evaluate_samples_as::<false, true>(args, scratch, out),
+        (false, false) => evaluate_samples_as::<false, false>(args, scratch, out),
+    }
+}
+
+/// [`evaluate_samples`] for a cycle that keeps a margin (`MARGIN`) and reads eq 11 as the
+/// braking arc (`BRAKING`); see [`evaluate`].
+fn evaluate_samples_as<const MARGIN: bool, const BRAKING: bool>(
+    (query, request, cfg, v_samples, w_samples): (
+        &StaticQuery<'_>,
+        &LocalRequest<'_>,
+        &EvalConfig,
+        &[f64],
+        &[f64],
+    ),
+    scratch: &mut Scratch,
     (pref, records, classes): (Preference, &mut Vec<SampleEvaluation>, &mut Vec<u8>),
 ) -> Result<(), LocalError> {
     let yaw = request.state.pose.yaw;
@@ -455,14 +483,6 @@ pub(super) fn evaluate_samples(
     let mut class_rows = classes.chunks_exact_mut(v_samples.len().max(1));
     scratch.headings.clear(v_samples.len(), cfg.start, cfg.dt);
     scratch.known.new_cycle(cfg, v_samples, w_samples);
-    // A build of the sample's evaluation without the margin passes for cycles that keep none
-    // (their branches and the registers their values held cost 1-3% of every such cycle;
-    // `MARGIN` is only a promise that both margins are 0 when false).
-    // The same for the admissibility (`BRAKING`): the literal reading's branches cost the
-    // paper profile's cycles 2-6%. (Margins are kept with the braking arc only,
-    // [`EvalConfig::set_margin`].)
-    let braking = cfg.admissibility == Admissibility::BrakingArc;
-    let margins = braking && (cfg.margin_static > 0.0 || cfg.margin_dynamic > 0.0);
     for (&w, class_row) in w_samples.iter().zip(&mut class_rows) {
         unit_path(yaw, w, cfg.dt, &mut scratch.unit);
         scratch.known.next_omega();
@@ -495,11 +515,7 @@ pub(super) fn evaluate_samples(
         });
         for ((j, &v), class) in v_samples.iter().enumerate().zip(class_row) {
             scratch.known.next_sample(j);
-            let e = match (margins, braking) {
-                (true, _) => evaluate::<true, true>(query, dynamic, scratch, cfg, v, w),
-                (false, true) => evaluate::<false, true>(query, dynamic, scratch, cfg, v, w),
-                (false, false) => evaluate::<false, false>(query, dynamic, scratch, cfg, v, w),
-            };
+            let e = evaluate::<MARGIN, BRAKING>(query, dynamic, scratch, cfg, v, w);
             let end = pose_point(cfg.start, v * cfg.dt, scratch.unit[cfg.steps]);
             let mut raw = ScoreTerms {
                 heading: 0.0, // for the scored class only: `HeadingFrames`
