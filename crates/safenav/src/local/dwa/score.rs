@@ -284,11 +284,17 @@ pub(super) fn normalise(
     let Some(chosen) = chosen else {
         return admissible_count;
     };
+    // The headings first, in a loop of their own: its `atan2` call (a libm call, which keeps
+    // no floating-point register) then has little to save and restore around it.
     for (i, (s, &c)) in records.iter_mut().zip(classes).enumerate() {
+        if c == chosen {
+            s.scores.raw.heading = heading(i, s);
+        }
+    }
+    for (s, &c) in records.iter().zip(classes) {
         if c != chosen {
             continue;
         }
-        s.scores.raw.heading = heading(i, s);
         sums.heading += s.scores.raw.heading;
         sums.velocity += s.scores.raw.velocity;
         sums.obstacle += s.scores.raw.obstacle;
