@@ -674,11 +674,11 @@ fn evaluate<const MARGIN: bool, const BRAKING: bool>(
     // `brakes_within` for this sample, its division done once.
     let stop_arc = cfg.stop_arc(v);
     let brakes_in = |d: f64| cfg.brakes_within(stop_arc, w, d);
-    let brakes_before = |k: Option<usize>| k.is_none_or(|k| brakes_in(k as f64 * s.len));
+    let brakes_before = |k: Option<usize>| k.is_none_or(|k| brakes_in(s.arc_m(k)));
     let static_admissible = match (adm, static_contact) {
         (_, None) => true,
         (Admissibility::Literal, Some(_)) => false,
-        (Admissibility::BrakingArc, Some(k)) => brakes_in(k as f64 * s.len),
+        (Admissibility::BrakingArc, Some(k)) => brakes_in(s.arc_m(k)),
     };
     let keeps_margin = adm == Admissibility::Literal
         || (brakes_before(static_margin)
@@ -694,9 +694,8 @@ fn evaluate<const MARGIN: bool, const BRAKING: bool>(
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),
     };
-    let margin_free_arc_m = margin_contact.map_or(cfg.obstacle_cap, |k| {
-        (k as f64 * s.len).min(cfg.obstacle_cap)
-    });
+    let margin_free_arc_m =
+        margin_contact.map_or(cfg.obstacle_cap, |k| fmin(s.arc_m(k), cfg.obstacle_cap));
     let touched = |admissible: bool, obstacle_m: f64| Evaluated {
         admissible,
         dynamic_contact,
@@ -717,7 +716,7 @@ fn evaluate<const MARGIN: bool, const BRAKING: bool>(
     let mut e = match (adm, contact) {
         (Admissibility::Literal, Some(_)) => touched(false, 0.0),
         (Admissibility::BrakingArc, Some(k)) => {
-            let d = k as f64 * s.len;
+            let d = s.arc_m(k);
             touched(
                 brakes_in(d) && !(dynamic_contact && cfg.strict_dynamic),
                 match cfg.obstacle_term {

@@ -141,7 +141,7 @@ pub(super) fn contact_search_end(
         return n;
     }
     let stop_arc_m = cfg.stop_arc(v);
-    let brakes = |k: usize| cfg.brakes_within(stop_arc_m, w, k as f64 * s.len);
+    let brakes = |k: usize| cfg.brakes_within(stop_arc_m, w, s.arc_m(k));
     // The test is monotone in the arc: the first step from the quotient, then moved to where
     // the test itself changes (the quotient's rounding); past the horizon, every step.
     let need_m = fmax(stop_arc_m, w * w / (2.0 * cfg.angular_decel));

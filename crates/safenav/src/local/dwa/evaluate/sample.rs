@@ -46,6 +46,14 @@ impl Sample {
         }
     }
 
+    /// The arc (m) driven by the start of step k: `k len`. (`k` goes through i64, one
+    /// conversion instruction where usize's takes six; the same value below 2^63, and steps are
+    /// far fewer.)
+    #[inline]
+    pub(super) fn arc_m(&self, k: usize) -> f64 {
+        (k as i64) as f64 * self.len
+    }
+
     /// Pose k's position.
     #[inline]
     pub(super) fn at(&self, cfg: &EvalConfig, unit: &[Point2], k: usize) -> Point2 {
