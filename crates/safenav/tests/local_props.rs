@@ -237,6 +237,18 @@ fn step_clearances(
         .collect()
 }
 
+/// The contact threshold on the centre path's clearance of the sample `(v, ω)` under eq 11's
+/// reading `adm`.
+fn contact_threshold(l: &RobotLimits, adm: Admissibility, v: f64, w: f64) -> f64 {
+    match adm {
+        Admissibility::Literal => {
+            l.radius_m
+                + (v * v / (2.0 * l.linear_decel_m_s2)).max(w * w / (2.0 * l.angular_accel_rad_s2))
+        }
+        Admissibility::BrakingArc => l.radius_m,
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
@@ -324,11 +336,7 @@ proptest! {
         for x in dwa.last_samples() {
             let (v, w) = (x.v_m_s, x.omega_rad_s);
             let poses = predicted(&s.state, v, w, dt, dwa.steps());
-            let thr = match case.params.admissibility {
-                Admissibility::Literal => l.radius_m
-                    + (v * v / (2.0 * l.linear_decel_m_s2)).max(w * w / (2.0 * l.angular_accel_rad_s2)),
-                Admissibility::BrakingArc => l.radius_m,
-            };
+            let thr = contact_threshold(l, case.params.admissibility, v, w);
             let clear = step_clearances(&view, &poses, dt, predict);
             // (No margin is asked for: every step is searched.)
             prop_assert!(!x.contact_search_cut);
@@ -382,6 +390,64 @@ proptest! {
                     "D {} vs {want}", x.scores.raw.obstacle);
             } else {
                 prop_assert_eq!(x.scores.raw.obstacle, 0.0);
+            }
+        }
+    }
+
+    /// Moving obstacles held where they are (not predicted, as the paper profile has them),
+    /// placed beside the predicted paths of random samples about a threshold away (where the
+    /// ω's shared bound, `held_clear_prefix`, must leave their steps to the traces): every
+    /// sample's first contact is the exact first one. (It fails when that bound leaves out
+    /// the spread of the ω's samples around its middle path: checked by mutation.)
+    #[test]
+    fn held_moving_obstacles_beside_the_paths_are_met_at_their_exact_step(
+        case in random_case(),
+        picks in proptest::collection::vec(
+            (0.0f64..1.0, 0.0f64..1.0, 0.0f64..std::f64::consts::TAU, -0.05f64..0.1, 0.02f64..0.2),
+            1..4,
+        ),
+    ) {
+        let s = setup(&case);
+        let params = DwaParams { predict_dynamic_obstacles: false, ..case.params };
+        let (l, dt) = (&case.limits, params.dt_s);
+        // The samples without moving obstacles first: where their paths go.
+        let open = ObstacleView::new(&case.grid, &s.clearance, &[]).unwrap();
+        let mut dwa = Dwa::new(case.limits, params).unwrap();
+        ask(&mut dwa, &s.state, s.goal, &open, Weights::paper(), None, None).unwrap();
+        let n = dwa.steps();
+        let samples = dwa.last_samples().to_vec();
+        let dynamic: Vec<DynamicObstacle> = picks
+            .iter()
+            .map(|&(fs, fk, dir, gap, radius_m)| {
+                let x = &samples[((fs * samples.len() as f64) as usize).min(samples.len() - 1)];
+                let poses = predicted(&s.state, x.v_m_s, x.omega_rad_s, dt, n);
+                let p = poses[((fk * (n + 1) as f64) as usize).min(n)].pose.position();
+                let thr = contact_threshold(l, params.admissibility, x.v_m_s, x.omega_rad_s);
+                let d = (thr + radius_m + gap).max(0.0);
+                DynamicObstacle {
+                    shape: ObstacleShape::Disc { radius_m },
+                    position: Point2::new(p.x + d * dir.cos(), p.y + d * dir.sin()),
+                    velocity_m_s: Point2::new(0.3 * dir.sin(), -0.2),
+                    appears_at_s: 0.0,
+                    vanishes_at_s: f64::INFINITY,
+                    hypothetical: false,
+                }
+            })
+            .collect();
+        let view = ObstacleView::new(&case.grid, &s.clearance, &dynamic).unwrap();
+        ask(&mut dwa, &s.state, s.goal, &view, Weights::paper(), None, None).unwrap();
+        for x in dwa.last_samples() {
+            let (v, w) = (x.v_m_s, x.omega_rad_s);
+            let clear = step_clearances(&view, &predicted(&s.state, v, w, dt, n), dt, false);
+            let thr = contact_threshold(l, params.admissibility, v, w);
+            match x.first_contact_step {
+                Some(k) => {
+                    prop_assert!(clear[k] < thr + 1e-9, "step {k}: {} vs {thr}", clear[k]);
+                    prop_assert!(clear[..k].iter().all(|&c| c >= thr - 1e-9),
+                        "a contact before step {k}: {:?} vs {thr}", clear);
+                }
+                None => prop_assert!(clear.iter().all(|&c| c >= thr - 1e-9),
+                    "{:?} vs {thr}", clear),
             }
         }
     }

@@ -21,7 +21,7 @@ mod sweep;
 use chord::ChordCache;
 use contact::{
     clearance_term, contact_search_end, fan_clear_prefix, first_dynamic_contact,
-    first_static_contact,
+    first_static_contact, held_clear_prefix,
 };
 use heading::HeadingFrame;
 pub(super) use heading::HeadingFrames;
@@ -52,6 +52,10 @@ pub(super) struct Scratch {
     /// Per ω: the steps before this one are clear of static obstacles for every sample of it,
     /// even with the static margin ([`fan_clear_prefix`]).
     static_from: usize,
+    /// Per ω, moving obstacles held where they are: the steps before this one keep every
+    /// sample of it clear of them, with any threshold of its dynamic traces
+    /// ([`held_clear_prefix`]).
+    held_clear_to: usize,
     /// Per ω: the moving obstacles no sample of it can meet when braking ([`PassiveFan`]).
     passive_fan: PassiveFan,
     /// Per ω: the steps each moving obstacle may touch ([`DynamicSweep`]).
@@ -72,6 +76,7 @@ impl Scratch {
             exact_clean_from: steps + 1,
             known: KnownRows::with_capacity(steps, max_v_samples),
             static_from: 0,
+            held_clear_to: 0,
             passive_fan: PassiveFan::default(),
             sweep: DynamicSweep::default(),
             chords: ChordCache::default(),
@@ -500,10 +505,16 @@ fn evaluate_samples_as<const MARGIN: bool, const BRAKING: bool>(
                 v_hi * cfg.dt,
                 thr_max + cfg.margin_static,
             );
-            if cfg.predict_dynamic && !dynamic.is_empty() {
-                // The dynamic traces also run with the margin added (the margin pass).
-                let thr_dynamic = thr_max + fmax(cfg.margin_dynamic, 0.0);
-                scratch.sweep.reset(dynamic, cfg, (v_lo, v_hi), thr_dynamic);
+            // The dynamic traces also run with the margin added (the margin pass).
+            let thr_dynamic = thr_max + fmax(cfg.margin_dynamic, 0.0);
+            if !dynamic.is_empty() {
+                if cfg.predict_dynamic {
+                    scratch.sweep.reset(dynamic, cfg, (v_lo, v_hi), thr_dynamic);
+                } else {
+                    let s = (v_lo * cfg.dt, v_hi * cfg.dt);
+                    scratch.held_clear_to =
+                        held_clear_prefix(dynamic, scratch, cfg, s, thr_dynamic);
+                }
             }
         }
         // The heading term is computed later, for the samples of the class that is scored

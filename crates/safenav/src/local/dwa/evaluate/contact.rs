@@ -73,6 +73,61 @@ pub(super) fn fan_clear_prefix(
 /// [`super::CERTIFY_STEPS`] for a sample.
 const CERTIFY_STEPS_FAN: f64 = 16.0;
 
+/// With moving obstacles held where they are (not predicted: the paper profile), the steps
+/// `[0, K)` on which no sample of the current ω (unit path in `sc.unit`, `v dt` in `[s_lo,
+/// s_hi]`) can come within `thr` (m) of any of them: [`first_dynamic_contact`] answers a sample
+/// whose static contact comes by `K` without its trace, which would find those steps clear (its
+/// setup and one distance bound were a tenth of the paper profile's benchmark cycle, for
+/// nothing: most trajectories meet the wall long before the obstacle).
+///
+/// The certificate is [`fan_clear_prefix`]'s, with the obstacle's shape for the static map: a
+/// sample's pose k is within `R_k` of the fan's middle pose `m_k`, and its path over the next j
+/// steps within `R_k + j len` of it, so the distance `e` of `m_k` from the shape keeps every
+/// sample's path at least `e - R_k - j len` away; the steps for which that stays above `thr`
+/// with a slack (1 nm and 1e-12 of the coordinates, far above their rounding) are certified, so
+/// every exact test of them says "clear". Hypothetical obstacles are not traced (none here).
+pub(super) fn held_clear_prefix(
+    dynamic: &[DynamicObstacle],
+    sc: &Scratch,
+    cfg: &EvalConfig,
+    (s_lo, s_hi): (f64, f64),
+    thr: f64,
+) -> usize {
+    let n = cfg.steps;
+    let len = fmax(s_lo.abs(), s_hi.abs());
+    if len <= 0.0 {
+        return 0; // turning on the spot: each trace decides at once
+    }
+    let steps = StepLen::new(len);
+    let (s_mid, half) = (0.5 * (s_lo + s_hi), 0.5 * (s_hi - s_lo).abs());
+    let unit = &sc.unit[..=n];
+    let mut clear_to = n;
+    for o in dynamic.iter().filter(|o| !o.hypothetical) {
+        let scale = 1.0
+            + cfg.start.x.abs()
+            + cfg.start.y.abs()
+            + o.position.x.abs()
+            + o.position.y.abs()
+            + len * n as f64;
+        let slack = 1e-9 + 1e-12 * scale;
+        let mut k = 0;
+        while k < clear_to {
+            let u = unit[k];
+            let r = half * norm(u.x, u.y) * (1.0 + 1e-9);
+            let m = super::pose_point(cfg.start, s_mid, u);
+            // Held: placed at time 0, as the trace places it.
+            let e = o.shape.centred_distance_to_point_m(o.relative(m, 0.0));
+            let skip = steps.within(e - r - thr - slack);
+            if skip == 0 {
+                break;
+            }
+            k += skip;
+        }
+        clear_to = clear_to.min(k);
+    }
+    clear_to
+}
+
 /// The first step in `[from_step, to_step)` whose segment comes closer to a static obstacle
 /// than the threshold, caching the exact values it computes in `sc.exact` (and in `sc.known`
 /// for the samples after it).
@@ -362,7 +417,13 @@ pub(super) fn first_dynamic_contact(
     // The ω's broad phase cleared every step before the limit for every obstacle (or there is
     // none): the common case, answered without the trace's setup.
     let limit = static_contact.unwrap_or(cfg.steps);
-    if dynamic.is_empty() || (cfg.predict_dynamic && sc.sweep.all_clear_before(limit)) {
+    if dynamic.is_empty()
+        || if cfg.predict_dynamic {
+            sc.sweep.all_clear_before(limit)
+        } else {
+            limit <= sc.held_clear_to
+        }
+    {
         return (static_contact, false);
     }
     // One call site for both traces: two, in this function inlined into the sample's
