@@ -180,15 +180,21 @@ impl StaticQuery<'_> {
         let dy = py - ((cy as i64) as f64 + 0.5) * g.r;
         // `at - |dx, dy| >= best` decided on squares: its square root was on the critical path
         // of every query (a fifth of this function's time in clutter), and the test rarely
-        // passes where the DWA asks (near obstacles). The root is then taken beside the window
-        // tests below. (The two forms can round apart only where the clearance is within
-        // rounding of `best`; the digest of `dwa_loop` is unchanged.)
+        // passes where the DWA asks (near obstacles). (The two forms can round apart only where
+        // the clearance is within rounding of `best`; the digest of `dwa_loop` is unchanged.)
         let delta2 = dx * dx + dy * dy;
         let room = at - best;
         if room >= 0.0 && room * room >= delta2 {
             return best;
         }
-        best = fmin(best, at + delta2.sqrt());
+        // Then an upper bound of the clearance to end the column scans early: not `at + |d|`
+        // but `at + (|d|² + r²/4) / r`, at least that by the means' inequality (above it by
+        // `(|d| - r/2)² / r`, at most `r/4`), and a relative hair more, so that it is above the
+        // clearance and a column always gives the value (the same one, to the rounding of where
+        // the two forms met; the digest is unchanged). The root of `|d|` was on the critical
+        // path of every query that scans: 2-4% of a benchmark cycle's time, for 0.2-0.5% more
+        // instructions (the columns the looser bound lets in).
+        best = fmin(best, (at + delta2 * g.inv_r + 0.25 * g.r) * (1.0 + 1e-12));
         let fallback = || g.map.point_clearance_m(p).min(cap);
         // Window-relative column and row: a cell left of or below the window wraps around to
         // an index past its size, so one comparison per axis tests both sides.
