@@ -272,7 +272,11 @@ fn braking_clear(
         if !clear {
             return false;
         }
-        let free = g2.sqrt() - limit;
+        // (The larger of the two gaps, not their norm: at most the box's distance, so it
+        // certifies no more, and the square root and the division, on the critical path from
+        // one box to the next, were a fifth of this function's time; a few more boxes cost
+        // less.)
+        let free = fmax(gx, gy) - limit;
         // Far from the obstacle one box clears several steps. The box holds every sample's
         // point relative to it at `t1`; after `t1` no sample drives faster than the fastest
         // does at `t1`, `v1` (its speed is the highest at every moment, and only falls while
@@ -288,9 +292,14 @@ fn braking_clear(
         };
         let rate = (v1 + u_abs) * cfg.dt * (1.0 + 1e-9);
         let m = if rate > 0.0 {
-            let q = (free - slack) / rate * (1.0 - 1e-12);
+            // (By the reciprocal, which does not wait for `free`.)
+            let q = (free - slack) * (1.0 / rate) * (1.0 - 1e-12);
             // Non-negative, so truncation is floor.
-            if q >= 1.0 { q.min(1e9) as usize } else { 0 }
+            if q >= 1.0 {
+                q.min(1e9) as i64 as usize
+            } else {
+                0
+            }
         } else {
             steps // neither moves any more: every later step is this one's
         };
