@@ -43,30 +43,76 @@ pub(super) fn fan_clear_prefix(
     thr: f64,
 ) -> usize {
     let n = cfg.steps;
-    let len = fmax(s_lo.abs(), s_hi.abs());
-    if len <= 0.0 {
+    let Some(fan) = Fan::new(s_lo, s_hi) else {
         return 0; // turning on the spot: the trace decides at once
-    }
-    let steps = StepLen::new(len);
-    let (s_mid, half) = (0.5 * (s_lo + s_hi), 0.5 * (s_hi - s_lo).abs());
+    };
     let slack = cfg.known_slack;
-    let cap = thr + CERTIFY_STEPS_FAN * len;
-    let mut k = 0;
-    while k < n {
+    let cap = thr + CERTIFY_STEPS_FAN * fan.len;
+    let prefix = fan.clear_prefix(n, |k| {
         let u = sc.unit[k];
         let (e, r) = if k == 0 {
             (cfg.start_clearance, 0.0)
         } else {
-            let r = half * norm(u.x, u.y) * (1.0 + 1e-9);
-            (q.exact(super::pose_point(cfg.start, s_mid, u), cap + r), r)
+            let r = fan.spread(u);
+            (q.exact(fan.middle(cfg, u), cap + r), r)
         };
-        let skip = steps.within(e - r - thr - slack);
-        if skip == 0 {
-            break;
-        }
-        k += skip;
+        e - r - thr - slack
+    });
+    prefix.min(n)
+}
+
+/// The samples of the current ω as one fan, `v dt` in `[s_lo, s_hi]`: pose k of each is
+/// `start + v dt U_k`, linear in `v`, so within `R_k = |s_hi - s_lo| |U_k| / 2` of the middle
+/// pose `m_k`, and its path over the next j steps within `R_k + j len` of it (`len`: the
+/// longest step). A distance `e` of `m_k` from an obstacle thus keeps every sample's path at
+/// least `e - R_k - j len` from it.
+struct Fan {
+    len: f64,
+    steps: StepLen,
+    s_mid: f64,
+    half: f64,
+}
+
+impl Fan {
+    /// `None` when no sample moves (turning on the spot).
+    #[inline]
+    fn new(s_lo: f64, s_hi: f64) -> Option<Self> {
+        let len = fmax(s_lo.abs(), s_hi.abs());
+        (len > 0.0).then(|| Self {
+            len,
+            steps: StepLen::new(len),
+            s_mid: 0.5 * (s_lo + s_hi),
+            half: 0.5 * (s_hi - s_lo).abs(),
+        })
     }
-    k.min(n)
+
+    /// `R_k` at the unit path's pose `u` (m, with a hair for rounding).
+    #[inline]
+    fn spread(&self, u: Point2) -> f64 {
+        self.half * norm(u.x, u.y) * (1.0 + 1e-9)
+    }
+
+    /// The middle pose `m_k` at the unit path's pose `u`.
+    #[inline]
+    fn middle(&self, cfg: &EvalConfig, u: Point2) -> Point2 {
+        super::pose_point(cfg.start, self.s_mid, u)
+    }
+
+    /// From step 0, jumps the whole steps that `free(k)` (m: the room every sample keeps
+    /// from pose k on, `e - R_k` less the threshold and the slack) certifies, while below
+    /// `limit`: the first step whose pose certifies none (or `limit` and past it).
+    #[inline]
+    fn clear_prefix(&self, limit: usize, mut free: impl FnMut(usize) -> f64) -> usize {
+        let mut k = 0;
+        while k < limit {
+            let skip = self.steps.within(free(k));
+            if skip == 0 {
+                break;
+            }
+            k += skip;
+        }
+        k
+    }
 }
 
 /// Steps one exact clearance of the fan trace ([`fan_clear_prefix`]) may certify, as
@@ -94,12 +140,9 @@ pub(super) fn held_clear_prefix(
     thr: f64,
 ) -> usize {
     let n = cfg.steps;
-    let len = fmax(s_lo.abs(), s_hi.abs());
-    if len <= 0.0 {
+    let Some(fan) = Fan::new(s_lo, s_hi) else {
         return 0; // turning on the spot: each trace decides at once
-    }
-    let steps = StepLen::new(len);
-    let (s_mid, half) = (0.5 * (s_lo + s_hi), 0.5 * (s_hi - s_lo).abs());
+    };
     let unit = &sc.unit[..=n];
     let mut clear_to = n;
     for o in dynamic.iter().filter(|o| !o.hypothetical) {
@@ -108,22 +151,17 @@ pub(super) fn held_clear_prefix(
             + cfg.start.y.abs()
             + o.position.x.abs()
             + o.position.y.abs()
-            + len * n as f64;
+            + fan.len * n as f64;
         let slack = 1e-9 + 1e-12 * scale;
-        let mut k = 0;
-        while k < clear_to {
+        let prefix = fan.clear_prefix(clear_to, |k| {
             let u = unit[k];
-            let r = half * norm(u.x, u.y) * (1.0 + 1e-9);
-            let m = super::pose_point(cfg.start, s_mid, u);
             // Held: placed at time 0, as the trace places it.
-            let e = o.shape.centred_distance_to_point_m(o.relative(m, 0.0));
-            let skip = steps.within(e - r - thr - slack);
-            if skip == 0 {
-                break;
-            }
-            k += skip;
-        }
-        clear_to = clear_to.min(k);
+            let e = o
+                .shape
+                .centred_distance_to_point_m(o.relative(fan.middle(cfg, u), 0.0));
+            e - fan.spread(u) - thr - slack
+        });
+        clear_to = clear_to.min(prefix);
     }
     clear_to
 }
