@@ -48,7 +48,9 @@ impl Known {
         if self.value < 0.0 {
             return (0.0, f64::INFINITY);
         }
-        self.at_distance((step_m - self.step_m).abs() * k as f64 * (1.0 + 1e-9) + slack)
+        // (`k (1 + 1e-9)` first: it does not wait for the row's load, one product less on the
+        // trace's critical path.)
+        self.at_distance((step_m - self.step_m).abs() * (k as f64 * (1.0 + 1e-9)) + slack)
     }
 
     /// The bounds of the clearance `d` (m, the rounding allowance included) from where this
