@@ -62,11 +62,14 @@ pub(super) struct Scratch {
     chords: ChordCache,
     /// Per ω of the cycle: where its heading term is measured ([`HeadingFrames`]).
     pub(super) headings: HeadingFrames,
+    /// Every ω's unit path of the cycle, ω-major ([`unit_paths`]).
+    unit_paths: Vec<Point2>,
 }
 
 impl Scratch {
-    /// Buffers for trajectories of `steps` steps, cycles of up to `max_v_samples` v samples.
-    pub(super) fn new(steps: usize, max_v_samples: usize) -> Self {
+    /// Buffers for trajectories of `steps` steps, cycles of up to `max_v_samples` v samples
+    /// and `max_w_samples` ω samples.
+    pub(super) fn new(steps: usize, max_v_samples: usize, max_w_samples: usize) -> Self {
         Self {
             unit: vec![Point2::default(); steps + 1],
             times: vec![0.0; steps + 1],
@@ -79,6 +82,7 @@ impl Scratch {
             sweep: DynamicSweep::default(),
             chords: ChordCache::default(),
             headings: HeadingFrames::default(),
+            unit_paths: Vec::with_capacity(max_w_samples * (steps + 1)),
         }
     }
 }
@@ -302,6 +306,44 @@ fn unit_path(yaw: f64, w: f64, dt: f64, unit: &mut [Point2]) {
         let c2 = c * cw - s * sw;
         s = s * cw + c * sw;
         c = c2;
+    }
+}
+
+/// [`unit_path`] of every ω of `ws`, into `out` (ω-major, `steps + 1` poses each): the same
+/// products and sums in the same order for each ω, so the same bits, but four ω's rotations
+/// interleaved. One ω's rotation is a chain of dependent products (a step waits on the one
+/// before): computed alone at the start of each ω's samples, it was 2% of a benchmark cycle's
+/// time, where four chains side by side fill the same cycles.
+fn unit_paths(yaw: f64, ws: &[f64], dt: f64, steps: usize, out: &mut Vec<Point2>) {
+    let len = steps + 1;
+    out.clear();
+    out.resize(ws.len() * len, Point2::default());
+    let (s0, c0) = yaw.sin_cos();
+    let mut groups = ws.chunks_exact(4).zip(out.chunks_exact_mut(4 * len));
+    for (w, paths) in &mut groups {
+        let (a, rest) = paths.split_at_mut(len);
+        let (b, rest) = rest.split_at_mut(len);
+        let (c, d) = rest.split_at_mut(len);
+        let rot = [0, 1, 2, 3].map(|i| (w[i] * dt).sin_cos());
+        let mut dir = [(s0, c0); 4];
+        let mut u = [Point2::default(); 4];
+        // (Pose 0 is the start, `U_0 = 0`.)
+        for (((a, b), c), d) in a.iter_mut().zip(b).zip(c).zip(d).skip(1) {
+            for lane in 0..4 {
+                let ((s, c), (sw, cw)) = (dir[lane], rot[lane]);
+                u[lane] = Point2::new(u[lane].x + c, u[lane].y + s);
+                dir[lane] = (s * cw + c * sw, c * cw - s * sw);
+            }
+            (*a, *b, *c, *d) = (u[0], u[1], u[2], u[3]);
+        }
+    }
+    // The last ω's, fewer than four, one at a time.
+    let done = ws.len() / 4 * 4;
+    for (&w, path) in ws[done..]
+        .iter()
+        .zip(out[done * len..].chunks_exact_mut(len))
+    {
+        unit_path(yaw, w, dt, path);
     }
 }
 
@@ -612,4 +654,33 @@ fn evaluate<const MARGIN: bool, const BRAKING: bool>(
         e.meets_turn_back = held_meets_turn_back(dynamic, sc, cfg, &s);
     }
     e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The interleaved unit paths are [`unit_path`]'s, bit for bit, for any count of ω's
+    /// (whole groups of four and the rest).
+    #[test]
+    fn unit_paths_are_unit_path_bit_for_bit() {
+        let (steps, dt) = (30, 0.1);
+        for count in [0, 1, 3, 4, 5, 8, 21] {
+            let ws: Vec<f64> = (0..count).map(|i| -0.9 + 0.137 * i as f64).collect();
+            let mut all = Vec::new();
+            unit_paths(0.73, &ws, dt, steps, &mut all);
+            assert_eq!(all.len(), count * (steps + 1));
+            let mut one = vec![Point2::default(); steps + 1];
+            for (i, &w) in ws.iter().enumerate() {
+                unit_path(0.73, w, dt, &mut one);
+                let got = &all[i * (steps + 1)..(i + 1) * (steps + 1)];
+                for (a, b) in got.iter().zip(&one) {
+                    assert_eq!(
+                        (a.x.to_bits(), a.y.to_bits()),
+                        (b.x.to_bits(), b.y.to_bits())
+                    );
+                }
+            }
+        }
+    }
 }

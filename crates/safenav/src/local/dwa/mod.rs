@@ -218,7 +218,7 @@ impl Dwa {
             w_samples: Vec::with_capacity(nw),
             records: Vec::with_capacity(count),
             classes: Vec::with_capacity(count),
-            scratch: Scratch::new(steps, nv),
+            scratch: Scratch::new(steps, nv, nw),
             index: StaticIndex::default(),
             trajectory: Vec::with_capacity(steps + 1),
             cycle: DwaCycle::default(),

@@ -5,7 +5,7 @@
 
 use super::contact::{fan_clear_prefix, held_clear_prefix};
 use super::heading::HeadingFrame;
-use super::{EvalConfig, Scratch, evaluate, pose_point, unit_path};
+use super::{EvalConfig, Scratch, evaluate, pose_point, unit_paths};
 use crate::local::dwa::fmax;
 use crate::local::dwa::index::StaticQuery;
 use crate::local::dwa::params::Admissibility;
@@ -71,8 +71,16 @@ fn evaluate_samples_as<const MARGIN: bool, const BRAKING: bool>(
     let mut class_rows = classes.chunks_exact_mut(v_samples.len().max(1));
     scratch.headings.clear(v_samples.len(), cfg.start, cfg.dt);
     scratch.known.new_cycle(cfg, v_samples, w_samples);
-    for (&w, class_row) in w_samples.iter().zip(&mut class_rows) {
-        unit_path(yaw, w, cfg.dt, &mut scratch.unit);
+    unit_paths(yaw, w_samples, cfg.dt, cfg.steps, &mut scratch.unit_paths);
+    let n1 = cfg.steps + 1;
+    for (i, (&w, class_row)) in w_samples.iter().zip(&mut class_rows).enumerate() {
+        let path = scratch
+            .unit_paths
+            .get(i * n1..(i + 1) * n1)
+            .unwrap_or_default();
+        for (u, &p) in scratch.unit.iter_mut().zip(path) {
+            *u = p;
+        }
         scratch.known.next_omega();
         scratch.chords.next_omega(cfg.steps);
         if let (Some(&v_lo), Some(&v_hi)) = (v_samples.first(), v_samples.last()) {
