@@ -48,11 +48,11 @@ pub(super) struct Scratch {
     /// ([`KnownRows`]).
     known: KnownRows,
     /// Per ω: the steps before this one are clear of static obstacles for every sample of it,
-    /// even with the static margin ([`fan_clear_prefix`]).
+    /// even with the static margin ([`contact::fan_clear_prefix`]).
     static_from: usize,
     /// Per ω, moving obstacles held where they are: the steps before this one keep every
     /// sample of it clear of them, with any threshold of its dynamic traces
-    /// ([`held_clear_prefix`]).
+    /// ([`contact::held_clear_prefix`]).
     held_clear_to: usize,
     /// Per ω: the moving obstacles no sample of it can meet when braking ([`PassiveFan`]).
     passive_fan: PassiveFan,
@@ -312,8 +312,9 @@ fn unit_path(yaw: f64, w: f64, dt: f64, unit: &mut [Point2]) {
 /// [`unit_path`] of every ω of `ws`, into `out` (ω-major, `steps + 1` poses each): the same
 /// products and sums in the same order for each ω, so the same bits, but four ω's rotations
 /// interleaved. One ω's rotation is a chain of dependent products (a step waits on the one
-/// before): computed alone at the start of each ω's samples, it was 2% of a benchmark cycle's
-/// time, where four chains side by side fill the same cycles.
+/// before): computed alone at the start of each ω's samples, it held them up (a fifth of the
+/// paper profile's cruise cycle, 1-2% of the safenav ones), where four chains side by side fill
+/// the same cycles.
 fn unit_paths(yaw: f64, ws: &[f64], dt: f64, steps: usize, out: &mut Vec<Point2>) {
     let len = steps + 1;
     out.clear();

@@ -14,7 +14,7 @@ use crate::local::{LocalError, LocalRequest};
 
 /// Evaluates every sample `v × ω` of the cycle into `records` (ω-major, each axis ascending):
 /// admissibility, first contact and the raw terms of eqs 14-16 and 21 (the heading's, eq 13, is
-/// left to [`HeadingFrames`]), and each record's class byte ([`score::class_byte`] under
+/// left to [`super::HeadingFrames`]), and each record's class byte ([`score::class_byte`] under
 /// `pref`) into `classes`. Fails when the global cost returns NaN, an infinity or a negative
 /// number.
 pub(in crate::local::dwa) fn evaluate_samples(
